@@ -1,0 +1,267 @@
+//! The `flotilla` command line: `run`, `check`, `list`, `schema`. Exit codes: 0 success,
+//! 2 bad input (world file, overrides, arguments), 3 a run that ended other than `completed`,
+//! 1 an I/O failure writing outputs.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use serde_json::json;
+
+use crate::control::registry;
+use crate::metrics::Termination;
+use crate::record::LogWriter;
+use crate::runner::Runner;
+use crate::world::{load_world, World, WorldError};
+
+#[derive(Parser)]
+#[command(
+    name = "flotilla",
+    version,
+    about = "Cooperative towing by autonomous surface vehicles on slack-capable cables"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Simulate a world and write log.csv, metrics.json and manifest.json.
+    Run {
+        /// World file (TOML).
+        world: PathBuf,
+        /// Controller name from the registry (default: the world's).
+        #[arg(long)]
+        controller: Option<String>,
+        /// Output directory (default: runs/<world>-<controller>-<seed>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Root seed (default: the world's).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Run length in seconds (default: the world's).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Override a world field: --set load.mass=0.3 --set vehicles.0.mass=0.05
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Skip writing log.csv.
+        #[arg(long)]
+        no_log: bool,
+    },
+    /// Validate a world file without running it.
+    Check {
+        world: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// List the registered controllers and the bundled worlds.
+    List,
+    /// Print the JSON Schema of the world file format.
+    Schema,
+}
+
+fn bad_world(e: WorldError) -> ExitCode {
+    eprintln!("{:?}", miette::Report::new(e));
+    ExitCode::from(2)
+}
+
+/// The bundled worlds directory: `./worlds` if present, else the source tree's.
+pub fn worlds_dir() -> PathBuf {
+    let local = PathBuf::from("worlds");
+    if local.is_dir() {
+        local
+    } else {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds")
+    }
+}
+
+/// Entry point of the binary.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    match cli.cmd {
+        Cmd::Schema => {
+            let schema = schemars::schema_for!(World);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&schema).expect("a schema serializes")
+            );
+            ExitCode::SUCCESS
+        }
+        Cmd::List => {
+            println!("controllers:");
+            for e in registry::entries() {
+                println!("  {:<14} {}", e.name, e.summary);
+            }
+            println!("worlds ({}):", worlds_dir().display());
+            let mut names: Vec<_> = std::fs::read_dir(worlds_dir())
+                .map(|d| {
+                    d.filter_map(|e| e.ok())
+                        .map(|e| e.path())
+                        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+                        .collect()
+                })
+                .unwrap_or_default();
+            names.sort();
+            for p in names {
+                match load_world(&p, &[]) {
+                    Ok(w) => println!("  {:<28} {}", p.display(), w.description),
+                    Err(_) => println!(
+                        "  {:<28} (does not validate: run `flotilla check`)",
+                        p.display()
+                    ),
+                }
+            }
+            ExitCode::SUCCESS
+        }
+        Cmd::Check { world, set } => match load_world(&world, &set) {
+            Ok(w) => {
+                println!(
+                    "ok: {}: `{}`, {} vehicle(s), controller {}, {} s at dt = {} s",
+                    world.display(),
+                    w.name,
+                    w.vehicles.len(),
+                    w.controller.kind,
+                    w.simulation.duration,
+                    w.simulation.dt
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => bad_world(e),
+        },
+        Cmd::Run {
+            world,
+            controller,
+            out,
+            seed,
+            duration,
+            mut set,
+            no_log,
+        } => {
+            if let Some(c) = &controller {
+                set.push(format!("controller.kind=\"{c}\""));
+            }
+            if let Some(s) = seed {
+                set.push(format!("simulation.seed={s}"));
+            }
+            if let Some(d) = duration {
+                set.push(format!("simulation.duration={d:?}"));
+            }
+            let w = match load_world(&world, &set) {
+                Ok(w) => w,
+                Err(e) => return bad_world(e),
+            };
+            run(&world, &w, &set, out, !no_log)
+        }
+    }
+}
+
+fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) -> ExitCode {
+    let ctrl = match registry::build(&w.controller, None) {
+        Ok(c) => c,
+        Err(m) => {
+            eprintln!("error: {}: controller: {m}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    let seed = w.simulation.seed;
+    let dir = out.unwrap_or_else(|| {
+        PathBuf::from("runs").join(format!("{}-{}-{}", w.name, w.controller.kind, seed))
+    });
+    let io = |what: &str, e: std::io::Error| {
+        eprintln!("error: {what}: {e}");
+        ExitCode::from(1)
+    };
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        return io(&format!("cannot create {}", dir.display()), e);
+    }
+    let manifest = json!({
+        "world_file": path.display().to_string(),
+        "overrides": set,
+        "seed": seed,
+        "controller": w.controller.kind,
+        "crate_version": env!("CARGO_PKG_VERSION"),
+        "git_revision": option_env!("FLOTILLA_GIT_REVISION").unwrap_or("unknown"),
+        "world": w,
+        "world_toml": toml::to_string(w).unwrap_or_default(),
+    });
+    let write_json = |name: &str, v: &serde_json::Value| {
+        std::fs::write(
+            dir.join(name),
+            serde_json::to_string_pretty(v).expect("json") + "\n",
+        )
+    };
+    if let Err(e) = write_json("manifest.json", &manifest) {
+        return io("cannot write manifest.json", e);
+    }
+    let runner = Runner::new(w, ctrl);
+    let logw = if log {
+        let f = match File::create(dir.join("log.csv")) {
+            Ok(f) => f,
+            Err(e) => return io("cannot create log.csv", e),
+        };
+        match LogWriter::new(BufWriter::new(f), w.vehicles.len()) {
+            Ok(l) => Some(l),
+            Err(e) => return io("cannot write log.csv", e),
+        }
+    } else {
+        None
+    };
+    let m = match runner.run(logw) {
+        Ok(m) => m,
+        Err(e) => return io("cannot write log.csv", e),
+    };
+    let mj = serde_json::to_value(&m).expect("metrics serialize");
+    if let Err(e) = write_json("metrics.json", &mj) {
+        return io("cannot write metrics.json", e);
+    }
+    println!(
+        "{} with {} (seed {}): {} after {:.2} s simulated in {:.2} s ({:.0}× real time)",
+        w.name,
+        w.controller.kind,
+        seed,
+        m.termination.as_str(),
+        m.sim_time_s,
+        m.wall_time_s,
+        m.real_time_factor
+    );
+    if !m.termination_detail.is_empty() {
+        println!("  ended by: {}", m.termination_detail);
+    }
+    println!(
+        "  tracking rms {:.4} m (settled {:.4} m, max {:.4} m), heading rms {:.3} rad",
+        m.tracking_rms_m, m.tracking_rms_settled_m, m.tracking_max_m, m.heading_rms_rad
+    );
+    println!(
+        "  slack {:.1} % ({} slack / {} snap events), tension peak {:.4} N mean {:.4} N, stretch max {:.2e}",
+        100.0 * m.slack_fraction,
+        m.slack_events,
+        m.snap_events,
+        m.peak_tension_n,
+        m.mean_tension_n,
+        m.max_stretch
+    );
+    println!(
+        "  saturation {:.1} %, effort {:.3} N s, collisions {}, min separation {:.3} m, breaks {}",
+        100.0 * m.saturation_fraction,
+        m.thrust_effort_ns,
+        m.collisions,
+        m.min_separation_m,
+        m.cable_breaks
+    );
+    println!("  outputs in {}", dir.display());
+    if m.termination == Termination::Completed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(3)
+    }
+}

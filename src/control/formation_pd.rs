@@ -1,0 +1,167 @@
+//! `formation_pd`: a virtual structure (Lewis & Tan, 1997). Each vehicle owns a slot fixed in
+//! the frame of the load's *reference* pose: the place where its cable would sit at its nominal
+//! angle if the load were exactly on the reference. A PD law on the slot position gives a desired
+//! force; the vehicle heads along it and thrusts its projection on the hull axis, with
+//! feedforward of the nominal cable tension, its own drag and the slot's acceleration. It never
+//! looks at the load's measured state: the load is towed as a passive trailer.
+
+use nalgebra::{Matrix2, Vector2};
+use serde::Deserialize;
+
+use super::{
+    default_cable_angles, nominal_tow_force, unit, wrap_angle, BodyMeasurement, Command,
+    ControlError, Controller, Observation, PlantInfo,
+};
+
+/// Parameters of `formation_pd` (`[controller.params.formation_pd]`); every field has a default.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Natural frequency of the slot-position loop (rad/s).
+    pub omega_n: f64,
+    /// Damping ratio of the slot-position loop.
+    pub zeta: f64,
+    /// Natural frequency of the heading loop (rad/s).
+    pub heading_omega_n: f64,
+    /// Damping ratio of the heading loop.
+    pub heading_zeta: f64,
+    /// Cable angle of each vehicle in the load frame (rad); symmetric defaults when omitted.
+    pub cable_angles: Option<Vec<f64>>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            omega_n: 0.8,
+            zeta: 1.0,
+            heading_omega_n: 4.0,
+            heading_zeta: 1.0,
+            cable_angles: None,
+        }
+    }
+}
+
+pub struct FormationPd {
+    p: Params,
+    plant: Option<PlantInfo>,
+    /// Slot offsets in the reference frame and nominal cable angles.
+    slots: Vec<(Vector2<f64>, f64)>,
+    /// Last delivered measurement per vehicle (held through dropouts).
+    last: Vec<Option<BodyMeasurement>>,
+}
+
+impl FormationPd {
+    pub fn new(p: Params) -> Result<Self, String> {
+        for (k, v) in [
+            ("omega_n", p.omega_n),
+            ("zeta", p.zeta),
+            ("heading_omega_n", p.heading_omega_n),
+            ("heading_zeta", p.heading_zeta),
+        ] {
+            if !v.is_finite() || v <= 0.0 {
+                return Err(format!("{k} must be a finite number > 0 (got {v})"));
+            }
+        }
+        if let Some(a) = &p.cable_angles {
+            if a.iter().any(|x| !x.is_finite()) {
+                return Err("cable_angles must be finite".into());
+            }
+        }
+        Ok(FormationPd {
+            p,
+            plant: None,
+            slots: Vec::new(),
+            last: Vec::new(),
+        })
+    }
+}
+
+/// The 90° rotation J.
+fn perp(v: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-v.y, v.x)
+}
+
+fn rot(a: f64) -> Matrix2<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix2::new(c, -s, s, c)
+}
+
+impl Controller for FormationPd {
+    fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+        let n = plant.vehicles.len();
+        let angles: Vec<f64> = match &self.p.cable_angles {
+            Some(a) if a.len() == n => a.clone(),
+            Some(a) => {
+                return Err(ControlError(format!(
+                    "cable_angles has {} entries for {n} vehicles",
+                    a.len()
+                )))
+            }
+            None => default_cable_angles(n).collect(),
+        };
+        self.slots = plant
+            .vehicles
+            .iter()
+            .zip(angles)
+            .map(|(v, phi)| {
+                // vehicle heading along its cable: centre = attach + L·u(φ) − R(φ)·vehicle_attach
+                let w = v.load_attach + v.cable_length * unit(phi) - rot(phi) * v.vehicle_attach;
+                (w, phi)
+            })
+            .collect();
+        self.last = vec![None; n];
+        self.plant = Some(plant.clone());
+        Ok(())
+    }
+
+    fn update(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), ControlError> {
+        let plant = self
+            .plant
+            .as_ref()
+            .ok_or_else(|| ControlError("update before reset".into()))?;
+        let r = &obs.reference;
+        let n = plant.vehicles.len().max(1) as f64;
+        let tow = nominal_tow_force(&plant.load, r);
+        let rr = rot(r.heading);
+        let (wn, z) = (self.p.omega_n, self.p.zeta);
+        let (hwn, hz) = (self.p.heading_omega_n, self.p.heading_zeta);
+        for i in 0..plant.vehicles.len() {
+            if let Some(m) = obs.vehicles[i] {
+                self.last[i] = Some(m);
+            }
+            let Some(m) = self.last[i] else {
+                cmd.vehicles[i] = Default::default();
+                continue;
+            };
+            let v = &plant.vehicles[i];
+            let (w, phi) = self.slots[i];
+            let rw = rr * w;
+            let ps = r.position + rw;
+            let vs = r.velocity + r.turn_rate * perp(rw);
+            let as_ = r.acceleration + r.turn_accel * perp(rw) - r.turn_rate.powi(2) * rw;
+            let cable_dir = rr * unit(phi);
+            let tension = tow / (n * phi.cos().max(0.2));
+            let mass = v.body.mass;
+            let hdg = unit(m.heading);
+            let u = m.velocity.dot(&hdg);
+            let d = &v.body.drag;
+            let drag = (d.xu * u + d.xuu * u.abs() * u) * hdg;
+            let f_des = mass
+                * (as_ + 2.0 * z * wn * (vs - m.velocity) + wn * wn * (ps - m.position))
+                + tension * cable_dir
+                + drag;
+            let theta_d = if f_des.norm() > 1e-9 {
+                f_des.y.atan2(f_des.x)
+            } else {
+                r.heading + phi
+            };
+            let e = wrap_angle(m.heading - theta_d);
+            let wd = r.turn_rate;
+            let alpha = -2.0 * hz * hwn * (m.yaw_rate - wd) - hwn * hwn * e;
+            cmd.vehicles[i].force = f_des.dot(&hdg);
+            cmd.vehicles[i].torque =
+                v.body.inertia * alpha + d.nr * m.yaw_rate + d.nrr * m.yaw_rate.abs() * m.yaw_rate;
+        }
+        Ok(())
+    }
+}

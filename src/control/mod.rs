@@ -1,0 +1,184 @@
+//! The controller boundary. A controller reads an [`Observation`] (measurements, cable
+//! readings, the reference, the last applied command) and its [`PlantInfo`] (what it believes
+//! about the plant), and writes a requested [`Command`]. It never sees engine types or ground
+//! truth, and cannot touch the world: saturation and lag happen downstream, and the runner logs
+//! the request next to what was applied.
+
+pub mod formation_pd;
+pub mod open_loop;
+pub mod registry;
+
+use nalgebra::Vector2;
+use thiserror::Error;
+
+pub use crate::trajectory::ReferenceSample;
+use crate::world::{Drag, Thrusters, World};
+
+/// Why a controller could not produce a command.
+#[derive(Debug, Clone, Error, PartialEq)]
+#[error("{0}")]
+pub struct ControlError(pub String);
+
+/// Inertia and drag of one body, as the controller believes them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyInfo {
+    /// Mass including the added mass folded into the rigid body (kg).
+    pub mass: f64,
+    /// Yaw inertia including added inertia (kg m²).
+    pub inertia: f64,
+    pub drag: Drag,
+}
+
+/// One vehicle as the controller believes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleInfo {
+    pub body: BodyInfo,
+    pub thrusters: Thrusters,
+    /// Cable length (m).
+    pub cable_length: f64,
+    /// Cable attach point in the vehicle frame (m).
+    pub vehicle_attach: Vector2<f64>,
+    /// Cable attach point in the load frame (m).
+    pub load_attach: Vector2<f64>,
+}
+
+/// The immutable plant description handed to a controller at `reset`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantInfo {
+    pub load: BodyInfo,
+    pub vehicles: Vec<VehicleInfo>,
+    /// Time between two `update` calls (s).
+    pub control_period: f64,
+    /// Inner tank size [x, y] (m), centred on the origin.
+    pub tank_size: [f64; 2],
+}
+
+impl PlantInfo {
+    /// The nominal description of a world (what a well-informed controller believes).
+    pub fn from_world(w: &World) -> Self {
+        let body = |m: f64, j: f64, a: &crate::world::AddedMass, d: &Drag| BodyInfo {
+            mass: m + 0.5 * (a.surge + a.sway),
+            inertia: j + a.yaw,
+            drag: *d,
+        };
+        PlantInfo {
+            load: body(
+                w.load.mass,
+                w.load.inertia,
+                &w.load.added_mass,
+                &w.load.drag,
+            ),
+            vehicles: w
+                .vehicles
+                .iter()
+                .map(|v| VehicleInfo {
+                    body: body(v.mass, v.inertia, &v.added_mass, &v.drag),
+                    thrusters: v.thrusters,
+                    cable_length: v.cable.length,
+                    vehicle_attach: Vector2::from(v.cable.vehicle_attach),
+                    load_attach: Vector2::from(v.cable.load_point(&w.load)),
+                })
+                .collect(),
+            control_period: 1.0 / w.simulation.control_rate,
+            tank_size: w.tank.size,
+        }
+    }
+}
+
+/// A measured planar rigid-body state (world frame).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodyMeasurement {
+    pub position: Vector2<f64>,
+    pub heading: f64,
+    pub velocity: Vector2<f64>,
+    pub yaw_rate: f64,
+    /// Time the sample was taken (s); older than `Observation::t` under latency.
+    pub stamp: f64,
+}
+
+/// What a tension/length sensor on a cable reports.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CableReading {
+    /// Distance between the attach points (m).
+    pub length: f64,
+    /// Tension (N), ≥ 0.
+    pub tension: f64,
+    pub taut: bool,
+    pub broken: bool,
+}
+
+/// Surge force and yaw torque of one vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Wrench {
+    /// Surge force along the hull's +x (N).
+    pub force: f64,
+    /// Yaw torque, counter-clockwise positive (N m).
+    pub torque: f64,
+}
+
+/// Everything a controller may read at one tick.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Observation {
+    /// Simulation time of this tick (s).
+    pub t: f64,
+    /// Latest delivered load measurement; `None` while none has arrived (dropout).
+    pub load: Option<BodyMeasurement>,
+    /// Latest delivered measurement of each vehicle; `None` on dropout.
+    pub vehicles: Vec<Option<BodyMeasurement>>,
+    pub cables: Vec<CableReading>,
+    /// The load's reference at `t`, with derivatives.
+    pub reference: ReferenceSample,
+    /// The command actually applied during the previous period (after saturation and lag).
+    pub last_applied: Vec<Wrench>,
+}
+
+/// The requested command, one wrench per vehicle.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Command {
+    pub vehicles: Vec<Wrench>,
+}
+
+/// A towing controller. `reset` starts a run; `update` is called at the control rate and the
+/// command is held in between.
+pub trait Controller: Send {
+    /// Start of a run: clear internal state, seed internal randomness.
+    fn reset(&mut self, plant: &PlantInfo, seed: u64) -> Result<(), ControlError>;
+    /// One control tick: read the observation, write the requested command (already sized to
+    /// the number of vehicles).
+    fn update(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), ControlError>;
+}
+
+/// Unit vector at angle `a`.
+pub(crate) fn unit(a: f64) -> Vector2<f64> {
+    Vector2::new(a.cos(), a.sin())
+}
+
+/// Angle wrapped into (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    let r = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+    if r <= -std::f64::consts::PI {
+        r + std::f64::consts::TAU
+    } else {
+        r
+    }
+}
+
+/// Default cable angles of a formation of `n` vehicles in the load frame: symmetric about the
+/// load's axis, 60° apart in total for two (±30°, model notes §4.3), spread over ±35° for more.
+pub fn default_cable_angles(n: usize) -> impl Iterator<Item = f64> {
+    let spread = if n <= 2 { 30f64 } else { 35f64 }.to_radians();
+    (0..n).map(move |i| {
+        if n == 1 {
+            0.0
+        } else {
+            spread - 2.0 * spread * i as f64 / (n as f64 - 1.0)
+        }
+    })
+}
+
+/// Nominal tow force (N) the load needs to follow the reference: its drag at the reference
+/// speed plus its inertia times the reference's speed rate.
+pub(crate) fn nominal_tow_force(load: &BodyInfo, r: &ReferenceSample) -> f64 {
+    let v = r.speed;
+    load.mass * r.speed_rate + load.drag.xu * v + load.drag.xuu * v.abs() * v
+}

@@ -1,0 +1,267 @@
+//! Run metrics, accumulated step by step without allocation and written to `metrics.json`.
+//! Every figure a researcher compares controllers by, and every event that must not pass
+//! silently (slack, snaps, saturation, collisions, breaks, divergence), is here.
+
+use serde::Serialize;
+
+use crate::control::wrap_angle;
+use crate::plant::{CableCondition, PlantState};
+use crate::trajectory::ReferenceSample;
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    Completed,
+    /// Non-finite state or a Rapier quarantine.
+    Diverged,
+    /// The controller returned an error or a non-finite command.
+    ControllerFailed,
+}
+
+impl Termination {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Termination::Completed => "completed",
+            Termination::Diverged => "diverged",
+            Termination::ControllerFailed => "controller_failed",
+        }
+    }
+}
+
+/// The figures of one run (`metrics.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// RMS of the load's position error to the reference over the run (m).
+    pub tracking_rms_m: f64,
+    /// Largest position error (m).
+    pub tracking_max_m: f64,
+    /// RMS position error after the settle time (m).
+    pub tracking_rms_settled_m: f64,
+    /// Largest position error after the settle time (m).
+    pub tracking_max_settled_m: f64,
+    /// RMS of the wrapped load heading error (rad).
+    pub heading_rms_rad: f64,
+    /// Fraction of cable-steps with a slack cable (broken cables excluded).
+    pub slack_fraction: f64,
+    /// Same, after the settle time.
+    pub slack_fraction_settled: f64,
+    /// Taut → slack transitions.
+    pub slack_events: u64,
+    /// Slack → taut transitions (snap loads).
+    pub snap_events: u64,
+    /// Largest step-mean cable tension (N). Snaps of an inextensible rope give J/dt here.
+    pub peak_tension_n: f64,
+    /// Mean tension over taut cable-steps (N).
+    pub mean_tension_n: f64,
+    /// Largest (d − L)/L of any cable while engaged (rope stretch).
+    pub max_stretch: f64,
+    /// Cables broken.
+    pub cable_breaks: u64,
+    /// ∫ Σ |thruster force| dt over both thrusters of every vehicle (N s).
+    pub thrust_effort_ns: f64,
+    /// Fraction of vehicle-steps whose request was clamped by a thruster limit.
+    pub saturation_fraction: f64,
+    /// Smallest centre-to-centre distance between two vehicles, or a vehicle and the load,
+    /// sampled at the log rate (m); infinite with no vehicles.
+    pub min_separation_m: f64,
+    /// Contact onsets (hull–hull and hull–wall).
+    pub collisions: u64,
+    /// Steps whose tension came from the rope impulse because the vehicle touched something.
+    pub tension_from_impulse_steps: u64,
+    pub termination: Termination,
+    /// What ended the run, when it did not complete.
+    pub termination_detail: String,
+    pub steps: u64,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+    pub real_time_factor: f64,
+}
+
+/// Running sums behind [`Metrics`].
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    settle_time: f64,
+    n: u64,
+    sq: f64,
+    max: f64,
+    n_settled: u64,
+    sq_settled: f64,
+    max_settled: f64,
+    heading_sq: f64,
+    cable_steps: u64,
+    slack_steps: u64,
+    cable_steps_settled: u64,
+    slack_steps_settled: u64,
+    slack_events: u64,
+    snap_events: u64,
+    peak_tension: f64,
+    taut_steps: u64,
+    tension_sum: f64,
+    max_stretch: f64,
+    breaks: u64,
+    effort: f64,
+    vehicle_steps: u64,
+    saturated_steps: u64,
+    min_sep: f64,
+    collisions: u64,
+    from_impulse: u64,
+    prev: Vec<CableCondition>,
+    lengths: Vec<f64>,
+}
+
+impl MetricsAccumulator {
+    /// `initial` gives each cable's condition at t = 0 and `lengths` its unstretched length.
+    pub fn new(settle_time: f64, initial: &PlantState, lengths: Vec<f64>) -> Self {
+        MetricsAccumulator {
+            settle_time,
+            n: 0,
+            sq: 0.0,
+            max: 0.0,
+            n_settled: 0,
+            sq_settled: 0.0,
+            max_settled: 0.0,
+            heading_sq: 0.0,
+            cable_steps: 0,
+            slack_steps: 0,
+            cable_steps_settled: 0,
+            slack_steps_settled: 0,
+            slack_events: 0,
+            snap_events: 0,
+            peak_tension: 0.0,
+            taut_steps: 0,
+            tension_sum: 0.0,
+            max_stretch: 0.0,
+            breaks: 0,
+            effort: 0.0,
+            vehicle_steps: 0,
+            saturated_steps: 0,
+            min_sep: f64::INFINITY,
+            collisions: 0,
+            from_impulse: 0,
+            prev: initial.cables.iter().map(|c| c.condition).collect(),
+            lengths,
+        }
+    }
+
+    /// One step's contribution, with the state after the step and the reference at its time.
+    pub fn on_step(
+        &mut self,
+        s: &PlantState,
+        r: &ReferenceSample,
+        effort: f64,
+        saturated: &[bool],
+        dt: f64,
+    ) {
+        let e = (s.load.position - r.position).norm();
+        self.n += 1;
+        self.sq += e * e;
+        self.max = self.max.max(e);
+        let settled = s.t >= self.settle_time;
+        if settled {
+            self.n_settled += 1;
+            self.sq_settled += e * e;
+            self.max_settled = self.max_settled.max(e);
+        }
+        let he = wrap_angle(s.load.heading - r.heading);
+        self.heading_sq += he * he;
+        for (i, c) in s.cables.iter().enumerate() {
+            let prev = self.prev[i];
+            match c.condition {
+                CableCondition::Broken => {
+                    if prev != CableCondition::Broken {
+                        self.breaks += 1;
+                    }
+                }
+                cond => {
+                    self.cable_steps += 1;
+                    let slack = cond == CableCondition::Slack;
+                    if settled {
+                        self.cable_steps_settled += 1;
+                    }
+                    if slack {
+                        self.slack_steps += 1;
+                        if settled {
+                            self.slack_steps_settled += 1;
+                        }
+                        if prev == CableCondition::Taut {
+                            self.slack_events += 1;
+                        }
+                    } else {
+                        if prev == CableCondition::Slack {
+                            self.snap_events += 1;
+                        }
+                        self.taut_steps += 1;
+                        self.tension_sum += c.tension;
+                        let l = self.lengths[i];
+                        self.max_stretch = self.max_stretch.max((c.length - l) / l);
+                    }
+                    self.peak_tension = self.peak_tension.max(c.tension);
+                }
+            }
+            if c.from_impulse {
+                self.from_impulse += 1;
+            }
+            self.prev[i] = c.condition;
+        }
+        self.effort += effort * dt;
+        self.vehicle_steps += saturated.len() as u64;
+        self.saturated_steps += saturated.iter().filter(|s| **s).count() as u64;
+        self.collisions += s.new_contacts as u64;
+    }
+
+    /// Samples the closest approach between hulls' centres (O(N²): called at the log rate).
+    pub fn sample_separation(&mut self, s: &PlantState) {
+        for (i, a) in s.vehicles.iter().enumerate() {
+            self.min_sep = self.min_sep.min((a.position - s.load.position).norm());
+            for b in &s.vehicles[i + 1..] {
+                self.min_sep = self.min_sep.min((a.position - b.position).norm());
+            }
+        }
+    }
+
+    pub fn finish(
+        &self,
+        termination: Termination,
+        detail: String,
+        sim_time: f64,
+        wall_time: f64,
+    ) -> Metrics {
+        let rms = |sq: f64, n: u64| if n > 0 { (sq / n as f64).sqrt() } else { 0.0 };
+        let frac = |a: u64, b: u64| if b > 0 { a as f64 / b as f64 } else { 0.0 };
+        Metrics {
+            tracking_rms_m: rms(self.sq, self.n),
+            tracking_max_m: self.max,
+            tracking_rms_settled_m: rms(self.sq_settled, self.n_settled),
+            tracking_max_settled_m: self.max_settled,
+            heading_rms_rad: rms(self.heading_sq, self.n),
+            slack_fraction: frac(self.slack_steps, self.cable_steps),
+            slack_fraction_settled: frac(self.slack_steps_settled, self.cable_steps_settled),
+            slack_events: self.slack_events,
+            snap_events: self.snap_events,
+            peak_tension_n: self.peak_tension,
+            mean_tension_n: if self.taut_steps > 0 {
+                self.tension_sum / self.taut_steps as f64
+            } else {
+                0.0
+            },
+            max_stretch: self.max_stretch,
+            cable_breaks: self.breaks,
+            thrust_effort_ns: self.effort,
+            saturation_fraction: frac(self.saturated_steps, self.vehicle_steps),
+            min_separation_m: self.min_sep,
+            collisions: self.collisions,
+            tension_from_impulse_steps: self.from_impulse,
+            termination,
+            termination_detail: detail,
+            steps: self.n,
+            sim_time_s: sim_time,
+            wall_time_s: wall_time,
+            real_time_factor: if wall_time > 0.0 {
+                sim_time / wall_time
+            } else {
+                f64::INFINITY
+            },
+        }
+    }
+}

@@ -1,0 +1,508 @@
+//! The Rapier plant, and the only module that imports rapier. It builds bodies, colliders, walls
+//! and rope joints from a validated world; every step it re-applies drag (relative to the
+//! current), thrust and elastic cable forces (Rapier keeps user forces, so they are reset
+//! first), steps, and reads each cable's length, mean tension and condition.
+//!
+//! Tension is read from each vehicle's momentum balance, T = −(m(v⁺−v⁻)/dt − F_ext)·ê, which
+//! stays right during snaps (the solver's last-substep impulse does not); while a vehicle
+//! touches something the balance includes the contact, so the rope impulse is used instead.
+
+use nalgebra::Vector2;
+use rapier2d::prelude::*;
+
+use crate::control::Wrench;
+use crate::hydro::drag_force;
+use crate::plant::{BodyState, CableCondition, CableState, Plant, PlantFault, PlantState};
+use crate::world::{CableModel, Current, Drag, Hull, Pose2, World};
+
+/// Tension below which a cable counts as slack (N): the f32 momentum balance of a 45 g hull
+/// resolves ~1e-7 N at dt = 1/240.
+pub const TAUT_THRESHOLD: f64 = 1e-6;
+
+fn v2(v: Vector) -> Vector2<f64> {
+    Vector2::new(v.x as f64, v.y as f64)
+}
+
+fn gv(v: Vector2<f64>) -> Vector {
+    Vector::new(v.x as f32, v.y as f32)
+}
+
+fn collider(h: &Hull) -> ColliderBuilder {
+    match *h {
+        Hull::Box { length, width } => {
+            ColliderBuilder::cuboid((length / 2.0) as f32, (width / 2.0) as f32)
+        }
+        Hull::Capsule { length, width } => {
+            let r = width / 2.0;
+            ColliderBuilder::capsule_x((length / 2.0 - r).max(0.0) as f32, r as f32)
+        }
+        Hull::Circle { radius } => ColliderBuilder::ball(radius as f32),
+    }
+}
+
+/// Counts contact onsets without allocating.
+#[derive(Default)]
+struct ContactCounter(std::sync::atomic::AtomicU32);
+
+impl EventHandler for ContactCounter {
+    fn handle_collision_event(
+        &self,
+        _b: &RigidBodySet,
+        _c: &ColliderSet,
+        event: CollisionEvent,
+        _p: Option<&ContactPair>,
+    ) {
+        if event.started() {
+            self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+    fn handle_contact_force_event(
+        &self,
+        _dt: Real,
+        _b: &RigidBodySet,
+        _c: &ColliderSet,
+        _p: &ContactPair,
+        _f: Real,
+    ) {
+    }
+    fn handle_soft_body_tear_event(&self, _s: &SoftBodySet, _e: &SoftBodyTearEvent) {}
+}
+
+struct Cable {
+    joint: Option<ImpulseJointHandle>,
+    length: f64,
+    model: CableModel,
+    breaking: Option<f64>,
+    vehicle_attach: Vector,
+    load_attach: Vector,
+    /// Distance at which the rope joint engages (L, or backstop·L for elastic cables).
+    joint_length: f64,
+}
+
+struct Body {
+    handle: RigidBodyHandle,
+    collider: ColliderHandle,
+    mass: f64,
+    drag: Drag,
+}
+
+/// A world simulated by Rapier (f32).
+pub struct RapierPlant {
+    params: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    joints: ImpulseJointSet,
+    multibody: MultibodyJointSet,
+    soft: SoftBodySet,
+    ccd: CCDSolver,
+    events: ContactCounter,
+    load: Body,
+    vehicles: Vec<Body>,
+    cables: Vec<Cable>,
+    current: Current,
+    dt: f64,
+    state: PlantState,
+    /// Per vehicle: external force other than the cable during the step, and velocity before.
+    ext_force: Vec<Vector2<f64>>,
+    v_before: Vec<Vector2<f64>>,
+    spring: Vec<f64>,
+}
+
+fn body_builder(p: &Pose2, mass: f64, inertia: f64, vel: [f64; 3]) -> RigidBodyBuilder {
+    let (s, c) = p.heading.sin_cos();
+    RigidBodyBuilder::dynamic()
+        .translation(Vector::new(p.x as f32, p.y as f32))
+        .rotation(p.heading as f32)
+        .linvel(Vector::new(
+            (c * vel[0] - s * vel[1]) as f32,
+            (s * vel[0] + c * vel[1]) as f32,
+        ))
+        .angvel(vel[2] as f32)
+        .additional_mass_properties(MassProperties::new(
+            Vector::ZERO,
+            mass as f32,
+            inertia as f32,
+        ))
+        .linear_damping(0.0)
+        .angular_damping(0.0)
+        .can_sleep(false)
+}
+
+impl RapierPlant {
+    /// Builds the plant of a validated world.
+    pub fn new(w: &World) -> Self {
+        let mut params = IntegrationParameters::default();
+        params.dt = w.simulation.dt as f32;
+        params.num_solver_iterations = w.simulation.substeps as usize;
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let mut joints = ImpulseJointSet::new();
+
+        if w.tank.walls {
+            let (hx, hy) = (w.tank.size[0] / 2.0, w.tank.size[1] / 2.0);
+            let t = w.tank.wall_thickness;
+            let walls = bodies.insert(RigidBodyBuilder::fixed());
+            for (cx, cy, ex, ey) in [
+                (hx + t / 2.0, 0.0, t / 2.0, hy + t),
+                (-hx - t / 2.0, 0.0, t / 2.0, hy + t),
+                (0.0, hy + t / 2.0, hx + t, t / 2.0),
+                (0.0, -hy - t / 2.0, hx + t, t / 2.0),
+            ] {
+                colliders.insert_with_parent(
+                    ColliderBuilder::cuboid(ex as f32, ey as f32)
+                        .translation(Vector::new(cx as f32, cy as f32)),
+                    walls,
+                    &mut bodies,
+                );
+            }
+        }
+
+        let mut make = |hull: &Hull, pose: Pose2, m: f64, j: f64, vel: [f64; 3], drag: Drag| {
+            let handle = bodies.insert(body_builder(&pose, m, j, vel));
+            let collider = colliders.insert_with_parent(
+                collider(hull)
+                    .density(0.0)
+                    .friction(0.2)
+                    .restitution(0.1)
+                    .active_events(ActiveEvents::COLLISION_EVENTS),
+                handle,
+                &mut bodies,
+            );
+            Body {
+                handle,
+                collider,
+                mass: m,
+                drag,
+            }
+        };
+        let l = &w.load;
+        let load = make(
+            &l.hull,
+            w.load_start(),
+            l.mass + 0.5 * (l.added_mass.surge + l.added_mass.sway),
+            l.inertia + l.added_mass.yaw,
+            l.initial_velocity,
+            l.drag,
+        );
+        let vehicles: Vec<Body> = w
+            .vehicles
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                make(
+                    &v.hull,
+                    w.vehicle_start(i),
+                    v.mass + 0.5 * (v.added_mass.surge + v.added_mass.sway),
+                    v.inertia + v.added_mass.yaw,
+                    v.initial_velocity,
+                    v.drag,
+                )
+            })
+            .collect();
+        let cables = w
+            .vehicles
+            .iter()
+            .zip(&vehicles)
+            .map(|(v, b)| {
+                let joint_length = match v.cable.model {
+                    CableModel::Rope => v.cable.length,
+                    CableModel::Elastic { backstop, .. } => backstop * v.cable.length,
+                };
+                let va = Vector::new(
+                    v.cable.vehicle_attach[0] as f32,
+                    v.cable.vehicle_attach[1] as f32,
+                );
+                let lp = v.cable.load_point(&w.load);
+                let la = Vector::new(lp[0] as f32, lp[1] as f32);
+                let joint = joints.insert(
+                    b.handle,
+                    load.handle,
+                    RopeJointBuilder::new(joint_length as f32)
+                        .local_anchor1(va)
+                        .local_anchor2(la)
+                        .contacts_enabled(false),
+                    true,
+                );
+                Cable {
+                    joint: Some(joint),
+                    length: v.cable.length,
+                    model: v.cable.model,
+                    breaking: v.cable.breaking_load,
+                    vehicle_attach: va,
+                    load_attach: la,
+                    joint_length,
+                }
+            })
+            .collect();
+        let n = w.vehicles.len();
+        let mut plant = RapierPlant {
+            params,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::default(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            joints,
+            multibody: MultibodyJointSet::new(),
+            soft: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            events: ContactCounter::default(),
+            load,
+            vehicles,
+            cables,
+            current: w.water.current.clone(),
+            dt: w.simulation.dt,
+            state: PlantState {
+                t: 0.0,
+                vehicles: vec![BodyState::default(); n],
+                cables: vec![CableState::default(); n],
+                ..Default::default()
+            },
+            ext_force: vec![Vector2::zeros(); n],
+            v_before: vec![Vector2::zeros(); n],
+            spring: vec![0.0; n],
+        };
+        plant.read_bodies();
+        for i in 0..n {
+            let (_, _, d, _) = plant.cable_geometry(i);
+            let c = &plant.cables[i];
+            plant.state.cables[i] = CableState {
+                length: d,
+                tension: 0.0,
+                condition: if d >= c.length * (1.0 - 1e-6) {
+                    CableCondition::Taut
+                } else {
+                    CableCondition::Slack
+                },
+                from_impulse: false,
+            };
+        }
+        plant
+    }
+
+    fn body_state(&self, h: RigidBodyHandle) -> BodyState {
+        let b = &self.bodies[h];
+        BodyState {
+            position: v2(b.translation()),
+            heading: b.rotation().angle() as f64,
+            velocity: v2(b.linvel()),
+            yaw_rate: b.angvel() as f64,
+        }
+    }
+
+    fn read_bodies(&mut self) {
+        self.state.load = self.body_state(self.load.handle);
+        for i in 0..self.vehicles.len() {
+            self.state.vehicles[i] = self.body_state(self.vehicles[i].handle);
+        }
+    }
+
+    /// World attach points (vehicle, load), their distance, and its rate of change.
+    fn cable_geometry(&self, i: usize) -> (Vector2<f64>, Vector2<f64>, f64, f64) {
+        let c = &self.cables[i];
+        let vb = &self.bodies[self.vehicles[i].handle];
+        let lb = &self.bodies[self.load.handle];
+        let pv = vb.position().transform_point(c.vehicle_attach);
+        let pl = lb.position().transform_point(c.load_attach);
+        let (pv64, pl64) = (v2(pv), v2(pl));
+        let r = pv64 - pl64;
+        let d = r.norm();
+        let rel = v2(vb.velocity_at_point(pv)) - v2(lb.velocity_at_point(pl));
+        let ddot = if d > 0.0 { rel.dot(&r) / d } else { 0.0 };
+        (pv64, pl64, d, ddot)
+    }
+
+    fn water(&self, p: Vector2<f64>) -> Vector2<f64> {
+        Vector2::from(self.current.velocity_at(p.x, p.y))
+    }
+
+    fn in_contact(&self, c: ColliderHandle) -> bool {
+        self.narrow_phase
+            .contact_pairs_with(c)
+            .any(|p| p.has_any_active_contact())
+    }
+
+    /// Number of rigid bodies and joints (for benchmarks and reports).
+    pub fn counts(&self) -> (usize, usize) {
+        (self.bodies.len(), self.joints.len())
+    }
+}
+
+impl Plant for RapierPlant {
+    fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault> {
+        // forces: reset (Rapier keeps user forces across steps), then drag, thrust, springs
+        let s = self.state.load;
+        let (f, n) = drag_force(
+            &self.load.drag,
+            s.heading,
+            s.velocity - self.water(s.position),
+            s.yaw_rate,
+        );
+        let lb = &mut self.bodies[self.load.handle];
+        lb.reset_forces(false);
+        lb.reset_torques(false);
+        lb.add_force(gv(f), false);
+        lb.add_torque(n as f32, false);
+        for i in 0..self.vehicles.len() {
+            let s = self.state.vehicles[i];
+            let (mut f, mut n) = drag_force(
+                &self.vehicles[i].drag,
+                s.heading,
+                s.velocity - self.water(s.position),
+                s.yaw_rate,
+            );
+            let (sn, cs) = s.heading.sin_cos();
+            f += applied[i].force * Vector2::new(cs, sn);
+            n += applied[i].torque;
+            self.ext_force[i] = f;
+            self.v_before[i] = s.velocity;
+            let b = &mut self.bodies[self.vehicles[i].handle];
+            b.reset_forces(false);
+            b.reset_torques(false);
+            b.add_force(gv(f), false);
+            b.add_torque(n as f32, false);
+        }
+        for i in 0..self.cables.len() {
+            self.spring[i] = 0.0;
+            let c = &self.cables[i];
+            if c.joint.is_none() {
+                continue;
+            }
+            if let CableModel::Elastic {
+                stiffness, damping, ..
+            } = c.model
+            {
+                let (pv, pl, d, ddot) = self.cable_geometry(i);
+                if d > c.length {
+                    let t = (stiffness * (d - c.length) + damping * ddot).max(0.0);
+                    let e = (pv - pl) / d;
+                    self.spring[i] = t;
+                    self.bodies[self.vehicles[i].handle].add_force_at_point(
+                        gv(-t * e),
+                        gv(pv),
+                        false,
+                    );
+                    self.bodies[self.load.handle].add_force_at_point(gv(t * e), gv(pl), false);
+                }
+            }
+        }
+
+        self.events.0.store(0, std::sync::atomic::Ordering::Relaxed);
+        self.pipeline.step(
+            Vector::ZERO,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.joints,
+            &mut self.multibody,
+            &mut self.soft,
+            &mut self.ccd,
+            &(),
+            &self.events,
+        );
+        let q = self.pipeline.quarantine();
+        if !q.is_empty() {
+            let what = q
+                .bodies()
+                .iter()
+                .map(|h| {
+                    if *h == self.load.handle {
+                        "the load".to_string()
+                    } else {
+                        match self.vehicles.iter().position(|b| b.handle == *h) {
+                            Some(i) => format!("vehicle {i}"),
+                            None => "a body".to_string(),
+                        }
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(PlantFault::Quarantine(what));
+        }
+        self.state.t += self.dt;
+        self.state.new_contacts = self.events.0.load(std::sync::atomic::Ordering::Relaxed);
+        self.read_bodies();
+        if !self.state.load.is_finite() {
+            return Err(PlantFault::NonFinite("the load".into()));
+        }
+        for (i, v) in self.state.vehicles.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(PlantFault::NonFinite(format!("vehicle {i}")));
+            }
+        }
+
+        let inv_dt = 1.0 / self.dt;
+        for i in 0..self.cables.len() {
+            let (pv, pl, d, _) = self.cable_geometry(i);
+            let c = &self.cables[i];
+            let Some(jh) = c.joint else {
+                self.state.cables[i] = CableState {
+                    length: d,
+                    tension: 0.0,
+                    condition: CableCondition::Broken,
+                    from_impulse: false,
+                };
+                continue;
+            };
+            let imp = self
+                .joints
+                .get(jh)
+                .expect("live joint")
+                .data
+                .limits(JointAxis::LinX)
+                .map(|l| l.impulse as f64)
+                .unwrap_or(0.0);
+            let was = self.state.cables[i].length;
+            let engaged = (1.0 - 1e-6) * c.joint_length;
+            let veh = &self.vehicles[i];
+            let (tension, from_impulse) = if imp == 0.0 && d < engaged && was < engaged {
+                // the rope never reached its limit during the step: it applied nothing
+                (self.spring[i], false)
+            } else if self.in_contact(veh.collider) {
+                (
+                    imp * self.params.num_solver_iterations as f64 * inv_dt + self.spring[i],
+                    true,
+                )
+            } else {
+                let e = (pv - pl) / d.max(1e-12);
+                let f_cable =
+                    veh.mass * (self.state.vehicles[i].velocity - self.v_before[i]) * inv_dt
+                        - self.ext_force[i];
+                ((-f_cable.dot(&e)).max(0.0), false)
+            };
+            let mut condition = if tension > TAUT_THRESHOLD {
+                CableCondition::Taut
+            } else {
+                CableCondition::Slack
+            };
+            if c.breaking.is_some_and(|b| tension > b) {
+                self.joints.remove(jh, false);
+                self.cables[i].joint = None;
+                condition = CableCondition::Broken;
+            }
+            self.state.cables[i] = CableState {
+                length: d,
+                tension: if condition == CableCondition::Slack {
+                    0.0
+                } else {
+                    tension
+                },
+                condition,
+                from_impulse,
+            };
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,86 @@
+//! The plant interface every simulated plant implements (the Rapier plant now, the ideal
+//! reduced-ODE plant later), and the true state it exposes to the runner. Only the runner and
+//! the metrics read true state; controllers get measurements.
+
+use nalgebra::Vector2;
+use thiserror::Error;
+
+use crate::control::Wrench;
+
+/// True planar rigid-body state (world frame).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodyState {
+    pub position: Vector2<f64>,
+    pub heading: f64,
+    pub velocity: Vector2<f64>,
+    pub yaw_rate: f64,
+}
+
+impl BodyState {
+    pub fn is_finite(&self) -> bool {
+        self.position.iter().all(|x| x.is_finite())
+            && self.velocity.iter().all(|x| x.is_finite())
+            && self.heading.is_finite()
+            && self.yaw_rate.is_finite()
+    }
+}
+
+/// Whether a cable carries load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CableCondition {
+    #[default]
+    Taut,
+    Slack,
+    Broken,
+}
+
+impl CableCondition {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CableCondition::Taut => "taut",
+            CableCondition::Slack => "slack",
+            CableCondition::Broken => "broken",
+        }
+    }
+}
+
+/// True state of one cable after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CableState {
+    /// Distance between the attach points (m).
+    pub length: f64,
+    /// Mean tension over the last step (N), ≥ 0; exactly 0 when slack or broken.
+    pub tension: f64,
+    pub condition: CableCondition,
+    /// The step's mean tension came from the rope solver's impulse instead of the vehicle's
+    /// momentum balance (the vehicle touched something, so the balance included a contact).
+    pub from_impulse: bool,
+}
+
+/// The true state of the whole plant.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PlantState {
+    /// Simulation time (s).
+    pub t: f64,
+    pub load: BodyState,
+    pub vehicles: Vec<BodyState>,
+    pub cables: Vec<CableState>,
+    /// Contact onsets (collision events) during the last step.
+    pub new_contacts: u32,
+}
+
+/// A plant failure that ends the run as `diverged`.
+#[derive(Debug, Clone, Error, PartialEq)]
+pub enum PlantFault {
+    #[error("the physics engine quarantined {0} (non-finite state)")]
+    Quarantine(String),
+    #[error("non-finite state: {0}")]
+    NonFinite(String),
+}
+
+/// A simulated plant: advances by one fixed step with a held wrench per vehicle.
+pub trait Plant: Send {
+    fn state(&self) -> &PlantState;
+    /// Advances by `dt` with `applied` (one wrench per vehicle, already saturated).
+    fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault>;
+}

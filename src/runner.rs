@@ -1,0 +1,207 @@
+//! The loop every harness shares: fixed dt, the controller called at the control rate with the
+//! command held in between, thrusters downstream of the request, monitors that end a run with a
+//! named termination, metrics every step and a log row at the log rate. `run`, and later
+//! `compare`, `sweep` and `bench`, are thin layers over [`Runner`].
+
+use std::io::Write;
+use std::time::Instant;
+
+use crate::actuation::Actuators;
+use crate::control::{CableReading, Command, Controller, Observation, PlantInfo, Wrench};
+use crate::metrics::{Metrics, MetricsAccumulator, Termination};
+use crate::physics::RapierPlant;
+use crate::plant::{CableCondition, Plant};
+use crate::record::LogWriter;
+use crate::sensing::Sensing;
+use crate::world::World;
+
+/// One episode of a world with a controller.
+pub struct Runner {
+    world: World,
+    plant: Box<dyn Plant>,
+    controller: Box<dyn Controller>,
+    sensing: Sensing,
+    actuators: Actuators,
+    obs: Observation,
+    requested: Command,
+    applied: Vec<Wrench>,
+    saturated: Vec<bool>,
+    metrics: MetricsAccumulator,
+    step: usize,
+    control_every: usize,
+    log_every: usize,
+    termination: Option<(Termination, String)>,
+}
+
+impl Runner {
+    /// A runner on the Rapier plant; `reset(seed)` is done here.
+    pub fn new(world: &World, controller: Box<dyn Controller>) -> Self {
+        Self::with_plant(world, Box::new(RapierPlant::new(world)), controller)
+    }
+
+    /// A runner on any plant.
+    pub fn with_plant(
+        world: &World,
+        plant: Box<dyn Plant>,
+        mut controller: Box<dyn Controller>,
+    ) -> Self {
+        let n = world.vehicles.len();
+        let sim = world.simulation;
+        let info = PlantInfo::from_world(world);
+        let mut termination = None;
+        if let Err(e) = controller.reset(&info, sim.seed) {
+            termination = Some((Termination::ControllerFailed, format!("reset: {e}")));
+        }
+        let metrics = MetricsAccumulator::new(
+            sim.settle_time,
+            plant.state(),
+            world.vehicles.iter().map(|v| v.cable.length).collect(),
+        );
+        Runner {
+            sensing: Sensing::new(world.sensors, sim.dt, n + 1, sim.seed),
+            actuators: Actuators::new(world.vehicles.iter().map(|v| v.thrusters).collect(), sim.dt),
+            obs: Observation {
+                vehicles: vec![None; n],
+                cables: vec![CableReading::default(); n],
+                last_applied: vec![Wrench::default(); n],
+                ..Default::default()
+            },
+            requested: Command {
+                vehicles: vec![Wrench::default(); n],
+            },
+            applied: vec![Wrench::default(); n],
+            saturated: vec![false; n],
+            metrics,
+            step: 0,
+            control_every: sim.control_every(),
+            log_every: sim.log_every(),
+            termination,
+            world: world.clone(),
+            plant,
+            controller,
+        }
+    }
+
+    pub fn plant(&self) -> &dyn Plant {
+        self.plant.as_ref()
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.termination.is_some() || self.step >= self.world.simulation.steps()
+    }
+
+    fn control_tick(&mut self) {
+        let s = self.plant.state();
+        let t = self.step as f64 * self.world.simulation.dt;
+        self.obs.t = t;
+        self.obs.reference = self.world.reference.sample(t);
+        for (o, c) in self.obs.cables.iter_mut().zip(&s.cables) {
+            *o = CableReading {
+                length: c.length,
+                tension: c.tension,
+                taut: c.condition == CableCondition::Taut,
+                broken: c.condition == CableCondition::Broken,
+            };
+        }
+        self.obs.last_applied.copy_from_slice(&self.applied);
+        self.sensing.deliver(self.step, s, &mut self.obs);
+        match self.controller.update(&self.obs, &mut self.requested) {
+            Err(e) => self.termination = Some((Termination::ControllerFailed, e.to_string())),
+            Ok(()) => {
+                if let Some(i) = self
+                    .requested
+                    .vehicles
+                    .iter()
+                    .position(|w| !w.force.is_finite() || !w.torque.is_finite())
+                {
+                    self.termination = Some((
+                        Termination::ControllerFailed,
+                        format!(
+                            "non-finite command for vehicle {i} at t = {t} s: {:?}",
+                            self.requested.vehicles[i]
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+
+    /// Advances one physics step (calling the controller when due). Returns false when done.
+    pub fn step(&mut self) -> bool {
+        if self.is_done() {
+            return false;
+        }
+        self.sensing.on_step(self.step, self.plant.state());
+        if self.step % self.control_every == 0 {
+            self.control_tick();
+            if self.termination.is_some() {
+                return false;
+            }
+        }
+        self.actuators.step(
+            &self.requested.vehicles,
+            &mut self.applied,
+            &mut self.saturated,
+        );
+        if let Err(f) = self.plant.step(&self.applied) {
+            let t = (self.step + 1) as f64 * self.world.simulation.dt;
+            self.termination = Some((Termination::Diverged, format!("{f} at t = {t:.4} s")));
+            return false;
+        }
+        self.step += 1;
+        let s = self.plant.state();
+        let r = self.world.reference.sample(s.t);
+        let effort = (0..self.applied.len())
+            .map(|i| self.actuators.effort(i))
+            .sum();
+        self.metrics
+            .on_step(s, &r, effort, &self.saturated, self.world.simulation.dt);
+        if self.step % self.log_every == 0 {
+            self.metrics.sample_separation(s);
+        }
+        true
+    }
+
+    /// Runs to the end, logging to `log` when given. Returns the metrics.
+    pub fn run<W: Write>(mut self, mut log: Option<LogWriter<W>>) -> std::io::Result<Metrics> {
+        let start = Instant::now();
+        self.metrics.sample_separation(self.plant.state());
+        let write_row = |r: &Runner, log: &mut Option<LogWriter<W>>| -> std::io::Result<()> {
+            if let Some(l) = log.as_mut() {
+                let s = r.plant.state();
+                l.row(
+                    s,
+                    &r.world.reference.sample(s.t),
+                    &r.requested.vehicles,
+                    &r.applied,
+                    &r.saturated,
+                )?;
+            }
+            Ok(())
+        };
+        write_row(&self, &mut log)?;
+        while self.step() {
+            if self.step % self.log_every == 0 {
+                write_row(&self, &mut log)?;
+            }
+        }
+        if let Some(l) = log {
+            l.finish()?;
+        }
+        Ok(self.finish(start.elapsed().as_secs_f64()))
+    }
+
+    /// The metrics so far, with the given wall time.
+    pub fn finish(&self, wall: f64) -> Metrics {
+        let (term, detail) = self
+            .termination
+            .clone()
+            .unwrap_or((Termination::Completed, String::new()));
+        self.metrics.finish(
+            term,
+            detail,
+            self.step as f64 * self.world.simulation.dt,
+            wall,
+        )
+    }
+}

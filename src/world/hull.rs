@@ -1,0 +1,53 @@
+//! Hull geometry for validation (parry2d): overlap of two hulls and a hull's bounding box.
+//! The plant builds its own colliders from the same [`Hull`] description.
+
+use parry2d::math::{Pose, Vector};
+use parry2d::query::intersection_test;
+use parry2d::shape::{Ball, Capsule, Cuboid, Shape};
+
+use super::{Hull, Pose2};
+
+fn with_shape<R>(hull: &Hull, f: impl FnOnce(&dyn Shape) -> R) -> R {
+    match *hull {
+        Hull::Box { length, width } => f(&Cuboid::new(Vector::new(
+            (length / 2.0) as f32,
+            (width / 2.0) as f32,
+        ))),
+        Hull::Capsule { length, width } => {
+            let r = width / 2.0;
+            f(&Capsule::new_x(
+                ((length / 2.0 - r).max(0.0)) as f32,
+                r as f32,
+            ))
+        }
+        Hull::Circle { radius } => f(&Ball::new(radius as f32)),
+    }
+}
+
+fn pose(p: &Pose2) -> Pose {
+    Pose::new(Vector::new(p.x as f32, p.y as f32), p.heading as f32)
+}
+
+/// Whether two hulls at the given poses overlap (touching counts).
+pub fn hulls_overlap(a: &Hull, pa: &Pose2, b: &Hull, pb: &Pose2) -> bool {
+    with_shape(a, |sa| {
+        with_shape(b, |sb| {
+            intersection_test(&pose(pa), sa, &pose(pb), sb)
+                .map(|r| r.intersecting)
+                .unwrap_or(false)
+        })
+    })
+}
+
+/// World-frame bounding box [xmin, ymin, xmax, ymax] of a hull at a pose.
+pub fn hull_aabb(h: &Hull, p: &Pose2) -> [f64; 4] {
+    with_shape(h, |s| {
+        let b = s.compute_aabb(&pose(p));
+        [
+            b.mins.x as f64,
+            b.mins.y as f64,
+            b.maxs.x as f64,
+            b.maxs.y as f64,
+        ]
+    })
+}

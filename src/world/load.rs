@@ -1,0 +1,342 @@
+//! Reading a world file: TOML syntax, strict serde types, a scan for non-finite numbers, then the
+//! semantic rules; every problem carries file, line, column, field and rule (miette spans).
+//! `--set` overrides are applied to the TOML document before any of this, so they get exactly
+//! the same checks as the file.
+
+use std::ops::Range;
+use std::path::Path;
+
+use miette::{Diagnostic, NamedSource, SourceSpan};
+use thiserror::Error;
+use toml_edit::{Document, DocumentMut, Item, Value};
+
+use super::{validate, World};
+
+/// One broken rule, located in the file.
+#[derive(Debug, Error, Diagnostic)]
+#[error("{file}:{line}:{col}: {field}: {rule}")]
+pub struct Problem {
+    pub file: String,
+    pub line: usize,
+    pub col: usize,
+    /// Dotted path of the offending field (`vehicles[0].cable.length`), or `-` for syntax.
+    pub field: String,
+    pub rule: String,
+    #[source_code]
+    src: NamedSource<String>,
+    #[label("{rule}")]
+    span: Option<SourceSpan>,
+}
+
+/// All the problems of one world file.
+#[derive(Debug, Error, Diagnostic)]
+#[error("{file}: {} problem(s) in the world file", problems.len())]
+#[diagnostic(code(flotilla::bad_world))]
+pub struct WorldError {
+    pub file: String,
+    #[related]
+    pub problems: Vec<Problem>,
+}
+
+impl WorldError {
+    fn single(file: &str, field: &str, rule: String) -> Self {
+        WorldError {
+            file: file.to_string(),
+            problems: vec![Problem {
+                file: file.to_string(),
+                line: 0,
+                col: 0,
+                field: field.to_string(),
+                rule,
+                src: NamedSource::new(file, String::new()),
+                span: None,
+            }],
+        }
+    }
+}
+
+/// Reads, overrides (`key.path=value`), parses and validates a world file.
+pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| WorldError::single(&file, "-", format!("cannot read the file: {e}")))?;
+    let text = if overrides.is_empty() {
+        text
+    } else {
+        let mut doc: DocumentMut = match text.parse() {
+            Ok(d) => d,
+            Err(_) => return load_str(&text, &file), // report the syntax error itself
+        };
+        for o in overrides {
+            apply_override(&mut doc, o).map_err(|rule| WorldError::single(&file, o, rule))?;
+        }
+        doc.to_string()
+    };
+    load_str(&text, &file)
+}
+
+/// Applies one `dotted.path=value` override (array indices as numbers: `vehicles.0.mass`).
+/// The value is read as a TOML value, or as a string when it is not one.
+pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
+    let (key, raw) = spec
+        .split_once('=')
+        .ok_or_else(|| format!("--set expects key=value, got `{spec}`"))?;
+    let key = key.trim();
+    let value: Value = match format!("v = {}", raw.trim()).parse::<DocumentMut>() {
+        Ok(d) => match d.get("v").and_then(|i| i.as_value()) {
+            Some(v) => v.clone(),
+            None => Value::from(raw.trim()),
+        },
+        Err(_) => Value::from(raw.trim()),
+    };
+    let segs: Vec<&str> = key.split('.').collect();
+    if segs.iter().any(|s| s.is_empty()) {
+        return Err(format!("--set key `{key}` has an empty segment"));
+    }
+    let mut item: &mut Item = doc.as_item_mut();
+    for (n, seg) in segs.iter().enumerate() {
+        let last = n + 1 == segs.len();
+        let exists = match seg.parse::<usize>() {
+            Ok(i) => item.get(i).is_some(),
+            Err(_) => item.get(*seg).is_some(),
+        };
+        if !exists {
+            let walked = segs[..n].join(".");
+            let Some(t) = item.as_table_like_mut() else {
+                return Err(format!(
+                    "--set key `{key}`: `{walked}` has no element `{seg}`"
+                ));
+            };
+            if seg.parse::<usize>().is_ok() {
+                return Err(format!("--set key `{key}`: `{walked}` is not an array"));
+            }
+            // new keys are allowed (optional fields); the world's own rules judge them
+            t.insert(
+                seg,
+                if last {
+                    Item::Value(value.clone())
+                } else {
+                    Item::Table(toml_edit::Table::new())
+                },
+            );
+        }
+        item = match seg.parse::<usize>() {
+            Ok(i) => item.get_mut(i),
+            Err(_) => item.get_mut(*seg),
+        }
+        .ok_or_else(|| format!("--set key `{key}`: cannot reach `{seg}`"))?;
+        if last {
+            let decor = item.as_value().map(|v| v.decor().clone());
+            let mut v = value.clone();
+            if let Some(d) = decor {
+                *v.decor_mut() = d;
+            }
+            *item = Item::Value(v);
+        }
+    }
+    Ok(())
+}
+
+/// Parses and validates world text; `file` names it in messages.
+pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
+    let src = NamedSource::new(file, text.to_string());
+    let make = |field: String, rule: String, span: Option<Range<usize>>| {
+        let (line, col) = span
+            .as_ref()
+            .map(|s| line_col(text, s.start))
+            .unwrap_or((0, 0));
+        Problem {
+            file: file.to_string(),
+            line,
+            col,
+            field,
+            rule,
+            src: src.clone(),
+            span: span
+                .map(|s| SourceSpan::from(s.start..s.end.max(s.start + 1).min(text.len().max(1)))),
+        }
+    };
+    let fail = |problems: Vec<Problem>| WorldError {
+        file: file.to_string(),
+        problems,
+    };
+
+    let doc = match Document::parse(text.to_string()) {
+        Ok(d) => d,
+        Err(e) => {
+            let rule = format!("TOML syntax error: {}", e.message().trim());
+            return Err(fail(vec![make("-".into(), rule, e.span())]));
+        }
+    };
+    let mut spans = Vec::new();
+    walk(doc.as_item(), String::new(), &mut spans);
+
+    let mut problems = Vec::new();
+    for (path, span, v) in non_finite(doc.as_item(), String::new()) {
+        problems.push(make(
+            path,
+            format!("must be a finite number (got {v})"),
+            Some(span),
+        ));
+    }
+
+    let world: World = match toml::from_str(text) {
+        Ok(w) => w,
+        Err(e) => {
+            let span = e.span();
+            let field = span
+                .as_ref()
+                .and_then(|s| path_at(&spans, s.start))
+                .unwrap_or_else(|| "-".into());
+            let rule = e.message().trim().replace('\n', " ");
+            // a non-finite number the type rejected is already reported above
+            if !problems.iter().any(|p| Some(&p.field) == Some(&field)) {
+                problems.push(make(field, rule, span));
+            }
+            return Err(fail(problems));
+        }
+    };
+    if problems.is_empty() {
+        for (path, rule) in validate(&world) {
+            let span = span_of(&spans, &path);
+            problems.push(make(path, rule, span));
+        }
+    }
+    if problems.is_empty() {
+        Ok(world)
+    } else {
+        Err(fail(problems))
+    }
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = offset - before.rfind('\n').map(|i| i + 1).unwrap_or(0) + 1;
+    (line, col)
+}
+
+fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+/// Every item's dotted path and span.
+fn walk(item: &Item, path: String, out: &mut Vec<(String, Range<usize>)>) {
+    match item {
+        Item::None => {}
+        Item::Value(v) => walk_value(v, path, out),
+        Item::Table(t) => {
+            if let Some(s) = t.span() {
+                out.push((path.clone(), s));
+            }
+            for (k, it) in t.iter() {
+                let p = join(&path, k);
+                if let Some((key, _)) = t.get_key_value(k) {
+                    if let Some(s) = key.span() {
+                        out.push((p.clone(), s));
+                    }
+                }
+                walk(it, p, out);
+            }
+        }
+        Item::ArrayOfTables(a) => {
+            for (i, t) in a.iter().enumerate() {
+                walk(&Item::Table(t.clone()), format!("{path}[{i}]"), out);
+            }
+        }
+    }
+}
+
+fn walk_value(v: &Value, path: String, out: &mut Vec<(String, Range<usize>)>) {
+    if let Some(s) = v.span() {
+        out.push((path.clone(), s));
+    }
+    match v {
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                walk_value(x, format!("{path}[{i}]"), out);
+            }
+        }
+        Value::InlineTable(t) => {
+            for (k, x) in t.iter() {
+                walk_value(x, join(&path, k), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+fn non_finite(item: &Item, path: String) -> Vec<(String, Range<usize>, f64)> {
+    let mut all = Vec::new();
+    let mut spans = Vec::new();
+    walk(item, path, &mut spans);
+    // re-walk values to find floats; spans of values are the last pushed per path
+    fn visit(v: &Value, path: String, out: &mut Vec<(String, Range<usize>, f64)>) {
+        match v {
+            Value::Float(f) if !f.value().is_finite() => {
+                out.push((path, f.span().unwrap_or(0..0), *f.value()))
+            }
+            Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    visit(x, format!("{path}[{i}]"), out);
+                }
+            }
+            Value::InlineTable(t) => {
+                for (k, x) in t.iter() {
+                    visit(x, join(&path, k), out);
+                }
+            }
+            _ => {}
+        }
+    }
+    fn visit_item(item: &Item, path: String, out: &mut Vec<(String, Range<usize>, f64)>) {
+        match item {
+            Item::Value(v) => visit(v, path, out),
+            Item::Table(t) => {
+                for (k, it) in t.iter() {
+                    visit_item(it, join(&path, k), out);
+                }
+            }
+            Item::ArrayOfTables(a) => {
+                for (i, t) in a.iter().enumerate() {
+                    for (k, it) in t.iter() {
+                        visit_item(it, join(&format!("{path}[{i}]"), k), out);
+                    }
+                }
+            }
+            Item::None => {}
+        }
+    }
+    visit_item(item, String::new(), &mut all);
+    all
+}
+
+/// The innermost item whose span contains `pos`.
+fn path_at(spans: &[(String, Range<usize>)], pos: usize) -> Option<String> {
+    spans
+        .iter()
+        .filter(|(_, s)| s.start <= pos && pos < s.end.max(s.start + 1))
+        .min_by_key(|(p, s)| (s.end - s.start, std::cmp::Reverse(p.len())))
+        .map(|(p, _)| p.clone())
+}
+
+/// The span of a path, or of its nearest ancestor present in the file.
+fn span_of(spans: &[(String, Range<usize>)], path: &str) -> Option<Range<usize>> {
+    let mut p = path.to_string();
+    loop {
+        // prefer the value span (pushed last for a key) over the key span
+        if let Some((_, s)) = spans.iter().rev().find(|(q, _)| *q == p) {
+            return Some(s.clone());
+        }
+        let cut = p.rfind(['.', '['])?;
+        p.truncate(cut);
+        if p.is_empty() {
+            return None;
+        }
+    }
+}

@@ -1,0 +1,420 @@
+//! The world file: typed, strict (`deny_unknown_fields` everywhere), SI units, immutable once
+//! loaded. `load` parses and validates a TOML file and reports every problem at once with its
+//! file, line, field and rule; see [`load`] and [`validate`].
+//!
+//! Frame convention (stated once, used throughout flotilla): x east, y north, headings measured
+//! counter-clockwise from +x, in radians; body frames have +x forward (surge) and +y to port
+//! (sway). Positions in metres, velocities in m/s, forces in N, torques in N m.
+
+mod hull;
+mod load;
+mod validate;
+
+use std::collections::BTreeMap;
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+pub use crate::trajectory::ReferenceSpec;
+pub use hull::{hull_aabb, hulls_overlap};
+pub use load::{apply_override, load_str, load_world, Problem, WorldError};
+pub use validate::{stiffest_time_constant, validate};
+
+/// A complete scenario: tank, water, load, vehicles with their cables, sensors, reference,
+/// controller and simulation settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct World {
+    /// Short name used in run directories.
+    pub name: String,
+    /// Free text: where the scenario comes from.
+    #[serde(default)]
+    pub description: String,
+    pub tank: Tank,
+    pub water: Water,
+    pub load: Load,
+    /// The towing vehicles; each has exactly one cable to the load.
+    pub vehicles: Vec<Vehicle>,
+    /// Measurement model; perfect when omitted.
+    #[serde(default)]
+    pub sensors: Sensors,
+    /// The load's reference trajectory.
+    pub reference: ReferenceSpec,
+    pub controller: ControllerSpec,
+    pub simulation: Simulation,
+}
+
+/// A rectangular tank centred on the origin.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Tank {
+    /// Inner size [x extent, y extent] (m).
+    pub size: [f64; 2],
+    /// Whether the walls exist as static colliders.
+    pub walls: bool,
+    /// Wall thickness (m), outside the inner size.
+    pub wall_thickness: f64,
+}
+
+/// The water: drag acts on velocity relative to the current.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Water {
+    pub current: Current,
+}
+
+/// The water current field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Current {
+    /// Still water.
+    None,
+    /// The same velocity [vx, vy] (m/s) everywhere.
+    Uniform { velocity: [f64; 2] },
+}
+
+impl Current {
+    /// Water velocity at a point (m/s, world frame).
+    pub fn velocity_at(&self, _x: f64, _y: f64) -> [f64; 2] {
+        match self {
+            Current::None => [0.0, 0.0],
+            Current::Uniform { velocity } => *velocity,
+        }
+    }
+}
+
+/// Hull outline in the body frame, centred on the centre of mass, +x forward.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Hull {
+    /// A rectangle `length` (along x) by `width` (m).
+    Box { length: f64, width: f64 },
+    /// A stadium: a rectangle with semicircular ends, overall `length` by `width` (m).
+    Capsule { length: f64, width: f64 },
+    /// A disc of `radius` (m).
+    Circle { radius: f64 },
+}
+
+/// Linear + quadratic drag in body axes (Fossen's notation). Values are positive damping
+/// magnitudes: the surge force is X = −(Xu·u + Xuu·|u|·u), likewise for sway (Y, v) and yaw (N, r),
+/// where (u, v, r) is the body velocity relative to the water.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Drag {
+    /// Linear surge damping (N s/m).
+    pub xu: f64,
+    /// Quadratic surge damping (N s²/m²).
+    pub xuu: f64,
+    /// Linear sway damping (N s/m).
+    pub yv: f64,
+    /// Quadratic sway damping (N s²/m²).
+    pub yvv: f64,
+    /// Linear yaw damping (N m s).
+    pub nr: f64,
+    /// Quadratic yaw damping (N m s²).
+    pub nrr: f64,
+}
+
+/// Added mass, folded into the rigid body: the mean of surge and sway into the mass, yaw into
+/// the inertia. (Rapier bodies have one scalar mass, so the anisotropic part is not represented.)
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AddedMass {
+    /// Surge added mass (kg).
+    pub surge: f64,
+    /// Sway added mass (kg).
+    pub sway: f64,
+    /// Yaw added inertia (kg m²).
+    pub yaw: f64,
+}
+
+/// The towed load: passive, no actuators.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Load {
+    pub hull: Hull,
+    /// Rigid mass (kg), without added mass.
+    pub mass: f64,
+    /// Yaw inertia about the centre of mass (kg m²), without added inertia.
+    pub inertia: f64,
+    pub drag: Drag,
+    #[serde(default)]
+    pub added_mass: AddedMass,
+    /// Default cable attach point in the load frame (m). Ahead of the centre (x > 0) so the
+    /// cables can turn the load (model notes E18).
+    pub tow_point: [f64; 2],
+    pub start: LoadStart,
+    /// Initial body-frame velocity [u, v, r] (m/s, m/s, rad/s); at rest when omitted.
+    #[serde(default)]
+    pub initial_velocity: [f64; 3],
+}
+
+/// Where the load starts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "frame", rename_all = "snake_case", deny_unknown_fields)]
+pub enum LoadStart {
+    /// Absolute pose.
+    World { x: f64, y: f64, heading: f64 },
+    /// Offset from the reference at t = 0, in the reference's path frame: `along` the path,
+    /// `lateral` to its left (m), and `heading` added to the reference heading (rad).
+    Reference {
+        #[serde(default)]
+        along: f64,
+        lateral: f64,
+        heading: f64,
+    },
+}
+
+/// One towing vehicle (a small ASV with two thrusters) and its cable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    pub hull: Hull,
+    /// Rigid mass (kg), without added mass.
+    pub mass: f64,
+    /// Yaw inertia (kg m²), without added inertia.
+    pub inertia: f64,
+    pub drag: Drag,
+    #[serde(default)]
+    pub added_mass: AddedMass,
+    pub thrusters: Thrusters,
+    pub cable: Cable,
+    pub start: VehicleStart,
+    /// Initial body-frame velocity [u, v, r]; at rest when omitted.
+    #[serde(default)]
+    pub initial_velocity: [f64; 3],
+}
+
+/// Two fixed thrusters at ±separation/2 across the hull, both pointing forward. The command
+/// (surge force f, yaw torque τ) maps to f_left = f/2 − τ/separation, f_right = f/2 + τ/separation;
+/// each thruster force is clamped to [min, max] and follows its set point with a first-order lag.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Thrusters {
+    /// Lateral distance between the two thrusters (m).
+    pub separation: f64,
+    /// Minimum force of one thruster (N); negative means it can reverse.
+    pub min: f64,
+    /// Maximum force of one thruster (N).
+    pub max: f64,
+    /// First-order time constant of the thrust response (s); 0 = instantaneous.
+    pub lag: f64,
+}
+
+/// The cable from the vehicle to the load.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Cable {
+    /// Unstretched length (m).
+    pub length: f64,
+    /// Attach point in the vehicle frame (m).
+    pub vehicle_attach: [f64; 2],
+    /// Attach point in the load frame (m); the load's `tow_point` when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load_attach: Option<[f64; 2]>,
+    pub model: CableModel,
+    /// Tension (N) above which the cable breaks; unbreakable when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub breaking_load: Option<f64>,
+}
+
+/// How a cable carries load.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum CableModel {
+    /// Inextensible when taut, no force when slack (a Rapier rope joint).
+    Rope,
+    /// One-sided spring-damper T = max(0, k·(d−L) + c·ḋ) for d > L, with a rope joint at
+    /// `backstop`·L as a hard limit.
+    Elastic {
+        /// k (N/m).
+        stiffness: f64,
+        /// c (N s/m).
+        damping: f64,
+        /// Hard-limit length as a multiple of L (> 1).
+        #[serde(default = "default_backstop")]
+        backstop: f64,
+    },
+}
+
+fn default_backstop() -> f64 {
+    1.05
+}
+
+/// Where a vehicle starts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "frame", rename_all = "snake_case", deny_unknown_fields)]
+pub enum VehicleStart {
+    /// Absolute pose.
+    World { x: f64, y: f64, heading: f64 },
+    /// Along its cable from the load attach point: `angle` is the cable direction in the load
+    /// frame (rad, 0 = straight ahead), the attach points are `length`·(1 − `slack`) apart, and
+    /// `heading` is relative to the load heading (rad).
+    Cable {
+        angle: f64,
+        heading: f64,
+        #[serde(default)]
+        slack: f64,
+    },
+}
+
+/// Measurement model of poses and velocities. Defaults: perfect.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sensors {
+    /// Sampling rate (Hz); 0 = a fresh sample at every control tick.
+    pub rate: f64,
+    /// Position noise standard deviation (m).
+    pub position_noise: f64,
+    /// Heading noise standard deviation (rad).
+    pub heading_noise: f64,
+    /// Velocity noise standard deviation (m/s).
+    pub velocity_noise: f64,
+    /// Yaw-rate noise standard deviation (rad/s).
+    pub yaw_rate_noise: f64,
+    /// Delay between sampling and delivery (s).
+    pub latency: f64,
+    /// Probability that one body's sample is lost.
+    pub dropout: f64,
+}
+
+impl Default for Sensors {
+    fn default() -> Self {
+        Sensors {
+            rate: 0.0,
+            position_noise: 0.0,
+            heading_noise: 0.0,
+            velocity_noise: 0.0,
+            yaw_rate_noise: 0.0,
+            latency: 0.0,
+            dropout: 0.0,
+        }
+    }
+}
+
+/// The controller by registry name, with per-controller parameter tables.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// Registry name (see `flotilla list`).
+    pub kind: String,
+    /// Parameters per controller name (`[controller.params.formation_pd]`); a controller
+    /// without a table uses its defaults. Several tables may be present so `compare` can use
+    /// each controller's own settings.
+    #[serde(default)]
+    #[schemars(with = "BTreeMap<String, BTreeMap<String, serde_json::Value>>")]
+    pub params: BTreeMap<String, toml::Table>,
+}
+
+/// Time stepping, control, logging and run length.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Simulation {
+    /// Physics step (s).
+    pub dt: f64,
+    /// Solver substeps per step (Rapier's `num_solver_iterations`).
+    pub substeps: u32,
+    /// Controller rate (Hz); 1/(rate·dt) must be a whole number of steps.
+    pub control_rate: f64,
+    /// Log rate (Hz); 1/(rate·dt) must be a whole number of steps.
+    pub log_rate: f64,
+    /// Run length (s).
+    pub duration: f64,
+    /// Time after which tracking counts as settled for the `*_settled` metrics (s).
+    pub settle_time: f64,
+    /// Root seed of every random stream.
+    pub seed: u64,
+}
+
+impl Simulation {
+    /// Physics steps per control tick.
+    pub fn control_every(&self) -> usize {
+        steps_per(self.dt, self.control_rate)
+    }
+    /// Physics steps per log row.
+    pub fn log_every(&self) -> usize {
+        steps_per(self.dt, self.log_rate)
+    }
+    /// Number of physics steps in the run.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt).round() as usize
+    }
+}
+
+/// Whole steps of `dt` per period of `rate` (validated to be a whole number ≥ 1).
+pub(crate) fn steps_per(dt: f64, rate: f64) -> usize {
+    (1.0 / (rate * dt)).round().max(1.0) as usize
+}
+
+/// A 2-D pose (x, y, heading).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Pose2 {
+    pub x: f64,
+    pub y: f64,
+    pub heading: f64,
+}
+
+impl Pose2 {
+    /// A body-frame point expressed in the world frame.
+    pub fn transform(&self, p: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.heading.sin_cos();
+        [self.x + c * p[0] - s * p[1], self.y + s * p[0] + c * p[1]]
+    }
+}
+
+impl Cable {
+    /// Load-frame attach point, falling back to the load's tow point.
+    pub fn load_point(&self, load: &Load) -> [f64; 2] {
+        self.load_attach.unwrap_or(load.tow_point)
+    }
+}
+
+impl World {
+    /// The load's initial pose.
+    pub fn load_start(&self) -> Pose2 {
+        match self.load.start {
+            LoadStart::World { x, y, heading } => Pose2 { x, y, heading },
+            LoadStart::Reference {
+                along,
+                lateral,
+                heading,
+            } => {
+                let r = self.reference.sample(0.0);
+                let (s, c) = r.heading.sin_cos();
+                Pose2 {
+                    x: r.position.x + c * along - s * lateral,
+                    y: r.position.y + s * along + c * lateral,
+                    heading: r.heading + heading,
+                }
+            }
+        }
+    }
+
+    /// Vehicle `i`'s initial pose.
+    pub fn vehicle_start(&self, i: usize) -> Pose2 {
+        let v = &self.vehicles[i];
+        match v.start {
+            VehicleStart::World { x, y, heading } => Pose2 { x, y, heading },
+            VehicleStart::Cable {
+                angle,
+                heading,
+                slack,
+            } => {
+                let load = self.load_start();
+                let a = load.transform(v.cable.load_point(&self.load));
+                let dir = load.heading + angle;
+                let dist = v.cable.length * (1.0 - slack);
+                let vattach = [a[0] + dist * dir.cos(), a[1] + dist * dir.sin()];
+                let h = load.heading + heading;
+                // place the body so that its attach point lands on `vattach`
+                let (s, c) = h.sin_cos();
+                let p = v.cable.vehicle_attach;
+                Pose2 {
+                    x: vattach[0] - (c * p[0] - s * p[1]),
+                    y: vattach[1] - (s * p[0] + c * p[1]),
+                    heading: h,
+                }
+            }
+        }
+    }
+}

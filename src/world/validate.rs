@@ -1,0 +1,349 @@
+//! The semantic rules of a world file, as (field path, rule broken) pairs, all collected at
+//! once. Types, unknown and missing keys are serde's job; spans are the loader's.
+
+use super::{hull_aabb, hulls_overlap, CableModel, Drag, Hull, World};
+
+/// Characteristic speeds at which the quadratic drag is linearised for the time-step rule.
+const CHAR_SPEED: f64 = 0.5; // m/s: a fast mASV in a tank
+const CHAR_YAW_RATE: f64 = 2.0; // rad/s
+
+/// The stiffest (shortest) time constant of the world, and what it belongs to.
+///
+/// Drag and spring forces are held constant over a step (zero-order hold), so they behave like
+/// explicit Euler: the step must stay well below the shortest drag time constant m/(∂F/∂v) and
+/// below the period of an elastic cable.
+pub fn stiffest_time_constant(w: &World) -> (f64, String) {
+    let mut best = (f64::INFINITY, String::from("none"));
+    let mut consider = |tau: f64, what: String| {
+        if tau.is_finite() && tau > 0.0 && tau < best.0 {
+            best = (tau, what);
+        }
+    };
+    let mut body = |name: &str, m: f64, j: f64, d: &Drag| {
+        consider(
+            m / (d.xu + 2.0 * d.xuu * CHAR_SPEED),
+            format!("{name} surge drag τ = m/(Xu + 2·Xuu·{CHAR_SPEED} m/s)"),
+        );
+        consider(
+            m / (d.yv + 2.0 * d.yvv * CHAR_SPEED),
+            format!("{name} sway drag τ = m/(Yv + 2·Yvv·{CHAR_SPEED} m/s)"),
+        );
+        consider(
+            j / (d.nr + 2.0 * d.nrr * CHAR_YAW_RATE),
+            format!("{name} yaw drag τ = I/(Nr + 2·Nrr·{CHAR_YAW_RATE} rad/s)"),
+        );
+    };
+    let lm = w.load.mass + 0.5 * (w.load.added_mass.surge + w.load.added_mass.sway);
+    body(
+        "load",
+        lm,
+        w.load.inertia + w.load.added_mass.yaw,
+        &w.load.drag,
+    );
+    let mut springs = Vec::new();
+    for (i, v) in w.vehicles.iter().enumerate() {
+        let m = v.mass + 0.5 * (v.added_mass.surge + v.added_mass.sway);
+        body(
+            &format!("vehicles[{i}]"),
+            m,
+            v.inertia + v.added_mass.yaw,
+            &v.drag,
+        );
+        if let CableModel::Elastic { stiffness, .. } = v.cable.model {
+            let mu = m * lm / (m + lm);
+            springs.push((
+                (mu / stiffness).sqrt(),
+                format!("vehicles[{i}].cable elastic period τ = √(μ/k)"),
+            ));
+        }
+    }
+    for (t, what) in springs {
+        consider(t, what);
+    }
+    best
+}
+
+fn pos(out: &mut Vec<(String, String)>, path: String, v: f64) {
+    if v <= 0.0 {
+        out.push((path, format!("must be > 0 (got {v})")));
+    }
+}
+
+fn nonneg(out: &mut Vec<(String, String)>, path: String, v: f64) {
+    if v < 0.0 {
+        out.push((path, format!("must be ≥ 0 (got {v})")));
+    }
+}
+
+fn hull(out: &mut Vec<(String, String)>, path: &str, h: &Hull) {
+    match *h {
+        Hull::Box { length, width } => {
+            pos(out, format!("{path}.length"), length);
+            pos(out, format!("{path}.width"), width);
+        }
+        Hull::Capsule { length, width } => {
+            pos(out, format!("{path}.length"), length);
+            pos(out, format!("{path}.width"), width);
+            if width > length {
+                out.push((
+                    format!("{path}.width"),
+                    format!("a capsule's width must not exceed its length ({width} > {length})"),
+                ));
+            }
+        }
+        Hull::Circle { radius } => pos(out, format!("{path}.radius"), radius),
+    }
+}
+
+fn drag(out: &mut Vec<(String, String)>, path: &str, d: &Drag) {
+    for (k, v) in [
+        ("xu", d.xu),
+        ("xuu", d.xuu),
+        ("yv", d.yv),
+        ("yvv", d.yvv),
+        ("nr", d.nr),
+        ("nrr", d.nrr),
+    ] {
+        if v < 0.0 {
+            out.push((
+                format!("{path}.{k}"),
+                format!("drag coefficients are damping magnitudes and must be ≥ 0 (got {v})"),
+            ));
+        }
+    }
+}
+
+fn whole_steps(out: &mut Vec<(String, String)>, path: &str, what: &str, rate: f64, dt: f64) {
+    if rate <= 0.0 || dt <= 0.0 {
+        return;
+    }
+    let n = 1.0 / (rate * dt);
+    if n < 1.0 - 1e-9 || (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+        out.push((
+            path.to_string(),
+            format!(
+                "the {what} period 1/{rate} Hz must be a whole multiple of dt = {dt} s (it is {n:.6} steps)"
+            ),
+        ));
+    }
+}
+
+/// Every semantic rule broken by `w`.
+pub fn validate(w: &World) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let o = &mut out;
+    if w.name.trim().is_empty() {
+        o.push(("name".into(), "must not be empty".into()));
+    }
+    pos(o, "tank.size[0]".into(), w.tank.size[0]);
+    pos(o, "tank.size[1]".into(), w.tank.size[1]);
+    if w.tank.walls {
+        pos(o, "tank.wall_thickness".into(), w.tank.wall_thickness);
+    }
+
+    let l = &w.load;
+    hull(o, "load.hull", &l.hull);
+    pos(o, "load.mass".into(), l.mass);
+    pos(o, "load.inertia".into(), l.inertia);
+    drag(o, "load.drag", &l.drag);
+    for (k, v) in [
+        ("surge", l.added_mass.surge),
+        ("sway", l.added_mass.sway),
+        ("yaw", l.added_mass.yaw),
+    ] {
+        nonneg(o, format!("load.added_mass.{k}"), v);
+    }
+
+    for (i, v) in w.vehicles.iter().enumerate() {
+        let p = format!("vehicles[{i}]");
+        hull(o, &format!("{p}.hull"), &v.hull);
+        pos(o, format!("{p}.mass"), v.mass);
+        pos(o, format!("{p}.inertia"), v.inertia);
+        drag(o, &format!("{p}.drag"), &v.drag);
+        for (k, x) in [
+            ("surge", v.added_mass.surge),
+            ("sway", v.added_mass.sway),
+            ("yaw", v.added_mass.yaw),
+        ] {
+            nonneg(o, format!("{p}.added_mass.{k}"), x);
+        }
+        let t = &v.thrusters;
+        pos(o, format!("{p}.thrusters.separation"), t.separation);
+        nonneg(o, format!("{p}.thrusters.lag"), t.lag);
+        if t.max < t.min {
+            o.push((
+                format!("{p}.thrusters.max"),
+                format!("thruster max must be ≥ min (max {} < min {})", t.max, t.min),
+            ));
+        }
+        let c = &v.cable;
+        pos(o, format!("{p}.cable.length"), c.length);
+        if let Some(b) = c.breaking_load {
+            pos(o, format!("{p}.cable.breaking_load"), b);
+        }
+        if let CableModel::Elastic {
+            stiffness,
+            damping,
+            backstop,
+        } = c.model
+        {
+            pos(o, format!("{p}.cable.model.stiffness"), stiffness);
+            nonneg(o, format!("{p}.cable.model.damping"), damping);
+            if backstop <= 1.0 {
+                o.push((
+                    format!("{p}.cable.model.backstop"),
+                    format!("the backstop must be > 1 × the cable length (got {backstop})"),
+                ));
+            }
+        }
+        if let super::VehicleStart::Cable { slack, .. } = v.start {
+            if !(0.0..1.0).contains(&slack) {
+                o.push((
+                    format!("{p}.start.slack"),
+                    format!("slack must be in [0, 1) (got {slack})"),
+                ));
+            }
+        }
+    }
+
+    let s = &w.sensors;
+    for (k, x) in [
+        ("position_noise", s.position_noise),
+        ("heading_noise", s.heading_noise),
+        ("velocity_noise", s.velocity_noise),
+        ("yaw_rate_noise", s.yaw_rate_noise),
+    ] {
+        if x < 0.0 {
+            o.push((
+                format!("sensors.{k}"),
+                format!("a noise standard deviation must be ≥ 0 (got {x})"),
+            ));
+        }
+    }
+    nonneg(o, "sensors.latency".into(), s.latency);
+    nonneg(o, "sensors.rate".into(), s.rate);
+    if !(0.0..=1.0).contains(&s.dropout) {
+        o.push((
+            "sensors.dropout".into(),
+            format!("a probability must be in [0, 1] (got {})", s.dropout),
+        ));
+    }
+
+    for (k, rule) in w.reference.validate() {
+        o.push((format!("reference.{k}"), rule));
+    }
+    o.extend(crate::control::registry::check_spec(&w.controller));
+
+    let sim = &w.simulation;
+    pos(o, "simulation.dt".into(), sim.dt);
+    if sim.substeps == 0 {
+        o.push(("simulation.substeps".into(), "must be ≥ 1 (got 0)".into()));
+    }
+    pos(o, "simulation.control_rate".into(), sim.control_rate);
+    pos(o, "simulation.log_rate".into(), sim.log_rate);
+    pos(o, "simulation.duration".into(), sim.duration);
+    whole_steps(
+        o,
+        "simulation.control_rate",
+        "control",
+        sim.control_rate,
+        sim.dt,
+    );
+    whole_steps(o, "simulation.log_rate", "log", sim.log_rate, sim.dt);
+    if s.rate > 0.0 {
+        whole_steps(o, "sensors.rate", "sensor", s.rate, sim.dt);
+    }
+    if sim.settle_time < 0.0 || (sim.duration > 0.0 && sim.settle_time >= sim.duration) {
+        o.push((
+            "simulation.settle_time".into(),
+            format!(
+                "must be in [0, duration = {} s) (got {})",
+                sim.duration, sim.settle_time
+            ),
+        ));
+    }
+    if let Some(d) = w.reference.duration() {
+        if sim.duration > d + 1e-9 {
+            o.push((
+                "simulation.duration".into(),
+                format!(
+                    "must not exceed the reference's duration {d:.4} s (got {})",
+                    sim.duration
+                ),
+            ));
+        }
+    }
+    if sim.dt > 0.0
+        && !o
+            .iter()
+            .any(|(p, _)| p.contains("mass") || p.contains("drag"))
+    {
+        let (tau, what) = stiffest_time_constant(w);
+        if sim.dt > 0.5 * tau {
+            o.push((
+                "simulation.dt".into(),
+                format!(
+                    "dt = {} s is too large for the stiffest time constant, {what} = {tau:.4} s: \
+                     need dt ≤ τ/2 = {:.4} s",
+                    sim.dt,
+                    0.5 * tau
+                ),
+            ));
+        }
+    }
+
+    // geometry at t = 0 (only meaningful when the shapes themselves are valid)
+    if !o
+        .iter()
+        .any(|(p, _)| p.contains("hull") || p.starts_with("reference"))
+    {
+        geometry(w, o);
+    }
+    out
+}
+
+fn geometry(w: &World, o: &mut Vec<(String, String)>) {
+    let lp = w.load_start();
+    let mut bodies = vec![("load".to_string(), w.load.hull, lp)];
+    for (i, v) in w.vehicles.iter().enumerate() {
+        let vp = w.vehicle_start(i);
+        bodies.push((format!("vehicles[{i}]"), v.hull, vp));
+        let a = lp.transform(v.cable.load_point(&w.load));
+        let b = vp.transform(v.cable.vehicle_attach);
+        let d = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+        if d > v.cable.length * (1.0 + 1e-9) {
+            o.push((
+                format!("vehicles[{i}].start"),
+                format!(
+                    "the cable starts longer than its length: attach points are {d:.4} m apart, length is {} m",
+                    v.cable.length
+                ),
+            ));
+        }
+    }
+    let (hx, hy) = (w.tank.size[0] / 2.0, w.tank.size[1] / 2.0);
+    for (name, h, p) in &bodies {
+        let b = hull_aabb(h, p);
+        if b[0] < -hx || b[1] < -hy || b[2] > hx || b[3] > hy {
+            o.push((
+                format!("{name}.start"),
+                format!(
+                    "the body starts outside the tank: its hull spans x [{:.3}, {:.3}], y [{:.3}, {:.3}], the tank is ±{hx} × ±{hy} m",
+                    b[0], b[2], b[1], b[3]
+                ),
+            ));
+        }
+    }
+    for i in 0..bodies.len() {
+        for j in i + 1..bodies.len() {
+            let (ni, hi, pi) = &bodies[i];
+            let (nj, hj, pj) = &bodies[j];
+            if hulls_overlap(hi, pi, hj, pj) {
+                o.push((
+                    format!("{nj}.start"),
+                    format!("the hulls of {ni} and {nj} overlap at t = 0"),
+                ));
+            }
+        }
+    }
+}
