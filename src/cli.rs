@@ -65,7 +65,19 @@ enum Cmd {
 }
 
 fn bad_world(e: WorldError) -> ExitCode {
-    eprintln!("{:?}", miette::Report::new(e));
+    use std::io::IsTerminal;
+    let theme = if std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none() {
+        miette::GraphicalTheme::unicode()
+    } else {
+        miette::GraphicalTheme::unicode_nocolor()
+    };
+    // wide enough that a rule is never wrapped mid-sentence
+    let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(200);
+    let mut s = String::new();
+    if handler.render_report(&mut s, &e).is_err() {
+        s = e.problems.iter().map(|p| format!("{p}\n")).collect();
+    }
+    eprintln!("{s}");
     ExitCode::from(2)
 }
 

@@ -172,7 +172,7 @@ pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
     walk(doc.as_item(), String::new(), &mut spans);
 
     let mut problems = Vec::new();
-    for (path, span, v) in non_finite(doc.as_item(), String::new()) {
+    for (path, span, v) in non_finite(doc.as_item()) {
         problems.push(make(
             path,
             format!("must be a finite number (got {v})"),
@@ -184,11 +184,16 @@ pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
         Ok(w) => w,
         Err(e) => {
             let span = e.span();
+            let rule = e.message().trim().replace('\n', " ");
             let field = span
                 .as_ref()
                 .and_then(|s| path_at(&spans, s.start))
-                .unwrap_or_else(|| "-".into());
-            let rule = e.message().trim().replace('\n', " ");
+                .or_else(|| {
+                    // an unknown key at the top level: name the key itself
+                    let k = rule.strip_prefix("unknown field `")?.split('`').next()?;
+                    Some(k.to_string())
+                })
+                .unwrap_or_else(|| "(top level)".into());
             // a non-finite number the type rejected is already reported above
             if !problems.iter().any(|p| Some(&p.field) == Some(&field)) {
                 problems.push(make(field, rule, span));
@@ -271,11 +276,9 @@ fn walk_value(v: &Value, path: String, out: &mut Vec<(String, Range<usize>)>) {
     }
 }
 
-fn non_finite(item: &Item, path: String) -> Vec<(String, Range<usize>, f64)> {
+/// Every `nan`/`inf` float in the document, with its path and span.
+fn non_finite(item: &Item) -> Vec<(String, Range<usize>, f64)> {
     let mut all = Vec::new();
-    let mut spans = Vec::new();
-    walk(item, path, &mut spans);
-    // re-walk values to find floats; spans of values are the last pushed per path
     fn visit(v: &Value, path: String, out: &mut Vec<(String, Range<usize>, f64)>) {
         match v {
             Value::Float(f) if !f.value().is_finite() => {
@@ -320,7 +323,7 @@ fn non_finite(item: &Item, path: String) -> Vec<(String, Range<usize>, f64)> {
 fn path_at(spans: &[(String, Range<usize>)], pos: usize) -> Option<String> {
     spans
         .iter()
-        .filter(|(_, s)| s.start <= pos && pos < s.end.max(s.start + 1))
+        .filter(|(p, s)| !p.is_empty() && s.start <= pos && pos < s.end.max(s.start + 1))
         .min_by_key(|(p, s)| (s.end - s.start, std::cmp::Reverse(p.len())))
         .map(|(p, _)| p.clone())
 }

@@ -221,6 +221,15 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         }
     }
     nonneg(o, "sensors.latency".into(), s.latency);
+    if s.latency > w.simulation.duration {
+        o.push((
+            "sensors.latency".into(),
+            format!(
+                "must not exceed the run's duration {} s (got {})",
+                w.simulation.duration, s.latency
+            ),
+        ));
+    }
     nonneg(o, "sensors.rate".into(), s.rate);
     if !(0.0..=1.0).contains(&s.dropout) {
         o.push((

@@ -1,0 +1,37 @@
+//! Worlds derived from the bundled paper tank for the plant tests.
+#![allow(dead_code)]
+
+use flotilla::world::{load_world, validate, VehicleStart, World};
+
+pub fn paper() -> World {
+    load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
+        &[],
+    )
+    .expect("bundled world")
+}
+
+/// One vehicle straight ahead of the load on a taut cable, in open water (no walls).
+pub fn single_tow() -> World {
+    let mut w = paper();
+    w.vehicles.truncate(1);
+    w.tank.walls = false;
+    w.tank.size = [40.0, 40.0];
+    w.load.start = flotilla::world::LoadStart::World {
+        x: -15.0,
+        y: 0.0,
+        heading: 0.0,
+    };
+    w.vehicles[0].start = VehicleStart::Cable {
+        angle: 0.0,
+        heading: 0.0,
+        slack: 0.0,
+    };
+    assert_valid(&w);
+    w
+}
+
+pub fn assert_valid(w: &World) {
+    let p = validate(w);
+    assert!(p.is_empty(), "test world invalid: {p:?}");
+}
