@@ -11,6 +11,14 @@ use clap::{Parser, Subcommand};
 use serde_json::json;
 
 use crate::control::registry;
+
+/// `println!` that ignores a closed stdout (`flotilla list | head` must not panic).
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
 use crate::metrics::Termination;
 use crate::record::LogWriter;
 use crate::runner::Runner;
@@ -103,18 +111,18 @@ pub fn main() -> ExitCode {
     match cli.cmd {
         Cmd::Schema => {
             let schema = schemars::schema_for!(World);
-            println!(
+            out!(
                 "{}",
                 serde_json::to_string_pretty(&schema).expect("a schema serializes")
             );
             ExitCode::SUCCESS
         }
         Cmd::List => {
-            println!("controllers:");
+            out!("controllers:");
             for e in registry::entries() {
-                println!("  {:<14} {}", e.name, e.summary);
+                out!("  {:<14} {}", e.name, e.summary);
             }
-            println!("worlds ({}):", worlds_dir().display());
+            out!("worlds ({}):", worlds_dir().display());
             let mut names: Vec<_> = std::fs::read_dir(worlds_dir())
                 .map(|d| {
                     d.filter_map(|e| e.ok())
@@ -126,8 +134,8 @@ pub fn main() -> ExitCode {
             names.sort();
             for p in names {
                 match load_world(&p, &[]) {
-                    Ok(w) => println!("  {:<28} {}", p.display(), w.description),
-                    Err(_) => println!(
+                    Ok(w) => out!("  {:<28} {}", p.display(), w.description),
+                    Err(_) => out!(
                         "  {:<28} (does not validate: run `flotilla check`)",
                         p.display()
                     ),
@@ -137,7 +145,7 @@ pub fn main() -> ExitCode {
         }
         Cmd::Check { world, set } => match load_world(&world, &set) {
             Ok(w) => {
-                println!(
+                out!(
                     "ok: {}: `{}`, {} vehicle(s), controller {}, {} s at dt = {} s",
                     world.display(),
                     w.name,
@@ -236,7 +244,7 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
     if let Err(e) = write_json("metrics.json", &mj) {
         return io("cannot write metrics.json", e);
     }
-    println!(
+    out!(
         "{} with {} (seed {}): {} after {:.2} s simulated in {:.2} s ({:.0}× real time)",
         w.name,
         w.controller.kind,
@@ -247,13 +255,16 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
         m.real_time_factor
     );
     if !m.termination_detail.is_empty() {
-        println!("  ended by: {}", m.termination_detail);
+        out!("  ended by: {}", m.termination_detail);
     }
-    println!(
+    out!(
         "  tracking rms {:.4} m (settled {:.4} m, max {:.4} m), heading rms {:.3} rad",
-        m.tracking_rms_m, m.tracking_rms_settled_m, m.tracking_max_m, m.heading_rms_rad
+        m.tracking_rms_m,
+        m.tracking_rms_settled_m,
+        m.tracking_max_m,
+        m.heading_rms_rad
     );
-    println!(
+    out!(
         "  slack {:.1} % ({} slack / {} snap events), tension peak {:.4} N mean {:.4} N, stretch max {:.2e}",
         100.0 * m.slack_fraction,
         m.slack_events,
@@ -262,7 +273,7 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
         m.mean_tension_n,
         m.max_stretch
     );
-    println!(
+    out!(
         "  saturation {:.1} %, effort {:.3} N s, collisions {}, min separation {:.3} m, breaks {}",
         100.0 * m.saturation_fraction,
         m.thrust_effort_ns,
@@ -270,7 +281,7 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
         m.min_separation_m,
         m.cable_breaks
     );
-    println!("  outputs in {}", dir.display());
+    out!("  outputs in {}", dir.display());
     if m.termination == Termination::Completed {
         ExitCode::SUCCESS
     } else {

@@ -25,7 +25,7 @@ fn negative_inf_in_inline_table() {
 
 #[test]
 fn nan_in_controller_params() {
-    let t = replace(&paper_text(), "omega_n = 0.8", "omega_n = nan");
+    let t = replace(&paper_text(), "omega_n = 1.2", "omega_n = nan");
     let line = line_of(&t, "omega_n = nan");
     assert_rejected(
         "bad_nan_param",

@@ -18,7 +18,7 @@ fn typo_inside_inline_table() {
 
 #[test]
 fn unknown_controller_parameter() {
-    let t = replace(&paper_text(), "omega_n = 0.8", "omega = 0.8");
+    let t = replace(&paper_text(), "omega_n = 1.2", "omega = 0.8");
     let line = line_of(&t, "[controller.params.formation_pd]");
     assert_rejected(
         "bad_unknown_param",

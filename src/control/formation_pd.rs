@@ -1,9 +1,10 @@
 //! `formation_pd`: a virtual structure (Lewis & Tan, 1997). Each vehicle owns a slot fixed in
 //! the frame of the load's *reference* pose: the place where its cable would sit at its nominal
 //! angle if the load were exactly on the reference. A PD law on the slot position gives a desired
-//! force; the vehicle heads along it and thrusts its projection on the hull axis, with
-//! feedforward of the nominal cable tension, its own drag and the slot's acceleration. It never
-//! looks at the load's measured state: the load is towed as a passive trailer.
+//! force, of which the vehicle thrusts the part along its hull, with feedforward of the nominal
+//! cable tension, its own drag and the slot's acceleration; it heads along the slot velocity
+//! corrected by the position error. It never looks at the load's measured state: the load is
+//! towed as a passive trailer.
 
 use nalgebra::{Matrix2, Vector2};
 use serde::Deserialize;
@@ -32,7 +33,7 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Params {
-            omega_n: 0.8,
+            omega_n: 1.2,
             zeta: 1.0,
             heading_omega_n: 4.0,
             heading_zeta: 1.0,
@@ -150,10 +151,13 @@ impl Controller for FormationPd {
                 * (as_ + 2.0 * z * wn * (vs - m.velocity) + wn * wn * (ps - m.position))
                 + tension * cable_dir
                 + drag;
-            let theta_d = if f_des.norm() > 1e-9 {
-                f_des.y.atan2(f_des.x)
+            // head along the desired velocity (an underactuated hull cannot sway on demand:
+            // its keel takes the lateral part of the cable force), thrust the force's surge part
+            let v_des = vs + wn / (2.0 * z) * (ps - m.position);
+            let theta_d = if v_des.norm() > 1e-3 {
+                v_des.y.atan2(v_des.x)
             } else {
-                r.heading + phi
+                r.heading
             };
             let e = wrap_angle(m.heading - theta_d);
             let wd = r.turn_rate;

@@ -135,9 +135,11 @@ fn body_builder(p: &Pose2, mass: f64, inertia: f64, vel: [f64; 3]) -> RigidBodyB
 impl RapierPlant {
     /// Builds the plant of a validated world.
     pub fn new(w: &World) -> Self {
-        let mut params = IntegrationParameters::default();
-        params.dt = w.simulation.dt as f32;
-        params.num_solver_iterations = w.simulation.substeps as usize;
+        let params = IntegrationParameters {
+            dt: w.simulation.dt as f32,
+            num_solver_iterations: w.simulation.substeps as usize,
+            ..Default::default()
+        };
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let mut joints = ImpulseJointSet::new();
@@ -353,6 +355,8 @@ impl Plant for RapierPlant {
         lb.add_force(gv(f), false);
         lb.add_torque(n as f32, false);
         for i in 0..self.vehicles.len() {
+            // a vehicle without a command coasts
+            let cmd = applied.get(i).copied().unwrap_or_default();
             let s = self.state.vehicles[i];
             let (mut f, mut n) = drag_force(
                 &self.vehicles[i].drag,
@@ -361,8 +365,8 @@ impl Plant for RapierPlant {
                 s.yaw_rate,
             );
             let (sn, cs) = s.heading.sin_cos();
-            f += applied[i].force * Vector2::new(cs, sn);
-            n += applied[i].torque;
+            f += cmd.force * Vector2::new(cs, sn);
+            n += cmd.torque;
             self.ext_force[i] = f;
             self.v_before[i] = s.velocity;
             let b = &mut self.bodies[self.vehicles[i].handle];
