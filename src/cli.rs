@@ -20,7 +20,6 @@ macro_rules! out {
     }};
 }
 use crate::metrics::Termination;
-use crate::record::LogWriter;
 use crate::runner::Runner;
 use crate::world::{load_world, World, WorldError};
 
@@ -225,13 +224,9 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
     }
     let runner = Runner::new(w, ctrl);
     let logw = if log {
-        let f = match File::create(dir.join("log.csv")) {
-            Ok(f) => f,
+        match File::create(dir.join("log.csv")) {
+            Ok(f) => Some(BufWriter::new(f)),
             Err(e) => return io("cannot create log.csv", e),
-        };
-        match LogWriter::new(BufWriter::new(f), w.vehicles.len()) {
-            Ok(l) => Some(l),
-            Err(e) => return io("cannot write log.csv", e),
         }
     } else {
         None

@@ -8,6 +8,7 @@
 pub mod actuation;
 pub mod cli;
 pub mod control;
+pub mod geometry;
 pub mod hydro;
 pub mod metrics;
 pub mod physics;

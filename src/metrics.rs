@@ -69,6 +69,8 @@ pub struct Metrics {
     pub collisions: u64,
     /// Steps whose tension came from the rope impulse because the vehicle touched something.
     pub tension_from_impulse_steps: u64,
+    /// Control ticks at which each of the controller's `flag_*` diagnostics was raised.
+    pub controller_flags: std::collections::BTreeMap<String, u64>,
     pub termination: Termination,
     /// What ended the run, when it did not complete.
     pub termination_detail: String,
@@ -108,6 +110,7 @@ pub struct MetricsAccumulator {
     from_impulse: u64,
     prev: Vec<CableCondition>,
     lengths: Vec<f64>,
+    flags: Vec<(String, u64)>,
 }
 
 impl MetricsAccumulator {
@@ -141,6 +144,7 @@ impl MetricsAccumulator {
             from_impulse: 0,
             prev: initial.cables.iter().map(|c| c.condition).collect(),
             lengths,
+            flags: Vec::new(),
         }
     }
 
@@ -210,6 +214,19 @@ impl MetricsAccumulator {
         self.collisions += s.new_contacts as u64;
     }
 
+    /// Counts the raised `flag_*` diagnostics of one control tick.
+    pub fn on_diagnostics(&mut self, d: &crate::control::Diagnostics) {
+        for (name, v) in d.names().iter().zip(d.values()) {
+            if let Some(flag) = name.strip_prefix("flag_") {
+                let raised = (*v != 0.0) as u64;
+                match self.flags.iter_mut().find(|(n, _)| n == flag) {
+                    Some((_, c)) => *c += raised,
+                    None => self.flags.push((flag.to_string(), raised)),
+                }
+            }
+        }
+    }
+
     /// Samples the closest approach between hulls' centres (O(N²): called at the log rate).
     pub fn sample_separation(&mut self, s: &PlantState) {
         for (i, a) in s.vehicles.iter().enumerate() {
@@ -252,6 +269,7 @@ impl MetricsAccumulator {
             min_separation_m: self.min_sep,
             collisions: self.collisions,
             tension_from_impulse_steps: self.from_impulse,
+            controller_flags: self.flags.iter().cloned().collect(),
             termination,
             termination_detail: detail,
             steps: self.n,

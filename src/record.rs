@@ -1,6 +1,7 @@
 //! The run log (`log.csv`): one row per logged step with the reference, the load, every vehicle
 //! (pose, velocity, requested and applied wrench, saturation) and every cable (length, tension,
-//! condition). Numbers are written in Rust's shortest round-trip form, so equal runs give
+//! condition), then the controller's diagnostics (`d_<name>`). A row holds the state at t and
+//! the command requested at the last tick and applied over [t, t + dt). Numbers are written in Rust's shortest round-trip form, so equal runs give
 //! byte-identical files.
 
 use std::fmt::Write as _;
@@ -17,8 +18,8 @@ pub struct LogWriter<W: Write> {
 }
 
 impl<W: Write> LogWriter<W> {
-    /// Writes the header for `n` vehicles.
-    pub fn new(mut out: W, n: usize) -> std::io::Result<Self> {
+    /// Writes the header for `n` vehicles and the controller's diagnostics.
+    pub fn new(mut out: W, n: usize, diagnostics: &[String]) -> std::io::Result<Self> {
         let mut h = String::from(
             "t,ref_x,ref_y,ref_heading,load_x,load_y,load_heading,load_vx,load_vy,load_r",
         );
@@ -44,6 +45,9 @@ impl<W: Write> LogWriter<W> {
                 let _ = write!(h, ",c{i}_{k}");
             }
         }
+        for d in diagnostics {
+            let _ = write!(h, ",d_{d}");
+        }
         h.push('\n');
         out.write_all(h.as_bytes())?;
         Ok(LogWriter {
@@ -60,6 +64,7 @@ impl<W: Write> LogWriter<W> {
         requested: &[Wrench],
         applied: &[Wrench],
         saturated: &[bool],
+        diagnostics: &[f64],
     ) -> std::io::Result<()> {
         let l = &mut self.line;
         l.clear();
@@ -97,6 +102,9 @@ impl<W: Write> LogWriter<W> {
         }
         for c in &s.cables {
             let _ = write!(l, ",{},{},{}", c.length, c.tension, c.condition.as_str());
+        }
+        for d in diagnostics {
+            let _ = write!(l, ",{d}");
         }
         l.push('\n');
         self.out.write_all(l.as_bytes())

@@ -7,7 +7,9 @@ use std::io::Write;
 use std::time::Instant;
 
 use crate::actuation::Actuators;
-use crate::control::{CableReading, Command, Controller, Observation, PlantInfo, Wrench};
+use crate::control::{
+    CableReading, Command, Controller, Diagnostics, Observation, PlantInfo, Wrench,
+};
 use crate::metrics::{Metrics, MetricsAccumulator, Termination};
 use crate::physics::RapierPlant;
 use crate::plant::{CableCondition, Plant};
@@ -24,6 +26,7 @@ pub struct Runner {
     actuators: Actuators,
     obs: Observation,
     requested: Command,
+    diagnostics: Diagnostics,
     applied: Vec<Wrench>,
     saturated: Vec<bool>,
     metrics: MetricsAccumulator,
@@ -69,6 +72,7 @@ impl Runner {
             requested: Command {
                 vehicles: vec![Wrench::default(); n],
             },
+            diagnostics: Diagnostics::default(),
             applied: vec![Wrench::default(); n],
             saturated: vec![false; n],
             metrics,
@@ -105,7 +109,10 @@ impl Runner {
         }
         self.obs.last_applied.copy_from_slice(&self.applied);
         self.sensing.deliver(self.step, s, &mut self.obs);
-        match self.controller.update(&self.obs, &mut self.requested) {
+        match self
+            .controller
+            .update(&self.obs, &mut self.requested, &mut self.diagnostics)
+        {
             Err(e) => self.termination = Some((Termination::ControllerFailed, e.to_string())),
             Ok(()) => {
                 if let Some(i) = self
@@ -126,8 +133,9 @@ impl Runner {
         }
     }
 
-    /// Advances one physics step (calling the controller when due). Returns false when done.
-    pub fn step(&mut self) -> bool {
+    /// First half of a step: sample the sensors, call the controller when due, advance the
+    /// thrusters. Returns false when the run is over.
+    fn prepare(&mut self) -> bool {
         if self.is_done() {
             return false;
         }
@@ -137,12 +145,18 @@ impl Runner {
             if self.termination.is_some() {
                 return false;
             }
+            self.metrics.on_diagnostics(&self.diagnostics);
         }
         self.actuators.step(
             &self.requested.vehicles,
             &mut self.applied,
             &mut self.saturated,
         );
+        true
+    }
+
+    /// Second half: the physics step and the metrics.
+    fn advance(&mut self) -> bool {
         if let Err(f) = self.plant.step(&self.applied) {
             let t = (self.step + 1) as f64 * self.world.simulation.dt;
             self.termination = Some((Termination::Diverged, format!("{f} at t = {t:.4} s")));
@@ -162,31 +176,50 @@ impl Runner {
         true
     }
 
-    /// Runs to the end, logging to `log` when given. Returns the metrics.
-    pub fn run<W: Write>(mut self, mut log: Option<LogWriter<W>>) -> std::io::Result<Metrics> {
+    /// Advances one physics step (calling the controller when due). Returns false when done.
+    pub fn step(&mut self) -> bool {
+        self.prepare() && self.advance()
+    }
+
+    fn row<W: Write>(&self, log: &mut LogWriter<W>) -> std::io::Result<()> {
+        let s = self.plant.state();
+        log.row(
+            s,
+            &self.world.reference.sample(s.t),
+            &self.requested.vehicles,
+            &self.applied,
+            &self.saturated,
+            self.diagnostics.values(),
+        )
+    }
+
+    /// Runs to the end, writing `log.csv` rows into `log` when given. Returns the metrics.
+    pub fn run<W: Write>(mut self, log: Option<W>) -> std::io::Result<Metrics> {
         let start = Instant::now();
         self.metrics.sample_separation(self.plant.state());
-        let write_row = |r: &Runner, log: &mut Option<LogWriter<W>>| -> std::io::Result<()> {
-            if let Some(l) = log.as_mut() {
-                let s = r.plant.state();
-                l.row(
-                    s,
-                    &r.world.reference.sample(s.t),
-                    &r.requested.vehicles,
-                    &r.applied,
-                    &r.saturated,
-                )?;
+        let mut log = log;
+        let mut writer: Option<LogWriter<W>> = None;
+        loop {
+            let ready = self.prepare();
+            if self.step % self.log_every == 0 || !ready {
+                if let Some(out) = log.take() {
+                    // the header needs the diagnostics' names, known after the first tick
+                    writer = Some(LogWriter::new(
+                        out,
+                        self.world.vehicles.len(),
+                        self.diagnostics.names(),
+                    )?);
+                }
+                if let Some(w) = writer.as_mut() {
+                    self.row(w)?;
+                }
             }
-            Ok(())
-        };
-        write_row(&self, &mut log)?;
-        while self.step() {
-            if self.step % self.log_every == 0 {
-                write_row(&self, &mut log)?;
+            if !ready || !self.advance() {
+                break;
             }
         }
-        if let Some(l) = log {
-            l.finish()?;
+        if let Some(w) = writer {
+            w.finish()?;
         }
         Ok(self.finish(start.elapsed().as_secs_f64()))
     }

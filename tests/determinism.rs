@@ -4,15 +4,13 @@
 mod support;
 
 use flotilla::control::registry;
-use flotilla::record::LogWriter;
 use flotilla::runner::Runner;
 use flotilla::world::World;
 
 fn log_of(w: &World) -> Vec<u8> {
     let ctrl = registry::build(&w.controller, None).expect("controller");
     let mut out = Vec::new();
-    let log = LogWriter::new(&mut out, w.vehicles.len()).expect("log");
-    let m = Runner::new(w, ctrl).run(Some(log)).expect("run");
+    let m = Runner::new(w, ctrl).run(Some(&mut out)).expect("run");
     assert_eq!(m.termination.as_str(), "completed");
     out
 }

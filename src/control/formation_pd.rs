@@ -11,7 +11,7 @@ use serde::Deserialize;
 
 use super::{
     default_cable_angles, nominal_tow_force, unit, wrap_angle, BodyMeasurement, Command,
-    ControlError, Controller, Observation, PlantInfo,
+    ControlError, Controller, Diagnostics, Observation, PlantInfo,
 };
 
 /// Parameters of `formation_pd` (`[controller.params.formation_pd]`); every field has a default.
@@ -115,7 +115,12 @@ impl Controller for FormationPd {
         Ok(())
     }
 
-    fn update(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), ControlError> {
+    fn update(
+        &mut self,
+        obs: &Observation,
+        cmd: &mut Command,
+        _diag: &mut Diagnostics,
+    ) -> Result<(), ControlError> {
         let plant = self
             .plant
             .as_ref()

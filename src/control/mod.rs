@@ -138,14 +138,54 @@ pub struct Command {
     pub vehicles: Vec<Wrench>,
 }
 
+/// Named scalars a controller reports at each tick (Lyapunov value, planned tensions, modes…).
+/// They land in `log.csv` as `d_<name>` columns. Names starting with `flag_` are guards: the
+/// metrics count the ticks where they are non-zero. Set every diagnostic at every update: the
+/// log's columns are the names present after the first update. Setting a known name does not
+/// allocate.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Diagnostics {
+    names: Vec<String>,
+    values: Vec<f64>,
+}
+
+impl Diagnostics {
+    pub fn set(&mut self, name: &str, value: f64) {
+        match self.names.iter().position(|n| n == name) {
+            Some(i) => self.values[i] = value,
+            None => {
+                self.names.push(name.to_string());
+                self.values.push(value);
+            }
+        }
+    }
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| self.values[i])
+    }
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+}
+
 /// A towing controller. `reset` starts a run; `update` is called at the control rate and the
 /// command is held in between.
 pub trait Controller: Send {
     /// Start of a run: clear internal state, seed internal randomness.
     fn reset(&mut self, plant: &PlantInfo, seed: u64) -> Result<(), ControlError>;
     /// One control tick: read the observation, write the requested command (already sized to
-    /// the number of vehicles).
-    fn update(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), ControlError>;
+    /// the number of vehicles) and any diagnostics.
+    fn update(
+        &mut self,
+        obs: &Observation,
+        cmd: &mut Command,
+        diag: &mut Diagnostics,
+    ) -> Result<(), ControlError>;
 }
 
 /// Unit vector at angle `a`.

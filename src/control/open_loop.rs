@@ -5,7 +5,9 @@
 
 use serde::Deserialize;
 
-use super::{nominal_tow_force, Command, ControlError, Controller, Observation, PlantInfo};
+use super::{
+    nominal_tow_force, Command, ControlError, Controller, Diagnostics, Observation, PlantInfo,
+};
 
 /// Parameters of `open_loop` (`[controller.params.open_loop]`).
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -36,7 +38,12 @@ impl Controller for OpenLoop {
         Ok(())
     }
 
-    fn update(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), ControlError> {
+    fn update(
+        &mut self,
+        obs: &Observation,
+        cmd: &mut Command,
+        _diag: &mut Diagnostics,
+    ) -> Result<(), ControlError> {
         let plant = self
             .plant
             .as_ref()

@@ -1,0 +1,218 @@
+//! The reference paper's geometric model of N unicycle vehicles towing one load on taut cables
+//! that meet at one attach point a distance `d` ahead of the load's centre, corrected as in
+//! `docs/model.md` (errata E1–E20 of the paper). Pure nalgebra f64, no engine types; names follow
+//! the paper and the model notes so the code can be read next to them.
+//!
+//! Configuration q = (x, y, θ, x_1, y_1, θ_1, …, x_N, y_N, θ_N), where p_i = (x_i, y_i) is the
+//! point of vehicle i where its cable attaches; generalized velocities ν = (v, ω, ω_1, …, ω_N)
+//! span the constrained distribution D (rank N + 2, erratum E17).
+
+use nalgebra::{DVector, Matrix2, Vector2};
+
+/// Inertia and linear drag of one vehicle, and its cable length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleModel {
+    /// m_i (kg)
+    pub mass: f64,
+    /// J_i (kg m²)
+    pub inertia: f64,
+    /// c_{v,i}: linear surge drag (N s/m)
+    pub drag_v: f64,
+    /// c_{ω,i}: linear yaw drag (N m s)
+    pub drag_w: f64,
+    /// l_i (m)
+    pub cable_length: f64,
+}
+
+/// The towing system: a passive load (f = τ = 0, erratum E18) and N vehicles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TowModel {
+    /// M (kg)
+    pub load_mass: f64,
+    /// J (kg m²)
+    pub load_inertia: f64,
+    /// c_v (N s/m)
+    pub load_drag_v: f64,
+    /// c_ω (N m s)
+    pub load_drag_w: f64,
+    /// d: attach point ahead of the load's centre (m)
+    pub tow_offset: f64,
+    pub vehicles: Vec<VehicleModel>,
+}
+
+/// Surge force f_i and yaw torque τ_i of every vehicle.
+pub type Inputs = [(f64, f64)];
+
+/// u(φ) = (cos φ, sin φ)
+pub fn u(phi: f64) -> Vector2<f64> {
+    Vector2::new(phi.cos(), phi.sin())
+}
+
+/// n(φ) = (−sin φ, cos φ)
+pub fn n(phi: f64) -> Vector2<f64> {
+    Vector2::new(-phi.sin(), phi.cos())
+}
+
+/// The per-cable quantities of the notes §3.1 at one state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CableTerms {
+    /// r_i = p_i − p_a (attach point → vehicle)
+    pub r: Vector2<f64>,
+    /// |r_i|
+    pub len: f64,
+    /// a_i = r_i·u, c_i = r_i·n, b_i = r_i·u_i, e_i = r_i·n_i
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+    pub e: f64,
+    /// β_i = a_i/b_i, γ_i = d c_i/b_i, so that v_i = β_i v + γ_i ω
+    pub beta: f64,
+    pub gamma: f64,
+    /// v_i (m/s)
+    pub v_i: f64,
+    /// κ_i = (v ȧ_i + d ω ċ_i − v_i ḃ_i)/b_i, so that v̇_i = β_i v̇ + γ_i ω̇ + κ_i
+    pub kappa: f64,
+}
+
+impl TowModel {
+    /// Number of vehicles N.
+    pub fn n(&self) -> usize {
+        self.vehicles.len()
+    }
+
+    /// Dimension of the chart, 3 + 3N.
+    pub fn dim_q(&self) -> usize {
+        3 + 3 * self.n()
+    }
+
+    /// Dimension of ν, N + 2.
+    pub fn dim_nu(&self) -> usize {
+        2 + self.n()
+    }
+
+    /// Load position p, heading θ.
+    pub fn load_pose(q: &DVector<f64>) -> (Vector2<f64>, f64) {
+        (Vector2::new(q[0], q[1]), q[2])
+    }
+
+    /// Vehicle i's cable point p_i and heading θ_i.
+    pub fn vehicle_pose(q: &DVector<f64>, i: usize) -> (Vector2<f64>, f64) {
+        let k = 3 + 3 * i;
+        (Vector2::new(q[k], q[k + 1]), q[k + 2])
+    }
+
+    /// Attach point p_a = p + d u.
+    pub fn attach_point(&self, q: &DVector<f64>) -> Vector2<f64> {
+        let (p, th) = Self::load_pose(q);
+        p + self.tow_offset * u(th)
+    }
+
+    /// The cable quantities of cable i (needs ν = (v, ω, ω_1..ω_N)).
+    pub fn cable_terms(&self, q: &DVector<f64>, nu: &DVector<f64>, i: usize) -> CableTerms {
+        let (_, th) = Self::load_pose(q);
+        let (pi, thi) = Self::vehicle_pose(q, i);
+        let d = self.tow_offset;
+        let r = pi - self.attach_point(q);
+        let (uu, nn, ui, ni) = (u(th), n(th), u(thi), n(thi));
+        let (a, c, b, e) = (r.dot(&uu), r.dot(&nn), r.dot(&ui), r.dot(&ni));
+        let (v, w, wi) = (nu[0], nu[1], nu[2 + i]);
+        let beta = a / b;
+        let gamma = d * c / b;
+        let v_i = beta * v + gamma * w;
+        let dth = thi - th;
+        let (sd, cd) = dth.sin_cos();
+        let a_dot = v_i * cd - v + w * c;
+        let c_dot = v_i * sd - d * w - w * a;
+        let b_dot = v_i - v * cd - d * w * sd + wi * e;
+        let kappa = (v * a_dot + d * w * c_dot - v_i * b_dot) / b;
+        CableTerms {
+            r,
+            len: r.norm(),
+            a,
+            b,
+            c,
+            e,
+            beta,
+            gamma,
+            v_i,
+            kappa,
+        }
+    }
+
+    /// q̇ = B(q) ν: load (v cosθ, v sinθ, ω), vehicle i (v_i cosθ_i, v_i sinθ_i, ω_i).
+    pub fn qdot(&self, q: &DVector<f64>, nu: &DVector<f64>) -> DVector<f64> {
+        let mut qd = DVector::zeros(self.dim_q());
+        let th = q[2];
+        qd[0] = nu[0] * th.cos();
+        qd[1] = nu[0] * th.sin();
+        qd[2] = nu[1];
+        for i in 0..self.n() {
+            let t = self.cable_terms(q, nu, i);
+            let thi = q[5 + 3 * i];
+            qd[3 + 3 * i] = t.v_i * thi.cos();
+            qd[4 + 3 * i] = t.v_i * thi.sin();
+            qd[5 + 3 * i] = nu[2 + i];
+        }
+        qd
+    }
+
+    /// The reduced dynamics of the notes §3.3: ν̇ and the cable tensions T_i (the multipliers;
+    /// T_i < 0 means the taut bilateral model no longer holds).
+    pub fn reduced_dynamics(
+        &self,
+        q: &DVector<f64>,
+        nu: &DVector<f64>,
+        inputs: &Inputs,
+        nu_dot: &mut DVector<f64>,
+        tensions: &mut [f64],
+    ) {
+        let (v, w) = (nu[0], nu[1]);
+        let mut m = Matrix2::new(self.load_mass, 0.0, 0.0, self.load_inertia);
+        let mut rhs = Vector2::new(-self.load_drag_v * v, -self.load_drag_w * w);
+        for (i, veh) in self.vehicles.iter().enumerate() {
+            let t = self.cable_terms(q, nu, i);
+            let phi = inputs[i].0 - veh.drag_v * t.v_i - veh.mass * t.kappa;
+            m[(0, 0)] += veh.mass * t.beta * t.beta;
+            m[(0, 1)] += veh.mass * t.beta * t.gamma;
+            m[(1, 1)] += veh.mass * t.gamma * t.gamma;
+            rhs[0] += t.beta * phi;
+            rhs[1] += t.gamma * phi;
+        }
+        m[(1, 0)] = m[(0, 1)];
+        let acc = m
+            .try_inverse()
+            .map(|mi| mi * rhs)
+            .unwrap_or_else(|| Vector2::new(f64::NAN, f64::NAN));
+        nu_dot[0] = acc[0];
+        nu_dot[1] = acc[1];
+        for (i, veh) in self.vehicles.iter().enumerate() {
+            let t = self.cable_terms(q, nu, i);
+            let wi = nu[2 + i];
+            nu_dot[2 + i] = (inputs[i].1 - veh.drag_w * wi) / veh.inertia;
+            let vdot_i = t.beta * acc[0] + t.gamma * acc[1] + t.kappa;
+            tensions[i] = (t.len / t.b) * (inputs[i].0 - veh.drag_v * t.v_i - veh.mass * vdot_i);
+        }
+    }
+
+    /// Holonomic cable constraints C_i = |p_i − p_a|² − l_i².
+    pub fn constraints(&self, q: &DVector<f64>) -> DVector<f64> {
+        let pa = self.attach_point(q);
+        DVector::from_iterator(
+            self.n(),
+            self.vehicles.iter().enumerate().map(|(i, veh)| {
+                let (pi, _) = Self::vehicle_pose(q, i);
+                (pi - pa).norm_squared() - veh.cable_length * veh.cable_length
+            }),
+        )
+    }
+
+    /// Kinetic energy ½ q̇ᵀ G q̇ with q̇ = B ν.
+    pub fn kinetic_energy(&self, q: &DVector<f64>, nu: &DVector<f64>) -> f64 {
+        let mut ke = 0.5 * self.load_mass * nu[0] * nu[0] + 0.5 * self.load_inertia * nu[1] * nu[1];
+        for (i, veh) in self.vehicles.iter().enumerate() {
+            let t = self.cable_terms(q, nu, i);
+            ke += 0.5 * veh.mass * t.v_i * t.v_i + 0.5 * veh.inertia * nu[2 + i] * nu[2 + i];
+        }
+        ke
+    }
+}
