@@ -34,6 +34,12 @@ struct Cli {
     cmd: Cmd,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum PlantKind {
+    Rapier,
+    Ideal,
+}
+
 #[derive(Subcommand)]
 enum Cmd {
     /// Simulate a world and write log.csv, metrics.json and manifest.json.
@@ -58,6 +64,10 @@ enum Cmd {
         /// Skip writing log.csv.
         #[arg(long)]
         no_log: bool,
+        /// The plant: `rapier` (rigid bodies, rope joints, drag) or `ideal` (the reduced model
+        /// the geometric controller assumes).
+        #[arg(long, default_value = "rapier")]
+        plant: PlantKind,
     },
     /// Validate a world file without running it.
     Check {
@@ -165,6 +175,7 @@ pub fn main() -> ExitCode {
             duration,
             mut set,
             no_log,
+            plant,
         } => {
             if let Some(c) = &controller {
                 set.push(format!("controller.kind=\"{c}\""));
@@ -179,12 +190,19 @@ pub fn main() -> ExitCode {
                 Ok(w) => w,
                 Err(e) => return bad_world(e),
             };
-            run(&world, &w, &set, out, !no_log)
+            run(&world, &w, &set, out, !no_log, plant)
         }
     }
 }
 
-fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) -> ExitCode {
+fn run(
+    path: &Path,
+    w: &World,
+    set: &[String],
+    out: Option<PathBuf>,
+    log: bool,
+    plant: PlantKind,
+) -> ExitCode {
     let ctrl = match registry::build(&w.controller, None) {
         Ok(c) => c,
         Err(m) => {
@@ -192,9 +210,28 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
             return ExitCode::from(2);
         }
     };
+    let plant_box: Box<dyn crate::plant::Plant> = match plant {
+        PlantKind::Rapier => Box::new(crate::physics::RapierPlant::new(w)),
+        PlantKind::Ideal => match crate::ideal::IdealPlant::new(w) {
+            Ok(p) => Box::new(p),
+            Err(e) => {
+                eprintln!("error: {}: {e}", path.display());
+                return ExitCode::from(2);
+            }
+        },
+    };
+    let plant_name = match plant {
+        PlantKind::Rapier => "rapier",
+        PlantKind::Ideal => "ideal",
+    };
     let seed = w.simulation.seed;
     let dir = out.unwrap_or_else(|| {
-        PathBuf::from("runs").join(format!("{}-{}-{}", w.name, w.controller.kind, seed))
+        let suffix = if plant == PlantKind::Ideal {
+            "-ideal"
+        } else {
+            ""
+        };
+        PathBuf::from("runs").join(format!("{}-{}-{}{suffix}", w.name, w.controller.kind, seed))
     });
     let io = |what: &str, e: std::io::Error| {
         eprintln!("error: {what}: {e}");
@@ -208,6 +245,7 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
         "overrides": set,
         "seed": seed,
         "controller": w.controller.kind,
+        "plant": plant_name,
         "crate_version": env!("CARGO_PKG_VERSION"),
         "git_revision": option_env!("FLOTILLA_GIT_REVISION").unwrap_or("unknown"),
         "world": w,
@@ -222,7 +260,7 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
     if let Err(e) = write_json("manifest.json", &manifest) {
         return io("cannot write manifest.json", e);
     }
-    let runner = Runner::new(w, ctrl);
+    let runner = Runner::with_plant(w, plant_box, ctrl);
     let logw = if log {
         match File::create(dir.join("log.csv")) {
             Ok(f) => Some(BufWriter::new(f)),
@@ -240,7 +278,7 @@ fn run(path: &Path, w: &World, set: &[String], out: Option<PathBuf>, log: bool) 
         return io("cannot write metrics.json", e);
     }
     out!(
-        "{} with {} (seed {}): {} after {:.2} s simulated in {:.2} s ({:.0}× real time)",
+        "{} with {} on the {plant_name} plant (seed {}): {} after {:.2} s simulated in {:.2} s ({:.0}× real time)",
         w.name,
         w.controller.kind,
         seed,

@@ -6,7 +6,7 @@ use common::*;
 fn unknown_controller() {
     let t = replace(
         &paper_text(),
-        "kind = \"formation_pd\"",
+        "kind = \"geometric\"",
         "kind = \"pid_magic\"",
     );
     let line = line_of(&t, "pid_magic");

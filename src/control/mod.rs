@@ -4,7 +4,9 @@
 //! truth, and cannot touch the world: saturation and lag happen downstream, and the runner logs
 //! the request next to what was applied.
 
+pub mod allocation;
 pub mod formation_pd;
+pub mod geometric;
 pub mod open_loop;
 pub mod registry;
 

@@ -4,7 +4,7 @@
 
 use serde::de::DeserializeOwned;
 
-use super::{formation_pd, open_loop, Controller};
+use super::{formation_pd, geometric, open_loop, Controller};
 use crate::world::ControllerSpec;
 
 /// Builds a controller from its parameter table (empty table = defaults).
@@ -26,6 +26,11 @@ const ENTRIES: &[Entry] = &[
         name: "open_loop",
         summary: "nominal feedforward from the reference only (lower bound)",
         build: |t| Ok(Box::new(open_loop::OpenLoop::new(params(t)?)?)),
+    },
+    Entry {
+        name: "geometric",
+        summary: "the reference paper's geometric controller, corrected (backstepping + tension allocation)",
+        build: |t| Ok(Box::new(geometric::Geometric::new(params(t)?)?)),
     },
     Entry {
         name: "formation_pd",

@@ -7,6 +7,9 @@
 //! point of vehicle i where its cable attaches; generalized velocities ν = (v, ω, ω_1, …, ω_N)
 //! span the constrained distribution D (rank N + 2, erratum E17).
 
+pub mod chart;
+pub mod kkt;
+
 use nalgebra::{DVector, Matrix2, Vector2};
 
 /// Inertia and linear drag of one vehicle, and its cable length.

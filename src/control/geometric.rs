@@ -1,0 +1,422 @@
+//! `geometric`: the reference paper's differential-geometric towing controller, done right
+//! (Hajieghrary, Kularatne & Hsieh; corrected model in docs/model.md).
+//!
+//! 1. Load tracking by backstepping on the load's surge acceleration a = v̇ and yaw acceleration
+//!    α = ω̇ (model notes §4.2), with the Lyapunov function
+//!    V = ½(e1² + e2²) + (1 − cos e3)/k2 + z1²/(2λ1) + z2²/(2k2λ2), non-increasing in closed loop.
+//! 2. The inverse problem (§3.4): the net cable force the load needs,
+//!    F_c = (M a + c_v v) u + ((J α + c_ω ω)/d) n, distributed over the cables
+//!    (`allocation`), then each vehicle's surge force from the constrained dynamics,
+//!    f_i = m_i(β_i a + γ_i α + κ_i) + c_{v,i} v_i + T_i b_i/l_i.
+//! 3. Vehicle torque by a linear heading controller towards either the paper's heading (parallel
+//!    to the reference tangent) or the cable-angle law that holds the formation (§4.3).
+//!
+//! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle
+//! nearly perpendicular to its cable), `flag_b_singular` (< 0.1: its thrust no longer acts on the
+//! cable; the inverse-dynamics terms are dropped for it), `flag_infeasible` (no tensions in
+//! [T_min, T_max] give F_c: soft allocation), `flag_no_yaw_authority` (|d| < 1 mm).
+
+use nalgebra::{DVector, Vector2};
+use serde::Deserialize;
+
+use super::allocation::{distribute, AllocStatus};
+use super::{
+    default_cable_angles, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
+    Diagnostics, Observation, PlantInfo, ReferenceSample,
+};
+use crate::geometry::{n, u, TowModel, VehicleModel};
+
+/// Which heading each vehicle steers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeadingLaw {
+    /// The paper's: every vehicle parallel to the reference tangent, θ_i^d = θ_r.
+    Paper,
+    /// Cable-angle regulation: steer so the cable angle φ_i converges to its nominal φ_i*.
+    CableAngle,
+}
+
+/// Parameters of `geometric` (`[controller.params.geometric]`); defaults from the notes §4.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    pub k1: f64,
+    pub k2: f64,
+    pub k3: f64,
+    pub lambda1: f64,
+    pub lambda2: f64,
+    pub k4: f64,
+    pub k5: f64,
+    pub heading_law: HeadingLaw,
+    /// Heading loop natural frequency (rad/s) and damping ratio.
+    pub heading_omega_n: f64,
+    pub heading_zeta: f64,
+    /// Cable-angle convergence rate (1/s) and the clip on the vehicle–cable angle (rad).
+    pub k_phi: f64,
+    pub eps_max: f64,
+    /// Below this attach-point speed along the cable (m/s) the cable law holds the vehicle
+    /// parallel to the load.
+    pub v_min: f64,
+    /// Nominal cable angles φ_i* in the load frame (rad); symmetric defaults when omitted.
+    pub cable_angles: Option<Vec<f64>>,
+    /// Tension box of the allocation (N).
+    pub t_min: f64,
+    pub t_max: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            k1: 1.0,
+            k2: 40.0,
+            k3: 8.0,
+            lambda1: 1.0,
+            lambda2: 1.0,
+            k4: 3.0,
+            k5: 3.0,
+            heading_law: HeadingLaw::CableAngle,
+            heading_omega_n: 4.0,
+            heading_zeta: 1.0,
+            k_phi: 0.3,
+            eps_max: 70f64.to_radians(),
+            v_min: 0.02,
+            cable_angles: None,
+            t_min: 2e-4,
+            t_max: 0.05,
+        }
+    }
+}
+
+/// Guard thresholds on |b_i|/l_i (notes §3.4).
+const B_SMALL: f64 = 0.3;
+const B_SINGULAR: f64 = 0.1;
+
+pub struct Geometric {
+    p: Params,
+    model: Option<TowModel>,
+    attach: Vec<Vector2<f64>>,
+    phi_star: Vec<f64>,
+    last_load: Option<BodyMeasurement>,
+    last: Vec<Option<BodyMeasurement>>,
+    meas: Vec<BodyMeasurement>,
+    q: DVector<f64>,
+    nu: DVector<f64>,
+    rho: Vec<Vector2<f64>>,
+    tensions: Vec<f64>,
+    names: Vec<String>,
+}
+
+/// What one evaluation of the law produced (also logged as diagnostics).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LawReport {
+    pub e1: f64,
+    pub e2: f64,
+    pub e3: f64,
+    pub lyapunov: f64,
+    pub a: f64,
+    pub alpha: f64,
+    pub infeasible: bool,
+    pub b_small: bool,
+    pub b_singular: bool,
+    pub no_yaw_authority: bool,
+}
+
+impl Geometric {
+    pub fn new(p: Params) -> Result<Self, String> {
+        for (k, v) in [
+            ("k1", p.k1),
+            ("k2", p.k2),
+            ("k3", p.k3),
+            ("lambda1", p.lambda1),
+            ("lambda2", p.lambda2),
+            ("k4", p.k4),
+            ("k5", p.k5),
+            ("heading_omega_n", p.heading_omega_n),
+            ("heading_zeta", p.heading_zeta),
+            ("eps_max", p.eps_max),
+            ("v_min", p.v_min),
+            ("t_max", p.t_max),
+        ] {
+            if !v.is_finite() || v <= 0.0 {
+                return Err(format!("{k} must be a finite number > 0 (got {v})"));
+            }
+        }
+        if !p.k_phi.is_finite() || p.k_phi < 0.0 {
+            return Err(format!(
+                "k_phi must be a finite number ≥ 0 (got {})",
+                p.k_phi
+            ));
+        }
+        if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
+            return Err(format!(
+                "t_min must be in [0, t_max = {}] (got {})",
+                p.t_max, p.t_min
+            ));
+        }
+        if p.eps_max >= std::f64::consts::FRAC_PI_2 {
+            return Err(format!("eps_max must be < π/2 (got {})", p.eps_max));
+        }
+        if let Some(a) = &p.cable_angles {
+            if a.iter().any(|x| !x.is_finite()) {
+                return Err("cable_angles must be finite".into());
+            }
+        }
+        Ok(Geometric {
+            p,
+            model: None,
+            attach: Vec::new(),
+            phi_star: Vec::new(),
+            last_load: None,
+            last: Vec::new(),
+            meas: Vec::new(),
+            q: DVector::zeros(0),
+            nu: DVector::zeros(0),
+            rho: Vec::new(),
+            tensions: Vec::new(),
+            names: Vec::new(),
+        })
+    }
+
+    /// The model the controller believes (for tests).
+    pub fn model(&self) -> Option<&TowModel> {
+        self.model.as_ref()
+    }
+
+    /// Evaluates the law on one (load, vehicles) state: writes each vehicle's (f_i, τ_i) into
+    /// `out` and returns the report. Vehicle measurements are of hull centres.
+    pub fn law(
+        &mut self,
+        load: &BodyMeasurement,
+        vehicles: &[BodyMeasurement],
+        r: &ReferenceSample,
+        out: &mut [super::Wrench],
+    ) -> Result<LawReport, ControlError> {
+        let model = self
+            .model
+            .as_ref()
+            .ok_or_else(|| ControlError("update before reset".into()))?;
+        let p = &self.p;
+        let nv = model.n();
+        // state in the model's chart
+        let th = load.heading;
+        let (uu, nn) = (u(th), n(th));
+        let v = load.velocity.dot(&uu);
+        let w = load.yaw_rate;
+        self.q[0] = load.position.x;
+        self.q[1] = load.position.y;
+        self.q[2] = th;
+        self.nu[0] = v;
+        self.nu[1] = w;
+        for (i, m) in vehicles.iter().enumerate() {
+            let (s, c) = m.heading.sin_cos();
+            let a = self.attach[i];
+            self.q[3 + 3 * i] = m.position.x + c * a.x - s * a.y;
+            self.q[4 + 3 * i] = m.position.y + s * a.x + c * a.y;
+            self.q[5 + 3 * i] = m.heading;
+            self.nu[2 + i] = m.yaw_rate;
+        }
+
+        // 1. backstepping (notes §4.2)
+        let d = r.position - load.position;
+        let e1 = th.cos() * d.x + th.sin() * d.y;
+        let e2 = -th.sin() * d.x + th.cos() * d.y;
+        let e3 = wrap_angle(r.heading - th);
+        let (se, ce) = e3.sin_cos();
+        let (vr, wr) = (r.speed, r.turn_rate);
+        let e1d = w * e2 - v + vr * ce;
+        let e2d = -w * e1 + vr * se;
+        let e3d = wr - w;
+        let vc = vr * ce + p.k1 * e1;
+        let wc = wr + p.k2 * vr * e2 + p.k3 * vr * se;
+        let vcd = r.speed_rate * ce - vr * se * e3d + p.k1 * e1d;
+        let wcd = r.turn_accel
+            + p.k2 * (r.speed_rate * e2 + vr * e2d)
+            + p.k3 * (r.speed_rate * se + vr * ce * e3d);
+        let (z1, z2) = (v - vc, w - wc);
+        let a = vcd + p.lambda1 * e1 - p.k4 * z1;
+        let alpha = wcd + p.lambda2 * se - p.k5 * z2;
+        let lyapunov = 0.5 * (e1 * e1 + e2 * e2)
+            + (1.0 - ce) / p.k2
+            + z1 * z1 / (2.0 * p.lambda1)
+            + z2 * z2 / (2.0 * p.k2 * p.lambda2);
+
+        // 2. inverse problem (notes §3.4)
+        let dd = model.tow_offset;
+        let no_yaw_authority = dd.abs() < 1e-3;
+        let fu = model.load_mass * a + model.load_drag_v * v;
+        let fn_ = if no_yaw_authority {
+            0.0
+        } else {
+            (model.load_inertia * alpha + model.load_drag_w * w) / dd
+        };
+        let fc = fu * uu + fn_ * nn;
+        let (mut b_small, mut b_singular) = (false, false);
+        for i in 0..nv {
+            let t = model.cable_terms(&self.q, &self.nu, i);
+            self.rho[i] = t.r / t.len;
+        }
+        let status = distribute(&self.rho, fc, p.t_min, p.t_max, &mut self.tensions);
+        for i in 0..nv {
+            let veh: &VehicleModel = &model.vehicles[i];
+            let t = model.cable_terms(&self.q, &self.nu, i);
+            let ratio = t.b / t.len;
+            b_small |= ratio.abs() < B_SMALL;
+            let force = if ratio.abs() < B_SINGULAR {
+                b_singular = true;
+                veh.drag_v * vehicles[i].velocity.dot(&u(vehicles[i].heading))
+            } else {
+                veh.mass * (t.beta * a + t.gamma * alpha + t.kappa)
+                    + veh.drag_v * t.v_i
+                    + self.tensions[i] * ratio
+            };
+            // 3. heading law (notes §4.3)
+            let (th_d, thd_d, thdd_d) = match p.heading_law {
+                HeadingLaw::Paper => (r.heading, r.turn_rate, r.turn_accel),
+                HeadingLaw::CableAngle => {
+                    let psi = t.r.y.atan2(t.r.x);
+                    let phi = wrap_angle(psi - th);
+                    let psid_d = w - p.k_phi * wrap_angle(phi - self.phi_star[i]);
+                    let along = v * phi.cos() + dd * w * phi.sin();
+                    let eps = if along < p.v_min {
+                        -phi
+                    } else {
+                        ((t.len * psid_d - v * phi.sin() + dd * w * phi.cos()) / along)
+                            .atan()
+                            .clamp(-p.eps_max, p.eps_max)
+                    };
+                    (psi + eps, psid_d, 0.0)
+                }
+            };
+            let (kp, kd) = (
+                p.heading_omega_n * p.heading_omega_n,
+                2.0 * p.heading_zeta * p.heading_omega_n,
+            );
+            let wi = vehicles[i].yaw_rate;
+            let torque = veh.inertia
+                * (thdd_d - kd * (wi - thd_d) - kp * wrap_angle(vehicles[i].heading - th_d))
+                + veh.drag_w * wi;
+            out[i] = super::Wrench { force, torque };
+        }
+        Ok(LawReport {
+            e1,
+            e2,
+            e3,
+            lyapunov,
+            a,
+            alpha,
+            infeasible: status == AllocStatus::Soft,
+            b_small,
+            b_singular,
+            no_yaw_authority,
+        })
+    }
+
+    /// Planned tensions of the last evaluation (N).
+    pub fn planned_tensions(&self) -> &[f64] {
+        &self.tensions
+    }
+}
+
+impl Controller for Geometric {
+    fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+        let nv = plant.vehicles.len();
+        let tow = plant
+            .vehicles
+            .first()
+            .map(|v| v.load_attach)
+            .unwrap_or_else(Vector2::zeros);
+        if tow.y != 0.0 {
+            return Err(ControlError(
+                "geometric needs the tow point on the load's axis (tow_point = [d, 0])".into(),
+            ));
+        }
+        if plant.vehicles.iter().any(|v| v.load_attach != tow) {
+            return Err(ControlError(
+                "geometric needs every cable at the one tow point of the paper's model".into(),
+            ));
+        }
+        self.phi_star = match &self.p.cable_angles {
+            Some(a) if a.len() == nv => a.clone(),
+            Some(a) => {
+                return Err(ControlError(format!(
+                    "cable_angles has {} entries for {nv} vehicles",
+                    a.len()
+                )))
+            }
+            None => default_cable_angles(nv).collect(),
+        };
+        self.model = Some(TowModel {
+            load_mass: plant.load.mass,
+            load_inertia: plant.load.inertia,
+            load_drag_v: plant.load.drag.xu,
+            load_drag_w: plant.load.drag.nr,
+            tow_offset: tow.x,
+            vehicles: plant
+                .vehicles
+                .iter()
+                .map(|v| VehicleModel {
+                    mass: v.body.mass,
+                    inertia: v.body.inertia,
+                    drag_v: v.body.drag.xu,
+                    drag_w: v.body.drag.nr,
+                    cable_length: v.cable_length,
+                })
+                .collect(),
+        });
+        self.attach = plant.vehicles.iter().map(|v| v.vehicle_attach).collect();
+        self.q = DVector::zeros(3 + 3 * nv);
+        self.nu = DVector::zeros(2 + nv);
+        self.rho = vec![Vector2::zeros(); nv];
+        self.tensions = vec![0.0; nv];
+        self.last_load = None;
+        self.last = vec![None; nv];
+        self.meas = vec![BodyMeasurement::default(); nv];
+        self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
+        Ok(())
+    }
+
+    fn update(
+        &mut self,
+        obs: &Observation,
+        cmd: &mut Command,
+        diag: &mut Diagnostics,
+    ) -> Result<(), ControlError> {
+        if let Some(m) = obs.load {
+            self.last_load = Some(m);
+        }
+        for (l, m) in self.last.iter_mut().zip(&obs.vehicles) {
+            if m.is_some() {
+                *l = *m;
+            }
+        }
+        let (Some(load), true) = (self.last_load, self.last.iter().all(|m| m.is_some())) else {
+            // nothing measured yet: hold still
+            for c in cmd.vehicles.iter_mut() {
+                *c = Default::default();
+            }
+            return Ok(());
+        };
+        let mut meas = std::mem::take(&mut self.meas);
+        for (m, l) in meas.iter_mut().zip(&self.last) {
+            *m = l.expect("checked above");
+        }
+        let result = self.law(&load, &meas, &obs.reference, &mut cmd.vehicles);
+        self.meas = meas;
+        let rep = result?;
+        diag.set("lyapunov", rep.lyapunov);
+        diag.set("e1", rep.e1);
+        diag.set("e2", rep.e2);
+        diag.set("e3", rep.e3);
+        diag.set("a", rep.a);
+        diag.set("alpha", rep.alpha);
+        for i in 0..self.tensions.len() {
+            diag.set(&self.names[i], self.tensions[i]);
+        }
+        diag.set("alloc_soft", rep.infeasible as u8 as f64);
+        diag.set("flag_infeasible", rep.infeasible as u8 as f64);
+        diag.set("flag_b_small", rep.b_small as u8 as f64);
+        diag.set("flag_b_singular", rep.b_singular as u8 as f64);
+        diag.set("flag_no_yaw_authority", rep.no_yaw_authority as u8 as f64);
+        Ok(())
+    }
+}

@@ -1,0 +1,239 @@
+//! The ideal plant: exactly the model the geometric controller assumes (taut inextensible
+//! cables meeting at one tow point, perfect no-sway, linear drag), the reduced ODE of the model
+//! notes §3.3 integrated by RK4 at the world's dt with the inputs held over the step. A cable
+//! whose multiplier (tension) goes negative is reported slack: the bilateral model no longer
+//! holds there, and the run says so instead of carrying on silently.
+
+use nalgebra::{DVector, Vector2};
+use thiserror::Error;
+
+use crate::control::Wrench;
+use crate::geometry::{TowModel, VehicleModel};
+use crate::plant::{BodyState, CableCondition, CableState, Plant, PlantFault, PlantState};
+use crate::world::World;
+
+/// Why a world cannot be run on the ideal plant.
+#[derive(Debug, Error, PartialEq)]
+#[error("the ideal plant cannot represent this world: {0}")]
+pub struct IdealError(pub String);
+
+/// The geometric model of a world as the ideal plant (and the geometric controller) sees it.
+pub fn tow_model(w: &World) -> Result<TowModel, IdealError> {
+    let tp = w.load.tow_point;
+    if tp[1] != 0.0 {
+        return Err(IdealError(format!(
+            "the tow point must lie on the load's axis (load.tow_point[1] = {})",
+            tp[1]
+        )));
+    }
+    for (i, v) in w.vehicles.iter().enumerate() {
+        if v.cable.load_point(&w.load) != tp {
+            return Err(IdealError(format!(
+                "every cable must attach at the load's tow point (vehicles[{i}].cable.load_attach differs)"
+            )));
+        }
+    }
+    let folded = |m: f64, a: &crate::world::AddedMass| m + 0.5 * (a.surge + a.sway);
+    Ok(TowModel {
+        load_mass: folded(w.load.mass, &w.load.added_mass),
+        load_inertia: w.load.inertia + w.load.added_mass.yaw,
+        load_drag_v: w.load.drag.xu,
+        load_drag_w: w.load.drag.nr,
+        tow_offset: tp[0],
+        vehicles: w
+            .vehicles
+            .iter()
+            .map(|v| VehicleModel {
+                mass: folded(v.mass, &v.added_mass),
+                inertia: v.inertia + v.added_mass.yaw,
+                drag_v: v.drag.xu,
+                drag_w: v.drag.nr,
+                cable_length: v.cable.length,
+            })
+            .collect(),
+    })
+}
+
+/// The reduced-ODE plant.
+pub struct IdealPlant {
+    model: TowModel,
+    q: DVector<f64>,
+    nu: DVector<f64>,
+    /// Vehicle attach offsets in the vehicle frame, to report hull centres like the Rapier plant.
+    attach: Vec<Vector2<f64>>,
+    dt: f64,
+    state: PlantState,
+    inputs: Vec<(f64, f64)>,
+    tensions: Vec<f64>,
+    // RK4 workspace (no allocation per step)
+    k_q: [DVector<f64>; 4],
+    k_nu: [DVector<f64>; 4],
+    q_tmp: DVector<f64>,
+    nu_tmp: DVector<f64>,
+}
+
+impl IdealPlant {
+    pub fn new(w: &World) -> Result<Self, IdealError> {
+        let model = tow_model(w)?;
+        let n = model.n();
+        let lp = w.load_start();
+        let mut q = DVector::zeros(model.dim_q());
+        q[0] = lp.x;
+        q[1] = lp.y;
+        q[2] = lp.heading;
+        let mut nu = DVector::zeros(model.dim_nu());
+        let [u0, v0, r0] = w.load.initial_velocity;
+        if v0 != 0.0 {
+            return Err(IdealError(
+                "the load cannot start with sway velocity (no-sway)".into(),
+            ));
+        }
+        nu[0] = u0;
+        nu[1] = r0;
+        for (i, v) in w.vehicles.iter().enumerate() {
+            let vp = w.vehicle_start(i);
+            let p = vp.transform(v.cable.vehicle_attach);
+            q[3 + 3 * i] = p[0];
+            q[4 + 3 * i] = p[1];
+            q[5 + 3 * i] = vp.heading;
+            nu[2 + i] = v.initial_velocity[2];
+        }
+        let c = model.constraints(&q);
+        for (i, v) in w.vehicles.iter().enumerate() {
+            let l = v.cable.length;
+            if c[i].abs() > 1e-9 * l * l {
+                return Err(IdealError(format!(
+                    "vehicles[{i}] must start with a taut cable (attach points {:.4} m apart, length {l} m)",
+                    (c[i] + l * l).max(0.0).sqrt()
+                )));
+            }
+        }
+        let dq = model.dim_q();
+        let dn = model.dim_nu();
+        let mut p = IdealPlant {
+            attach: w
+                .vehicles
+                .iter()
+                .map(|v| Vector2::from(v.cable.vehicle_attach))
+                .collect(),
+            dt: w.simulation.dt,
+            state: PlantState {
+                vehicles: vec![BodyState::default(); n],
+                cables: vec![CableState::default(); n],
+                ..Default::default()
+            },
+            inputs: vec![(0.0, 0.0); n],
+            tensions: vec![0.0; n],
+            k_q: std::array::from_fn(|_| DVector::zeros(dq)),
+            k_nu: std::array::from_fn(|_| DVector::zeros(dn)),
+            q_tmp: DVector::zeros(dq),
+            nu_tmp: DVector::zeros(dn),
+            model,
+            q,
+            nu,
+        };
+        p.publish();
+        // the cables were checked taut above; with no input yet their tension is zero
+        for c in &mut p.state.cables {
+            c.condition = CableCondition::Taut;
+        }
+        Ok(p)
+    }
+
+    /// The chart coordinates q and generalized velocities ν (for tests and oracles).
+    pub fn coordinates(&self) -> (&DVector<f64>, &DVector<f64>) {
+        (&self.q, &self.nu)
+    }
+
+    pub fn model(&self) -> &TowModel {
+        &self.model
+    }
+
+    fn publish(&mut self) {
+        let m = &self.model;
+        let (q, nu) = (&self.q, &self.nu);
+        let th = q[2];
+        self.state.load = BodyState {
+            position: Vector2::new(q[0], q[1]),
+            heading: th,
+            velocity: nu[0] * crate::geometry::u(th),
+            yaw_rate: nu[1],
+        };
+        m.reduced_dynamics(q, nu, &self.inputs, &mut self.nu_tmp, &mut self.tensions);
+        for i in 0..m.n() {
+            let t = m.cable_terms(q, nu, i);
+            let (pi, thi) = TowModel::vehicle_pose(q, i);
+            let wi = nu[2 + i];
+            let (s, c) = thi.sin_cos();
+            let a = self.attach[i];
+            let off = -Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y);
+            self.state.vehicles[i] = BodyState {
+                position: pi + off,
+                heading: thi,
+                velocity: t.v_i * crate::geometry::u(thi) + wi * Vector2::new(-off.y, off.x),
+                yaw_rate: wi,
+            };
+            let tension = self.tensions[i];
+            self.state.cables[i] = CableState {
+                length: t.len,
+                tension: tension.max(0.0),
+                condition: if tension > crate::physics::TAUT_THRESHOLD {
+                    CableCondition::Taut
+                } else {
+                    CableCondition::Slack
+                },
+                from_impulse: false,
+            };
+        }
+    }
+
+    fn deriv(&mut self, stage: usize) {
+        let m = &self.model;
+        self.k_q[stage] = m.qdot(&self.q_tmp, &self.nu_tmp);
+        let mut nd = std::mem::take(&mut self.k_nu[stage]);
+        m.reduced_dynamics(
+            &self.q_tmp,
+            &self.nu_tmp,
+            &self.inputs,
+            &mut nd,
+            &mut self.tensions,
+        );
+        self.k_nu[stage] = nd;
+    }
+}
+
+impl Plant for IdealPlant {
+    fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault> {
+        for (inp, w) in self.inputs.iter_mut().zip(applied) {
+            *inp = (w.force, w.torque);
+        }
+        let h = self.dt;
+        self.q_tmp.copy_from(&self.q);
+        self.nu_tmp.copy_from(&self.nu);
+        self.deriv(0);
+        for (stage, frac) in [(1usize, 0.5), (2, 0.5), (3, 1.0)] {
+            self.q_tmp.copy_from(&self.q);
+            self.q_tmp.axpy(frac * h, &self.k_q[stage - 1], 1.0);
+            self.nu_tmp.copy_from(&self.nu);
+            self.nu_tmp.axpy(frac * h, &self.k_nu[stage - 1], 1.0);
+            self.deriv(stage);
+        }
+        for s in 0..4 {
+            let wgt = h / 6.0 * if s == 1 || s == 2 { 2.0 } else { 1.0 };
+            self.q.axpy(wgt, &self.k_q[s], 1.0);
+            self.nu.axpy(wgt, &self.k_nu[s], 1.0);
+        }
+        if self.q.iter().chain(self.nu.iter()).any(|x| !x.is_finite()) {
+            return Err(PlantFault::NonFinite(
+                "the reduced model's state (a vehicle nearly perpendicular to its cable?)".into(),
+            ));
+        }
+        self.state.t += h;
+        self.publish();
+        Ok(())
+    }
+}

@@ -1,0 +1,3 @@
+//! Reports: figures and summaries built from run outputs.
+
+pub mod fig2;
