@@ -68,6 +68,14 @@ enum Cmd {
         /// the geometric controller assumes).
         #[arg(long, default_value = "rapier")]
         plant: PlantKind,
+        /// Also draw the paper's Fig. 2 panels (fig2_*.svg) from the log.
+        #[arg(long)]
+        plots: bool,
+    },
+    /// Draw the paper's Fig. 2 panels (fig2_*.svg) from an existing run directory.
+    Plot {
+        /// A directory written by `flotilla run` (holding log.csv).
+        run_dir: PathBuf,
     },
     /// Validate a world file without running it.
     Check {
@@ -126,6 +134,28 @@ pub fn main() -> ExitCode {
             );
             ExitCode::SUCCESS
         }
+        Cmd::Plot { run_dir } => {
+            let log = run_dir.join("log.csv");
+            if !log.is_file() {
+                eprintln!(
+                    "error: {}: no log.csv (not a run directory?)",
+                    run_dir.display()
+                );
+                return ExitCode::from(2);
+            }
+            match crate::report::fig2::write_fig2(&log, &run_dir) {
+                Ok(files) => {
+                    for f in files {
+                        out!("wrote {}", f.display());
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {}: {e}", log.display());
+                    ExitCode::from(2)
+                }
+            }
+        }
         Cmd::List => {
             out!("controllers:");
             for e in registry::entries() {
@@ -176,6 +206,7 @@ pub fn main() -> ExitCode {
             mut set,
             no_log,
             plant,
+            plots,
         } => {
             if let Some(c) = &controller {
                 set.push(format!("controller.kind=\"{c}\""));
@@ -190,7 +221,11 @@ pub fn main() -> ExitCode {
                 Ok(w) => w,
                 Err(e) => return bad_world(e),
             };
-            run(&world, &w, &set, out, !no_log, plant)
+            if plots && no_log {
+                eprintln!("error: --plots needs the log: drop --no-log");
+                return ExitCode::from(2);
+            }
+            run(&world, &w, &set, out, !no_log, plant, plots)
         }
     }
 }
@@ -202,6 +237,7 @@ fn run(
     out: Option<PathBuf>,
     log: bool,
     plant: PlantKind,
+    plots: bool,
 ) -> ExitCode {
     let ctrl = match registry::build(&w.controller, None) {
         Ok(c) => c,
@@ -314,6 +350,15 @@ fn run(
         m.min_separation_m,
         m.cable_breaks
     );
+    if plots {
+        match crate::report::fig2::write_fig2(&dir.join("log.csv"), &dir) {
+            Ok(files) => out!("  wrote {} figure panels (fig2_*.svg)", files.len()),
+            Err(e) => {
+                eprintln!("error: plotting: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
     out!("  outputs in {}", dir.display());
     if m.termination == Termination::Completed {
         ExitCode::SUCCESS
