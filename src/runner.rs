@@ -52,8 +52,15 @@ impl Runner {
         let sim = world.simulation;
         let info = PlantInfo::from_world(world);
         let mut termination = None;
-        if let Err(e) = controller.reset(&info, sim.seed) {
-            termination = Some((Termination::ControllerFailed, format!("reset: {e}")));
+        let reset = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            controller.reset(&info, sim.seed)
+        }));
+        match reset {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => {
+                termination = Some((Termination::ControllerFailed, format!("reset: {e}")))
+            }
+            Err(_) => termination = Some((Termination::ControllerFailed, "reset panicked".into())),
         }
         let metrics = MetricsAccumulator::new(
             sim.settle_time,
@@ -109,10 +116,24 @@ impl Runner {
         }
         self.obs.last_applied.copy_from_slice(&self.applied);
         self.sensing.deliver(self.step, s, &mut self.obs);
-        match self
-            .controller
-            .update(&self.obs, &mut self.requested, &mut self.diagnostics)
-        {
+        // a panicking controller ends its own run, never the process (compare and sweep go on)
+        let (ctrl, obs, req, diag) = (
+            &mut self.controller,
+            &self.obs,
+            &mut self.requested,
+            &mut self.diagnostics,
+        );
+        let outcome =
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| ctrl.update(obs, req, diag)))
+                .unwrap_or_else(|payload| {
+                    let msg = payload
+                        .downcast_ref::<&str>()
+                        .map(|s| s.to_string())
+                        .or_else(|| payload.downcast_ref::<String>().cloned())
+                        .unwrap_or_else(|| "unknown panic".into());
+                    Err(crate::control::ControlError(format!("panicked: {msg}")))
+                });
+        match outcome {
             Err(e) => self.termination = Some((Termination::ControllerFailed, e.to_string())),
             Ok(()) => {
                 if let Some(i) = self

@@ -2,6 +2,9 @@
 //! unknown diagnostics column: it writes the six Fig. 2 panels as well-formed SVG, each with a
 //! many-point line and the legend entry "vehicle 1", writes the same bytes for the same log, and
 //! rejects a log without the `t` column with a `ReportError::Format` that names the column.
+//! Also pins that a 60 s, 20 Hz log of eight chattering vehicles gives panels under 300 kB, and
+//! that degenerate logs (header only, one row, NaN/inf values) give panels while a non-numeric
+//! value, an empty file and a missing file give errors naming the line, column or file.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

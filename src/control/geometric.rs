@@ -87,6 +87,58 @@ impl Default for Params {
     }
 }
 
+/// Cable-angle regulation (model notes §4.3): the vehicle heading that makes its cable angle φ_i
+/// (in the load frame) converge to φ_i* at rate `k_phi`, given the load's surge `v`, yaw rate `w`
+/// and tow offset `d`, from ψ̇_i = [(v_a·ρ_i) tan ε_i − v_a·n(ψ_i)]/l_i.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CableAngleLaw {
+    pub k_phi: f64,
+    pub eps_max: f64,
+    pub v_min: f64,
+}
+
+impl CableAngleLaw {
+    /// Desired heading θ_i^d and its rate, for the cable vector `r` (attach point → vehicle).
+    pub fn heading(
+        &self,
+        r: Vector2<f64>,
+        th: f64,
+        v: f64,
+        w: f64,
+        d: f64,
+        phi_star: f64,
+    ) -> (f64, f64) {
+        let len = r.norm();
+        let psi = r.y.atan2(r.x);
+        let phi = wrap_angle(psi - th);
+        let psid_d = w - self.k_phi * wrap_angle(phi - phi_star);
+        let along = v * phi.cos() + d * w * phi.sin();
+        let eps = if along < self.v_min {
+            -phi // too slow to steer by the cable: stay parallel to the load
+        } else {
+            ((len * psid_d - v * phi.sin() + d * w * phi.cos()) / along)
+                .atan()
+                .clamp(-self.eps_max, self.eps_max)
+        };
+        (psi + eps, psid_d)
+    }
+}
+
+/// The linear heading controller (notes §4.3): τ = J[θ̈_d − k_d(ω − θ̇_d) − k_p wrap(θ − θ_d)] + c_ω ω
+/// with k_p = ω_n², k_d = 2ζω_n.
+pub fn heading_torque(
+    inertia: f64,
+    drag_w: f64,
+    omega_n: f64,
+    zeta: f64,
+    m: &BodyMeasurement,
+    (th_d, thd_d, thdd_d): (f64, f64, f64),
+) -> f64 {
+    let (kp, kd) = (omega_n * omega_n, 2.0 * zeta * omega_n);
+    inertia * (thdd_d - kd * (m.yaw_rate - thd_d) - kp * wrap_angle(m.heading - th_d))
+        + drag_w * m.yaw_rate
+}
+
 /// Guard thresholds on |b_i|/l_i (notes §3.4).
 const B_SMALL: f64 = 0.3;
 const B_SINGULAR: f64 = 0.1;
@@ -273,28 +325,23 @@ impl Geometric {
             let (th_d, thd_d, thdd_d) = match p.heading_law {
                 HeadingLaw::Paper => (r.heading, r.turn_rate, r.turn_accel),
                 HeadingLaw::CableAngle => {
-                    let psi = t.r.y.atan2(t.r.x);
-                    let phi = wrap_angle(psi - th);
-                    let psid_d = w - p.k_phi * wrap_angle(phi - self.phi_star[i]);
-                    let along = v * phi.cos() + dd * w * phi.sin();
-                    let eps = if along < p.v_min {
-                        -phi
-                    } else {
-                        ((t.len * psid_d - v * phi.sin() + dd * w * phi.cos()) / along)
-                            .atan()
-                            .clamp(-p.eps_max, p.eps_max)
+                    let law = CableAngleLaw {
+                        k_phi: p.k_phi,
+                        eps_max: p.eps_max,
+                        v_min: p.v_min,
                     };
-                    (psi + eps, psid_d, 0.0)
+                    let (h, hd) = law.heading(t.r, th, v, w, dd, self.phi_star[i]);
+                    (h, hd, 0.0)
                 }
             };
-            let (kp, kd) = (
-                p.heading_omega_n * p.heading_omega_n,
-                2.0 * p.heading_zeta * p.heading_omega_n,
+            let torque = heading_torque(
+                veh.inertia,
+                veh.drag_w,
+                p.heading_omega_n,
+                p.heading_zeta,
+                &vehicles[i],
+                (th_d, thd_d, thdd_d),
             );
-            let wi = vehicles[i].yaw_rate;
-            let torque = veh.inertia
-                * (thdd_d - kd * (wi - thd_d) - kp * wrap_angle(vehicles[i].heading - th_d))
-                + veh.drag_w * wi;
             out[i] = super::Wrench { force, torque };
         }
         Ok(LawReport {

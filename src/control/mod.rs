@@ -7,8 +7,10 @@
 pub mod allocation;
 pub mod formation_pd;
 pub mod geometric;
+pub mod kinematic;
 pub mod open_loop;
 pub mod registry;
+pub mod tension_allocation;
 
 use nalgebra::Vector2;
 use thiserror::Error;

@@ -4,92 +4,154 @@
 
 use serde::de::DeserializeOwned;
 
-use super::{formation_pd, geometric, open_loop, Controller};
+use super::{formation_pd, geometric, kinematic, open_loop, tension_allocation, Controller};
 use crate::world::ControllerSpec;
 
 /// Builds a controller from its parameter table (empty table = defaults).
 pub type Build = fn(&toml::Table) -> Result<Box<dyn Controller>, String>;
 
 /// One registered controller.
+#[derive(Clone, Copy)]
 pub struct Entry {
     pub name: &'static str,
     pub summary: &'static str,
     pub build: Build,
 }
 
-fn params<P: DeserializeOwned>(t: &toml::Table) -> Result<P, String> {
+/// Reads a controller's parameter table into its typed parameters (use
+/// `#[serde(deny_unknown_fields, default)]` on them, so typos are errors).
+pub fn params<P: DeserializeOwned>(t: &toml::Table) -> Result<P, String> {
     P::deserialize(toml::Value::Table(t.clone())).map_err(|e| e.message().trim().to_string())
 }
 
-const ENTRIES: &[Entry] = &[
-    Entry {
-        name: "open_loop",
-        summary: "nominal feedforward from the reference only (lower bound)",
-        build: |t| Ok(Box::new(open_loop::OpenLoop::new(params(t)?)?)),
-    },
+const BUILTIN: &[Entry] = &[
     Entry {
         name: "geometric",
         summary: "the reference paper's geometric controller, corrected (backstepping + tension allocation)",
         build: |t| Ok(Box::new(geometric::Geometric::new(params(t)?)?)),
     },
     Entry {
+        name: "kinematic",
+        summary: "velocity-level geometric controller (Hajieghrary et al., IROS 2017) with PI loops",
+        build: |t| Ok(Box::new(kinematic::Kinematic::new(params(t)?)?)),
+    },
+    Entry {
+        name: "tension_allocation",
+        summary: "PD on the load, QP tension distribution, vehicles hold their cable directions",
+        build: |t| Ok(Box::new(tension_allocation::TensionAllocation::new(params(t)?)?)),
+    },
+    Entry {
         name: "formation_pd",
         summary: "virtual structure: PD on slots fixed to the load reference",
         build: |t| Ok(Box::new(formation_pd::FormationPd::new(params(t)?)?)),
     },
+    Entry {
+        name: "open_loop",
+        summary: "nominal feedforward from the reference only (lower bound)",
+        build: |t| Ok(Box::new(open_loop::OpenLoop::new(params(t)?)?)),
+    },
 ];
 
-/// Every registered controller.
-pub fn entries() -> &'static [Entry] {
-    ENTRIES
+/// A set of named controllers: the bundled ones, plus any a user registers.
+#[derive(Clone)]
+pub struct Registry {
+    entries: Vec<Entry>,
 }
 
-/// Looks a controller up by name.
-pub fn find(name: &str) -> Option<&'static Entry> {
-    ENTRIES.iter().find(|e| e.name == name)
-}
-
-fn names() -> String {
-    ENTRIES
-        .iter()
-        .map(|e| e.name)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// Builds the controller `name` (default: the spec's kind) with its parameters from the spec.
-pub fn build(spec: &ControllerSpec, name: Option<&str>) -> Result<Box<dyn Controller>, String> {
-    let name = name.unwrap_or(&spec.kind);
-    let e =
-        find(name).ok_or_else(|| format!("unknown controller `{name}` (known: {})", names()))?;
-    let empty = toml::Table::new();
-    (e.build)(spec.params.get(name).unwrap_or(&empty)).map_err(|m| format!("{name}: {m}"))
-}
-
-/// The world-file rules of the controller section, as (path, rule) pairs.
-pub fn check_spec(spec: &ControllerSpec) -> Vec<(String, String)> {
-    let mut out = Vec::new();
-    if find(&spec.kind).is_none() {
-        out.push((
-            "controller.kind".into(),
-            format!("unknown controller `{}` (known: {})", spec.kind, names()),
-        ));
+impl Registry {
+    /// The bundled controllers.
+    pub fn builtin() -> Self {
+        Registry {
+            entries: BUILTIN.to_vec(),
+        }
     }
-    for (name, table) in &spec.params {
-        match find(name) {
-            None => out.push((
-                format!("controller.params.{name}"),
+
+    /// Adds a controller; its name must be new.
+    pub fn register(&mut self, e: Entry) -> Result<(), String> {
+        if self.find(e.name).is_some() {
+            return Err(format!(
+                "a controller named `{}` is already registered",
+                e.name
+            ));
+        }
+        self.entries.push(e);
+        Ok(())
+    }
+
+    pub fn entries(&self) -> &[Entry] {
+        &self.entries
+    }
+
+    pub fn find(&self, name: &str) -> Option<&Entry> {
+        self.entries.iter().find(|e| e.name == name)
+    }
+
+    pub fn names(&self) -> String {
+        self.entries
+            .iter()
+            .map(|e| e.name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// Builds controller `name` (default: the spec's kind) with its parameters from the spec.
+    pub fn build(
+        &self,
+        spec: &ControllerSpec,
+        name: Option<&str>,
+    ) -> Result<Box<dyn Controller>, String> {
+        let name = name.unwrap_or(&spec.kind);
+        let e = self
+            .find(name)
+            .ok_or_else(|| format!("unknown controller `{name}` (known: {})", self.names()))?;
+        let empty = toml::Table::new();
+        (e.build)(spec.params.get(name).unwrap_or(&empty)).map_err(|m| format!("{name}: {m}"))
+    }
+
+    /// The world-file rules of the controller section, as (path, rule) pairs.
+    pub fn check_spec(&self, spec: &ControllerSpec) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        if self.find(&spec.kind).is_none() {
+            out.push((
+                "controller.kind".into(),
                 format!(
-                    "parameters for an unknown controller `{name}` (known: {})",
-                    names()
+                    "unknown controller `{}` (known: {})",
+                    spec.kind,
+                    self.names()
                 ),
-            )),
-            Some(e) => {
-                if let Err(m) = (e.build)(table) {
-                    out.push((format!("controller.params.{name}"), m));
+            ));
+        }
+        for (name, table) in &spec.params {
+            match self.find(name) {
+                None => out.push((
+                    format!("controller.params.{name}"),
+                    format!(
+                        "parameters for an unknown controller `{name}` (known: {})",
+                        self.names()
+                    ),
+                )),
+                Some(e) => {
+                    if let Err(m) = (e.build)(table) {
+                        out.push((format!("controller.params.{name}"), m));
+                    }
                 }
             }
         }
+        out
     }
-    out
+}
+
+/// The bundled controllers.
+pub fn entries() -> &'static [Entry] {
+    BUILTIN
+}
+
+/// Builds a bundled controller (see [`Registry::build`]).
+pub fn build(spec: &ControllerSpec, name: Option<&str>) -> Result<Box<dyn Controller>, String> {
+    Registry::builtin().build(spec, name)
+}
+
+/// The controller section's rules against the bundled controllers.
+pub fn check_spec(spec: &ControllerSpec) -> Vec<(String, String)> {
+    Registry::builtin().check_spec(spec)
 }
