@@ -137,7 +137,7 @@ fn reset_twice_gives_identical_command_sequences() {
     let w = world();
     let info = PlantInfo::from_world(&w);
     for (name, mut c) in controllers(&w) {
-        let mut run = |c: &mut Box<dyn Controller>| {
+        let run = |c: &mut Box<dyn Controller>| {
             c.reset(&info, 5).expect("reset");
             let mut rng = ChaCha8Rng::seed_from_u64(9);
             let mut cmd = Command {
