@@ -77,6 +77,21 @@ enum Cmd {
         /// A directory written by `flotilla run` (holding log.csv).
         run_dir: PathBuf,
     },
+    /// Run several controllers on the same world and seeds, in parallel, and compare them.
+    Compare {
+        world: PathBuf,
+        /// Comma-separated controller names (default: every registered controller).
+        #[arg(long, value_delimiter = ',')]
+        controllers: Vec<String>,
+        /// Number of seeds, counted up from the world's seed.
+        #[arg(long, default_value_t = 1)]
+        seeds: u64,
+        /// Output directory (default: runs/<world>-compare/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
     /// Validate a world file without running it.
     Check {
         world: PathBuf,
@@ -133,6 +148,61 @@ pub fn main() -> ExitCode {
                 serde_json::to_string_pretty(&schema).expect("a schema serializes")
             );
             ExitCode::SUCCESS
+        }
+        Cmd::Compare {
+            world,
+            controllers,
+            seeds,
+            out,
+            set,
+        } => {
+            let w = match load_world(&world, &set) {
+                Ok(w) => w,
+                Err(e) => return bad_world(e),
+            };
+            let reg = registry::Registry::builtin();
+            let names: Vec<String> = if controllers.is_empty() {
+                reg.entries().iter().map(|e| e.name.to_string()).collect()
+            } else {
+                controllers
+            };
+            if let Some(bad) = names.iter().find(|n| reg.find(n).is_none()) {
+                eprintln!("error: unknown controller `{bad}` (known: {})", reg.names());
+                return ExitCode::from(2);
+            }
+            if seeds == 0 {
+                eprintln!("error: --seeds must be ≥ 1");
+                return ExitCode::from(2);
+            }
+            let seed_list: Vec<u64> = (0..seeds)
+                .map(|k| w.simulation.seed.wrapping_add(k))
+                .collect();
+            let dir =
+                out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", w.name)));
+            let runs = crate::compare::run_all(&w, &reg, &names, &seed_list);
+            match crate::compare::write_outputs(&w, &runs, &names, &dir) {
+                Ok(_) => {
+                    out!("{}", crate::compare::summary(&runs, &names));
+                    for r in runs
+                        .iter()
+                        .filter(|r| r.metrics.termination != Termination::Completed)
+                    {
+                        out!(
+                            "{} seed {}: {}: {}",
+                            r.controller,
+                            r.seed,
+                            r.metrics.termination.as_str(),
+                            r.metrics.termination_detail
+                        );
+                    }
+                    out!("outputs in {}", dir.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: writing {}: {e}", dir.display());
+                    ExitCode::from(1)
+                }
+            }
         }
         Cmd::Plot { run_dir } => {
             let log = run_dir.join("log.csv");

@@ -7,6 +7,7 @@
 
 pub mod actuation;
 pub mod cli;
+pub mod compare;
 pub mod control;
 pub mod geometry;
 pub mod hydro;

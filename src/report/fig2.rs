@@ -1109,3 +1109,69 @@ fn draw_legend(
     }
     Ok(())
 }
+
+/// One controller's curves for the `compare` overlays.
+pub struct Overlay {
+    pub label: String,
+    /// Load path (x, y) in metres.
+    pub path: Vec<(f64, f64)>,
+    /// Tracking error (t, ‖p − p_ref‖) in seconds and metres.
+    pub error: Vec<(f64, f64)>,
+}
+
+/// Writes `trajectories.svg` (the reference dotted and every overlay's load path, equal axes)
+/// and `errors.svg` (each overlay's tracking error over time) into `out_dir`.
+pub fn write_overlays(
+    reference: &[(f64, f64)],
+    overlays: &[Overlay],
+    out_dir: &Path,
+) -> Result<Vec<PathBuf>, ReportError> {
+    std::fs::create_dir_all(out_dir).map_err(|e| io_error(e, "cannot create", out_dir))?;
+    let split = |pts: &[(f64, f64)]| -> (Vec<f64>, Vec<f64>) { pts.iter().copied().unzip() };
+    let mut paths = Panel::new(
+        "trajectories.svg",
+        "Load paths",
+        "x, east (m)",
+        "y, north (m)",
+    );
+    paths.equal_axes = true;
+    let (rx, ry) = split(reference);
+    paths.line(
+        Some("reference".into()),
+        REFERENCE,
+        2,
+        DOTTED,
+        path_series(&rx, &ry),
+    );
+    let mut errors = Panel::new("errors.svg", "Tracking error", "t (s)", "error (m)");
+    errors.x_span = finite_range(overlays.iter().flat_map(|o| o.error.iter().map(|p| p.0)));
+    for (i, o) in overlays.iter().enumerate() {
+        let (x, y) = split(&o.path);
+        paths.line(
+            Some(o.label.clone()),
+            vehicle_color(i),
+            1,
+            Dash::Solid,
+            path_series(&x, &y),
+        );
+        let series = finite_runs(o.error.iter().copied())
+            .into_iter()
+            .map(|run| min_max_decimate(run, PLOT_WIDTH))
+            .collect();
+        errors.line(
+            Some(o.label.clone()),
+            vehicle_color(i),
+            1,
+            Dash::Solid,
+            series,
+        );
+    }
+    let mut written = Vec::new();
+    for panel in [&paths, &errors] {
+        let svg = render(panel)?;
+        let path = out_dir.join(panel.file);
+        std::fs::write(&path, svg).map_err(|e| io_error(e, "cannot write", &path))?;
+        written.push(path);
+    }
+    Ok(written)
+}

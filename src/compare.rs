@@ -1,0 +1,230 @@
+//! `flotilla compare`: every named controller on the same world and the same seeds, in
+//! parallel (rayon), through the same runner as `run`. Writes `compare.csv` (one row per
+//! controller × seed, every metric), `summary.md` (per controller: median and worst of the key
+//! metrics, termination counts), `trajectories.svg` and `errors.svg`.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use crate::control::registry::Registry;
+use crate::metrics::{Metrics, Termination};
+use crate::report::fig2::{write_overlays, Overlay};
+use crate::runner::Runner;
+use crate::world::World;
+
+/// One run of a comparison.
+pub struct CompareRun {
+    pub controller: String,
+    pub seed: u64,
+    pub metrics: Metrics,
+    /// Load path and tracking error sampled at the log rate.
+    pub path: Vec<(f64, f64)>,
+    pub error: Vec<(f64, f64)>,
+}
+
+/// Runs `controllers` × `seeds` on `world` in parallel. A controller that cannot be built ends
+/// its runs as `controller_failed` with the message; the others go on.
+pub fn run_all(
+    world: &World,
+    registry: &Registry,
+    controllers: &[String],
+    seeds: &[u64],
+) -> Vec<CompareRun> {
+    let jobs: Vec<(&String, u64)> = controllers
+        .iter()
+        .flat_map(|c| seeds.iter().map(move |s| (c, *s)))
+        .collect();
+    jobs.par_iter()
+        .map(|(name, seed)| {
+            let mut w = world.clone();
+            w.simulation.seed = *seed;
+            w.controller.kind = (*name).clone();
+            let ctrl = registry.build(&w.controller, Some(name));
+            let start = Instant::now();
+            let (mut path, mut error) = (Vec::new(), Vec::new());
+            let metrics = match ctrl {
+                Err(msg) => {
+                    let r = Runner::new(&w, Box::new(Unbuildable(msg.clone())));
+                    r.finish(0.0)
+                }
+                Ok(c) => {
+                    let mut r = Runner::new(&w, c);
+                    let every = w.simulation.log_every();
+                    let mut k = 0usize;
+                    loop {
+                        if k % every == 0 {
+                            let s = r.plant().state();
+                            let p = s.load.position;
+                            path.push((p.x, p.y));
+                            error.push((s.t, (p - w.reference.sample(s.t).position).norm()));
+                        }
+                        if !r.step() {
+                            break;
+                        }
+                        k += 1;
+                    }
+                    r.finish(start.elapsed().as_secs_f64())
+                }
+            };
+            CompareRun {
+                controller: (*name).clone(),
+                seed: *seed,
+                metrics,
+                path,
+                error,
+            }
+        })
+        .collect()
+}
+
+/// A stand-in that fails at reset with the build error, so the run records it.
+struct Unbuildable(String);
+impl crate::control::Controller for Unbuildable {
+    fn reset(
+        &mut self,
+        _: &crate::control::PlantInfo,
+        _: u64,
+    ) -> Result<(), crate::control::ControlError> {
+        Err(crate::control::ControlError(self.0.clone()))
+    }
+    fn update(
+        &mut self,
+        _: &crate::control::Observation,
+        _: &mut crate::control::Command,
+        _: &mut crate::control::Diagnostics,
+    ) -> Result<(), crate::control::ControlError> {
+        Err(crate::control::ControlError(self.0.clone()))
+    }
+}
+
+/// Every metric of a run as (column, value) pairs: numbers, termination, flags flattened.
+fn columns(m: &Metrics) -> Vec<(String, String)> {
+    let v = serde_json::to_value(m).expect("metrics serialize");
+    let mut out = Vec::new();
+    if let serde_json::Value::Object(map) = v {
+        for (k, x) in map {
+            match x {
+                serde_json::Value::Object(flags) => {
+                    for (f, c) in flags {
+                        out.push((format!("flag_{f}"), c.to_string()));
+                    }
+                }
+                serde_json::Value::String(s) => out.push((k, s.replace(',', ";"))),
+                serde_json::Value::Null => out.push((k, "nan".into())),
+                other => out.push((k, other.to_string())),
+            }
+        }
+    }
+    out
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
+}
+
+/// The per-controller summary as a Markdown table.
+pub fn summary(runs: &[CompareRun], controllers: &[String]) -> String {
+    let mut s = String::from(
+        "| controller | runs | completed | diverged | failed | settled RMS (m) median / worst | max error (m) median / worst | slack fraction median / worst | peak tension (N) median / worst | effort (N s) median / worst |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for c in controllers {
+        let mine: Vec<&CompareRun> = runs.iter().filter(|r| &r.controller == c).collect();
+        let count = |t: Termination| mine.iter().filter(|r| r.metrics.termination == t).count();
+        let stat = |f: &dyn Fn(&Metrics) -> f64| {
+            let v: Vec<f64> = mine.iter().map(|r| f(&r.metrics)).collect();
+            let worst = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            format!("{:.3e} / {:.3e}", median(v), worst)
+        };
+        let _ = writeln!(
+            s,
+            "| {c} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            mine.len(),
+            count(Termination::Completed),
+            count(Termination::Diverged),
+            count(Termination::ControllerFailed),
+            stat(&|m| m.tracking_rms_settled_m),
+            stat(&|m| m.tracking_max_m),
+            stat(&|m| m.slack_fraction),
+            stat(&|m| m.peak_tension_n),
+            stat(&|m| m.thrust_effort_ns),
+        );
+    }
+    s
+}
+
+/// Writes compare.csv, summary.md, trajectories.svg and errors.svg into `out`.
+pub fn write_outputs(
+    world: &World,
+    runs: &[CompareRun],
+    controllers: &[String],
+    out: &Path,
+) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out)?;
+    let mut header: Vec<String> = Vec::new();
+    let rows: Vec<Vec<(String, String)>> = runs.iter().map(|r| columns(&r.metrics)).collect();
+    for row in &rows {
+        for (k, _) in row {
+            if !header.contains(k) {
+                header.push(k.clone());
+            }
+        }
+    }
+    let mut csv = format!("controller,seed,{}\n", header.join(","));
+    for (r, row) in runs.iter().zip(&rows) {
+        let cells: Vec<&str> = header
+            .iter()
+            .map(|h| {
+                row.iter()
+                    .find(|(k, _)| k == h)
+                    .map(|(_, v)| v.as_str())
+                    .unwrap_or("")
+            })
+            .collect();
+        let _ = writeln!(csv, "{},{},{}", r.controller, r.seed, cells.join(","));
+    }
+    let csv_path = out.join("compare.csv");
+    std::fs::write(&csv_path, csv)?;
+    let md_path = out.join("summary.md");
+    std::fs::write(
+        &md_path,
+        format!(
+            "# {}: {} controller(s) × {} seed(s)\n\n{}",
+            world.name,
+            controllers.len(),
+            runs.len() / controllers.len().max(1),
+            summary(runs, controllers)
+        ),
+    )?;
+    // overlays: the first seed of each controller
+    let t_end = world.simulation.duration;
+    let n = 400;
+    let reference: Vec<(f64, f64)> = (0..=n)
+        .map(|k| {
+            let p = world.reference.sample(t_end * k as f64 / n as f64).position;
+            (p.x, p.y)
+        })
+        .collect();
+    let overlays: Vec<Overlay> = controllers
+        .iter()
+        .filter_map(|c| runs.iter().find(|r| &r.controller == c))
+        .map(|r| Overlay {
+            label: r.controller.clone(),
+            path: r.path.clone(),
+            error: r.error.clone(),
+        })
+        .collect();
+    let mut written = vec![csv_path, md_path];
+    written.extend(
+        write_overlays(&reference, &overlays, out)
+            .map_err(|e| std::io::Error::other(e.to_string()))?,
+    );
+    Ok(written)
+}
