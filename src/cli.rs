@@ -92,6 +92,28 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+    /// Measure step rates: full loop against bare Rapier per N, the split of a step, and
+    /// Monte-Carlo throughput.
+    Bench {
+        /// Vehicle counts of the star scene (comma-separated).
+        #[arg(long, value_delimiter = ',', default_value = "1,2,4,8,16,32,64,128")]
+        vehicles: Vec<usize>,
+        /// Timed steps per N.
+        #[arg(long, default_value_t = 20000)]
+        steps: usize,
+        /// Controller of the full loop.
+        #[arg(long, default_value = "geometric")]
+        controller: String,
+        /// The scene's world file (one template vehicle).
+        #[arg(long, default_value = "worlds/bench_star.toml")]
+        world: PathBuf,
+        /// Episodes for the Monte-Carlo throughput (0 skips it).
+        #[arg(long, default_value_t = 16)]
+        mc_runs: usize,
+        /// Print the figures as JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// Validate a world file without running it.
     Check {
         world: PathBuf,
@@ -204,6 +226,14 @@ pub fn main() -> ExitCode {
                 }
             }
         }
+        Cmd::Bench {
+            vehicles,
+            steps,
+            controller,
+            world,
+            mc_runs,
+            json,
+        } => bench(&world, &vehicles, steps, &controller, mc_runs, json),
         Cmd::Plot { run_dir } => {
             let log = run_dir.join("log.csv");
             if !log.is_file() {
@@ -435,4 +465,116 @@ fn run(
     } else {
         ExitCode::from(3)
     }
+}
+
+fn bench(
+    world: &Path,
+    vehicles: &[usize],
+    steps: usize,
+    controller: &str,
+    mc_runs: usize,
+    json: bool,
+) -> ExitCode {
+    let w = match load_world(world, &[]) {
+        Ok(w) => w,
+        Err(e) => return bad_world(e),
+    };
+    if registry::Registry::builtin().find(controller).is_none() {
+        eprintln!("error: unknown controller `{controller}`");
+        return ExitCode::from(2);
+    }
+    if steps == 0 || vehicles.is_empty() || vehicles.contains(&0) {
+        eprintln!("error: --steps and every --vehicles count must be ≥ 1");
+        return ExitCode::from(2);
+    }
+    let mut rows = Vec::new();
+    if !json {
+        out!(
+            "{:>4} {:>11} {:>9} {:>8} {:>12} {:>9} | split µs/step: {:>8} {:>7} {:>10} {:>7}",
+            "N",
+            "steps/s",
+            "µs/step",
+            "RTF",
+            "bare st/s",
+            "overhead",
+            "physics",
+            "hydro",
+            "controller",
+            "metrics"
+        );
+    }
+    for &n in vehicles {
+        match crate::bench::measure(&w, n, steps, controller) {
+            Ok(r) => {
+                if !json {
+                    out!(
+                        "{:>4} {:>11.0} {:>9.2} {:>8.0} {:>12.0} {:>8.2}× | {:>22.2} {:>7.2} {:>10.2} {:>7.2}{}",
+                        r.vehicles,
+                        r.steps_per_s,
+                        r.us_per_step,
+                        r.real_time_factor,
+                        r.bare_rapier_steps_per_s,
+                        r.overhead_ratio,
+                        r.split_us.physics,
+                        r.split_us.hydro,
+                        r.split_us.controller,
+                        r.split_us.metrics,
+                        if r.termination == "completed" { String::new() } else { format!("  ({})", r.termination) }
+                    );
+                }
+                rows.push(r);
+            }
+            Err(m) => {
+                eprintln!("error: N = {n}: {m}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let (slope, icpt) = crate::bench::linear_fit(&rows);
+    let paper = crate::cli::worlds_dir().join("paper_tank.toml");
+    let mc = if mc_runs > 0 {
+        let mut pw = match load_world(&paper, &[]) {
+            Ok(w) => w,
+            Err(e) => return bad_world(e),
+        };
+        pw.simulation.duration = 5.0;
+        pw.simulation.settle_time = 1.0;
+        let cores = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1);
+        let one = crate::bench::monte_carlo(&pw, mc_runs, 1);
+        let all = crate::bench::monte_carlo(&pw, mc_runs, cores);
+        match (one, all) {
+            (Ok(a), Ok(b)) => Some((a, b, cores)),
+            (Err(e), _) | (_, Err(e)) => {
+                eprintln!("error: Monte Carlo: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    } else {
+        None
+    };
+    let machine = crate::bench::machine();
+    if json {
+        let v = json!({
+            "results": rows,
+            "machine": machine,
+            "dt": w.simulation.dt,
+            "substeps": w.simulation.substeps,
+            "controller": controller,
+            "us_per_vehicle": slope,
+            "us_intercept": icpt,
+            "monte_carlo": mc.map(|(a, b, c)| json!({
+                "episode_s": 5.0, "runs": mc_runs, "runs_per_s_1_thread": a,
+                "runs_per_s_all_threads": b, "threads": c, "speedup": b / a })),
+        });
+        out!("{}", serde_json::to_string_pretty(&v).expect("json"));
+    } else {
+        out!("fit: {slope:.3} µs per vehicle + {icpt:.2} µs; dt = {} s, {} substeps, controller {controller}", w.simulation.dt, w.simulation.substeps);
+        if let Some((a, b, c)) = mc {
+            out!("Monte Carlo (paper tank, 5 s episodes, {mc_runs} runs): {a:.1} runs/s on 1 thread, {b:.1} on {c} ({:.2}×)", b / a);
+        }
+        out!("machine: {machine}");
+    }
+    ExitCode::SUCCESS
 }

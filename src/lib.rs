@@ -6,6 +6,7 @@
 //! `actuation`, `control`, `metrics`, `record`) → (`plant`, `hydro`, `trajectory`) → `world`.
 
 pub mod actuation;
+pub mod bench;
 pub mod cli;
 pub mod compare;
 pub mod control;

@@ -78,9 +78,23 @@ pub enum PlantFault {
     NonFinite(String),
 }
 
+/// Time a plant spent in its parts since profiling was switched on.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlantTimings {
+    /// Drag, thrust and cable forces.
+    pub hydro: std::time::Duration,
+    /// The engine step and reading the state back.
+    pub physics: std::time::Duration,
+}
+
 /// A simulated plant: advances by one fixed step with a held wrench per vehicle.
 pub trait Plant: Send {
     fn state(&self) -> &PlantState;
     /// Advances by `dt` with `applied` (one wrench per vehicle, already saturated).
     fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault>;
+    /// Starts or stops timing the plant's parts (benchmarks only).
+    fn set_profiling(&mut self, _on: bool) {}
+    fn timings(&self) -> PlantTimings {
+        PlantTimings::default()
+    }
 }

@@ -17,6 +17,19 @@ use crate::record::LogWriter;
 use crate::sensing::Sensing;
 use crate::world::World;
 
+/// Where a profiled run spent its time (see [`Runner::set_profiling`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunTimings {
+    /// The engine step and cable readout.
+    pub physics: std::time::Duration,
+    /// Drag, thrust and cable forces.
+    pub hydro: std::time::Duration,
+    /// Sensing, the controller and the thrusters.
+    pub controller: std::time::Duration,
+    /// Metrics (and the reference they compare with).
+    pub metrics: std::time::Duration,
+}
+
 /// One episode of a world with a controller.
 pub struct Runner {
     world: World,
@@ -34,6 +47,7 @@ pub struct Runner {
     control_every: usize,
     log_every: usize,
     termination: Option<(Termination, String)>,
+    profile: Option<RunTimings>,
 }
 
 impl Runner {
@@ -87,6 +101,7 @@ impl Runner {
             control_every: sim.control_every(),
             log_every: sim.log_every(),
             termination,
+            profile: None,
             world: world.clone(),
             plant,
             controller,
@@ -160,6 +175,7 @@ impl Runner {
         if self.is_done() {
             return false;
         }
+        let t0 = self.profile.is_some().then(Instant::now);
         self.sensing.on_step(self.step, self.plant.state());
         if self.step % self.control_every == 0 {
             self.control_tick();
@@ -173,7 +189,28 @@ impl Runner {
             &mut self.applied,
             &mut self.saturated,
         );
+        if let (Some(p), Some(t0)) = (self.profile.as_mut(), t0) {
+            p.controller += t0.elapsed();
+        }
         true
+    }
+
+    /// Starts timing the loop's parts (benchmarks); `timings` reads them.
+    pub fn set_profiling(&mut self, on: bool) {
+        self.profile = on.then(RunTimings::default);
+        self.plant.set_profiling(on);
+    }
+
+    /// Time spent so far in each part of the loop, when profiling.
+    pub fn timings(&self) -> Option<RunTimings> {
+        self.profile.map(|p| {
+            let t = self.plant.timings();
+            RunTimings {
+                physics: t.physics,
+                hydro: t.hydro,
+                ..p
+            }
+        })
     }
 
     /// Second half: the physics step and the metrics.
@@ -184,6 +221,7 @@ impl Runner {
             return false;
         }
         self.step += 1;
+        let t0 = self.profile.is_some().then(Instant::now);
         let s = self.plant.state();
         let r = self.world.reference.sample(s.t);
         let effort = (0..self.applied.len())
@@ -193,6 +231,9 @@ impl Runner {
             .on_step(s, &r, effort, &self.saturated, self.world.simulation.dt);
         if self.step % self.log_every == 0 {
             self.metrics.sample_separation(s);
+        }
+        if let (Some(p), Some(t0)) = (self.profile.as_mut(), t0) {
+            p.metrics += t0.elapsed();
         }
         true
     }

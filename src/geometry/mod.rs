@@ -145,6 +145,12 @@ impl TowModel {
     /// q̇ = B(q) ν: load (v cosθ, v sinθ, ω), vehicle i (v_i cosθ_i, v_i sinθ_i, ω_i).
     pub fn qdot(&self, q: &DVector<f64>, nu: &DVector<f64>) -> DVector<f64> {
         let mut qd = DVector::zeros(self.dim_q());
+        self.qdot_into(q, nu, &mut qd);
+        qd
+    }
+
+    /// [`Self::qdot`] into a caller's buffer (no allocation).
+    pub fn qdot_into(&self, q: &DVector<f64>, nu: &DVector<f64>, qd: &mut DVector<f64>) {
         let th = q[2];
         qd[0] = nu[0] * th.cos();
         qd[1] = nu[0] * th.sin();
@@ -156,7 +162,6 @@ impl TowModel {
             qd[4 + 3 * i] = t.v_i * thi.sin();
             qd[5 + 3 * i] = nu[2 + i];
         }
-        qd
     }
 
     /// The reduced dynamics of the notes §3.3: ν̇ and the cable tensions T_i (the multipliers;

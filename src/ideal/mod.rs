@@ -189,7 +189,7 @@ impl IdealPlant {
 
     fn deriv(&mut self, stage: usize) {
         let m = &self.model;
-        self.k_q[stage] = m.qdot(&self.q_tmp, &self.nu_tmp);
+        m.qdot_into(&self.q_tmp, &self.nu_tmp, &mut self.k_q[stage]);
         let mut nd = std::mem::take(&mut self.k_nu[stage]);
         m.reduced_dynamics(
             &self.q_tmp,

@@ -12,7 +12,9 @@ use rapier2d::prelude::*;
 
 use crate::control::Wrench;
 use crate::hydro::drag_force;
-use crate::plant::{BodyState, CableCondition, CableState, Plant, PlantFault, PlantState};
+use crate::plant::{
+    BodyState, CableCondition, CableState, Plant, PlantFault, PlantState, PlantTimings,
+};
 use crate::world::{CableModel, Current, Drag, Hull, Pose2, World};
 
 /// Tension below which a cable counts as slack (N): the f32 momentum balance of a 45 g hull
@@ -110,6 +112,8 @@ pub struct RapierPlant {
     ext_force: Vec<Vector2<f64>>,
     v_before: Vec<Vector2<f64>>,
     spring: Vec<f64>,
+    profiling: bool,
+    timings: PlantTimings,
 }
 
 fn body_builder(p: &Pose2, mass: f64, inertia: f64, vel: [f64; 3]) -> RigidBodyBuilder {
@@ -268,6 +272,8 @@ impl RapierPlant {
             ext_force: vec![Vector2::zeros(); n],
             v_before: vec![Vector2::zeros(); n],
             spring: vec![0.0; n],
+            profiling: false,
+            timings: PlantTimings::default(),
         };
         plant.read_bodies();
         for i in 0..n {
@@ -341,6 +347,37 @@ impl Plant for RapierPlant {
     }
 
     fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault> {
+        let t0 = self.profiling.then(std::time::Instant::now);
+        self.apply_forces(applied);
+        let t1 = self.profiling.then(std::time::Instant::now);
+        self.engine_step();
+        let r = self.read_out();
+        if let (Some(t0), Some(t1)) = (t0, t1) {
+            self.timings.hydro += t1 - t0;
+            self.timings.physics += t1.elapsed();
+        }
+        r
+    }
+
+    fn set_profiling(&mut self, on: bool) {
+        self.profiling = on;
+    }
+
+    fn timings(&self) -> PlantTimings {
+        self.timings
+    }
+}
+
+impl RapierPlant {
+    /// The bare-Rapier baseline of the benchmarks: the same bodies, joints and forces (drag,
+    /// thrust, springs) stepped through the pipeline, with nothing read back.
+    pub fn step_bare(&mut self, applied: &[Wrench]) {
+        self.apply_forces(applied);
+        self.engine_step();
+        self.read_bodies(); // drag needs the velocities
+    }
+
+    fn apply_forces(&mut self, applied: &[Wrench]) {
         // forces: reset (Rapier keeps user forces across steps), then drag, thrust, springs
         let s = self.state.load;
         let (f, n) = drag_force(
@@ -399,7 +436,9 @@ impl Plant for RapierPlant {
                 }
             }
         }
+    }
 
+    fn engine_step(&mut self) {
         self.events.0.store(0, std::sync::atomic::Ordering::Relaxed);
         self.pipeline.step(
             Vector::ZERO,
@@ -416,6 +455,9 @@ impl Plant for RapierPlant {
             &(),
             &self.events,
         );
+    }
+
+    fn read_out(&mut self) -> Result<(), PlantFault> {
         let q = self.pipeline.quarantine();
         if !q.is_empty() {
             let what = q

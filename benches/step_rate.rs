@@ -1,0 +1,84 @@
+//! Criterion step rates of the bundled benchmark scene (worlds/bench_star.toml): a star of N
+//! vehicles on one load for N = 1…128, and N independent vehicle–load pairs (N one-vehicle
+//! worlds stepped together), each with the geometric controller, a baseline (formation_pd) and
+//! no controller, warmed up to a taut state and timed per step (`Throughput::Elements(1)`).
+//! Run: `cargo bench --bench step_rate`; the same figures per N come from `flotilla bench`.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use flotilla::bench::star_world;
+use flotilla::control::registry;
+use flotilla::control::{Command, ControlError, Controller, Diagnostics, Observation, PlantInfo};
+use flotilla::runner::Runner;
+use flotilla::world::{load_world, World};
+
+/// No controller: zero commands.
+struct Idle;
+impl Controller for Idle {
+    fn reset(&mut self, _: &PlantInfo, _: u64) -> Result<(), ControlError> {
+        Ok(())
+    }
+    fn update(
+        &mut self,
+        _: &Observation,
+        c: &mut Command,
+        _: &mut Diagnostics,
+    ) -> Result<(), ControlError> {
+        c.vehicles.iter_mut().for_each(|w| *w = Default::default());
+        Ok(())
+    }
+}
+
+fn runner(w: &World, controller: &str) -> Runner {
+    let mut w = w.clone();
+    w.simulation.duration = 1e6; // never ends inside a benchmark
+    let ctrl: Box<dyn Controller> = match controller {
+        "none" => Box::new(Idle),
+        name => registry::build(&w.controller, Some(name)).expect("controller"),
+    };
+    let mut r = Runner::new(&w, ctrl);
+    for _ in 0..480 {
+        r.step(); // 2 s: cables taut, controller settled
+    }
+    r
+}
+
+fn bench(c: &mut Criterion) {
+    let base = load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/bench_star.toml").as_ref(),
+        &[],
+    )
+    .expect("bundled bench world");
+    for controller in ["geometric", "formation_pd", "none"] {
+        let mut g = c.benchmark_group(format!("star/{controller}"));
+        g.throughput(Throughput::Elements(1));
+        for n in [1usize, 2, 4, 8, 16, 32, 64, 128] {
+            let w = star_world(&base, n).expect("star");
+            let mut r = runner(&w, controller);
+            g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+                b.iter(|| r.step())
+            });
+        }
+        g.finish();
+        let mut g = c.benchmark_group(format!("pairs/{controller}"));
+        g.throughput(Throughput::Elements(1));
+        let one = star_world(&base, 1).expect("pair");
+        for n in [1usize, 2, 4, 8, 16, 32, 64, 128] {
+            let mut rs: Vec<Runner> = (0..n).map(|_| runner(&one, controller)).collect();
+            g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+                b.iter(|| {
+                    rs.iter_mut().for_each(|r| {
+                        r.step();
+                    })
+                })
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = bench
+}
+criterion_main!(benches);

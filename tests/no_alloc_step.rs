@@ -1,0 +1,132 @@
+//! The per-step hot path does not allocate: after warm-up, stepping the full loop (sensing,
+//! controller, thrusters, metrics; no CSV log) performs no heap allocation outside the plant,
+//! for every bundled controller on both plants, and the ideal plant's own step allocates
+//! nothing. (Rapier 0.36's `PhysicsPipeline::step` itself allocates ~4 small buffers per step:
+//! modified-object lists, the island solver's sync, active joint selection, broad-phase pairs;
+//! that is the engine's cost, reported in the bench notes.)
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use flotilla::control::registry;
+use flotilla::ideal::IdealPlant;
+use flotilla::runner::Runner;
+use flotilla::world::load_world;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+use flotilla::control::Wrench;
+use flotilla::physics::RapierPlant;
+use flotilla::plant::{Plant, PlantFault, PlantState};
+
+struct Counting;
+thread_local! {
+    static ALLOCS: Cell<u64> = const { Cell::new(0) };
+}
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCS.with(|c| c.get())
+}
+
+/// A plant wrapper that counts the allocations made inside the plant's own step.
+struct Counted<P: Plant> {
+    inner: P,
+    inside: Arc<AtomicU64>,
+}
+
+impl<P: Plant> Plant for Counted<P> {
+    fn state(&self) -> &PlantState {
+        self.inner.state()
+    }
+    fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault> {
+        let b = allocations();
+        let r = self.inner.step(applied);
+        self.inside.fetch_add(allocations() - b, Ordering::Relaxed);
+        r
+    }
+}
+
+#[test]
+fn stepping_the_full_loop_does_not_allocate() {
+    let before = allocations();
+    let probe = std::hint::black_box(vec![0u8; 16]);
+    assert!(
+        allocations() > before && probe.len() == 16,
+        "the counter works"
+    );
+    let mut w = load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
+        &[],
+    )
+    .unwrap();
+    w.sensors.position_noise = 0.001; // exercise the sensor streams too
+    w.sensors.latency = 0.05;
+    w.sensors.rate = 30.0;
+    let mut checked = 0;
+    for e in registry::entries() {
+        for ideal in [true, false] {
+            let ctrl = registry::build(&w.controller, Some(e.name)).unwrap();
+            let inside = Arc::new(AtomicU64::new(0));
+            let plant: Box<dyn Plant> = if ideal {
+                Box::new(Counted {
+                    inner: IdealPlant::new(&w).unwrap(),
+                    inside: inside.clone(),
+                })
+            } else {
+                Box::new(Counted {
+                    inner: RapierPlant::new(&w),
+                    inside: inside.clone(),
+                })
+            };
+            let mut r = Runner::with_plant(&w, plant, ctrl);
+            for _ in 0..600 {
+                r.step();
+            }
+            let (before, before_inside) = (allocations(), inside.load(Ordering::Relaxed));
+            let mut steps = 0;
+            while steps < 2000 && r.step() {
+                steps += 1;
+            }
+            if steps < 2000 {
+                continue; // the run ended (a controller that loses this plant): not a hot path
+            }
+            let in_plant = inside.load(Ordering::Relaxed) - before_inside;
+            let outside = allocations() - before - in_plant;
+            let what = format!(
+                "{} on the {} plant",
+                e.name,
+                if ideal { "ideal" } else { "rapier" }
+            );
+            assert_eq!(
+                outside, 0,
+                "{what}: {outside} allocations outside the plant in 2000 steps"
+            );
+            if ideal {
+                assert_eq!(
+                    in_plant, 0,
+                    "{what}: the ideal plant allocated {in_plant} times"
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(
+        checked >= 7,
+        "only {checked} controller × plant pairs ran 2000 steps"
+    );
+}
