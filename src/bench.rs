@@ -2,7 +2,7 @@
 //! (plant, drag, thrusters, sensing, controller, metrics; no CSV log) warmed up to a taut state
 //! and timed over a batch of steps, its split into physics, hydrodynamics + thrusters,
 //! controller and metrics, and in the same run the same scene stepped through bare Rapier (same
-//! bodies, joints and forces, nothing else). Also Monte-Carlo throughput of short episodes at one
+//! bodies and joints, and the very wrenches the full loop applied, replayed; nothing else). Also Monte-Carlo throughput of short episodes at one
 //! thread and at all cores. Figures are measurements, never asserted.
 
 use std::time::{Duration, Instant};
@@ -101,12 +101,16 @@ pub fn measure(
     w.simulation.duration = (warm + 2 * steps + 10) as f64 * dt;
     let ctrl = registry::build(&w.controller, Some(controller))?;
     let mut r = Runner::new(&w, ctrl);
+    // the applied wrenches are recorded so the bare scene gets exactly the same forces
+    let mut record: Vec<Wrench> = Vec::with_capacity((warm + steps) * n);
     for _ in 0..warm {
         r.step();
+        record.extend_from_slice(r.applied());
     }
     let t = Instant::now();
     let mut done = 0;
     while done < steps && r.step() {
+        record.extend_from_slice(r.applied()); // within capacity: no allocation
         done += 1;
     }
     let full = t.elapsed();
@@ -120,24 +124,19 @@ pub fn measure(
     let termination = r.finish(0.0).termination.as_str().to_string();
 
     let mut bare = RapierPlant::new(&w);
-    let cmd = vec![
-        Wrench {
-            force: 0.01,
-            torque: 0.0
-        };
-        n
-    ];
-    for _ in 0..warm {
-        bare.step_bare(&cmd);
+    let (warm_cmds, timed_cmds) = record.split_at(warm * n);
+    for cmd in warm_cmds.chunks_exact(n.max(1)) {
+        bare.step_bare(cmd);
     }
     let t = Instant::now();
-    for _ in 0..steps {
-        bare.step_bare(&cmd);
+    for cmd in timed_cmds.chunks_exact(n.max(1)) {
+        bare.step_bare(cmd);
     }
     let bare_t = t.elapsed();
+    let bare_steps = timed_cmds.len() / n.max(1);
 
     let us = per_step(full, done);
-    let bare_us = per_step(bare_t, steps);
+    let bare_us = per_step(bare_t, bare_steps);
     Ok(BenchResult {
         vehicles: n,
         steps: done,

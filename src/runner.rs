@@ -112,6 +112,11 @@ impl Runner {
         self.plant.as_ref()
     }
 
+    /// The wrench applied to each vehicle during the last step (after the thrusters).
+    pub fn applied(&self) -> &[Wrench] {
+        &self.applied
+    }
+
     pub fn is_done(&self) -> bool {
         self.termination.is_some() || self.step >= self.world.simulation.steps()
     }

@@ -106,7 +106,9 @@ fn solve_dual(
     let mut converged = false;
     for _ in 0..100 {
         let g = grad(lam);
-        if g.norm() <= 1e-13 * scale {
+        // relative to the size of the terms the gradient sums (F, W T, λ/ϖ)
+        let size = scale + t_max * rho.len() as f64 + inv_w * lam.norm();
+        if g.norm() <= 1e-13 * size {
             converged = true;
             break;
         }
@@ -151,6 +153,10 @@ fn solve_dual(
         }
         lam += s * d;
         if !lam.iter().all(|x| x.is_finite()) || lam.norm() > 1e9 * scale {
+            break;
+        }
+        if (s * d).norm() <= 1e-15 * lam.norm() {
+            converged = weight.is_finite(); // a fixed point of the soft problem
             break;
         }
     }

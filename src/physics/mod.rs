@@ -7,6 +7,9 @@
 //! stays right during snaps (the solver's last-substep impulse does not); while a vehicle
 //! touches something the balance includes the contact, so the rope impulse is used instead.
 
+use std::sync::atomic::Ordering::Relaxed;
+use std::sync::atomic::{AtomicI32, AtomicU32};
+
 use nalgebra::Vector2;
 use rapier2d::prelude::*;
 
@@ -42,9 +45,21 @@ fn collider(h: &Hull) -> ColliderBuilder {
     }
 }
 
-/// Counts contact onsets without allocating.
+/// Counts contact onsets and keeps, per collider, how many contacts it is in, from Rapier's
+/// collision events (O(1) per query, no allocation).
 #[derive(Default)]
-struct ContactCounter(std::sync::atomic::AtomicU32);
+struct ContactCounter {
+    onsets: AtomicU32,
+    /// Indexed by the collider handle's arena index.
+    touching: Vec<AtomicI32>,
+}
+
+impl ContactCounter {
+    fn touching(&self, c: ColliderHandle) -> bool {
+        let i = c.into_raw_parts().0 as usize;
+        self.touching.get(i).is_some_and(|t| t.load(Relaxed) > 0)
+    }
+}
 
 impl EventHandler for ContactCounter {
     fn handle_collision_event(
@@ -54,8 +69,17 @@ impl EventHandler for ContactCounter {
         event: CollisionEvent,
         _p: Option<&ContactPair>,
     ) {
-        if event.started() {
-            self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let (a, b, delta) = match event {
+            CollisionEvent::Started(a, b, _) => {
+                self.onsets.fetch_add(1, Relaxed);
+                (a, b, 1)
+            }
+            CollisionEvent::Stopped(a, b, _) => (a, b, -1),
+        };
+        for h in [a, b] {
+            if let Some(t) = self.touching.get(h.into_raw_parts().0 as usize) {
+                t.fetch_add(delta, Relaxed);
+            }
         }
     }
     fn handle_contact_force_event(
@@ -245,6 +269,15 @@ impl RapierPlant {
             })
             .collect();
         let n = w.vehicles.len();
+        let max_index = colliders
+            .iter()
+            .map(|(h, _)| h.into_raw_parts().0 as usize + 1)
+            .max()
+            .unwrap_or(0);
+        let events = ContactCounter {
+            onsets: AtomicU32::new(0),
+            touching: (0..max_index).map(|_| AtomicI32::new(0)).collect(),
+        };
         let mut plant = RapierPlant {
             params,
             pipeline: PhysicsPipeline::new(),
@@ -257,7 +290,7 @@ impl RapierPlant {
             multibody: MultibodyJointSet::new(),
             soft: SoftBodySet::new(),
             ccd: CCDSolver::new(),
-            events: ContactCounter::default(),
+            events,
             load,
             vehicles,
             cables,
@@ -310,6 +343,18 @@ impl RapierPlant {
         }
     }
 
+    /// World attach points (vehicle, load) and their distance.
+    fn cable_points(&self, i: usize) -> (Vector2<f64>, Vector2<f64>, f64) {
+        let c = &self.cables[i];
+        let pv = v2(self.bodies[self.vehicles[i].handle]
+            .position()
+            .transform_point(c.vehicle_attach));
+        let pl = v2(self.bodies[self.load.handle]
+            .position()
+            .transform_point(c.load_attach));
+        (pv, pl, (pv - pl).norm())
+    }
+
     /// World attach points (vehicle, load), their distance, and its rate of change.
     fn cable_geometry(&self, i: usize) -> (Vector2<f64>, Vector2<f64>, f64, f64) {
         let c = &self.cables[i];
@@ -330,9 +375,7 @@ impl RapierPlant {
     }
 
     fn in_contact(&self, c: ColliderHandle) -> bool {
-        self.narrow_phase
-            .contact_pairs_with(c)
-            .any(|p| p.has_any_active_contact())
+        self.events.touching(c)
     }
 
     /// Number of rigid bodies and joints (for benchmarks and reports).
@@ -439,7 +482,7 @@ impl RapierPlant {
     }
 
     fn engine_step(&mut self) {
-        self.events.0.store(0, std::sync::atomic::Ordering::Relaxed);
+        self.events.onsets.store(0, Relaxed);
         self.pipeline.step(
             Vector::ZERO,
             &self.params,
@@ -478,7 +521,7 @@ impl RapierPlant {
             return Err(PlantFault::Quarantine(what));
         }
         self.state.t += self.dt;
-        self.state.new_contacts = self.events.0.load(std::sync::atomic::Ordering::Relaxed);
+        self.state.new_contacts = self.events.onsets.load(Relaxed);
         self.read_bodies();
         if !self.state.load.is_finite() {
             return Err(PlantFault::NonFinite("the load".into()));
@@ -491,7 +534,7 @@ impl RapierPlant {
 
         let inv_dt = 1.0 / self.dt;
         for i in 0..self.cables.len() {
-            let (pv, pl, d, _) = self.cable_geometry(i);
+            let (pv, pl, d) = self.cable_points(i);
             let c = &self.cables[i];
             let Some(jh) = c.joint else {
                 self.state.cables[i] = CableState {
