@@ -76,9 +76,51 @@ fn bench(c: &mut Criterion) {
     }
 }
 
+/// One `update` of a controller on a taut star of N (the issue's < 2 µs at N = 8 target).
+fn controller_update(c: &mut Criterion) {
+    let base = load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/bench_star.toml").as_ref(),
+        &[],
+    )
+    .expect("bundled bench world");
+    let mut g = c.benchmark_group("controller_update");
+    for n in [2usize, 8, 32] {
+        let w = star_world(&base, n).expect("star");
+        let r = runner(&w, "geometric");
+        let s = r.plant().state();
+        let meas = |b: &flotilla::plant::BodyState| flotilla::control::BodyMeasurement {
+            position: b.position,
+            heading: b.heading,
+            velocity: b.velocity,
+            yaw_rate: b.yaw_rate,
+            stamp: s.t,
+        };
+        let obs = Observation {
+            t: s.t,
+            load: Some(meas(&s.load)),
+            vehicles: s.vehicles.iter().map(|v| Some(meas(v))).collect(),
+            cables: vec![Default::default(); n],
+            reference: w.reference.sample(s.t),
+            last_applied: vec![Default::default(); n],
+        };
+        for name in ["geometric", "formation_pd"] {
+            let mut ctrl = registry::build(&w.controller, Some(name)).expect("controller");
+            ctrl.reset(&PlantInfo::from_world(&w), 1).expect("reset");
+            let mut cmd = Command {
+                vehicles: vec![Default::default(); n],
+            };
+            let mut diag = Diagnostics::default();
+            g.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| ctrl.update(&obs, &mut cmd, &mut diag).expect("update"))
+            });
+        }
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
-    targets = bench
+    targets = controller_update, bench
 }
 criterion_main!(benches);

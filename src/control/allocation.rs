@@ -35,6 +35,20 @@ pub fn distribute(
 ) -> AllocStatus {
     let n = rho.len();
     let scale = f.norm().max(t_max).max(1e-12);
+    let residual = |out: &[f64]| {
+        let mut res = -f;
+        for (r, t) in rho.iter().zip(out) {
+            res += *t * r;
+        }
+        res.norm()
+    };
+    if n == 0 {
+        return if f.norm() == 0.0 {
+            AllocStatus::Exact
+        } else {
+            AllocStatus::Soft
+        };
+    }
     if n == 2 {
         let det = cross(rho[0], rho[1]);
         if det.abs() > 1e-9 {
@@ -46,31 +60,25 @@ pub fn distribute(
                 return AllocStatus::Exact;
             }
         }
-    } else if n >= 3 && solve_dual(rho, f, t_min, t_max, f64::INFINITY, out) {
-        let mut res = -f;
-        for (r, t) in rho.iter().zip(out.iter()) {
-            res += *t * r;
-        }
-        if res.norm() <= 1e-12 * scale {
-            return AllocStatus::Exact;
-        }
     }
-    if n == 0 {
-        return if f.norm() == 0.0 {
+    // the soft problem is strongly concave in its dual and converges in a few steps; unless its
+    // residual shows the demand is far out of reach, Newton from the soft multipliers (already
+    // near the right active set) finishes the hard problem exactly or fails quickly
+    let (_, lam) = solve_dual(rho, f, (t_min, t_max), SOFT_WEIGHT, (f, 100), out);
+    if residual(out) > 1e-3 * scale {
+        return AllocStatus::Soft; // far from any feasible tension vector
+    }
+    let (ok, _) = solve_dual(rho, f, (t_min, t_max), f64::INFINITY, (lam, 30), out);
+    if ok && residual(out) <= 1e-12 * scale {
+        AllocStatus::Exact
+    } else {
+        // keep the soft answer: recompute it (the failed hard iterate may be off)
+        solve_dual(rho, f, (t_min, t_max), SOFT_WEIGHT, (lam, 100), out);
+        if residual(out) <= 1e-9 * scale {
             AllocStatus::Exact
         } else {
             AllocStatus::Soft
-        };
-    }
-    solve_dual(rho, f, t_min, t_max, SOFT_WEIGHT, out);
-    let mut res = -f;
-    for (r, t) in rho.iter().zip(out.iter()) {
-        res += *t * r;
-    }
-    if res.norm() <= 1e-9 * scale {
-        AllocStatus::Exact
-    } else {
-        AllocStatus::Soft
+        }
     }
 }
 
@@ -82,11 +90,11 @@ pub fn distribute(
 fn solve_dual(
     rho: &[Vector2<f64>],
     f: Vector2<f64>,
-    t_min: f64,
-    t_max: f64,
+    (t_min, t_max): (f64, f64),
     weight: f64,
+    (start, max_iter): (Vector2<f64>, usize),
     out: &mut [f64],
-) -> bool {
+) -> (bool, Vector2<f64>) {
     let inv_w = if weight.is_finite() {
         1.0 / weight
     } else {
@@ -102,9 +110,9 @@ fn solve_dual(
     };
     let scale = f.norm().max(t_max).max(1e-12);
     let lip = rho.len() as f64 + inv_w;
-    let mut lam = f; // T_i ≈ ρ_i·F: a good start when the cables fan around F
+    let mut lam = start;
     let mut converged = false;
-    for _ in 0..100 {
+    for _ in 0..max_iter {
         let g = grad(lam);
         // relative to the size of the terms the gradient sums (F, W T, λ/ϖ)
         let size = scale + t_max * rho.len() as f64 + inv_w * lam.norm();
@@ -163,5 +171,5 @@ fn solve_dual(
     for (i, o) in out.iter_mut().enumerate() {
         *o = rho[i].dot(&lam).clamp(t_min, t_max);
     }
-    converged || weight.is_finite()
+    (converged || weight.is_finite(), lam)
 }

@@ -24,7 +24,7 @@ use super::{
     default_cable_angles, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
     Diagnostics, Observation, PlantInfo, ReferenceSample,
 };
-use crate::geometry::{n, u, TowModel, VehicleModel};
+use crate::geometry::{n, u, CableTerms, TowModel, VehicleModel};
 
 /// Which heading each vehicle steers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -154,6 +154,7 @@ pub struct Geometric {
     q: DVector<f64>,
     nu: DVector<f64>,
     rho: Vec<Vector2<f64>>,
+    terms: Vec<CableTerms>,
     tensions: Vec<f64>,
     names: Vec<String>,
 }
@@ -224,6 +225,7 @@ impl Geometric {
             q: DVector::zeros(0),
             nu: DVector::zeros(0),
             rho: Vec::new(),
+            terms: Vec::new(),
             tensions: Vec::new(),
             names: Vec::new(),
         })
@@ -306,11 +308,12 @@ impl Geometric {
         for i in 0..nv {
             let t = model.cable_terms(&self.q, &self.nu, i);
             self.rho[i] = t.r / t.len;
+            self.terms[i] = t;
         }
         let status = distribute(&self.rho, fc, p.t_min, p.t_max, &mut self.tensions);
         for i in 0..nv {
             let veh: &VehicleModel = &model.vehicles[i];
-            let t = model.cable_terms(&self.q, &self.nu, i);
+            let t = self.terms[i];
             let ratio = t.b / t.len;
             b_small |= ratio.abs() < B_SMALL;
             let force = if ratio.abs() < B_SINGULAR {
@@ -414,6 +417,7 @@ impl Controller for Geometric {
         self.q = DVector::zeros(3 + 3 * nv);
         self.nu = DVector::zeros(2 + nv);
         self.rho = vec![Vector2::zeros(); nv];
+        self.terms = vec![CableTerms::default(); nv];
         self.tensions = vec![0.0; nv];
         self.last_load = None;
         self.last = vec![None; nv];

@@ -151,15 +151,27 @@ pub struct Command {
 pub struct Diagnostics {
     names: Vec<String>,
     values: Vec<f64>,
+    /// Where the next `set` most likely lands: controllers set their names in the same order
+    /// every tick, so this makes `set` one comparison instead of a search.
+    cursor: usize,
 }
 
 impl Diagnostics {
     pub fn set(&mut self, name: &str, value: f64) {
-        match self.names.iter().position(|n| n == name) {
-            Some(i) => self.values[i] = value,
+        let i = if self.names.get(self.cursor).is_some_and(|n| n == name) {
+            Some(self.cursor)
+        } else {
+            self.names.iter().position(|n| n == name)
+        };
+        match i {
+            Some(i) => {
+                self.values[i] = value;
+                self.cursor = (i + 1) % self.names.len();
+            }
             None => {
                 self.names.push(name.to_string());
                 self.values.push(value);
+                self.cursor = 0;
             }
         }
     }
