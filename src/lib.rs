@@ -21,4 +21,5 @@ pub mod report;
 pub mod runner;
 pub mod sensing;
 pub mod trajectory;
+pub mod water;
 pub mod world;

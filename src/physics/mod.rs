@@ -18,7 +18,8 @@ use crate::hydro::drag_force;
 use crate::plant::{
     BodyState, CableCondition, CableState, Plant, PlantFault, PlantState, PlantTimings,
 };
-use crate::world::{CableModel, Current, Drag, Hull, Pose2, World};
+use crate::water::CurrentField;
+use crate::world::{CableModel, Drag, Hull, Pose2, World};
 
 /// Tension below which a cable counts as slack (N): the f32 momentum balance of a 45 g hull
 /// resolves ~1e-7 N at dt = 1/240.
@@ -129,7 +130,7 @@ pub struct RapierPlant {
     load: Body,
     vehicles: Vec<Body>,
     cables: Vec<Cable>,
-    current: Current,
+    water: CurrentField,
     dt: f64,
     state: PlantState,
     /// Per vehicle: external force other than the cable during the step, and velocity before.
@@ -294,7 +295,7 @@ impl RapierPlant {
             load,
             vehicles,
             cables,
-            current: w.water.current.clone(),
+            water: CurrentField::new(&w.water.current, w.tank.size, w.simulation.seed),
             dt: w.simulation.dt,
             state: PlantState {
                 t: 0.0,
@@ -371,7 +372,7 @@ impl RapierPlant {
     }
 
     fn water(&self, p: Vector2<f64>) -> Vector2<f64> {
-        Vector2::from(self.current.velocity_at(p.x, p.y))
+        self.water.velocity(p)
     }
 
     fn in_contact(&self, c: ColliderHandle) -> bool {
@@ -479,6 +480,8 @@ impl RapierPlant {
                 }
             }
         }
+        // the field at t was used for this step's drag; move it to t + dt
+        self.water.advance(self.dt);
     }
 
     fn engine_step(&mut self) {

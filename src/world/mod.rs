@@ -63,7 +63,7 @@ pub struct Water {
     pub current: Current,
 }
 
-/// The water current field.
+/// The water current field (see `src/water.rs` for the formulas).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Current {
@@ -71,16 +71,31 @@ pub enum Current {
     None,
     /// The same velocity [vx, vy] (m/s) everywhere.
     Uniform { velocity: [f64; 2] },
-}
-
-impl Current {
-    /// Water velocity at a point (m/s, world frame).
-    pub fn velocity_at(&self, _x: f64, _y: f64) -> [f64; 2] {
-        match self {
-            Current::None => [0.0, 0.0],
-            Current::Uniform { velocity } => *velocity,
-        }
-    }
+    /// A uniform current whose velocity is a Gauss–Markov (Ornstein–Uhlenbeck) process about
+    /// `mean` (m/s): each component has stationary standard deviation `sigma` (m/s) and
+    /// correlation time `tau` (s); seeded from the world's seed.
+    GaussMarkov {
+        mean: [f64; 2],
+        sigma: f64,
+        tau: f64,
+    },
+    /// A Lamb–Oseen point vortex at `center`: tangential speed Γ/(2πr)·(1 − e^(−r²/r_c²)),
+    /// counter-clockwise for `circulation` Γ > 0 (m²/s), core radius `core_radius` (m).
+    PointVortex {
+        center: [f64; 2],
+        circulation: f64,
+        core_radius: f64,
+    },
+    /// The time-periodic double gyre (Shadden et al. 2005), as used in the mCoSTe tank
+    /// literature, mapped onto the tank (x ∈ tank width ↦ [0, 2], y ∈ tank height ↦ [0, 1]):
+    /// stream function A sin(π f(x, t)) sin(π y), f = ε sin(ωt) x² + (1 − 2ε sin(ωt)) x.
+    /// `amplitude` is the peak x-speed (m/s) of the unperturbed gyres, `omega` (rad/s) and
+    /// `epsilon` (< 0.5) the period and size of the gyres' oscillation.
+    DoubleGyre {
+        amplitude: f64,
+        epsilon: f64,
+        omega: f64,
+    },
 }
 
 /// Hull outline in the body frame, centred on the centre of mass, +x forward.

@@ -141,6 +141,26 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         pos(o, "tank.wall_thickness".into(), w.tank.wall_thickness);
     }
 
+    match w.water.current {
+        super::Current::GaussMarkov { sigma, tau, .. } => {
+            nonneg(o, "water.current.sigma".into(), sigma);
+            pos(o, "water.current.tau".into(), tau);
+        }
+        super::Current::PointVortex { core_radius, .. } => {
+            pos(o, "water.current.core_radius".into(), core_radius)
+        }
+        super::Current::DoubleGyre { epsilon, omega, .. } => {
+            nonneg(o, "water.current.omega".into(), omega);
+            if !(0.0..0.5).contains(&epsilon) {
+                o.push((
+                    "water.current.epsilon".into(),
+                    format!("the gyre perturbation must be in [0, 0.5) (got {epsilon})"),
+                ));
+            }
+        }
+        _ => {}
+    }
+
     let l = &w.load;
     hull(o, "load.hull", &l.hull);
     pos(o, "load.mass".into(), l.mass);
