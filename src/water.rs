@@ -46,9 +46,9 @@ impl CurrentField {
         if let Current::GaussMarkov { mean, sigma, tau } = self.spec {
             let a = (-dt / tau).exp();
             let s = sigma * (1.0 - a * a).sqrt();
-            for k in 0..2 {
+            for (g, m) in self.gm.iter_mut().zip(mean) {
                 let z: f64 = StandardNormal.sample(&mut self.rng);
-                self.gm[k] = mean[k] + a * (self.gm[k] - mean[k]) + s * z;
+                *g = m + a * (*g - m) + s * z;
             }
         }
     }
