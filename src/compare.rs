@@ -112,6 +112,16 @@ fn columns(m: &Metrics) -> Vec<(String, String)> {
                         out.push((format!("flag_{f}"), c.to_string()));
                     }
                 }
+                serde_json::Value::Array(items) => {
+                    // per-cable figures: c0_slack_fraction, …
+                    for (i, item) in items.iter().enumerate() {
+                        if let serde_json::Value::Object(fields) = item {
+                            for (f, x) in fields {
+                                out.push((format!("c{i}_{f}"), x.to_string()));
+                            }
+                        }
+                    }
+                }
                 serde_json::Value::String(s) => out.push((k, s.replace(',', ";"))),
                 serde_json::Value::Null => out.push((k, "nan".into())),
                 other => out.push((k, other.to_string())),

@@ -29,6 +29,26 @@ impl Termination {
     }
 }
 
+/// Slack and snap figures of one cable.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct CableMetrics {
+    /// Fraction of this cable's (unbroken) steps spent slack.
+    pub slack_fraction: f64,
+    /// Slack episodes (taut → slack transitions, plus a slack start).
+    pub slack_episodes: u64,
+    /// Longest continuous slack episode (s).
+    pub longest_slack_s: f64,
+    /// Slack → taut transitions.
+    pub snaps: u64,
+    /// Largest snap impulse (N s): the step-mean tension of the snap step times dt. For an
+    /// inextensible rope the whole impulse lands within one step, so this is the physical
+    /// figure while the step-mean tension (J/dt) scales with 1/dt.
+    pub max_snap_impulse_ns: f64,
+    pub peak_tension_n: f64,
+    /// True once the cable has broken.
+    pub broken: bool,
+}
+
 /// The figures of one run (`metrics.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
@@ -71,6 +91,12 @@ pub struct Metrics {
     pub tension_from_impulse_steps: u64,
     /// Control ticks at which each of the controller's `flag_*` diagnostics was raised.
     pub controller_flags: std::collections::BTreeMap<String, u64>,
+    /// Longest continuous slack episode of any cable (s).
+    pub longest_slack_s: f64,
+    /// Largest snap impulse of any cable (N s).
+    pub max_snap_impulse_ns: f64,
+    /// The slack and snap figures of each cable.
+    pub cables: Vec<CableMetrics>,
     pub termination: Termination,
     /// What ended the run, when it did not complete.
     pub termination_detail: String,
@@ -111,6 +137,21 @@ pub struct MetricsAccumulator {
     prev: Vec<CableCondition>,
     lengths: Vec<f64>,
     flags: Vec<(String, u64)>,
+    per_cable: Vec<CableAcc>,
+    dt: f64,
+}
+
+#[derive(Debug, Clone, Default)]
+struct CableAcc {
+    steps: u64,
+    slack_steps: u64,
+    episodes: u64,
+    run: u64,
+    longest: u64,
+    snaps: u64,
+    max_impulse: f64,
+    peak: f64,
+    broken: bool,
 }
 
 impl MetricsAccumulator {
@@ -142,9 +183,18 @@ impl MetricsAccumulator {
             min_sep: f64::INFINITY,
             collisions: 0,
             from_impulse: 0,
+            per_cable: initial
+                .cables
+                .iter()
+                .map(|c| CableAcc {
+                    episodes: (c.condition == CableCondition::Slack) as u64,
+                    ..Default::default()
+                })
+                .collect(),
             prev: initial.cables.iter().map(|c| c.condition).collect(),
             lengths,
             flags: Vec::new(),
+            dt: 0.0,
         }
     }
 
@@ -157,6 +207,7 @@ impl MetricsAccumulator {
         saturated: &[bool],
         dt: f64,
     ) {
+        self.dt = dt;
         let e = (s.load.position - r.position).norm();
         self.n += 1;
         self.sq += e * e;
@@ -171,6 +222,28 @@ impl MetricsAccumulator {
         self.heading_sq += he * he;
         for (i, c) in s.cables.iter().enumerate() {
             let prev = self.prev[i];
+            let acc = &mut self.per_cable[i];
+            match c.condition {
+                CableCondition::Broken => acc.broken = true,
+                CableCondition::Slack => {
+                    acc.steps += 1;
+                    acc.slack_steps += 1;
+                    acc.run += 1;
+                    acc.longest = acc.longest.max(acc.run);
+                    if prev == CableCondition::Taut {
+                        acc.episodes += 1;
+                    }
+                }
+                CableCondition::Taut => {
+                    acc.steps += 1;
+                    acc.run = 0;
+                    if prev == CableCondition::Slack {
+                        acc.snaps += 1;
+                        acc.max_impulse = acc.max_impulse.max(c.tension * dt);
+                    }
+                    acc.peak = acc.peak.max(c.tension);
+                }
+            }
             match c.condition {
                 CableCondition::Broken => {
                     if prev != CableCondition::Broken {
@@ -270,6 +343,29 @@ impl MetricsAccumulator {
             collisions: self.collisions,
             tension_from_impulse_steps: self.from_impulse,
             controller_flags: self.flags.iter().cloned().collect(),
+            longest_slack_s: self
+                .per_cable
+                .iter()
+                .map(|c| c.longest as f64 * self.dt)
+                .fold(0.0, f64::max),
+            max_snap_impulse_ns: self
+                .per_cable
+                .iter()
+                .map(|c| c.max_impulse)
+                .fold(0.0, f64::max),
+            cables: self
+                .per_cable
+                .iter()
+                .map(|c| CableMetrics {
+                    slack_fraction: frac(c.slack_steps, c.steps),
+                    slack_episodes: c.episodes,
+                    longest_slack_s: c.longest as f64 * self.dt,
+                    snaps: c.snaps,
+                    max_snap_impulse_ns: c.max_impulse,
+                    peak_tension_n: c.peak,
+                    broken: c.broken,
+                })
+                .collect(),
             termination,
             termination_detail: detail,
             steps: self.n,
