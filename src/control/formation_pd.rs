@@ -10,8 +10,8 @@ use nalgebra::{Matrix2, Vector2};
 use serde::Deserialize;
 
 use super::{
-    default_cable_angles, nominal_tow_force, unit, wrap_angle, BodyMeasurement, Command,
-    ControlError, Controller, Diagnostics, Observation, PlantInfo,
+    check_positive, formation_angles, nominal_tow_force, unit, wrap_angle, BodyMeasurement,
+    Command, ControlError, Controller, Diagnostics, Observation, PlantInfo,
 };
 
 /// Parameters of `formation_pd` (`[controller.params.formation_pd]`); every field has a default.
@@ -53,16 +53,12 @@ pub struct FormationPd {
 
 impl FormationPd {
     pub fn new(p: Params) -> Result<Self, String> {
-        for (k, v) in [
+        check_positive(&[
             ("omega_n", p.omega_n),
             ("zeta", p.zeta),
             ("heading_omega_n", p.heading_omega_n),
             ("heading_zeta", p.heading_zeta),
-        ] {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(format!("{k} must be a finite number > 0 (got {v})"));
-            }
-        }
+        ])?;
         if let Some(a) = &p.cable_angles {
             if a.iter().any(|x| !x.is_finite()) {
                 return Err("cable_angles must be finite".into());
@@ -90,16 +86,7 @@ fn rot(a: f64) -> Matrix2<f64> {
 impl Controller for FormationPd {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
         let n = plant.vehicles.len();
-        let angles: Vec<f64> = match &self.p.cable_angles {
-            Some(a) if a.len() == n => a.clone(),
-            Some(a) => {
-                return Err(ControlError(format!(
-                    "cable_angles has {} entries for {n} vehicles",
-                    a.len()
-                )))
-            }
-            None => default_cable_angles(n).collect(),
-        };
+        let angles: Vec<f64> = formation_angles(&self.p.cable_angles, n)?;
         self.slots = plant
             .vehicles
             .iter()

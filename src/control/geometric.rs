@@ -21,8 +21,8 @@ use serde::Deserialize;
 
 use super::allocation::{distribute, AllocStatus};
 use super::{
-    default_cable_angles, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
-    Diagnostics, Observation, PlantInfo, ReferenceSample,
+    check_positive, formation_angles, wrap_angle, BodyMeasurement, Command, ControlError,
+    Controller, Diagnostics, Observation, PlantInfo, ReferenceSample,
 };
 use crate::geometry::{n, u, CableTerms, TowModel, VehicleModel};
 
@@ -176,7 +176,7 @@ pub struct LawReport {
 
 impl Geometric {
     pub fn new(p: Params) -> Result<Self, String> {
-        for (k, v) in [
+        check_positive(&[
             ("k1", p.k1),
             ("k2", p.k2),
             ("k3", p.k3),
@@ -189,11 +189,7 @@ impl Geometric {
             ("eps_max", p.eps_max),
             ("v_min", p.v_min),
             ("t_max", p.t_max),
-        ] {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(format!("{k} must be a finite number > 0 (got {v})"));
-            }
-        }
+        ])?;
         if !p.k_phi.is_finite() || p.k_phi < 0.0 {
             return Err(format!(
                 "k_phi must be a finite number ≥ 0 (got {})",
@@ -385,16 +381,7 @@ impl Controller for Geometric {
                 "geometric needs every cable at the one tow point of the paper's model".into(),
             ));
         }
-        self.phi_star = match &self.p.cable_angles {
-            Some(a) if a.len() == nv => a.clone(),
-            Some(a) => {
-                return Err(ControlError(format!(
-                    "cable_angles has {} entries for {nv} vehicles",
-                    a.len()
-                )))
-            }
-            None => default_cable_angles(nv).collect(),
-        };
+        self.phi_star = formation_angles(&self.p.cable_angles, nv)?;
         self.model = Some(TowModel {
             load_mass: plant.load.mass,
             load_inertia: plant.load.inertia,

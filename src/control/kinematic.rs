@@ -11,8 +11,8 @@ use serde::Deserialize;
 
 use super::geometric::{heading_torque, CableAngleLaw};
 use super::{
-    default_cable_angles, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
-    Diagnostics, Observation, PlantInfo,
+    check_positive, formation_angles, wrap_angle, BodyMeasurement, Command, ControlError,
+    Controller, Diagnostics, Observation, PlantInfo,
 };
 use crate::geometry::{n, u};
 
@@ -65,7 +65,7 @@ pub struct Kinematic {
 
 impl Kinematic {
     pub fn new(p: Params) -> Result<Self, String> {
-        for (k, v) in [
+        check_positive(&[
             ("k1", p.k1),
             ("k2", p.k2),
             ("k3", p.k3),
@@ -74,11 +74,7 @@ impl Kinematic {
             ("heading_zeta", p.heading_zeta),
             ("eps_max", p.eps_max),
             ("v_min", p.v_min),
-        ] {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(format!("{k} must be a finite number > 0 (got {v})"));
-            }
-        }
+        ])?;
         for (k, v) in [("speed_ki", p.speed_ki), ("k_phi", p.k_phi)] {
             if !v.is_finite() || v < 0.0 {
                 return Err(format!("{k} must be a finite number ≥ 0 (got {v})"));
@@ -98,16 +94,7 @@ impl Kinematic {
 impl Controller for Kinematic {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
         let n = plant.vehicles.len();
-        self.phi_star = match &self.p.cable_angles {
-            Some(a) if a.len() == n => a.clone(),
-            Some(a) => {
-                return Err(ControlError(format!(
-                    "cable_angles has {} entries for {n} vehicles",
-                    a.len()
-                )))
-            }
-            None => default_cable_angles(n).collect(),
-        };
+        self.phi_star = formation_angles(&self.p.cable_angles, n)?;
         self.integral = vec![0.0; n];
         self.last_load = None;
         self.last = vec![None; n];

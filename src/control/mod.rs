@@ -232,6 +232,32 @@ pub fn default_cable_angles(n: usize) -> impl Iterator<Item = f64> {
     })
 }
 
+/// Checks that every named parameter is a finite number > 0 (the controllers' constructors).
+pub(crate) fn check_positive(params: &[(&str, f64)]) -> Result<(), String> {
+    for (k, v) in params {
+        if !v.is_finite() || *v <= 0.0 {
+            return Err(format!("{k} must be a finite number > 0 (got {v})"));
+        }
+    }
+    Ok(())
+}
+
+/// The nominal cable angles of a formation of `n`: the given ones (one per vehicle), or the
+/// symmetric defaults.
+pub(crate) fn formation_angles(
+    given: &Option<Vec<f64>>,
+    n: usize,
+) -> Result<Vec<f64>, ControlError> {
+    match given {
+        Some(a) if a.len() == n => Ok(a.clone()),
+        Some(a) => Err(ControlError(format!(
+            "cable_angles has {} entries for {n} vehicles",
+            a.len()
+        ))),
+        None => Ok(default_cable_angles(n).collect()),
+    }
+}
+
 /// Nominal tow force (N) the load needs to follow the reference: its drag at the reference
 /// speed plus its inertia times the reference's speed rate.
 pub(crate) fn nominal_tow_force(load: &BodyInfo, r: &ReferenceSample) -> f64 {

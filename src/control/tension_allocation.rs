@@ -12,8 +12,8 @@ use serde::Deserialize;
 use super::allocation::{distribute, AllocStatus};
 use super::geometric::heading_torque;
 use super::{
-    default_cable_angles, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
-    Diagnostics, Observation, PlantInfo,
+    check_positive, formation_angles, wrap_angle, BodyMeasurement, Command, ControlError,
+    Controller, Diagnostics, Observation, PlantInfo,
 };
 use crate::geometry::{n, u};
 
@@ -70,7 +70,7 @@ pub struct TensionAllocation {
 
 impl TensionAllocation {
     pub fn new(p: Params) -> Result<Self, String> {
-        for (k, v) in [
+        check_positive(&[
             ("kp", p.kp),
             ("kd", p.kd),
             ("k_theta", p.k_theta),
@@ -80,11 +80,7 @@ impl TensionAllocation {
             ("heading_omega_n", p.heading_omega_n),
             ("heading_zeta", p.heading_zeta),
             ("t_max", p.t_max),
-        ] {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(format!("{k} must be a finite number > 0 (got {v})"));
-            }
-        }
+        ])?;
         if !p.k_lateral.is_finite() || p.k_lateral < 0.0 {
             return Err(format!("k_lateral must be ≥ 0 (got {})", p.k_lateral));
         }
@@ -112,16 +108,7 @@ fn rot(a: f64) -> Matrix2<f64> {
 impl Controller for TensionAllocation {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
         let nv = plant.vehicles.len();
-        self.phi_star = match &self.p.cable_angles {
-            Some(a) if a.len() == nv => a.clone(),
-            Some(a) => {
-                return Err(ControlError(format!(
-                    "cable_angles has {} entries for {nv} vehicles",
-                    a.len()
-                )))
-            }
-            None => default_cable_angles(nv).collect(),
-        };
+        self.phi_star = formation_angles(&self.p.cable_angles, nv)?;
         self.rho = vec![Vector2::zeros(); nv];
         self.tensions = vec![0.0; nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
