@@ -259,7 +259,7 @@ pub fn main() -> ExitCode {
         Cmd::List => {
             out!("controllers:");
             for e in registry::entries() {
-                out!("  {:<14} {}", e.name, e.summary);
+                out!("  {:<20} {}", e.name, e.summary);
             }
             out!("worlds ({}):", worlds_dir().display());
             let mut names: Vec<_> = std::fs::read_dir(worlds_dir())
@@ -273,9 +273,9 @@ pub fn main() -> ExitCode {
             names.sort();
             for p in names {
                 match load_world(&p, &[]) {
-                    Ok(w) => out!("  {:<28} {}", p.display(), w.description),
+                    Ok(w) => out!("  {:<36} {}", p.display(), w.description),
                     Err(_) => out!(
-                        "  {:<28} (does not validate: run `flotilla check`)",
+                        "  {:<36} (does not validate: run `flotilla check`)",
                         p.display()
                     ),
                 }
