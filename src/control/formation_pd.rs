@@ -9,9 +9,10 @@
 use nalgebra::{Matrix2, Vector2};
 use serde::Deserialize;
 
+use super::HeldMeasurements;
 use super::{
-    check_positive, formation_angles, nominal_tow_force, unit, wrap_angle, BodyMeasurement,
-    Command, ControlError, Controller, Diagnostics, Observation, PlantInfo,
+    check_positive, formation_angles, nominal_tow_force, unit, wrap_angle, Command, ControlError,
+    Controller, Diagnostics, Observation, PlantInfo,
 };
 
 /// Parameters of `formation_pd` (`[controller.params.formation_pd]`); every field has a default.
@@ -47,8 +48,7 @@ pub struct FormationPd {
     plant: Option<PlantInfo>,
     /// Slot offsets in the reference frame and nominal cable angles.
     slots: Vec<(Vector2<f64>, f64)>,
-    /// Last delivered measurement per vehicle (held through dropouts).
-    last: Vec<Option<BodyMeasurement>>,
+    held: HeldMeasurements,
 }
 
 impl FormationPd {
@@ -68,7 +68,7 @@ impl FormationPd {
             p,
             plant: None,
             slots: Vec::new(),
-            last: Vec::new(),
+            held: HeldMeasurements::default(),
         })
     }
 }
@@ -97,7 +97,7 @@ impl Controller for FormationPd {
                 (w, phi)
             })
             .collect();
-        self.last = vec![None; n];
+        self.held = HeldMeasurements::new(n);
         self.plant = Some(plant.clone());
         Ok(())
     }
@@ -112,6 +112,7 @@ impl Controller for FormationPd {
             .plant
             .as_ref()
             .ok_or_else(|| ControlError("update before reset".into()))?;
+        self.held.update(obs);
         let r = &obs.reference;
         let n = plant.vehicles.len().max(1) as f64;
         let tow = nominal_tow_force(&plant.load, r);
@@ -119,10 +120,7 @@ impl Controller for FormationPd {
         let (wn, z) = (self.p.omega_n, self.p.zeta);
         let (hwn, hz) = (self.p.heading_omega_n, self.p.heading_zeta);
         for i in 0..plant.vehicles.len() {
-            if let Some(m) = obs.vehicles[i] {
-                self.last[i] = Some(m);
-            }
-            let Some(m) = self.last[i] else {
+            let Some(m) = self.held.vehicles[i] else {
                 cmd.vehicles[i] = Default::default();
                 continue;
             };

@@ -20,6 +20,7 @@ use nalgebra::{DVector, Vector2};
 use serde::Deserialize;
 
 use super::allocation::{distribute, AllocStatus};
+use super::HeldMeasurements;
 use super::{
     check_positive, formation_angles, wrap_angle, BodyMeasurement, Command, ControlError,
     Controller, Diagnostics, Observation, PlantInfo, ReferenceSample,
@@ -148,8 +149,7 @@ pub struct Geometric {
     model: Option<TowModel>,
     attach: Vec<Vector2<f64>>,
     phi_star: Vec<f64>,
-    last_load: Option<BodyMeasurement>,
-    last: Vec<Option<BodyMeasurement>>,
+    held: HeldMeasurements,
     meas: Vec<BodyMeasurement>,
     q: DVector<f64>,
     nu: DVector<f64>,
@@ -215,8 +215,7 @@ impl Geometric {
             model: None,
             attach: Vec::new(),
             phi_star: Vec::new(),
-            last_load: None,
-            last: Vec::new(),
+            held: HeldMeasurements::default(),
             meas: Vec::new(),
             q: DVector::zeros(0),
             nu: DVector::zeros(0),
@@ -406,8 +405,7 @@ impl Controller for Geometric {
         self.rho = vec![Vector2::zeros(); nv];
         self.terms = vec![CableTerms::default(); nv];
         self.tensions = vec![0.0; nv];
-        self.last_load = None;
-        self.last = vec![None; nv];
+        self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
         Ok(())
@@ -419,15 +417,9 @@ impl Controller for Geometric {
         cmd: &mut Command,
         diag: &mut Diagnostics,
     ) -> Result<(), ControlError> {
-        if let Some(m) = obs.load {
-            self.last_load = Some(m);
-        }
-        for (l, m) in self.last.iter_mut().zip(&obs.vehicles) {
-            if m.is_some() {
-                *l = *m;
-            }
-        }
-        let (Some(load), true) = (self.last_load, self.last.iter().all(|m| m.is_some())) else {
+        self.held.update(obs);
+        let h = &self.held;
+        let (Some(load), true) = (h.load, h.vehicles.iter().all(|m| m.is_some())) else {
             // nothing measured yet: hold still
             for c in cmd.vehicles.iter_mut() {
                 *c = Default::default();
@@ -435,7 +427,7 @@ impl Controller for Geometric {
             return Ok(());
         };
         let mut meas = std::mem::take(&mut self.meas);
-        for (m, l) in meas.iter_mut().zip(&self.last) {
+        for (m, l) in meas.iter_mut().zip(&self.held.vehicles) {
             *m = l.expect("checked above");
         }
         let result = self.law(&load, &meas, &obs.reference, &mut cmd.vehicles);

@@ -10,9 +10,10 @@ use nalgebra::Vector2;
 use serde::Deserialize;
 
 use super::geometric::{heading_torque, CableAngleLaw};
+use super::HeldMeasurements;
 use super::{
-    check_positive, formation_angles, wrap_angle, BodyMeasurement, Command, ControlError,
-    Controller, Diagnostics, Observation, PlantInfo,
+    check_positive, formation_angles, wrap_angle, Command, ControlError, Controller, Diagnostics,
+    Observation, PlantInfo,
 };
 use crate::geometry::{n, u};
 
@@ -59,8 +60,7 @@ pub struct Kinematic {
     plant: Option<PlantInfo>,
     phi_star: Vec<f64>,
     integral: Vec<f64>,
-    last_load: Option<BodyMeasurement>,
-    last: Vec<Option<BodyMeasurement>>,
+    held: HeldMeasurements,
 }
 
 impl Kinematic {
@@ -85,8 +85,7 @@ impl Kinematic {
             plant: None,
             phi_star: Vec::new(),
             integral: Vec::new(),
-            last_load: None,
-            last: Vec::new(),
+            held: HeldMeasurements::default(),
         })
     }
 }
@@ -96,8 +95,7 @@ impl Controller for Kinematic {
         let n = plant.vehicles.len();
         self.phi_star = formation_angles(&self.p.cable_angles, n)?;
         self.integral = vec![0.0; n];
-        self.last_load = None;
-        self.last = vec![None; n];
+        self.held = HeldMeasurements::new(n);
         self.plant = Some(plant.clone());
         Ok(())
     }
@@ -113,10 +111,8 @@ impl Controller for Kinematic {
             .as_ref()
             .ok_or_else(|| ControlError("update before reset".into()))?;
         let p = &self.p;
-        if let Some(m) = obs.load {
-            self.last_load = Some(m);
-        }
-        let Some(load) = self.last_load else {
+        self.held.update(obs);
+        let Some(load) = self.held.load else {
             cmd.vehicles
                 .iter_mut()
                 .for_each(|c| *c = Default::default());
@@ -139,10 +135,7 @@ impl Controller for Kinematic {
         };
         let dt = plant.control_period;
         for i in 0..plant.vehicles.len() {
-            if let Some(m) = obs.vehicles[i] {
-                self.last[i] = Some(m);
-            }
-            let Some(m) = self.last[i] else {
+            let Some(m) = self.held.vehicles[i] else {
                 cmd.vehicles[i] = Default::default();
                 continue;
             };

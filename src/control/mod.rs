@@ -100,6 +100,36 @@ pub struct BodyMeasurement {
     pub stamp: f64,
 }
 
+/// The latest delivered measurement of the load and of each vehicle, held through dropouts
+/// (what every bundled controller acts on).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct HeldMeasurements {
+    pub load: Option<BodyMeasurement>,
+    pub vehicles: Vec<Option<BodyMeasurement>>,
+}
+
+impl HeldMeasurements {
+    /// Nothing measured yet, for `n` vehicles.
+    pub fn new(n: usize) -> Self {
+        HeldMeasurements {
+            load: None,
+            vehicles: vec![None; n],
+        }
+    }
+
+    /// Takes every measurement the observation delivers; keeps the old one where it has none.
+    pub fn update(&mut self, obs: &Observation) {
+        if obs.load.is_some() {
+            self.load = obs.load;
+        }
+        for (h, m) in self.vehicles.iter_mut().zip(&obs.vehicles) {
+            if m.is_some() {
+                *h = *m;
+            }
+        }
+    }
+}
+
 /// What a tension/length sensor on a cable reports.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CableReading {

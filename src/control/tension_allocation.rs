@@ -11,9 +11,10 @@ use serde::Deserialize;
 
 use super::allocation::{distribute, AllocStatus};
 use super::geometric::heading_torque;
+use super::HeldMeasurements;
 use super::{
-    check_positive, formation_angles, wrap_angle, BodyMeasurement, Command, ControlError,
-    Controller, Diagnostics, Observation, PlantInfo,
+    check_positive, formation_angles, wrap_angle, Command, ControlError, Controller, Diagnostics,
+    Observation, PlantInfo,
 };
 use crate::geometry::{n, u};
 
@@ -64,8 +65,7 @@ pub struct TensionAllocation {
     rho: Vec<Vector2<f64>>,
     tensions: Vec<f64>,
     names: Vec<String>,
-    last_load: Option<BodyMeasurement>,
-    last: Vec<Option<BodyMeasurement>>,
+    held: HeldMeasurements,
 }
 
 impl TensionAllocation {
@@ -94,8 +94,7 @@ impl TensionAllocation {
             rho: Vec::new(),
             tensions: Vec::new(),
             names: Vec::new(),
-            last_load: None,
-            last: Vec::new(),
+            held: HeldMeasurements::default(),
         })
     }
 }
@@ -112,8 +111,7 @@ impl Controller for TensionAllocation {
         self.rho = vec![Vector2::zeros(); nv];
         self.tensions = vec![0.0; nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
-        self.last_load = None;
-        self.last = vec![None; nv];
+        self.held = HeldMeasurements::new(nv);
         self.plant = Some(plant.clone());
         Ok(())
     }
@@ -129,10 +127,8 @@ impl Controller for TensionAllocation {
             .as_ref()
             .ok_or_else(|| ControlError("update before reset".into()))?;
         let p = &self.p;
-        if let Some(m) = obs.load {
-            self.last_load = Some(m);
-        }
-        let Some(load) = self.last_load else {
+        self.held.update(obs);
+        let Some(load) = self.held.load else {
             cmd.vehicles
                 .iter_mut()
                 .for_each(|c| *c = Default::default());
@@ -175,10 +171,7 @@ impl Controller for TensionAllocation {
         }
         let rl = rot(th);
         for i in 0..plant.vehicles.len() {
-            if let Some(m) = obs.vehicles[i] {
-                self.last[i] = Some(m);
-            }
-            let Some(m) = self.last[i] else {
+            let Some(m) = self.held.vehicles[i] else {
                 cmd.vehicles[i] = Default::default();
                 continue;
             };
