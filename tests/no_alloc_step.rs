@@ -5,9 +5,6 @@
 //! modified-object lists, the island solver's sync, active joint selection, broad-phase pairs;
 //! that is the engine's cost, reported in the bench notes.)
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use flotilla::control::registry;
 use flotilla::ideal::IdealPlant;
 use flotilla::runner::Runner;
@@ -19,29 +16,8 @@ use flotilla::control::Wrench;
 use flotilla::physics::RapierPlant;
 use flotilla::plant::{Plant, PlantFault, PlantState};
 
-struct Counting;
-thread_local! {
-    static ALLOCS: Cell<u64> = const { Cell::new(0) };
-}
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> u64 {
-    ALLOCS.with(|c| c.get())
-}
+mod counting_alloc;
+use counting_alloc::allocations;
 
 /// A plant wrapper that counts the allocations made inside the plant's own step.
 struct Counted<P: Plant> {
