@@ -6,14 +6,14 @@
 //! corrected by the position error. It never looks at the load's measured state: the load is
 //! towed as a passive trailer.
 
-use nalgebra::{Matrix2, Vector2};
+use nalgebra::Vector2;
 use serde::Deserialize;
 
-use super::HeldMeasurements;
 use super::{
     check_positive, formation_angles, nominal_tow_force, unit, wrap_angle, Command, ControlError,
     Controller, Diagnostics, Observation, PlantInfo,
 };
+use super::{rot, HeldMeasurements};
 
 /// Parameters of `formation_pd` (`[controller.params.formation_pd]`); every field has a default.
 #[derive(Debug, Clone, Deserialize)]
@@ -76,11 +76,6 @@ impl FormationPd {
 /// The 90° rotation J.
 fn perp(v: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(-v.y, v.x)
-}
-
-fn rot(a: f64) -> Matrix2<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix2::new(c, -s, s, c)
 }
 
 impl Controller for FormationPd {

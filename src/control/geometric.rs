@@ -157,6 +157,17 @@ pub struct Geometric {
     terms: Vec<CableTerms>,
     tensions: Vec<f64>,
     names: Vec<String>,
+    /// Cables the allocation may use (all, for the plain controller): `geometric_recovery`
+    /// takes slack cables out while their vehicles re-tension them.
+    pub(crate) active: Vec<bool>,
+    /// When the demand is infeasible, compute the vehicles' forces from the load accelerations
+    /// the allocated tensions actually produce (tension-aware), not from the unreachable demand.
+    pub(crate) consistent: bool,
+    /// Subtracted from the reference's position (m) and heading (rad): `geometric_recovery`
+    /// hands back from a slack episode with the error it left, fading it out.
+    pub(crate) reference_offset: (Vector2<f64>, f64),
+    rho_active: Vec<Vector2<f64>>,
+    t_active: Vec<f64>,
 }
 
 /// What one evaluation of the law produced (also logged as diagnostics).
@@ -223,6 +234,11 @@ impl Geometric {
             terms: Vec::new(),
             tensions: Vec::new(),
             names: Vec::new(),
+            active: Vec::new(),
+            consistent: false,
+            reference_offset: (Vector2::zeros(), 0.0),
+            rho_active: Vec::new(),
+            t_active: Vec::new(),
         })
     }
 
@@ -266,10 +282,10 @@ impl Geometric {
         }
 
         // 1. backstepping (notes §4.2)
-        let d = r.position - load.position;
+        let d = r.position - self.reference_offset.0 - load.position;
+        let e3 = wrap_angle(r.heading - self.reference_offset.1 - th);
         let e1 = th.cos() * d.x + th.sin() * d.y;
         let e2 = -th.sin() * d.x + th.cos() * d.y;
-        let e3 = wrap_angle(r.heading - th);
         let (se, ce) = e3.sin_cos();
         let (vr, wr) = (r.speed, r.turn_rate);
         let e1d = w * e2 - v + vr * ce;
@@ -305,7 +321,47 @@ impl Geometric {
             self.rho[i] = t.r / t.len;
             self.terms[i] = t;
         }
-        let status = distribute(&self.rho, fc, p.t_min, p.t_max, &mut self.tensions);
+        let status = if self.active.iter().all(|a| *a) {
+            distribute(&self.rho, fc, p.t_min, p.t_max, &mut self.tensions)
+        } else {
+            // capacity reserved at reset: no allocation here
+            self.rho_active.clear();
+            self.t_active.clear();
+            for (r, on) in self.rho.iter().zip(&self.active) {
+                if *on {
+                    self.rho_active.push(*r);
+                    self.t_active.push(0.0);
+                }
+            }
+            let st = distribute(&self.rho_active, fc, p.t_min, p.t_max, &mut self.t_active);
+            let mut k = 0;
+            for (t, on) in self.tensions.iter_mut().zip(&self.active) {
+                *t = if *on {
+                    k += 1;
+                    self.t_active[k - 1]
+                } else {
+                    0.0
+                };
+            }
+            st
+        };
+        // tension-aware: an unreachable demand would have the vehicles brake (or push) for a load
+        // acceleration the cables cannot give; plan for the one the allocated tensions give
+        let (a, alpha) = if self.consistent && status == AllocStatus::Soft {
+            let mut fa = Vector2::zeros();
+            for (t, r) in self.tensions.iter().zip(&self.rho) {
+                fa += *t * r;
+            }
+            let a_got = (fa.dot(&uu) - model.load_drag_v * v) / model.load_mass;
+            let alpha_got = if no_yaw_authority {
+                alpha
+            } else {
+                (fa.dot(&nn) * dd - model.load_drag_w * w) / model.load_inertia
+            };
+            (a_got, alpha_got)
+        } else {
+            (a, alpha)
+        };
         for i in 0..nv {
             let veh: &VehicleModel = &model.vehicles[i];
             let t = self.terms[i];
@@ -405,6 +461,9 @@ impl Controller for Geometric {
         self.rho = vec![Vector2::zeros(); nv];
         self.terms = vec![CableTerms::default(); nv];
         self.tensions = vec![0.0; nv];
+        self.active = vec![true; nv];
+        self.rho_active = Vec::with_capacity(nv);
+        self.t_active = Vec::with_capacity(nv);
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
@@ -418,18 +477,15 @@ impl Controller for Geometric {
         diag: &mut Diagnostics,
     ) -> Result<(), ControlError> {
         self.held.update(obs);
-        let h = &self.held;
-        let (Some(load), true) = (h.load, h.vehicles.iter().all(|m| m.is_some())) else {
+        let mut meas = std::mem::take(&mut self.meas);
+        let Some(load) = self.held.complete(&mut meas) else {
+            self.meas = meas;
             // nothing measured yet: hold still
             for c in cmd.vehicles.iter_mut() {
                 *c = Default::default();
             }
             return Ok(());
         };
-        let mut meas = std::mem::take(&mut self.meas);
-        for (m, l) in meas.iter_mut().zip(&self.held.vehicles) {
-            *m = l.expect("checked above");
-        }
         let result = self.law(&load, &meas, &obs.reference, &mut cmd.vehicles);
         self.meas = meas;
         let rep = result?;

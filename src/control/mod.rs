@@ -7,6 +7,7 @@
 pub mod allocation;
 pub mod formation_pd;
 pub mod geometric;
+pub mod geometric_recovery;
 pub mod kinematic;
 pub mod open_loop;
 pub mod registry;
@@ -115,6 +116,16 @@ impl HeldMeasurements {
             load: None,
             vehicles: vec![None; n],
         }
+    }
+
+    /// Once every body has been measured: the load's measurement, the vehicles' copied into
+    /// `out` (one per vehicle). `None` while some body has never been seen.
+    pub fn complete(&self, out: &mut [BodyMeasurement]) -> Option<BodyMeasurement> {
+        let load = self.load?;
+        for (o, h) in out.iter_mut().zip(&self.vehicles) {
+            *o = (*h)?;
+        }
+        Some(load)
     }
 
     /// Takes every measurement the observation delivers; keeps the old one where it has none.
@@ -237,6 +248,12 @@ pub trait Controller: Send {
 /// Unit vector at angle `a`.
 pub(crate) fn unit(a: f64) -> Vector2<f64> {
     Vector2::new(a.cos(), a.sin())
+}
+
+/// Rotation by angle `a` (body frame → world frame for a heading `a`).
+pub(crate) fn rot(a: f64) -> nalgebra::Matrix2<f64> {
+    let (s, c) = a.sin_cos();
+    nalgebra::Matrix2::new(c, -s, s, c)
 }
 
 /// Angle wrapped into (−π, π].

@@ -4,7 +4,10 @@
 
 use serde::de::DeserializeOwned;
 
-use super::{formation_pd, geometric, kinematic, open_loop, tension_allocation, Controller};
+use super::{
+    formation_pd, geometric, geometric_recovery, kinematic, open_loop, tension_allocation,
+    Controller,
+};
 use crate::world::ControllerSpec;
 
 /// Builds a controller from its parameter table (empty table = defaults).
@@ -29,6 +32,11 @@ const BUILTIN: &[Entry] = &[
         name: "geometric",
         summary: "the reference paper's geometric controller, corrected (backstepping + tension allocation)",
         build: |t| Ok(Box::new(geometric::Geometric::new(params(t)?)?)),
+    },
+    Entry {
+        name: "geometric_recovery",
+        summary: "geometric + slack recovery: re-tensions slack cables, tension-aware allocation",
+        build: |t| Ok(Box::new(geometric_recovery::GeometricRecovery::from_table(t)?)),
     },
     Entry {
         name: "kinematic",

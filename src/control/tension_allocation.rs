@@ -11,11 +11,11 @@ use serde::Deserialize;
 
 use super::allocation::{distribute, AllocStatus};
 use super::geometric::heading_torque;
-use super::HeldMeasurements;
 use super::{
     check_positive, formation_angles, wrap_angle, Command, ControlError, Controller, Diagnostics,
     Observation, PlantInfo,
 };
+use super::{rot, HeldMeasurements};
 use crate::geometry::{n, u};
 
 /// Parameters of `tension_allocation` (`[controller.params.tension_allocation]`).
@@ -97,11 +97,6 @@ impl TensionAllocation {
             held: HeldMeasurements::default(),
         })
     }
-}
-
-fn rot(a: f64) -> Matrix2<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix2::new(c, -s, s, c)
 }
 
 impl Controller for TensionAllocation {

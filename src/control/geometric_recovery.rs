@@ -1,0 +1,295 @@
+//! `geometric_recovery`: the geometric controller with slack recovery (beyond the paper, which
+//! assumes taut cables and leaves slack to future work).
+//!
+//! Each vehicle is in one of three modes, judged from the measured poses (not from the plant's
+//! cable state, which a real team would not have):
+//! - *tracking*: the paper's law ([`Geometric`]); its allocation uses only the cables in this
+//!   mode, and it is tension-aware: when the demand is infeasible the vehicles plan for the load
+//!   acceleration the allocated tensions (all in [T_min, T_max]) produce, instead of braking or
+//!   pushing for one the cables cannot give — which is what slackens the plain controller's cables;
+//! - *recovering* (slack l − |r| above `slack_enter`·l): the vehicle points along its cable,
+//!   away from the load, and moves so that its cable end follows the load's tow point plus an
+//!   outward speed min(`speed`, `gain`·slack): bounded, and falling to a few mm/s as the slack
+//!   closes, so the cable comes taut without jerking the load; below `slack_exit`·l it hands
+//!   back to the tracking law;
+//! - *broken* (the cable reports broken): left out of the allocation for good; the vehicle stops.
+//!
+//! Parameters: every `geometric` parameter, plus the recovery ones below, in one table
+//! `[controller.params.geometric_recovery]`.
+
+use nalgebra::Vector2;
+use serde::Deserialize;
+
+use super::geometric::{heading_torque, Geometric, Params as LawParams};
+use super::registry::params;
+use super::{
+    check_positive, rot, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
+    Diagnostics, HeldMeasurements, Observation, PlantInfo, Wrench,
+};
+use crate::world::Drag;
+
+/// The recovery's own parameters.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RecoveryParams {
+    /// Slack (fraction of the cable length) above which a vehicle starts recovering.
+    pub slack_enter: f64,
+    /// Slack (fraction of the cable length) below which it hands back to the tracking law.
+    pub slack_exit: f64,
+    /// Largest outward speed of the cable end relative to the tow point (m/s).
+    pub speed: f64,
+    /// Outward speed per metre of slack (1/s): sets how gently the cable comes taut.
+    pub gain: f64,
+    /// Bandwidth of the surge-speed loop while recovering (1/s).
+    pub speed_gain: f64,
+    /// While a vehicle recovers, the tracking law's reference is shifted onto the load; after
+    /// the hand-back the shift fades out with this time constant (s), so the error the slack
+    /// episode left is closed smoothly instead of by a saturating demand.
+    pub return_time: f64,
+}
+
+impl Default for RecoveryParams {
+    fn default() -> Self {
+        RecoveryParams {
+            slack_enter: 0.02,
+            slack_exit: 0.005,
+            speed: 0.05,
+            gain: 2.0,
+            speed_gain: 4.0,
+            return_time: 4.0,
+        }
+    }
+}
+
+const RECOVERY_KEYS: [&str; 6] = [
+    "slack_enter",
+    "slack_exit",
+    "speed",
+    "gain",
+    "speed_gain",
+    "return_time",
+];
+
+/// What a vehicle is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Tracking,
+    Recovering,
+    Broken,
+}
+
+struct VehicleConsts {
+    mass: f64,
+    inertia: f64,
+    drag: Drag,
+    length: f64,
+    attach: Vector2<f64>,
+}
+
+pub struct GeometricRecovery {
+    law: Geometric,
+    rp: RecoveryParams,
+    omega_n: f64,
+    zeta: f64,
+    tow: Vector2<f64>,
+    vehicles: Vec<VehicleConsts>,
+    modes: Vec<Mode>,
+    slack: Vec<f64>,
+    held: HeldMeasurements,
+    meas: Vec<BodyMeasurement>,
+    names: Vec<[String; 2]>,
+    /// Fade factor of the reference shift per control period.
+    fade: f64,
+}
+
+impl GeometricRecovery {
+    /// Builds from one parameter table holding the law's and the recovery's keys.
+    pub fn from_table(t: &toml::Table) -> Result<Self, String> {
+        let mut law = t.clone();
+        let mut rec = toml::Table::new();
+        for k in RECOVERY_KEYS {
+            if let Some(v) = law.remove(k) {
+                rec.insert(k.to_string(), v);
+            }
+        }
+        Self::new(params(&law)?, params(&rec)?)
+    }
+
+    pub fn new(lp: LawParams, rp: RecoveryParams) -> Result<Self, String> {
+        check_positive(&[
+            ("slack_enter", rp.slack_enter),
+            ("slack_exit", rp.slack_exit),
+            ("speed", rp.speed),
+            ("gain", rp.gain),
+            ("speed_gain", rp.speed_gain),
+            ("return_time", rp.return_time),
+        ])?;
+        if rp.slack_exit >= rp.slack_enter || rp.slack_enter >= 1.0 {
+            return Err(format!(
+                "need 0 < slack_exit < slack_enter < 1 (got {} and {})",
+                rp.slack_exit, rp.slack_enter
+            ));
+        }
+        let (omega_n, zeta) = (lp.heading_omega_n, lp.heading_zeta);
+        let mut law = Geometric::new(lp)?;
+        law.consistent = true;
+        Ok(GeometricRecovery {
+            law,
+            rp,
+            omega_n,
+            zeta,
+            tow: Vector2::zeros(),
+            vehicles: Vec::new(),
+            modes: Vec::new(),
+            slack: Vec::new(),
+            held: HeldMeasurements::default(),
+            meas: Vec::new(),
+            names: Vec::new(),
+            fade: 1.0,
+        })
+    }
+
+    /// Each vehicle's current mode.
+    pub fn modes(&self) -> &[Mode] {
+        &self.modes
+    }
+
+    /// The recovery command of vehicle `i`: point along the cable, cable end at the tow point's
+    /// velocity plus a bounded outward speed.
+    fn recover(&self, i: usize, load: &BodyMeasurement, m: &BodyMeasurement) -> Wrench {
+        let c = &self.vehicles[i];
+        let tow_off = rot(load.heading) * self.tow;
+        let tow_vel = load.velocity + load.yaw_rate * Vector2::new(-tow_off.y, tow_off.x);
+        let fwd = super::unit(m.heading);
+        let r = m.position + rot(m.heading) * c.attach - (load.position + tow_off);
+        let rho = if r.norm() > 1e-9 { r / r.norm() } else { fwd };
+        let out = (self.rp.gain * self.slack[i] * c.length).min(self.rp.speed);
+        let want = tow_vel + out * rho;
+        let surge = m.velocity.dot(&fwd);
+        let force = c.mass * self.rp.speed_gain * (want.dot(&fwd) - surge)
+            + c.drag.xu * surge
+            + c.drag.xuu * surge.abs() * surge;
+        let torque = heading_torque(
+            c.inertia,
+            c.drag.nr,
+            self.omega_n,
+            self.zeta,
+            m,
+            (rho.y.atan2(rho.x), 0.0, 0.0),
+        );
+        Wrench { force, torque }
+    }
+}
+
+impl Controller for GeometricRecovery {
+    fn reset(&mut self, plant: &PlantInfo, seed: u64) -> Result<(), ControlError> {
+        self.law.reset(plant, seed)?;
+        let n = plant.vehicles.len();
+        self.tow = plant
+            .vehicles
+            .first()
+            .map(|v| v.load_attach)
+            .unwrap_or_else(Vector2::zeros);
+        self.vehicles = plant
+            .vehicles
+            .iter()
+            .map(|v| VehicleConsts {
+                mass: v.body.mass,
+                inertia: v.body.inertia,
+                drag: v.body.drag,
+                length: v.cable_length,
+                attach: v.vehicle_attach,
+            })
+            .collect();
+        self.modes = vec![Mode::Tracking; n];
+        self.fade = (-plant.control_period / self.rp.return_time).exp();
+        self.law.reference_offset = (Vector2::zeros(), 0.0);
+        self.slack = vec![0.0; n];
+        self.held = HeldMeasurements::new(n);
+        self.meas = vec![BodyMeasurement::default(); n];
+        self.names = (0..n)
+            .map(|i| [format!("mode{i}"), format!("slack{i}")])
+            .collect();
+        Ok(())
+    }
+
+    fn update(
+        &mut self,
+        obs: &Observation,
+        cmd: &mut Command,
+        diag: &mut Diagnostics,
+    ) -> Result<(), ControlError> {
+        self.held.update(obs);
+        let Some(load) = self.held.complete(&mut self.meas) else {
+            // nothing measured yet: the law holds still
+            self.law.update(obs, cmd, diag)?;
+            self.report(false, diag);
+            return Ok(());
+        };
+        let tow = load.position + rot(load.heading) * self.tow;
+        for i in 0..self.modes.len() {
+            let v = &self.vehicles[i];
+            let m = &self.meas[i];
+            let end = m.position + rot(m.heading) * v.attach;
+            // slack as a fraction of the cable length, from the measured poses
+            self.slack[i] = 1.0 - (end - tow).norm() / v.length;
+            self.modes[i] = match self.modes[i] {
+                _ if obs.cables.get(i).is_some_and(|c| c.broken) => Mode::Broken,
+                Mode::Broken => Mode::Broken,
+                Mode::Tracking if self.slack[i] > self.rp.slack_enter => Mode::Recovering,
+                Mode::Recovering if self.slack[i] < self.rp.slack_exit => Mode::Tracking,
+                keep => keep,
+            };
+            self.law.active[i] = self.modes[i] == Mode::Tracking;
+        }
+        let r = &obs.reference;
+        self.law.reference_offset = if self.modes.contains(&Mode::Recovering) {
+            (
+                r.position - load.position,
+                wrap_angle(r.heading - load.heading),
+            )
+        } else {
+            let (p, h) = self.law.reference_offset;
+            (p * self.fade, h * self.fade)
+        };
+        self.law.update(obs, cmd, diag)?;
+        let mut recovering = false;
+        for i in 0..self.modes.len() {
+            match self.modes[i] {
+                Mode::Tracking => {}
+                Mode::Recovering => {
+                    recovering = true;
+                    cmd.vehicles[i] = self.recover(i, &load, &self.meas[i]);
+                }
+                Mode::Broken => {
+                    // nothing to tow with: coast, damping the yaw rate
+                    let v = &self.vehicles[i];
+                    let m = &self.meas[i];
+                    cmd.vehicles[i] = Wrench {
+                        force: 0.0,
+                        torque: -v.inertia * 2.0 * self.omega_n * m.yaw_rate
+                            + v.drag.nr * m.yaw_rate,
+                    };
+                }
+            }
+        }
+        self.report(recovering, diag);
+        Ok(())
+    }
+}
+
+impl GeometricRecovery {
+    /// Each vehicle's mode (0 tracking, 1 recovering, 2 broken) and slack fraction.
+    fn report(&self, recovering: bool, diag: &mut Diagnostics) {
+        for (i, names) in self.names.iter().enumerate() {
+            let mode = match self.modes[i] {
+                Mode::Tracking => 0.0,
+                Mode::Recovering => 1.0,
+                Mode::Broken => 2.0,
+            };
+            diag.set(&names[0], mode);
+            diag.set(&names[1], self.slack[i]);
+        }
+        diag.set("flag_recovering", recovering as u8 as f64);
+    }
+}

@@ -1,0 +1,116 @@
+//! Slack recovery (issue 6): `geometric_recovery` re-tensions slack cables gently and hands back
+//! to the paper's law. From `worlds/slack_start.toml` (both cables 30 % slack) it tracks where the
+//! plain `geometric` controller loses the load, with snaps several times gentler; with cables
+//! that stay taut (`worlds/paper_tank.toml`) it never intervenes and runs exactly like `geometric`.
+
+use flotilla::control::registry;
+use flotilla::metrics::Metrics;
+use flotilla::runner::Runner;
+use flotilla::world::load_world;
+
+fn run(world: &str, controller: &str, set: &[String]) -> Metrics {
+    let path = format!("{}/worlds/{world}.toml", env!("CARGO_MANIFEST_DIR"));
+    let w = load_world(path.as_ref(), set).expect("bundled world");
+    let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
+    let m = Runner::new(&w, ctrl)
+        .run(None::<std::io::Sink>)
+        .expect("run");
+    assert_eq!(m.termination.as_str(), "completed", "{world} {controller}");
+    m
+}
+
+fn max_snap(m: &Metrics) -> f64 {
+    m.cables
+        .iter()
+        .map(|c| c.max_snap_impulse_ns)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn recovery_tracks_from_a_slack_start_where_the_plain_law_loses_the_load() {
+    let plain = run("slack_start", "geometric", &[]);
+    let rec = run("slack_start", "geometric_recovery", &[]);
+    assert!(
+        plain.tracking_rms_settled_m > 0.1,
+        "plain {}",
+        plain.tracking_rms_settled_m
+    );
+    assert!(
+        rec.tracking_rms_settled_m < 0.02,
+        "recovery settled {} m",
+        rec.tracking_rms_settled_m
+    );
+    // taut once recovered: no slack after the settling time, one snap per cable (the start's)
+    assert_eq!(rec.slack_fraction_settled, 0.0);
+    for c in &rec.cables {
+        assert_eq!(c.snaps, 1, "{c:?}");
+    }
+    assert!(
+        max_snap(&rec) < 0.3 * max_snap(&plain),
+        "snap impulse recovery {} vs plain {} N s",
+        max_snap(&rec),
+        max_snap(&plain)
+    );
+    let recovering = rec.controller_flags.get("recovering").copied().unwrap_or(0);
+    assert!(
+        recovering > 0,
+        "the recovery mode ran: {:?}",
+        rec.controller_flags
+    );
+}
+
+#[test]
+fn recovery_tracks_from_a_larger_slack_in_a_current() {
+    let set = [
+        "vehicles.0.start.slack=0.45".to_string(),
+        "vehicles.1.start.slack=0.45".to_string(),
+        "water.current={kind=\"uniform\",velocity=[0.01,0.0]}".to_string(),
+    ];
+    let plain = run("slack_start", "geometric", &set);
+    let rec = run("slack_start", "geometric_recovery", &set);
+    assert!(
+        plain.tracking_rms_settled_m > 0.1,
+        "plain {}",
+        plain.tracking_rms_settled_m
+    );
+    assert!(
+        rec.tracking_rms_settled_m < 0.05,
+        "recovery {}",
+        rec.tracking_rms_settled_m
+    );
+}
+
+#[test]
+fn recovery_is_inert_while_cables_stay_taut() {
+    let plain = run("paper_tank", "geometric", &[]);
+    let rec = run("paper_tank", "geometric_recovery", &[]);
+    assert_eq!(
+        rec.controller_flags.get("recovering").copied().unwrap_or(0),
+        0
+    );
+    assert_eq!(rec.tracking_rms_settled_m, plain.tracking_rms_settled_m);
+    assert_eq!(rec.tracking_max_m, plain.tracking_max_m);
+    assert_eq!(rec.peak_tension_n, plain.peak_tension_n);
+}
+
+#[test]
+fn recovery_parameters_are_checked() {
+    let build = |t: &str| {
+        let table: toml::Table = t.parse().expect("toml");
+        registry::Registry::builtin()
+            .find("geometric_recovery")
+            .map(|e| (e.build)(&table).err())
+            .expect("registered")
+    };
+    assert!(build("slack_exit = 0.05\nslack_enter = 0.02")
+        .unwrap()
+        .contains("slack_exit"));
+    assert!(build("speed = -1.0").unwrap().contains("speed"));
+    assert!(build("return_time = 0.0").unwrap().contains("return_time"));
+    assert!(
+        build("k1 = 0.0").unwrap().contains("k1"),
+        "the law's parameters too"
+    );
+    assert!(build("no_such_key = 1.0").is_some());
+    assert!(build("t_min = 1e-3\nspeed = 0.08").is_none());
+}
