@@ -1,4 +1,5 @@
-//! The `flotilla` command line: `run`, `check`, `list`, `schema`. Exit codes: 0 success,
+//! The `flotilla` command line: `run`, `compare`, `sweep`, `merge`, `bench`, `check`, `list`,
+//! `plot`, `schema`. Exit codes: 0 success,
 //! 2 bad input (world file, overrides, arguments), 3 a run that ended other than `completed`,
 //! 1 an I/O failure writing outputs.
 
@@ -91,6 +92,29 @@ enum Cmd {
         out: Option<PathBuf>,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+    },
+    /// Run a parameter sweep (grid and Monte Carlo) from a spec file; resumable, shardable.
+    Sweep {
+        /// Sweep spec (TOML; format in README and `flotilla::sweep`).
+        spec: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only the run indices i with i % N == K (0-based K), e.g. --shard 0/4.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Output directory (default: runs/<spec name>-sweep/); rerun on it to resume.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Join the output directories of a sharded sweep into one.
+    Merge {
+        /// Shard output directories (each written by `flotilla sweep --shard`).
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output directory (default: the parent of the first directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Measure step rates: full loop against bare Rapier per N, the split of a step, and
     /// Monte-Carlo throughput.
@@ -225,6 +249,21 @@ pub fn main() -> ExitCode {
                     ExitCode::from(1)
                 }
             }
+        }
+        Cmd::Sweep {
+            spec,
+            jobs,
+            shard,
+            out,
+        } => sweep(&spec, jobs, shard.as_deref(), out),
+        Cmd::Merge { dirs, out } => {
+            let out = out.unwrap_or_else(|| {
+                dirs[0]
+                    .parent()
+                    .map(Path::to_path_buf)
+                    .unwrap_or_else(|| PathBuf::from("."))
+            });
+            report_sweep(crate::sweep::merge(&dirs, &out), &out)
         }
         Cmd::Bench {
             vehicles,
@@ -464,6 +503,51 @@ fn run(
         ExitCode::SUCCESS
     } else {
         ExitCode::from(3)
+    }
+}
+
+fn sweep(spec: &Path, jobs: Option<usize>, shard: Option<&str>, out: Option<PathBuf>) -> ExitCode {
+    let shard = match shard.map(str::parse::<crate::sweep::Shard>).transpose() {
+        Ok(s) => s,
+        Err(m) => {
+            eprintln!("error: {m}");
+            return ExitCode::from(2);
+        }
+    };
+    if jobs == Some(0) {
+        eprintln!("error: --jobs must be ≥ 1");
+        return ExitCode::from(2);
+    }
+    let out = out.unwrap_or_else(|| {
+        let stem = spec.file_stem().unwrap_or_default().to_string_lossy();
+        PathBuf::from("runs").join(format!("{stem}-sweep"))
+    });
+    report_sweep(crate::sweep::sweep(spec, jobs, shard, &out), &out)
+}
+
+fn report_sweep(
+    r: Result<crate::sweep::Outcome, crate::sweep::SweepError>,
+    out: &Path,
+) -> ExitCode {
+    match r {
+        Ok(o) => {
+            out!(
+                "{} runs in the sweep, {} in this shard: {} already done, {} executed",
+                o.total,
+                o.in_shard,
+                o.skipped,
+                o.executed
+            );
+            for (c, n, ok) in &o.overall {
+                out!("  {c}: {ok} of {n} runs succeeded");
+            }
+            out!("outputs in {}", out.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
     }
 }
 

@@ -80,6 +80,18 @@ pub fn run_all(
         .collect()
 }
 
+/// Controller `name` for world `w`, or, when it cannot be built, a stand-in that fails at reset
+/// with the build error, so the run records it as `controller_failed` and the others go on.
+pub(crate) fn build_or_stand_in(
+    registry: &Registry,
+    w: &World,
+    name: &str,
+) -> Box<dyn crate::control::Controller> {
+    registry
+        .build(&w.controller, Some(name))
+        .unwrap_or_else(|msg| Box::new(Unbuildable(msg)))
+}
+
 /// A stand-in that fails at reset with the build error, so the run records it.
 struct Unbuildable(String);
 impl crate::control::Controller for Unbuildable {
@@ -100,8 +112,9 @@ impl crate::control::Controller for Unbuildable {
     }
 }
 
-/// Every metric of a run as (column, value) pairs: numbers, termination, flags flattened.
-fn columns(m: &Metrics) -> Vec<(String, String)> {
+/// Every metric of a run as (column, value) pairs: numbers, termination, flags flattened
+/// (`flag_<name>`), per-cable figures as `c<i>_<field>`. Shared by `compare` and `sweep`.
+pub(crate) fn columns(m: &Metrics) -> Vec<(String, String)> {
     let v = serde_json::to_value(m).expect("metrics serialize");
     let mut out = Vec::new();
     if let serde_json::Value::Object(map) = v {
@@ -131,7 +144,8 @@ fn columns(m: &Metrics) -> Vec<(String, String)> {
     out
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// The median of `v` (NaN when empty).
+pub(crate) fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     match v.len() {
         0 => f64::NAN,

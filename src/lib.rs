@@ -20,6 +20,7 @@ pub mod record;
 pub mod report;
 pub mod runner;
 pub mod sensing;
+pub mod sweep;
 pub mod trajectory;
 pub mod water;
 pub mod world;

@@ -317,7 +317,7 @@ const Y_LABEL_AREA: u32 = 62;
 const PLOT_WIDTH: usize = (WIDTH - LEGEND_WIDTH - 2 * MARGIN - Y_LABEL_AREA) as usize;
 /// Most points kept for one trajectory.
 const PATH_MAX_POINTS: usize = 1500;
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 const REFERENCE: RGBColor = RGBColor(120, 120, 120);
 const LOAD: RGBColor = RGBColor(0, 0, 0);

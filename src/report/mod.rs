@@ -1,3 +1,4 @@
 //! Reports: figures and summaries built from run outputs.
 
 pub mod fig2;
+pub mod heatmap;

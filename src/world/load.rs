@@ -214,7 +214,8 @@ pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
     }
 }
 
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
+/// 1-based (line, column) of a byte offset.
+pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(text.len());
     let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
@@ -277,7 +278,7 @@ fn walk_value(v: &Value, path: String, out: &mut Vec<(String, Range<usize>)>) {
 }
 
 /// Every `nan`/`inf` float in the document, with its path and span.
-fn non_finite(item: &Item) -> Vec<(String, Range<usize>, f64)> {
+pub(crate) fn non_finite(item: &Item) -> Vec<(String, Range<usize>, f64)> {
     let mut all = Vec::new();
     fn visit(v: &Value, path: String, out: &mut Vec<(String, Range<usize>, f64)>) {
         match v {

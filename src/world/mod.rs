@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 pub use crate::trajectory::ReferenceSpec;
 pub use hull::{hull_aabb, hulls_overlap};
 pub use load::{apply_override, load_str, load_world, Problem, WorldError};
+pub(crate) use load::{line_col, non_finite};
 pub use validate::{stiffest_time_constant, validate};
 
 /// A complete scenario: tank, water, load, vehicles with their cables, sensors, reference,
