@@ -527,7 +527,10 @@ fn write_rows(path: &Path, header: &str, rows: &BTreeMap<u64, String>) -> Result
         s += r;
         s.push('\n');
     }
-    std::fs::write(path, s).map_err(io_err("cannot write", path))
+    // through a temporary file, so an interruption never leaves half a rewrite
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, s).map_err(io_err("cannot write", &tmp))?;
+    std::fs::rename(&tmp, path).map_err(io_err("cannot replace", path))
 }
 
 /// Writes the sorted results.csv, summary.md and the heatmaps of `rows` into `out`.
