@@ -53,8 +53,8 @@ enum Cmd {
         /// Output directory (default: runs/<world>-<controller>-<seed>/).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Root seed (default: the world's).
-        #[arg(long)]
+        /// Root seed (default: the world's); at most 2^63 − 1, a TOML integer.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
         seed: Option<u64>,
         /// Run length in seconds (default: the world's).
         #[arg(long)]

@@ -88,7 +88,18 @@ pub fn render(
             finite().fold(f64::NEG_INFINITY, f64::max),
         ),
     };
-    let t_of = |v: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+    // values spanning decades (errors from mm to m) are coloured on a log scale, or one
+    // diverged cell would flatten every other into the same dark shade
+    let log = scale == Scale::Scientific && lo > 0.0 && hi / lo > 100.0;
+    let t_of = |v: f64| {
+        if hi <= lo {
+            0.5
+        } else if log {
+            (v.max(lo).ln() - lo.ln()) / (hi.ln() - lo.ln())
+        } else {
+            (v - lo) / (hi - lo)
+        }
+    };
     let plot = |e: DrawingAreaErrorKind<_>| ReportError::Plot(e.to_string());
     let centred = |size: u32| {
         TextStyle::from((FONT, size).into_font()).pos(Pos::new(HPos::Center, VPos::Center))
@@ -105,9 +116,10 @@ pub fn render(
         .map_err(plot)?;
         let range = if finite().next().is_some() {
             format!(
-                "colour: {} (dark) to {} (light)",
+                "colour: {} (dark) to {} (light){}",
                 text_of(lo, scale),
-                text_of(hi, scale)
+                text_of(hi, scale),
+                if log { ", log scale" } else { "" }
             )
         } else {
             "no values".into()

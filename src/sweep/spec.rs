@@ -455,11 +455,12 @@ impl Plan {
     }
 
     /// The world seed of run `index`: the first word of ChaCha8 stream `index / controllers`
-    /// of the sweep seed, so every controller of a sample meets the same world.
+    /// of the sweep seed, so every controller of a sample meets the same world. Kept below 2^63
+    /// so the seed fits a TOML integer: any run is reproduced by `flotilla run --seed`.
     pub fn world_seed(&self, index: u64) -> u64 {
         let mut rng = ChaCha8Rng::seed_from_u64(self.spec.seed);
         rng.set_stream(index / self.spec.controllers.len() as u64);
-        rng.next_u64()
+        rng.next_u64() >> 1
     }
 
     /// The grid position of each grid parameter in `cell` (last parameter fastest).
