@@ -10,6 +10,7 @@ pub mod bench;
 pub mod cli;
 pub mod compare;
 pub mod control;
+pub mod disturbance;
 pub mod geometry;
 pub mod hydro;
 pub mod ideal;

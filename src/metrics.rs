@@ -1,6 +1,6 @@
 //! Run metrics, accumulated step by step without allocation and written to `metrics.json`.
 //! Every figure a researcher compares controllers by, and every event that must not pass
-//! silently (slack, snaps, saturation, collisions, breaks, divergence), is here.
+//! silently (slack, snaps, saturation, collisions, breaks, gusts, faults, divergence), is here.
 
 use serde::Serialize;
 
@@ -47,6 +47,17 @@ pub struct CableMetrics {
     pub peak_tension_n: f64,
     /// True once the cable has broken.
     pub broken: bool,
+}
+
+/// A scheduled fault that fired.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FaultEvent {
+    /// Time of the step it fired at (s).
+    pub t_s: f64,
+    /// `cable_break`, `thruster_dead` or `sensor_blackout`.
+    pub kind: &'static str,
+    /// What it hit: `vehicles[1]`, `vehicles[0].left`, `load`, …
+    pub target: String,
 }
 
 /// The figures of one run (`metrics.json`).
@@ -97,6 +108,14 @@ pub struct Metrics {
     pub max_snap_impulse_ns: f64,
     /// The slack and snap figures of each cable.
     pub cables: Vec<CableMetrics>,
+    /// Gusts started (random and scheduled).
+    pub gusts: u64,
+    /// Σ over gusts of |impulse| delivered (N s).
+    pub gust_impulse_ns: f64,
+    /// Scheduled faults that fired.
+    pub faults_fired: u64,
+    /// Each fired fault, in firing order.
+    pub faults: Vec<FaultEvent>,
     pub termination: Termination,
     /// What ended the run, when it did not complete.
     pub termination_detail: String,
@@ -139,6 +158,9 @@ pub struct MetricsAccumulator {
     flags: Vec<(String, u64)>,
     per_cable: Vec<CableAcc>,
     dt: f64,
+    gusts: u64,
+    gust_impulse: f64,
+    faults: Vec<FaultEvent>,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -195,7 +217,25 @@ impl MetricsAccumulator {
             lengths,
             flags: Vec::new(),
             dt: 0.0,
+            gusts: 0,
+            gust_impulse: 0.0,
+            faults: Vec::new(),
         }
+    }
+
+    /// The gusts so far: how many started and their total |impulse| (N s).
+    pub fn set_gusts(&mut self, count: u64, impulse: f64) {
+        self.gusts = count;
+        self.gust_impulse = impulse;
+    }
+
+    /// A scheduled fault fired at `t`.
+    pub fn on_fault(&mut self, t: f64, kind: &'static str, target: String) {
+        self.faults.push(FaultEvent {
+            t_s: t,
+            kind,
+            target,
+        });
     }
 
     /// One step's contribution, with the state after the step and the reference at its time.
@@ -366,6 +406,10 @@ impl MetricsAccumulator {
                     broken: c.broken,
                 })
                 .collect(),
+            gusts: self.gusts,
+            gust_impulse_ns: self.gust_impulse,
+            faults_fired: self.faults.len() as u64,
+            faults: self.faults.clone(),
             termination,
             termination_detail: detail,
             steps: self.n,

@@ -92,6 +92,13 @@ pub trait Plant: Send {
     fn state(&self) -> &PlantState;
     /// Advances by `dt` with `applied` (one wrench per vehicle, already saturated).
     fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault>;
+    /// External world-frame forces (N) at the centres of mass, load first then each vehicle,
+    /// held over the following steps until set again (gusts). A plant that cannot apply them
+    /// rejects worlds that have them when it is built.
+    fn set_external_forces(&mut self, _forces: &[Vector2<f64>]) {}
+    /// Breaks vehicle `i`'s cable now (a scheduled fault): from the next step on it carries
+    /// nothing and reports `Broken`. A plant without breakable cables rejects such worlds.
+    fn break_cable(&mut self, _i: usize) {}
     /// Starts or stops timing the plant's parts (benchmarks only).
     fn set_profiling(&mut self, _on: bool) {}
     fn timings(&self) -> PlantTimings {

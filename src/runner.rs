@@ -1,21 +1,25 @@
 //! The loop every harness shares: fixed dt, the controller called at the control rate with the
 //! command held in between, thrusters downstream of the request, monitors that end a run with a
-//! named termination, metrics every step and a log row at the log rate. `run`, and later
-//! `compare`, `sweep` and `bench`, are thin layers over [`Runner`].
+//! named termination, metrics every step and a log row at the log rate. Scheduled faults fire
+//! and gusts are handed to the plant at the start of a step. `run`, and later `compare`,
+//! `sweep` and `bench`, are thin layers over [`Runner`].
 
 use std::io::Write;
 use std::time::Instant;
+
+use nalgebra::Vector2;
 
 use crate::actuation::Actuators;
 use crate::control::{
     CableReading, Command, Controller, Diagnostics, Observation, PlantInfo, Wrench,
 };
+use crate::disturbance::{step_window, Gusts};
 use crate::metrics::{Metrics, MetricsAccumulator, Termination};
 use crate::physics::RapierPlant;
 use crate::plant::{CableCondition, Plant};
 use crate::record::LogWriter;
 use crate::sensing::Sensing;
-use crate::world::World;
+use crate::world::{Fault, ThrusterSide, World};
 
 /// Where a profiled run spent its time (see [`Runner::set_profiling`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -48,6 +52,12 @@ pub struct Runner {
     log_every: usize,
     termination: Option<(Termination, String)>,
     profile: Option<RunTimings>,
+    gusts: Gusts,
+    /// This step's gust force per body, load first.
+    external: Vec<Vector2<f64>>,
+    /// Scheduled faults with the step they fire at, in firing order.
+    faults: Vec<(usize, Fault)>,
+    next_fault: usize,
 }
 
 impl Runner {
@@ -81,9 +91,19 @@ impl Runner {
             plant.state(),
             world.vehicles.iter().map(|v| v.cable.length).collect(),
         );
+        let mut faults: Vec<(usize, Fault)> = world
+            .faults
+            .iter()
+            .map(|f| (step_window(f.t(), 0.0, sim.dt).0, *f))
+            .collect();
+        faults.sort_by_key(|f| f.0);
         Runner {
             sensing: Sensing::new(world.sensors, sim.dt, n + 1, sim.seed),
-            actuators: Actuators::new(world.vehicles.iter().map(|v| v.thrusters).collect(), sim.dt),
+            actuators: Actuators::new(&world.vehicles, sim.dt),
+            gusts: Gusts::new(&world.disturbances, n, sim.dt, sim.seed),
+            external: vec![Vector2::zeros(); n + 1],
+            faults,
+            next_fault: 0,
             obs: Observation {
                 vehicles: vec![None; n],
                 cables: vec![CableReading::default(); n],
@@ -110,6 +130,16 @@ impl Runner {
 
     pub fn plant(&self) -> &dyn Plant {
         self.plant.as_ref()
+    }
+
+    /// The thrusters (their actual forces, for tests and reports).
+    pub fn actuators(&self) -> &Actuators {
+        &self.actuators
+    }
+
+    /// Whether each vehicle's request was not met during the last step.
+    pub fn saturated(&self) -> &[bool] {
+        &self.saturated
     }
 
     /// The wrench applied to each vehicle during the last step (after the thrusters).
@@ -174,11 +204,53 @@ impl Runner {
         }
     }
 
-    /// First half of a step: sample the sensors, call the controller when due, advance the
-    /// thrusters. Returns false when the run is over.
+    /// Fires the faults due at this step.
+    fn fire_faults(&mut self) {
+        let dt = self.world.simulation.dt;
+        while let Some(&(at, f)) = self.faults.get(self.next_fault) {
+            if at > self.step {
+                break;
+            }
+            self.next_fault += 1;
+            let target = match f {
+                Fault::CableBreak { vehicle, .. } => {
+                    self.plant.break_cable(vehicle);
+                    format!("vehicles[{vehicle}]")
+                }
+                Fault::ThrusterDead {
+                    vehicle, thruster, ..
+                } => {
+                    self.actuators.kill(vehicle, thruster);
+                    let side = match thruster {
+                        ThrusterSide::Left => "left",
+                        ThrusterSide::Right => "right",
+                        ThrusterSide::Both => "both",
+                    };
+                    format!("vehicles[{vehicle}].{side}")
+                }
+                Fault::SensorBlackout { t, body, duration } => {
+                    self.sensing
+                        .blackout(body.index(), step_window(t, duration, dt).1);
+                    body.name()
+                }
+            };
+            self.metrics
+                .on_fault(self.step as f64 * dt, f.kind(), target);
+        }
+    }
+
+    /// First half of a step: fire due faults, hand the gusts to the plant, sample the sensors,
+    /// call the controller when due, advance the thrusters. Returns false when the run is over.
     fn prepare(&mut self) -> bool {
         if self.is_done() {
             return false;
+        }
+        self.fire_faults();
+        if self.gusts.any() {
+            self.gusts.step(self.step, &mut self.external);
+            self.plant.set_external_forces(&self.external);
+            self.metrics
+                .set_gusts(self.gusts.count(), self.gusts.impulse());
         }
         let t0 = self.profile.is_some().then(Instant::now);
         self.sensing.on_step(self.step, self.plant.state());
@@ -191,6 +263,7 @@ impl Runner {
         }
         self.actuators.step(
             &self.requested.vehicles,
+            &self.plant.state().vehicles,
             &mut self.applied,
             &mut self.saturated,
         );

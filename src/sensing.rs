@@ -1,5 +1,6 @@
 //! The measurement model: samples of each body's pose and velocity at the sensor rate, with
-//! Gaussian noise, per-body dropout and a fixed latency, from its own seeded random stream.
+//! Gaussian noise, per-body dropout and a fixed latency, from its own seeded random stream;
+//! a sensor blackout (scheduled fault) makes one body's samples missing for a while.
 //! Cable readings (length, tension) are passed through exactly.
 
 use std::collections::VecDeque;
@@ -32,6 +33,8 @@ pub struct Sensing {
     spare: Vec<Sample>,
     /// Latest delivered measurement per body (load first).
     delivered: Vec<Option<BodyMeasurement>>,
+    /// Per body (load first): samples taken before this step are lost (blackout).
+    blind_until: Vec<usize>,
 }
 
 impl Sensing {
@@ -60,7 +63,22 @@ impl Sensing {
             queue: VecDeque::with_capacity(cap),
             spare,
             delivered: vec![None; bodies],
+            blind_until: vec![0; bodies],
         }
+    }
+
+    /// Body `body` (0 = load, i + 1 = vehicle i) takes no samples before step `until`.
+    pub fn blackout(&mut self, body: usize, until: usize) {
+        if let Some(b) = self.blind_until.get_mut(body) {
+            *b = (*b).max(until);
+        }
+    }
+
+    fn sample_body(&mut self, body: usize, b: &BodyState, step: usize) -> Option<BodyMeasurement> {
+        if step < self.blind_until[body] {
+            return None;
+        }
+        self.measure(b, step as f64 * self.dt)
     }
 
     fn measure(&mut self, b: &BodyState, t: f64) -> Option<BodyMeasurement> {
@@ -90,10 +108,9 @@ impl Sensing {
             bodies: vec![None; s.vehicles.len() + 1],
         });
         sample.step = step;
-        let t = step as f64 * self.dt;
-        sample.bodies[0] = self.measure(&s.load, t);
+        sample.bodies[0] = self.sample_body(0, &s.load, step);
         for i in 0..s.vehicles.len() {
-            sample.bodies[i + 1] = self.measure(&s.vehicles[i], t);
+            sample.bodies[i + 1] = self.sample_body(i + 1, &s.vehicles[i], step);
         }
         self.queue.push_back(sample);
     }

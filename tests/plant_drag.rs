@@ -42,14 +42,7 @@ fn coast_error(dt: f64, drag: Drag, exact: impl Fn(f64) -> f64) -> f64 {
     worst
 }
 
-const ZERO: Drag = Drag {
-    xu: 0.0,
-    xuu: 0.0,
-    yv: 0.0,
-    yvv: 0.0,
-    nr: 0.0,
-    nrr: 0.0,
-};
+const ZERO: Drag = Drag::ZERO;
 
 #[test]
 fn linear_drag_decays_exponentially_and_converges_with_dt() {

@@ -58,25 +58,44 @@ pub struct PlantInfo {
 }
 
 impl PlantInfo {
-    /// The nominal description of a world (what a well-informed controller believes).
+    /// What a controller believes about a world: the nominal plant, with masses and drag
+    /// scaled by the world's `[controller.belief]` factors (all 1 = well informed).
     pub fn from_world(w: &World) -> Self {
-        let body = |m: f64, j: f64, a: &crate::world::AddedMass, d: &Drag| BodyInfo {
-            mass: m + 0.5 * (a.surge + a.sway),
-            inertia: j + a.yaw,
-            drag: *d,
-        };
+        let b = &w.controller.belief;
+        let body =
+            |m: f64, j: f64, a: &crate::world::AddedMass, d: &Drag, mf: f64, df: f64| BodyInfo {
+                mass: mf * (m + 0.5 * (a.surge + a.sway)),
+                inertia: mf * (j + a.yaw),
+                drag: Drag {
+                    xu: df * d.xu,
+                    xuu: df * d.xuu,
+                    yv: df * d.yv,
+                    yvv: df * d.yvv,
+                    nr: df * d.nr,
+                    nrr: df * d.nrr,
+                },
+            };
         PlantInfo {
             load: body(
                 w.load.mass,
                 w.load.inertia,
                 &w.load.added_mass,
                 &w.load.drag,
+                b.load_mass_factor,
+                b.load_drag_factor,
             ),
             vehicles: w
                 .vehicles
                 .iter()
                 .map(|v| VehicleInfo {
-                    body: body(v.mass, v.inertia, &v.added_mass, &v.drag),
+                    body: body(
+                        v.mass,
+                        v.inertia,
+                        &v.added_mass,
+                        &v.drag,
+                        b.vehicle_mass_factor,
+                        b.vehicle_drag_factor,
+                    ),
                     thrusters: v.thrusters,
                     cable_length: v.cable.length,
                     vehicle_attach: Vector2::from(v.cable.vehicle_attach),

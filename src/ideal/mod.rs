@@ -19,6 +19,24 @@ pub struct IdealError(pub String);
 
 /// The geometric model of a world as the ideal plant (and the geometric controller) sees it.
 pub fn tow_model(w: &World) -> Result<TowModel, IdealError> {
+    if !w.disturbances.is_none() {
+        return Err(IdealError(
+            "gusts ([disturbances]) act outside the reduced model".into(),
+        ));
+    }
+    if w.faults
+        .iter()
+        .any(|f| matches!(f, crate::world::Fault::CableBreak { .. }))
+    {
+        return Err(IdealError(
+            "its cables cannot break (a cable_break fault)".into(),
+        ));
+    }
+    if w.load.added_mass.anisotropic || w.vehicles.iter().any(|v| v.added_mass.anisotropic) {
+        return Err(IdealError(
+            "anisotropic added mass needs sway, which the reduced model does not have".into(),
+        ));
+    }
     let tp = w.load.tow_point;
     if tp[1] != 0.0 {
         return Err(IdealError(format!(

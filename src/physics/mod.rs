@@ -1,7 +1,9 @@
 //! The Rapier plant, and the only module that imports rapier. It builds bodies, colliders, walls
 //! and rope joints from a validated world; every step it re-applies drag (relative to the
 //! current), thrust and elastic cable forces (Rapier keeps user forces, so they are reset
-//! first), steps, and reads each cable's length, mean tension and condition.
+//! first), external forces (gusts) and the anisotropic added mass when enabled, steps, and
+//! reads each cable's length, mean tension and condition. A cable breaks when its tension
+//! exceeds the breaking load, or when a scheduled fault says so.
 //!
 //! Tension is read from each vehicle's momentum balance, T = −(m(v⁺−v⁻)/dt − F_ext)·ê, which
 //! stays right during snaps (the solver's last-substep impulse does not); while a vehicle
@@ -14,12 +16,12 @@ use nalgebra::Vector2;
 use rapier2d::prelude::*;
 
 use crate::control::Wrench;
-use crate::hydro::drag_force;
+use crate::hydro::{added_mass_force, drag_force, to_body};
 use crate::plant::{
     BodyState, CableCondition, CableState, Plant, PlantFault, PlantState, PlantTimings,
 };
 use crate::water::CurrentField;
-use crate::world::{CableModel, Drag, Hull, Pose2, World};
+use crate::world::{AddedMass, CableModel, Drag, Hull, Pose2, World};
 
 /// Tension below which a cable counts as slack (N): the f32 momentum balance of a 45 g hull
 /// resolves ~1e-7 N at dt = 1/240.
@@ -111,6 +113,32 @@ struct Body {
     collider: ColliderHandle,
     mass: f64,
     drag: Drag,
+    added: AddedMass,
+    /// Body-frame velocity relative to the water at the previous step (anisotropic added mass).
+    prev_uv: Vector2<f64>,
+}
+
+impl Body {
+    /// Drag, plus the anisotropic added mass when on, for state `s` in water moving at `water`:
+    /// the world force and the torque. Remembers the relative velocity for the next step.
+    fn hydro(&mut self, s: &BodyState, water: Vector2<f64>, dt: f64) -> (Vector2<f64>, f64) {
+        let rel = s.velocity - water;
+        let (mut f, mut n) = drag_force(&self.drag, s.heading, rel, s.yaw_rate);
+        if self.added.anisotropic {
+            let uv = to_body(s.heading, rel);
+            let (fa, na) = added_mass_force(
+                &self.added,
+                s.heading,
+                uv,
+                (uv - self.prev_uv) / dt,
+                s.yaw_rate,
+            );
+            self.prev_uv = uv;
+            f += fa;
+            n += na;
+        }
+        (f, n)
+    }
 }
 
 /// A world simulated by Rapier (f32).
@@ -137,6 +165,8 @@ pub struct RapierPlant {
     ext_force: Vec<Vector2<f64>>,
     v_before: Vec<Vector2<f64>>,
     spring: Vec<f64>,
+    /// External forces (gusts), load first, world frame.
+    external: Vec<Vector2<f64>>,
     profiling: bool,
     timings: PlantTimings,
 }
@@ -192,32 +222,41 @@ impl RapierPlant {
             }
         }
 
-        let mut make = |hull: &Hull, pose: Pose2, m: f64, j: f64, vel: [f64; 3], drag: Drag| {
-            let handle = bodies.insert(body_builder(&pose, m, j, vel));
-            let collider = colliders.insert_with_parent(
-                collider(hull)
-                    .density(0.0)
-                    .friction(0.2)
-                    .restitution(0.1)
-                    .active_events(ActiveEvents::COLLISION_EVENTS),
-                handle,
-                &mut bodies,
-            );
-            Body {
-                handle,
-                collider,
-                mass: m,
-                drag,
-            }
-        };
+        let mut make =
+            |hull: &Hull, pose: Pose2, vel: [f64; 3], drag: Drag, m: f64, j: f64, a: AddedMass| {
+                let handle = bodies.insert(body_builder(
+                    &pose,
+                    m + 0.5 * (a.surge + a.sway),
+                    j + a.yaw,
+                    vel,
+                ));
+                let collider = colliders.insert_with_parent(
+                    collider(hull)
+                        .density(0.0)
+                        .friction(0.2)
+                        .restitution(0.1)
+                        .active_events(ActiveEvents::COLLISION_EVENTS),
+                    handle,
+                    &mut bodies,
+                );
+                Body {
+                    handle,
+                    collider,
+                    mass: m + 0.5 * (a.surge + a.sway),
+                    drag,
+                    added: a,
+                    prev_uv: Vector2::zeros(),
+                }
+            };
         let l = &w.load;
         let load = make(
             &l.hull,
             w.load_start(),
-            l.mass + 0.5 * (l.added_mass.surge + l.added_mass.sway),
-            l.inertia + l.added_mass.yaw,
             l.initial_velocity,
             l.drag,
+            l.mass,
+            l.inertia,
+            l.added_mass,
         );
         let vehicles: Vec<Body> = w
             .vehicles
@@ -227,10 +266,11 @@ impl RapierPlant {
                 make(
                     &v.hull,
                     w.vehicle_start(i),
-                    v.mass + 0.5 * (v.added_mass.surge + v.added_mass.sway),
-                    v.inertia + v.added_mass.yaw,
                     v.initial_velocity,
                     v.drag,
+                    v.mass,
+                    v.inertia,
+                    v.added_mass,
                 )
             })
             .collect();
@@ -306,10 +346,19 @@ impl RapierPlant {
             ext_force: vec![Vector2::zeros(); n],
             v_before: vec![Vector2::zeros(); n],
             spring: vec![0.0; n],
+            external: vec![Vector2::zeros(); n + 1],
             profiling: false,
             timings: PlantTimings::default(),
         };
         plant.read_bodies();
+        let s = &plant.state;
+        plant.load.prev_uv = to_body(
+            s.load.heading,
+            s.load.velocity - plant.water.velocity(s.load.position),
+        );
+        for (b, s) in plant.vehicles.iter_mut().zip(&s.vehicles) {
+            b.prev_uv = to_body(s.heading, s.velocity - plant.water.velocity(s.position));
+        }
         for i in 0..n {
             let (_, _, d, _) = plant.cable_geometry(i);
             let c = &plant.cables[i];
@@ -379,6 +428,13 @@ impl RapierPlant {
         self.events.touching(c)
     }
 
+    /// Removes cable `i`'s rope joint (an overload or a scheduled fault); idempotent.
+    fn break_joint(&mut self, i: usize) {
+        if let Some(jh) = self.cables[i].joint.take() {
+            self.joints.remove(jh, false);
+        }
+    }
+
     /// Number of rigid bodies and joints (for benchmarks and reports).
     pub fn counts(&self) -> (usize, usize) {
         (self.bodies.len(), self.joints.len())
@@ -407,6 +463,16 @@ impl Plant for RapierPlant {
         self.profiling = on;
     }
 
+    fn set_external_forces(&mut self, forces: &[Vector2<f64>]) {
+        for (e, f) in self.external.iter_mut().zip(forces) {
+            *e = *f;
+        }
+    }
+
+    fn break_cable(&mut self, i: usize) {
+        self.break_joint(i);
+    }
+
     fn timings(&self) -> PlantTimings {
         self.timings
     }
@@ -424,29 +490,21 @@ impl RapierPlant {
     fn apply_forces(&mut self, applied: &[Wrench]) {
         // forces: reset (Rapier keeps user forces across steps), then drag, thrust, springs
         let s = self.state.load;
-        let (f, n) = drag_force(
-            &self.load.drag,
-            s.heading,
-            s.velocity - self.water(s.position),
-            s.yaw_rate,
-        );
+        let water = self.water(s.position);
+        let (f, n) = self.load.hydro(&s, water, self.dt);
         let lb = &mut self.bodies[self.load.handle];
         lb.reset_forces(false);
         lb.reset_torques(false);
-        lb.add_force(gv(f), false);
+        lb.add_force(gv(f + self.external[0]), false);
         lb.add_torque(n as f32, false);
         for i in 0..self.vehicles.len() {
             // a vehicle without a command coasts
             let cmd = applied.get(i).copied().unwrap_or_default();
             let s = self.state.vehicles[i];
-            let (mut f, mut n) = drag_force(
-                &self.vehicles[i].drag,
-                s.heading,
-                s.velocity - self.water(s.position),
-                s.yaw_rate,
-            );
+            let water = self.water(s.position);
+            let (mut f, mut n) = self.vehicles[i].hydro(&s, water, self.dt);
             let (sn, cs) = s.heading.sin_cos();
-            f += cmd.force * Vector2::new(cs, sn);
+            f += cmd.force * Vector2::new(cs, sn) + self.external[i + 1];
             n += cmd.torque;
             self.ext_force[i] = f;
             self.v_before[i] = s.velocity;
@@ -580,8 +638,7 @@ impl RapierPlant {
                 CableCondition::Slack
             };
             if c.breaking.is_some_and(|b| tension > b) {
-                self.joints.remove(jh, false);
-                self.cables[i].joint = None;
+                self.break_joint(i);
                 condition = CableCondition::Broken;
             }
             self.state.cables[i] = CableState {

@@ -6,6 +6,7 @@
 //! counter-clockwise from +x, in radians; body frames have +x forward (surge) and +y to port
 //! (sway). Positions in metres, velocities in m/s, forces in N, torques in N m.
 
+mod events;
 mod hull;
 mod load;
 mod validate;
@@ -16,6 +17,10 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 pub use crate::trajectory::ReferenceSpec;
+pub use events::{
+    Belief, BodyRef, Disturbances, Fault, GustTargets, LoadName, RandomGusts, ScheduledGust,
+    ThrusterSide,
+};
 pub use hull::{hull_aabb, hulls_overlap};
 pub use load::{apply_override, load_str, load_world, Problem, WorldError};
 pub use validate::{stiffest_time_constant, validate};
@@ -42,6 +47,12 @@ pub struct World {
     pub reference: ReferenceSpec,
     pub controller: ControllerSpec,
     pub simulation: Simulation,
+    /// Gusts (`[disturbances]`); none when omitted.
+    #[serde(default, skip_serializing_if = "Disturbances::is_none")]
+    pub disturbances: Disturbances,
+    /// Scheduled faults (`[[faults]]`); none when omitted.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<Fault>,
 }
 
 /// A rectangular tank centred on the origin.
@@ -130,8 +141,27 @@ pub struct Drag {
     pub nrr: f64,
 }
 
-/// Added mass, folded into the rigid body: the mean of surge and sway into the mass, yaw into
-/// the inertia. (Rapier bodies have one scalar mass, so the anisotropic part is not represented.)
+impl Drag {
+    /// No drag at all (free-body tests).
+    pub const ZERO: Drag = Drag {
+        xu: 0.0,
+        xuu: 0.0,
+        yv: 0.0,
+        yvv: 0.0,
+        nr: 0.0,
+        nrr: 0.0,
+    };
+}
+
+/// Added mass, folded into the rigid body: the mean m_a = (surge + sway)/2 into the mass, yaw
+/// into the inertia. Rapier bodies have one scalar mass, so the anisotropic remainder
+/// diag(Δ, −Δ), Δ = (surge − sway)/2, is dropped unless `anisotropic = true`: then it acts as a
+/// force from the previous step's body-frame acceleration (explicit), X = −Δ(u̇ + v r),
+/// Y = Δ(v̇ − u r), with the Munk moment N = (surge − sway)·u·v (Fossen's C_A, velocities
+/// relative to the water). The explicit feedback multiplies an acceleration error by
+/// −Δ/(m + m_a) each step, so validation requires |Δ| ≤ (m + m_a)/2 (errors at least halve every
+/// step), and the drag time-step rule then uses m + min(surge, sway): the linearised drag
+/// recursion is stable for c·dt/(m + m_a) < 2(1 − |Δ|/(m + m_a)).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AddedMass {
@@ -141,6 +171,20 @@ pub struct AddedMass {
     pub sway: f64,
     /// Yaw added inertia (kg m²).
     pub yaw: f64,
+    /// Apply the anisotropic remainder as a force (see above); off by default.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub anisotropic: bool,
+}
+
+impl AddedMass {
+    /// Δ = (surge − sway)/2 when the anisotropic part is on, else 0.
+    pub fn delta(&self) -> f64 {
+        if self.anisotropic {
+            0.5 * (self.surge - self.sway)
+        } else {
+            0.0
+        }
+    }
 }
 
 /// The towed load: passive, no actuators.
@@ -202,7 +246,9 @@ pub struct Vehicle {
 
 /// Two fixed thrusters at ±separation/2 across the hull, both pointing forward. The command
 /// (surge force f, yaw torque τ) maps to f_left = f/2 − τ/separation, f_right = f/2 + τ/separation;
-/// each thruster force is clamped to [min, max] and follows its set point with a first-order lag.
+/// each thruster set point is clamped to [min, max], zeroed inside the deadband, scaled by
+/// `reverse_efficiency` when negative, and followed with a first-order lag. With a `speed_loop`,
+/// f is first turned into thrust by the vehicle's onboard surge-speed loop.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Thrusters {
@@ -214,6 +260,43 @@ pub struct Thrusters {
     pub max: f64,
     /// First-order time constant of the thrust response (s); 0 = instantaneous.
     pub lag: f64,
+    /// Set points with |force| below this (N) give no thrust; 0 (default) = none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub deadband: f64,
+    /// Thrust delivered per newton of reverse (negative) set point, in [0, 1]; 1 by default.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub reverse_efficiency: f64,
+    /// Onboard surge-speed loop between the controller and the thrusters; none by default.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_loop: Option<SpeedLoop>,
+}
+
+/// The vehicle's own low-level speed loop: the requested surge force f is read as the speed
+/// set point u_sp of the vehicle's steady drag balance, Xu·u + Xuu·|u|·u = f, and a PI loop on
+/// the true surge speed over ground produces the surge thrust (with conditional-integration
+/// anti-windup); the yaw torque passes through.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedLoop {
+    /// Proportional gain (N per m/s).
+    pub kp: f64,
+    /// Integral gain (N per m).
+    pub ki: f64,
+    /// First-order filter on the speed set point (s); 0 (default) = none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub time_constant: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+fn is_one(x: &f64) -> bool {
+    *x == 1.0
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// The cable from the vehicle to the load.
@@ -319,6 +402,10 @@ pub struct ControllerSpec {
     #[serde(default)]
     #[schemars(with = "BTreeMap<String, BTreeMap<String, serde_json::Value>>")]
     pub params: BTreeMap<String, toml::Table>,
+    /// What the controller believes about the plant (`[controller.belief]`, model mismatch);
+    /// nominal when omitted.
+    #[serde(default, skip_serializing_if = "Belief::is_nominal")]
+    pub belief: Belief,
 }
 
 /// Time stepping, control, logging and run length.

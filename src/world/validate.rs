@@ -1,7 +1,7 @@
 //! The semantic rules of a world file, as (field path, rule broken) pairs, all collected at
 //! once. Types, unknown and missing keys are serde's job; spans are the loader's.
 
-use super::{hull_aabb, hulls_overlap, CableModel, Drag, Hull, World};
+use super::{hull_aabb, hulls_overlap, AddedMass, BodyRef, CableModel, Drag, Fault, Hull, World};
 
 /// Characteristic speeds at which the quadratic drag is linearised for the time-step rule.
 const CHAR_SPEED: f64 = 0.5; // m/s: a fast mASV in a tank
@@ -17,6 +17,15 @@ pub fn stiffest_time_constant(w: &World) -> (f64, String) {
     let mut consider = |tau: f64, what: String| {
         if tau.is_finite() && tau > 0.0 && tau < best.0 {
             best = (tau, what);
+        }
+    };
+    // with the anisotropic added mass on, the explicit feedback makes the drag recursion of
+    // the heavier axis as stiff as a body of mass m + min(surge, sway) (see `AddedMass`)
+    let lin = |m: f64, a: &AddedMass| {
+        if a.anisotropic {
+            m + a.surge.min(a.sway)
+        } else {
+            m + 0.5 * (a.surge + a.sway)
         }
     };
     let mut body = |name: &str, m: f64, j: f64, d: &Drag| {
@@ -36,7 +45,7 @@ pub fn stiffest_time_constant(w: &World) -> (f64, String) {
     let lm = w.load.mass + 0.5 * (w.load.added_mass.surge + w.load.added_mass.sway);
     body(
         "load",
-        lm,
+        lin(w.load.mass, &w.load.added_mass),
         w.load.inertia + w.load.added_mass.yaw,
         &w.load.drag,
     );
@@ -45,7 +54,7 @@ pub fn stiffest_time_constant(w: &World) -> (f64, String) {
         let m = v.mass + 0.5 * (v.added_mass.surge + v.added_mass.sway);
         body(
             &format!("vehicles[{i}]"),
-            m,
+            lin(v.mass, &v.added_mass),
             v.inertia + v.added_mass.yaw,
             &v.drag,
         );
@@ -61,6 +70,56 @@ pub fn stiffest_time_constant(w: &World) -> (f64, String) {
         consider(t, what);
     }
     best
+}
+
+/// Largest |Δ|/(m + m_a) of the explicit anisotropic added mass: an acceleration error is
+/// multiplied by −Δ/(m + m_a) every step, so this bound at least halves it per step.
+pub const ANISOTROPY_MAX: f64 = 0.5;
+
+fn added_mass(out: &mut Vec<(String, String)>, path: &str, m: f64, a: &AddedMass) {
+    for (k, v) in [("surge", a.surge), ("sway", a.sway), ("yaw", a.yaw)] {
+        nonneg(out, format!("{path}.{k}"), v);
+    }
+    let total = m + 0.5 * (a.surge + a.sway);
+    let d = a.delta();
+    if total > 0.0 && d.abs() > ANISOTROPY_MAX * total {
+        out.push((
+            format!("{path}.anisotropic"),
+            format!(
+                "the explicit anisotropic added mass is stable only for |surge − sway|/2 ≤                  {ANISOTROPY_MAX}·(mass + (surge + sway)/2): |Δ| = {:.4} kg > {:.4} kg",
+                d.abs(),
+                ANISOTROPY_MAX * total
+            ),
+        ));
+    }
+}
+
+/// A scheduled time must lie within the run.
+fn in_run(out: &mut Vec<(String, String)>, path: String, t: f64, duration: f64) {
+    if !(0.0..=duration).contains(&t) {
+        out.push((
+            path,
+            format!("must be within the run, in [0, duration = {duration} s] (got {t})"),
+        ));
+    }
+}
+
+fn vehicle_index(out: &mut Vec<(String, String)>, path: String, i: usize, n: usize) {
+    if i >= n {
+        out.push((
+            path,
+            format!(
+                "no vehicle {i}: the world has {n} (indices 0 to {})",
+                n as i64 - 1
+            ),
+        ));
+    }
+}
+
+fn body_ref(out: &mut Vec<(String, String)>, path: String, b: BodyRef, n: usize) {
+    if let BodyRef::Vehicle(i) = b {
+        vehicle_index(out, path, i, n);
+    }
 }
 
 fn pos(out: &mut Vec<(String, String)>, path: String, v: f64) {
@@ -166,13 +225,7 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
     pos(o, "load.mass".into(), l.mass);
     pos(o, "load.inertia".into(), l.inertia);
     drag(o, "load.drag", &l.drag);
-    for (k, v) in [
-        ("surge", l.added_mass.surge),
-        ("sway", l.added_mass.sway),
-        ("yaw", l.added_mass.yaw),
-    ] {
-        nonneg(o, format!("load.added_mass.{k}"), v);
-    }
+    added_mass(o, "load.added_mass", l.mass, &l.added_mass);
 
     for (i, v) in w.vehicles.iter().enumerate() {
         let p = format!("vehicles[{i}]");
@@ -180,16 +233,33 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         pos(o, format!("{p}.mass"), v.mass);
         pos(o, format!("{p}.inertia"), v.inertia);
         drag(o, &format!("{p}.drag"), &v.drag);
-        for (k, x) in [
-            ("surge", v.added_mass.surge),
-            ("sway", v.added_mass.sway),
-            ("yaw", v.added_mass.yaw),
-        ] {
-            nonneg(o, format!("{p}.added_mass.{k}"), x);
-        }
+        added_mass(o, &format!("{p}.added_mass"), v.mass, &v.added_mass);
         let t = &v.thrusters;
         pos(o, format!("{p}.thrusters.separation"), t.separation);
         nonneg(o, format!("{p}.thrusters.lag"), t.lag);
+        nonneg(o, format!("{p}.thrusters.deadband"), t.deadband);
+        if !(0.0..=1.0).contains(&t.reverse_efficiency) {
+            o.push((
+                format!("{p}.thrusters.reverse_efficiency"),
+                format!("must be in [0, 1] (got {})", t.reverse_efficiency),
+            ));
+        }
+        if let Some(l) = &t.speed_loop {
+            let q = format!("{p}.thrusters.speed_loop");
+            nonneg(o, format!("{q}.kp"), l.kp);
+            nonneg(o, format!("{q}.ki"), l.ki);
+            nonneg(o, format!("{q}.time_constant"), l.time_constant);
+            if l.kp <= 0.0 && l.ki <= 0.0 {
+                o.push((format!("{q}.kp"), "kp or ki must be > 0".into()));
+            }
+            if v.drag.xu <= 0.0 && v.drag.xuu <= 0.0 {
+                o.push((
+                    q,
+                    "the speed set point comes from the vehicle's surge drag: needs xu > 0 or xuu > 0"
+                        .into(),
+                ));
+            }
+        }
         if t.max < t.min {
             o.push((
                 format!("{p}.thrusters.max"),
@@ -257,6 +327,17 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
             format!("a probability must be in [0, 1] (got {})", s.dropout),
         ));
     }
+
+    let b = &w.controller.belief;
+    for (k, x) in [
+        ("load_mass_factor", b.load_mass_factor),
+        ("load_drag_factor", b.load_drag_factor),
+        ("vehicle_mass_factor", b.vehicle_mass_factor),
+        ("vehicle_drag_factor", b.vehicle_drag_factor),
+    ] {
+        pos(o, format!("controller.belief.{k}"), x);
+    }
+    events(w, o);
 
     for (k, rule) in w.reference.validate() {
         o.push((format!("reference.{k}"), rule));
@@ -329,6 +410,42 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         geometry(w, o);
     }
     out
+}
+
+/// Gusts and faults: times within the run, bodies and vehicles that exist, durations > 0.
+fn events(w: &World, o: &mut Vec<(String, String)>) {
+    let (n, run) = (w.vehicles.len(), w.simulation.duration);
+    if let Some(g) = &w.disturbances.gusts {
+        nonneg(o, "disturbances.gusts.rate".into(), g.rate);
+        nonneg(o, "disturbances.gusts.impulse_mean".into(), g.impulse_mean);
+        nonneg(o, "disturbances.gusts.impulse_std".into(), g.impulse_std);
+        pos(o, "disturbances.gusts.duration".into(), g.duration);
+        if g.on == super::GustTargets::Vehicles && n == 0 {
+            o.push((
+                "disturbances.gusts.on".into(),
+                "gusts on `vehicles` need at least one vehicle".into(),
+            ));
+        }
+    }
+    for (i, g) in w.disturbances.gusts_at.iter().enumerate() {
+        let p = format!("disturbances.gusts_at[{i}]");
+        in_run(o, format!("{p}.t"), g.t, run);
+        pos(o, format!("{p}.duration"), g.duration);
+        body_ref(o, format!("{p}.body"), g.body, n);
+    }
+    for (i, f) in w.faults.iter().enumerate() {
+        let p = format!("faults[{i}]");
+        in_run(o, format!("{p}.t"), f.t(), run);
+        match *f {
+            Fault::CableBreak { vehicle, .. } | Fault::ThrusterDead { vehicle, .. } => {
+                vehicle_index(o, format!("{p}.vehicle"), vehicle, n)
+            }
+            Fault::SensorBlackout { body, duration, .. } => {
+                body_ref(o, format!("{p}.body"), body, n);
+                pos(o, format!("{p}.duration"), duration);
+            }
+        }
+    }
 }
 
 fn geometry(w: &World, o: &mut Vec<(String, String)>) {

@@ -35,3 +35,43 @@ pub fn assert_valid(w: &World) {
     let p = validate(w);
     assert!(p.is_empty(), "test world invalid: {p:?}");
 }
+
+/// A controller that requests nothing (for plant-level runs, also with no vehicles).
+pub struct Idle;
+
+impl flotilla::control::Controller for Idle {
+    fn reset(
+        &mut self,
+        _p: &flotilla::control::PlantInfo,
+        _seed: u64,
+    ) -> Result<(), flotilla::control::ControlError> {
+        Ok(())
+    }
+    fn update(
+        &mut self,
+        _o: &flotilla::control::Observation,
+        cmd: &mut flotilla::control::Command,
+        _d: &mut flotilla::control::Diagnostics,
+    ) -> Result<(), flotilla::control::ControlError> {
+        cmd.vehicles.fill(Default::default());
+        Ok(())
+    }
+}
+
+/// The paper tank's load alone in open water without drag, at rest at the origin facing
+/// `heading` (free-body tests).
+pub fn free_load(heading: f64) -> World {
+    let mut w = paper();
+    w.vehicles.clear();
+    w.tank.walls = false;
+    w.tank.size = [40.0, 40.0];
+    w.load.drag = flotilla::world::Drag::ZERO;
+    w.load.start = flotilla::world::LoadStart::World {
+        x: 0.0,
+        y: 0.0,
+        heading,
+    };
+    w.simulation.settle_time = 0.0;
+    assert_valid(&w);
+    w
+}
