@@ -1,4 +1,5 @@
-//! The `flotilla` command line: `run`, `check`, `list`, `schema`. Exit codes: 0 success,
+//! The `flotilla` command line: `run`, `compare`, `replay`, `plot`, `bench`, `check`, `list`,
+//! `schema`. Exit codes: 0 success,
 //! 2 bad input (world file, overrides, arguments), 3 a run that ended other than `completed`,
 //! 1 an I/O failure writing outputs.
 
@@ -71,6 +72,18 @@ enum Cmd {
         /// Also draw the paper's Fig. 2 panels (fig2_*.svg) from the log.
         #[arg(long)]
         plots: bool,
+        /// Also write replay.html (a self-contained animated replay) from the log.
+        #[arg(long)]
+        replay: bool,
+    },
+    /// Write replay.html for existing run directories (several are overlaid, one colour each).
+    Replay {
+        /// Directories written by `flotilla run` (holding log.csv and manifest.json).
+        #[arg(required = true)]
+        run_dirs: Vec<PathBuf>,
+        /// Output file (default: RUN_DIR/replay.html for one run, ./replay.html for several).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Draw the paper's Fig. 2 panels (fig2_*.svg) from an existing run directory.
     Plot {
@@ -91,6 +104,9 @@ enum Cmd {
         out: Option<PathBuf>,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Also write replay.html: the first seed of every controller, overlaid.
+        #[arg(long)]
+        replay: bool,
     },
     /// Measure step rates: full loop against bare Rapier per N, the split of a step, and
     /// Monte-Carlo throughput.
@@ -177,6 +193,7 @@ pub fn main() -> ExitCode {
             seeds,
             out,
             set,
+            replay,
         } => {
             let w = match load_world(&world, &set) {
                 Ok(w) => w,
@@ -201,7 +218,7 @@ pub fn main() -> ExitCode {
                 .collect();
             let dir =
                 out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", w.name)));
-            let runs = crate::compare::run_all(&w, &reg, &names, &seed_list);
+            let runs = crate::compare::run_all_with(&w, &reg, &names, &seed_list, replay);
             match crate::compare::write_outputs(&w, &runs, &names, &dir) {
                 Ok(_) => {
                     out!("{}", crate::compare::summary(&runs, &names));
@@ -216,6 +233,21 @@ pub fn main() -> ExitCode {
                             r.metrics.termination.as_str(),
                             r.metrics.termination_detail
                         );
+                    }
+                    if replay {
+                        let tracks: Vec<_> = names
+                            .iter()
+                            .filter_map(|c| runs.iter().find(|r| &r.controller == c))
+                            .filter_map(|r| r.track.clone())
+                            .collect();
+                        let path = dir.join("replay.html");
+                        match crate::report::replay::write_replay(&tracks, &path) {
+                            Ok(n) => out!("wrote {} ({} kB)", path.display(), n.div_ceil(1000)),
+                            Err(e) => {
+                                eprintln!("error: replay: {e}");
+                                return ExitCode::from(1);
+                            }
+                        }
                     }
                     out!("outputs in {}", dir.display());
                     ExitCode::SUCCESS
@@ -252,6 +284,18 @@ pub fn main() -> ExitCode {
                 }
                 Err(e) => {
                     eprintln!("error: {}: {e}", log.display());
+                    ExitCode::from(2)
+                }
+            }
+        }
+        Cmd::Replay { run_dirs, out } => {
+            match crate::report::replay::replay_run_dirs(&run_dirs, out) {
+                Ok((path, n)) => {
+                    out!("wrote {} ({} kB)", path.display(), n.div_ceil(1000));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: replay: {e}");
                     ExitCode::from(2)
                 }
             }
@@ -307,6 +351,7 @@ pub fn main() -> ExitCode {
             no_log,
             plant,
             plots,
+            replay,
         } => {
             if let Some(c) = &controller {
                 set.push(format!("controller.kind=\"{c}\""));
@@ -321,13 +366,20 @@ pub fn main() -> ExitCode {
                 Ok(w) => w,
                 Err(e) => return bad_world(e),
             };
-            if plots && no_log {
-                eprintln!("error: --plots needs the log: drop --no-log");
+            if (plots || replay) && no_log {
+                eprintln!("error: --plots and --replay need the log: drop --no-log");
                 return ExitCode::from(2);
             }
-            run(&world, &w, &set, out, !no_log, plant, plots)
+            let outputs = Outputs { plots, replay };
+            run(&world, &w, &set, out, !no_log, plant, outputs)
         }
     }
+}
+
+/// The optional outputs of `run`, drawn from its log.
+struct Outputs {
+    plots: bool,
+    replay: bool,
 }
 
 fn run(
@@ -337,7 +389,7 @@ fn run(
     out: Option<PathBuf>,
     log: bool,
     plant: PlantKind,
-    plots: bool,
+    outputs: Outputs,
 ) -> ExitCode {
     let ctrl = match registry::build(&w.controller, None) {
         Ok(c) => c,
@@ -450,11 +502,23 @@ fn run(
         m.min_separation_m,
         m.cable_breaks
     );
-    if plots {
+    if outputs.plots {
         match crate::report::fig2::write_fig2(&dir.join("log.csv"), &dir) {
             Ok(files) => out!("  wrote {} figure panels (fig2_*.svg)", files.len()),
             Err(e) => {
                 eprintln!("error: plotting: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    if outputs.replay {
+        let path = dir.join("replay.html");
+        let written = crate::report::replay::Track::from_run_dir(&dir)
+            .and_then(|t| crate::report::replay::write_replay(&[t], &path));
+        match written {
+            Ok(n) => out!("  wrote replay.html ({} kB)", n.div_ceil(1000)),
+            Err(e) => {
+                eprintln!("error: replay: {e}");
                 return ExitCode::from(1);
             }
         }

@@ -1,7 +1,8 @@
 //! `flotilla compare`: every named controller on the same world and the same seeds, in
 //! parallel (rayon), through the same runner as `run`. Writes `compare.csv` (one row per
 //! controller × seed, every metric), `summary.md` (per controller: median and worst of the key
-//! metrics, termination counts), `trajectories.svg` and `errors.svg`.
+//! metrics, termination counts), `trajectories.svg` and `errors.svg`; with `--replay` also
+//! `replay.html`, from the states [`run_all_with`] keeps.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -12,6 +13,7 @@ use rayon::prelude::*;
 use crate::control::registry::Registry;
 use crate::metrics::{Metrics, Termination};
 use crate::report::fig2::{write_overlays, Overlay};
+use crate::report::replay::Track;
 use crate::runner::Runner;
 use crate::world::World;
 
@@ -23,6 +25,8 @@ pub struct CompareRun {
     /// Load path and tracking error sampled at the log rate.
     pub path: Vec<(f64, f64)>,
     pub error: Vec<(f64, f64)>,
+    /// The states a replay needs, at the log rate, when [`run_all_with`] was asked to keep them.
+    pub track: Option<Track>,
 }
 
 /// Runs `controllers` × `seeds` on `world` in parallel. A controller that cannot be built ends
@@ -32,6 +36,17 @@ pub fn run_all(
     registry: &Registry,
     controllers: &[String],
     seeds: &[u64],
+) -> Vec<CompareRun> {
+    run_all_with(world, registry, controllers, seeds, false)
+}
+
+/// [`run_all`], also keeping each run's [`Track`] (for `compare --replay`) when `tracks`.
+pub fn run_all_with(
+    world: &World,
+    registry: &Registry,
+    controllers: &[String],
+    seeds: &[u64],
+    tracks: bool,
 ) -> Vec<CompareRun> {
     let jobs: Vec<(&String, u64)> = controllers
         .iter()
@@ -45,6 +60,7 @@ pub fn run_all(
             let ctrl = registry.build(&w.controller, Some(name));
             let start = Instant::now();
             let (mut path, mut error) = (Vec::new(), Vec::new());
+            let mut track = tracks.then(|| Track::new(name, &w));
             let metrics = match ctrl {
                 Err(msg) => {
                     let r = Runner::new(&w, Box::new(Unbuildable(msg.clone())));
@@ -58,8 +74,12 @@ pub fn run_all(
                         if k % every == 0 {
                             let s = r.plant().state();
                             let p = s.load.position;
+                            let r = w.reference.sample(s.t);
                             path.push((p.x, p.y));
-                            error.push((s.t, (p - w.reference.sample(s.t).position).norm()));
+                            error.push((s.t, (p - r.position).norm()));
+                            if let Some(tr) = &mut track {
+                                tr.push(s, &r);
+                            }
                         }
                         if !r.step() {
                             break;
@@ -75,6 +95,7 @@ pub fn run_all(
                 metrics,
                 path,
                 error,
+                track,
             }
         })
         .collect()

@@ -19,6 +19,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use crate::plant::CableCondition;
+
 /// Why the figure could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
@@ -64,7 +66,8 @@ pub fn write_fig2(log_csv: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, Report
     Ok(written)
 }
 
-fn io_error(e: std::io::Error, what: &str, path: &Path) -> ReportError {
+/// An i/o error that names what failed on which file.
+pub(crate) fn io_error(e: std::io::Error, what: &str, path: &Path) -> ReportError {
     ReportError::Io(std::io::Error::new(
         e.kind(),
         format!("{what} {}: {e}", path.display()),
@@ -75,20 +78,13 @@ fn io_error(e: std::io::Error, what: &str, path: &Path) -> ReportError {
 // Reading the log
 // ---------------------------------------------------------------------------------------------
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum CableState {
-    Taut,
-    Slack,
-    Broken,
-}
-
-/// Positions in [`Log::num`] of one body's columns.
-struct BodyCols {
-    x: usize,
-    y: usize,
-    vx: usize,
-    vy: usize,
-    r: usize,
+/// Positions in [`Columns::num`] of one body's columns.
+pub(crate) struct BodyCols {
+    pub(crate) x: usize,
+    pub(crate) y: usize,
+    pub(crate) vx: usize,
+    pub(crate) vy: usize,
+    pub(crate) r: usize,
 }
 
 struct VehicleCols {
@@ -114,7 +110,7 @@ struct Log {
     vehicles: Vec<VehicleCols>,
     cables: Vec<CableCols>,
     num: Vec<Vec<f64>>,
-    states: Vec<Vec<CableState>>,
+    states: Vec<Vec<CableCondition>>,
 }
 
 impl Log {
@@ -123,8 +119,17 @@ impl Log {
     }
 }
 
-/// Maps the columns we need to their position in a CSV row.
-struct Schema<'h> {
+/// The columns of a `log.csv` that a reader picked by header name: numbers in
+/// [`Columns::num`] and cable states in [`Columns::states`], both in the order picked.
+pub(crate) struct Columns<T> {
+    /// What the pick returned (typically the positions of the picked columns).
+    pub(crate) picked: T,
+    pub(crate) num: Vec<Vec<f64>>,
+    pub(crate) states: Vec<Vec<CableCondition>>,
+}
+
+/// Maps the columns a reader needs to their position in a CSV row.
+pub(crate) struct Schema<'h> {
     file: &'h Path,
     index: HashMap<&'h str, usize>,
     num: Vec<(usize, String)>,
@@ -132,7 +137,7 @@ struct Schema<'h> {
 }
 
 impl<'h> Schema<'h> {
-    fn find(&self, name: &str) -> Result<usize, ReportError> {
+    pub(crate) fn find(&self, name: &str) -> Result<usize, ReportError> {
         self.index.get(name).copied().ok_or_else(|| {
             ReportError::Format(format!(
                 "{}: missing column `{name}` in the header",
@@ -141,19 +146,21 @@ impl<'h> Schema<'h> {
         })
     }
 
-    fn num(&mut self, name: &str) -> Result<usize, ReportError> {
+    /// Picks the numeric column `name`; returns its position in [`Columns::num`].
+    pub(crate) fn num(&mut self, name: &str) -> Result<usize, ReportError> {
         let at = self.find(name)?;
         self.num.push((at, name.to_owned()));
         Ok(self.num.len() - 1)
     }
 
-    fn state(&mut self, name: &str) -> Result<usize, ReportError> {
+    /// Picks the cable-state column `name`; returns its position in [`Columns::states`].
+    pub(crate) fn state(&mut self, name: &str) -> Result<usize, ReportError> {
         let at = self.find(name)?;
         self.states.push((at, name.to_owned()));
         Ok(self.states.len() - 1)
     }
 
-    fn body(&mut self, prefix: &str) -> Result<BodyCols, ReportError> {
+    pub(crate) fn body(&mut self, prefix: &str) -> Result<BodyCols, ReportError> {
         Ok(BodyCols {
             x: self.num(&format!("{prefix}_x"))?,
             y: self.num(&format!("{prefix}_y"))?,
@@ -165,7 +172,7 @@ impl<'h> Schema<'h> {
 }
 
 /// How many columns are named `{prefix}{i}{suffix}` with `i` a canonical decimal index.
-fn count_indexed(names: &[&str], prefix: &str, suffix: &str) -> usize {
+pub(crate) fn count_indexed(names: &[&str], prefix: &str, suffix: &str) -> usize {
     names
         .iter()
         .filter(|n| {
@@ -187,6 +194,52 @@ fn excerpt(s: &str) -> String {
 }
 
 fn read_log(path: &Path) -> Result<Log, ReportError> {
+    let c = read_columns(path, |schema, names| {
+        let t = schema.num("t")?;
+        let ref_x = schema.num("ref_x")?;
+        let ref_y = schema.num("ref_y")?;
+        let load = schema.body("load")?;
+        let n_vehicles = count_indexed(names, "v", "_x");
+        let mut vehicles = Vec::with_capacity(n_vehicles);
+        for i in 0..n_vehicles {
+            vehicles.push(VehicleCols {
+                body: schema.body(&format!("v{i}"))?,
+                f_req: schema.num(&format!("v{i}_f_req"))?,
+                tau_req: schema.num(&format!("v{i}_tau_req"))?,
+                f_app: schema.num(&format!("v{i}_f_app"))?,
+                tau_app: schema.num(&format!("v{i}_tau_app"))?,
+            });
+        }
+        let n_cables = count_indexed(names, "c", "_length");
+        let mut cables = Vec::with_capacity(n_cables);
+        for i in 0..n_cables {
+            cables.push(CableCols {
+                length: schema.num(&format!("c{i}_length"))?,
+                state: schema.state(&format!("c{i}_state"))?,
+            });
+        }
+        Ok((t, ref_x, ref_y, load, vehicles, cables))
+    })?;
+    let (t, ref_x, ref_y, load, vehicles, cables) = c.picked;
+    Ok(Log {
+        t,
+        ref_x,
+        ref_y,
+        load,
+        vehicles,
+        cables,
+        num: c.num,
+        states: c.states,
+    })
+}
+
+/// Reads the `log.csv` at `path`: `pick` chooses the columns by name through the [`Schema`]
+/// (it also gets every header name), then every row is parsed into the picked columns. Errors
+/// name the file and the line or column.
+pub(crate) fn read_columns<T>(
+    path: &Path,
+    pick: impl FnOnce(&mut Schema<'_>, &[&str]) -> Result<T, ReportError>,
+) -> Result<Columns<T>, ReportError> {
     let file = File::open(path).map_err(|e| io_error(e, "cannot open", path))?;
     let mut reader = BufReader::new(file);
     let format = |msg: String| ReportError::Format(format!("{}: {msg}", path.display()));
@@ -228,29 +281,7 @@ fn read_log(path: &Path) -> Result<Log, ReportError> {
         num: Vec::new(),
         states: Vec::new(),
     };
-    let t = schema.num("t")?;
-    let ref_x = schema.num("ref_x")?;
-    let ref_y = schema.num("ref_y")?;
-    let load = schema.body("load")?;
-    let n_vehicles = count_indexed(&names, "v", "_x");
-    let mut vehicles = Vec::with_capacity(n_vehicles);
-    for i in 0..n_vehicles {
-        vehicles.push(VehicleCols {
-            body: schema.body(&format!("v{i}"))?,
-            f_req: schema.num(&format!("v{i}_f_req"))?,
-            tau_req: schema.num(&format!("v{i}_tau_req"))?,
-            f_app: schema.num(&format!("v{i}_f_app"))?,
-            tau_app: schema.num(&format!("v{i}_tau_app"))?,
-        });
-    }
-    let n_cables = count_indexed(&names, "c", "_length");
-    let mut cables = Vec::with_capacity(n_cables);
-    for i in 0..n_cables {
-        cables.push(CableCols {
-            length: schema.num(&format!("c{i}_length"))?,
-            state: schema.state(&format!("c{i}_state"))?,
-        });
-    }
+    let picked = pick(&mut schema, &names)?;
 
     let mut num = vec![Vec::new(); schema.num.len()];
     let mut states = vec![Vec::new(); schema.states.len()];
@@ -279,9 +310,9 @@ fn read_log(path: &Path) -> Result<Log, ReportError> {
         for ((at, name), column) in schema.states.iter().zip(states.iter_mut()) {
             let field = fields[*at].trim();
             column.push(match field {
-                "taut" => CableState::Taut,
-                "slack" => CableState::Slack,
-                "broken" => CableState::Broken,
+                "taut" => CableCondition::Taut,
+                "slack" => CableCondition::Slack,
+                "broken" => CableCondition::Broken,
                 other => {
                     let found = excerpt(other);
                     return Err(format(format!(
@@ -291,13 +322,8 @@ fn read_log(path: &Path) -> Result<Log, ReportError> {
             });
         }
     }
-    Ok(Log {
-        t,
-        ref_x,
-        ref_y,
-        load,
-        vehicles,
-        cables,
+    Ok(Columns {
+        picked,
         num,
         states,
     })
@@ -681,8 +707,8 @@ fn cable_lengths(log: &Log) -> Panel {
         );
         let states = &log.states[c.state];
         for (k, (wanted, mark)) in [
-            (CableState::Slack, Mark::Circle),
-            (CableState::Broken, Mark::Cross),
+            (CableCondition::Slack, Mark::Circle),
+            (CableCondition::Broken, Mark::Cross),
         ]
         .into_iter()
         .enumerate()

@@ -1,3 +1,5 @@
-//! Reports: figures and summaries built from run outputs.
+//! Reports: figures, replays and exports built from run outputs.
 
 pub mod fig2;
+pub mod replay;
+pub mod runlog;
