@@ -75,6 +75,9 @@ enum Cmd {
         /// Also write replay.html (a self-contained animated replay) from the log.
         #[arg(long)]
         replay: bool,
+        /// Also write run.mcap (the log as JSON channels, for Foxglove).
+        #[arg(long)]
+        mcap: bool,
     },
     /// Write replay.html for existing run directories (several are overlaid, one colour each).
     Replay {
@@ -352,6 +355,7 @@ pub fn main() -> ExitCode {
             plant,
             plots,
             replay,
+            mcap,
         } => {
             if let Some(c) = &controller {
                 set.push(format!("controller.kind=\"{c}\""));
@@ -366,11 +370,15 @@ pub fn main() -> ExitCode {
                 Ok(w) => w,
                 Err(e) => return bad_world(e),
             };
-            if (plots || replay) && no_log {
-                eprintln!("error: --plots and --replay need the log: drop --no-log");
+            if (plots || replay || mcap) && no_log {
+                eprintln!("error: --plots, --replay and --mcap need the log: drop --no-log");
                 return ExitCode::from(2);
             }
-            let outputs = Outputs { plots, replay };
+            let outputs = Outputs {
+                plots,
+                replay,
+                mcap,
+            };
             run(&world, &w, &set, out, !no_log, plant, outputs)
         }
     }
@@ -380,6 +388,7 @@ pub fn main() -> ExitCode {
 struct Outputs {
     plots: bool,
     replay: bool,
+    mcap: bool,
 }
 
 fn run(
@@ -519,6 +528,22 @@ fn run(
             Ok(n) => out!("  wrote replay.html ({} kB)", n.div_ceil(1000)),
             Err(e) => {
                 eprintln!("error: replay: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    if outputs.mcap {
+        let written = crate::report::runlog::RunLog::read(&dir.join("log.csv"))
+            .and_then(|log| crate::report::mcap::write_mcap(&log, &dir.join("run.mcap")));
+        match written {
+            Ok(s) => out!(
+                "  wrote run.mcap ({} channels, {} messages, {} kB)",
+                s.channels,
+                s.messages,
+                s.bytes.div_ceil(1000)
+            ),
+            Err(e) => {
+                eprintln!("error: mcap: {e}");
                 return ExitCode::from(1);
             }
         }

@@ -1,0 +1,289 @@
+//! `run.mcap`: a run's log as an MCAP file that Foxglove (and the other MCAP tools) open and
+//! plot. Every channel has message encoding `json` and a schema of encoding `jsonschema`; one
+//! message per log row on each channel, log and publish time = sim time in ns. Topics:
+//!
+//! | topic | schema | fields |
+//! |---|---|---|
+//! | `/reference`, `/load/pose`, `/vehicle/<i>/pose` | `foxglove.PoseInFrame` | timestamp, frame_id `world`, position, orientation (yaw about +z) |
+//! | `/load/twist`, `/vehicle/<i>/twist` | `flotilla.Twist2` | vx, vy (m/s, world frame), yaw_rate (rad/s) |
+//! | `/vehicle/<i>/command` | `flotilla.Command` | f_req, tau_req, f_app, tau_app, saturated |
+//! | `/cable/<i>` | `flotilla.Cable` | length (m), tension (N), state (`taut`, `slack`, `broken`) |
+//! | `/tracking` | `flotilla.Tracking` | error (m), heading_error (rad, wrapped) |
+//! | `/controller/diagnostics` | `flotilla.Diagnostics` | the controller's diagnostics, when it has any |
+//!
+//! Written uncompressed (the crate is built without its zstd and lz4 features), with chunks and
+//! a summary so readers can seek. Non-finite numbers become `null`.
+
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::io::{BufWriter, Write as _};
+use std::path::Path;
+
+use serde_json::{json, Value};
+
+use super::fig2::{io_error, ReportError};
+use super::runlog::{BodySeries, RunLog};
+
+fn mcap_error(e: mcap::McapError) -> ReportError {
+    ReportError::Format(format!("mcap: {e}"))
+}
+
+fn number() -> Value {
+    json!({ "type": ["number", "null"] })
+}
+
+fn object(title: &str, fields: &[(&str, Value)]) -> Value {
+    let props: serde_json::Map<String, Value> = fields
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.clone()))
+        .collect();
+    json!({ "title": title, "type": "object", "properties": props })
+}
+
+fn pose_schema() -> Value {
+    let xyz = |names: &[&str]| {
+        object(
+            "",
+            &names.iter().map(|n| (*n, number())).collect::<Vec<_>>(),
+        )
+    };
+    object(
+        "foxglove.PoseInFrame",
+        &[
+            (
+                "timestamp",
+                object(
+                    "time",
+                    &[
+                        ("sec", json!({"type": "integer"})),
+                        ("nsec", json!({"type": "integer"})),
+                    ],
+                ),
+            ),
+            ("frame_id", json!({"type": "string"})),
+            (
+                "pose",
+                object(
+                    "foxglove.Pose",
+                    &[
+                        ("position", xyz(&["x", "y", "z"])),
+                        ("orientation", xyz(&["x", "y", "z", "w"])),
+                    ],
+                ),
+            ),
+        ],
+    )
+}
+
+fn numbers_schema(title: &str, names: &[&str]) -> Value {
+    object(
+        title,
+        &names.iter().map(|n| (*n, number())).collect::<Vec<_>>(),
+    )
+}
+
+/// The sim time `t` (s) in ns, as MCAP log times; negative or non-finite times clamp to 0.
+pub fn log_time_ns(t: f64) -> u64 {
+    if t.is_finite() && t > 0.0 {
+        (t * 1e9).round() as u64
+    } else {
+        0
+    }
+}
+
+fn pose_msg(ns: u64, x: f64, y: f64, heading: f64) -> Value {
+    let (s, c) = (0.5 * heading).sin_cos();
+    json!({
+        "timestamp": { "sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000 },
+        "frame_id": "world",
+        "pose": {
+            "position": { "x": x, "y": y, "z": 0.0 },
+            "orientation": { "x": 0.0, "y": 0.0, "z": s, "w": c },
+        },
+    })
+}
+
+/// What a channel's message at row `i` is.
+type Message<'a> = Box<dyn Fn(usize, u64) -> Value + 'a>;
+
+struct Channel<'a> {
+    topic: String,
+    schema: u16,
+    message: Message<'a>,
+}
+
+/// The pose and twist messages of one body.
+fn body(b: &BodySeries) -> (Message<'_>, Message<'_>) {
+    (
+        Box::new(move |i, ns| pose_msg(ns, b.x[i], b.y[i], b.heading[i])),
+        Box::new(move |i, _| json!({ "vx": b.vx[i], "vy": b.vy[i], "yaw_rate": b.r[i] })),
+    )
+}
+
+/// What [`write_mcap`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct McapSummary {
+    pub channels: usize,
+    pub messages: u64,
+    pub bytes: u64,
+}
+
+/// Writes `log` as MCAP to `out`.
+pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, ReportError> {
+    let file = std::fs::File::create(out).map_err(|e| io_error(e, "cannot create", out))?;
+    let mut w = mcap::WriteOptions::new()
+        .compression(None)
+        .profile("")
+        .library(concat!("flotilla ", env!("CARGO_PKG_VERSION")))
+        .create(BufWriter::new(file))
+        .map_err(mcap_error)?;
+    let mut schema = |name: &str, s: Value| {
+        w.add_schema(name, "jsonschema", s.to_string().as_bytes())
+            .map_err(mcap_error)
+    };
+    let pose = schema("foxglove.PoseInFrame", pose_schema())?;
+    let twist = schema(
+        "flotilla.Twist2",
+        numbers_schema("flotilla.Twist2", &["vx", "vy", "yaw_rate"]),
+    )?;
+    let command = schema(
+        "flotilla.Command",
+        object(
+            "flotilla.Command",
+            &[
+                ("f_req", number()),
+                ("tau_req", number()),
+                ("f_app", number()),
+                ("tau_app", number()),
+                ("saturated", json!({"type": "boolean"})),
+            ],
+        ),
+    )?;
+    let cable = schema(
+        "flotilla.Cable",
+        object(
+            "flotilla.Cable",
+            &[
+                ("length", number()),
+                ("tension", number()),
+                (
+                    "state",
+                    json!({"type": "string", "enum": ["taut", "slack", "broken"]}),
+                ),
+            ],
+        ),
+    )?;
+    let tracking = schema(
+        "flotilla.Tracking",
+        numbers_schema("flotilla.Tracking", &["error", "heading_error"]),
+    )?;
+    let names: Vec<&str> = log.diagnostics.iter().map(|(n, _)| n.as_str()).collect();
+    let diagnostics = if names.is_empty() {
+        None
+    } else {
+        Some(schema(
+            "flotilla.Diagnostics",
+            numbers_schema("flotilla.Diagnostics", &names),
+        )?)
+    };
+
+    let mut channels: Vec<Channel<'_>> = Vec::new();
+    let mut add = |topic: String, schema: u16, message: Message<'a>| {
+        channels.push(Channel {
+            topic,
+            schema,
+            message,
+        })
+    };
+    add(
+        "/reference".into(),
+        pose,
+        Box::new(|i, ns| pose_msg(ns, log.ref_x[i], log.ref_y[i], log.ref_heading[i])),
+    );
+    let (p, v) = body(&log.load);
+    add("/load/pose".into(), pose, p);
+    add("/load/twist".into(), twist, v);
+    for (k, veh) in log.vehicles.iter().enumerate() {
+        let (p, v) = body(&veh.body);
+        add(format!("/vehicle/{k}/pose"), pose, p);
+        add(format!("/vehicle/{k}/twist"), twist, v);
+        add(
+            format!("/vehicle/{k}/command"),
+            command,
+            Box::new(move |i, _| {
+                json!({
+                    "f_req": veh.f_req[i],
+                    "tau_req": veh.tau_req[i],
+                    "f_app": veh.f_app[i],
+                    "tau_app": veh.tau_app[i],
+                    "saturated": veh.saturated[i] != 0.0,
+                })
+            }),
+        );
+    }
+    for (k, c) in log.cables.iter().enumerate() {
+        add(
+            format!("/cable/{k}"),
+            cable,
+            Box::new(
+                move |i, _| json!({ "length": c.length[i], "tension": c.tension[i], "state": c.state[i].as_str() }),
+            ),
+        );
+    }
+    add(
+        "/tracking".into(),
+        tracking,
+        Box::new(|i, _| {
+            let e = (log.load.x[i] - log.ref_x[i]).hypot(log.load.y[i] - log.ref_y[i]);
+            let h = (log.load.heading[i] - log.ref_heading[i] + PI).rem_euclid(2.0 * PI) - PI;
+            json!({ "error": e, "heading_error": h })
+        }),
+    );
+    if let Some(d) = diagnostics {
+        add(
+            "/controller/diagnostics".into(),
+            d,
+            Box::new(|i, _| {
+                Value::Object(
+                    log.diagnostics
+                        .iter()
+                        .map(|(n, v)| (n.clone(), json!(v[i])))
+                        .collect(),
+                )
+            }),
+        );
+    }
+
+    let meta = BTreeMap::new();
+    let ids: Vec<u16> = channels
+        .iter()
+        .map(|c| w.add_channel(c.schema, &c.topic, "json", &meta))
+        .collect::<Result<_, _>>()
+        .map_err(mcap_error)?;
+    let mut messages = 0u64;
+    for i in 0..log.len() {
+        let ns = log_time_ns(log.t[i]);
+        for (c, &id) in channels.iter().zip(&ids) {
+            let data = (c.message)(i, ns).to_string();
+            w.write_to_known_channel(
+                &mcap::records::MessageHeader {
+                    channel_id: id,
+                    sequence: i as u32,
+                    log_time: ns,
+                    publish_time: ns,
+                },
+                data.as_bytes(),
+            )
+            .map_err(mcap_error)?;
+            messages += 1;
+        }
+    }
+    w.finish().map_err(mcap_error)?;
+    w.into_inner().flush()?;
+    let bytes = std::fs::metadata(out)?.len();
+    Ok(McapSummary {
+        channels: channels.len(),
+        messages,
+        bytes,
+    })
+}
