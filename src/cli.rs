@@ -1,5 +1,5 @@
-//! The `flotilla` command line: `run`, `compare`, `sweep`, `merge`, `bench`, `check`, `list`,
-//! `plot`, `schema`. Exit codes: 0 success,
+//! The `flotilla` command line: `run`, `compare`, `sweep`, `merge`, `replay`, `plot`, `bench`,
+//! `check`, `list`, `schema`. Exit codes: 0 success,
 //! 2 bad input (world file, overrides, arguments), 3 a run that ended other than `completed`,
 //! 1 an I/O failure writing outputs.
 
@@ -72,6 +72,21 @@ enum Cmd {
         /// Also draw the paper's Fig. 2 panels (fig2_*.svg) from the log.
         #[arg(long)]
         plots: bool,
+        /// Also write replay.html (a self-contained animated replay) from the log.
+        #[arg(long)]
+        replay: bool,
+        /// Also write run.mcap (the log as JSON channels, for Foxglove).
+        #[arg(long)]
+        mcap: bool,
+    },
+    /// Write replay.html for existing run directories (several are overlaid, one colour each).
+    Replay {
+        /// Directories written by `flotilla run` (holding log.csv and manifest.json).
+        #[arg(required = true)]
+        run_dirs: Vec<PathBuf>,
+        /// Output file (default: RUN_DIR/replay.html for one run, ./replay.html for several).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Draw the paper's Fig. 2 panels (fig2_*.svg) from an existing run directory.
     Plot {
@@ -92,6 +107,9 @@ enum Cmd {
         out: Option<PathBuf>,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Also write replay.html: the first seed of every controller, overlaid.
+        #[arg(long)]
+        replay: bool,
     },
     /// Run a parameter sweep (grid and Monte Carlo) from a spec file; resumable, shardable.
     Sweep {
@@ -201,6 +219,7 @@ pub fn main() -> ExitCode {
             seeds,
             out,
             set,
+            replay,
         } => {
             let w = match load_world(&world, &set) {
                 Ok(w) => w,
@@ -225,7 +244,7 @@ pub fn main() -> ExitCode {
                 .collect();
             let dir =
                 out.unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", w.name)));
-            let runs = crate::compare::run_all(&w, &reg, &names, &seed_list);
+            let runs = crate::compare::run_all_with(&w, &reg, &names, &seed_list, replay);
             match crate::compare::write_outputs(&w, &runs, &names, &dir) {
                 Ok(_) => {
                     out!("{}", crate::compare::summary(&runs, &names));
@@ -240,6 +259,21 @@ pub fn main() -> ExitCode {
                             r.metrics.termination.as_str(),
                             r.metrics.termination_detail
                         );
+                    }
+                    if replay {
+                        let tracks: Vec<_> = names
+                            .iter()
+                            .filter_map(|c| runs.iter().find(|r| &r.controller == c))
+                            .filter_map(|r| r.track.clone())
+                            .collect();
+                        let path = dir.join("replay.html");
+                        match crate::report::replay::write_replay(&tracks, &path) {
+                            Ok(n) => out!("wrote {} ({} kB)", path.display(), n.div_ceil(1000)),
+                            Err(e) => {
+                                eprintln!("error: replay: {e}");
+                                return ExitCode::from(1);
+                            }
+                        }
                     }
                     out!("outputs in {}", dir.display());
                     ExitCode::SUCCESS
@@ -295,6 +329,18 @@ pub fn main() -> ExitCode {
                 }
             }
         }
+        Cmd::Replay { run_dirs, out } => {
+            match crate::report::replay::replay_run_dirs(&run_dirs, out) {
+                Ok((path, n)) => {
+                    out!("wrote {} ({} kB)", path.display(), n.div_ceil(1000));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: replay: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Cmd::List => {
             out!("controllers:");
             for e in registry::entries() {
@@ -346,6 +392,8 @@ pub fn main() -> ExitCode {
             no_log,
             plant,
             plots,
+            replay,
+            mcap,
         } => {
             if let Some(c) = &controller {
                 set.push(format!("controller.kind=\"{c}\""));
@@ -360,13 +408,25 @@ pub fn main() -> ExitCode {
                 Ok(w) => w,
                 Err(e) => return bad_world(e),
             };
-            if plots && no_log {
-                eprintln!("error: --plots needs the log: drop --no-log");
+            if (plots || replay || mcap) && no_log {
+                eprintln!("error: --plots, --replay and --mcap need the log: drop --no-log");
                 return ExitCode::from(2);
             }
-            run(&world, &w, &set, out, !no_log, plant, plots)
+            let outputs = Outputs {
+                plots,
+                replay,
+                mcap,
+            };
+            run(&world, &w, &set, out, !no_log, plant, outputs)
         }
     }
+}
+
+/// The optional outputs of `run`, drawn from its log.
+struct Outputs {
+    plots: bool,
+    replay: bool,
+    mcap: bool,
 }
 
 fn run(
@@ -376,7 +436,7 @@ fn run(
     out: Option<PathBuf>,
     log: bool,
     plant: PlantKind,
-    plots: bool,
+    outputs: Outputs,
 ) -> ExitCode {
     let ctrl = match registry::build(&w.controller, None) {
         Ok(c) => c,
@@ -489,11 +549,39 @@ fn run(
         m.min_separation_m,
         m.cable_breaks
     );
-    if plots {
+    if outputs.plots {
         match crate::report::fig2::write_fig2(&dir.join("log.csv"), &dir) {
             Ok(files) => out!("  wrote {} figure panels (fig2_*.svg)", files.len()),
             Err(e) => {
                 eprintln!("error: plotting: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    if outputs.replay {
+        let path = dir.join("replay.html");
+        let written = crate::report::replay::Track::from_run_dir(&dir)
+            .and_then(|t| crate::report::replay::write_replay(&[t], &path));
+        match written {
+            Ok(n) => out!("  wrote replay.html ({} kB)", n.div_ceil(1000)),
+            Err(e) => {
+                eprintln!("error: replay: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    if outputs.mcap {
+        let written = crate::report::runlog::RunLog::read(&dir.join("log.csv"))
+            .and_then(|log| crate::report::mcap::write_mcap(&log, &dir.join("run.mcap")));
+        match written {
+            Ok(s) => out!(
+                "  wrote run.mcap ({} channels, {} messages, {} kB)",
+                s.channels,
+                s.messages,
+                s.bytes.div_ceil(1000)
+            ),
+            Err(e) => {
+                eprintln!("error: mcap: {e}");
                 return ExitCode::from(1);
             }
         }
