@@ -95,6 +95,8 @@ pub struct GeometricRecovery {
     vehicles: Vec<VehicleConsts>,
     modes: Vec<Mode>,
     slack: Vec<f64>,
+    /// Each cable as measured: tow point → cable end on the vehicle (m).
+    cable: Vec<Vector2<f64>>,
     held: HeldMeasurements,
     meas: Vec<BodyMeasurement>,
     names: Vec<[String; 2]>,
@@ -142,6 +144,7 @@ impl GeometricRecovery {
             vehicles: Vec::new(),
             modes: Vec::new(),
             slack: Vec::new(),
+            cable: Vec::new(),
             held: HeldMeasurements::default(),
             meas: Vec::new(),
             names: Vec::new(),
@@ -161,7 +164,7 @@ impl GeometricRecovery {
         let tow_off = rot(load.heading) * self.tow;
         let tow_vel = load.velocity + load.yaw_rate * Vector2::new(-tow_off.y, tow_off.x);
         let fwd = super::unit(m.heading);
-        let r = m.position + rot(m.heading) * c.attach - (load.position + tow_off);
+        let r = self.cable[i];
         let rho = if r.norm() > 1e-9 { r / r.norm() } else { fwd };
         let out = (self.rp.gain * self.slack[i] * c.length).min(self.rp.speed);
         let want = tow_vel + out * rho;
@@ -205,6 +208,7 @@ impl Controller for GeometricRecovery {
         self.fade = (-plant.control_period / self.rp.return_time).exp();
         self.law.reference_offset = (Vector2::zeros(), 0.0);
         self.slack = vec![0.0; n];
+        self.cable = vec![Vector2::zeros(); n];
         self.held = HeldMeasurements::new(n);
         self.meas = vec![BodyMeasurement::default(); n];
         self.names = (0..n)
@@ -230,9 +234,9 @@ impl Controller for GeometricRecovery {
         for i in 0..self.modes.len() {
             let v = &self.vehicles[i];
             let m = &self.meas[i];
-            let end = m.position + rot(m.heading) * v.attach;
+            self.cable[i] = m.position + rot(m.heading) * v.attach - tow;
             // slack as a fraction of the cable length, from the measured poses
-            self.slack[i] = 1.0 - (end - tow).norm() / v.length;
+            self.slack[i] = 1.0 - self.cable[i].norm() / v.length;
             self.modes[i] = match self.modes[i] {
                 _ if obs.cables.get(i).is_some_and(|c| c.broken) => Mode::Broken,
                 Mode::Broken => Mode::Broken,
@@ -263,13 +267,16 @@ impl Controller for GeometricRecovery {
                 }
                 Mode::Broken => {
                     // nothing to tow with: coast, damping the yaw rate
-                    let v = &self.vehicles[i];
-                    let m = &self.meas[i];
-                    cmd.vehicles[i] = Wrench {
-                        force: 0.0,
-                        torque: -v.inertia * 2.0 * self.omega_n * m.yaw_rate
-                            + v.drag.nr * m.yaw_rate,
-                    };
+                    let (v, m) = (&self.vehicles[i], &self.meas[i]);
+                    let torque = heading_torque(
+                        v.inertia,
+                        v.drag.nr,
+                        self.omega_n,
+                        self.zeta,
+                        m,
+                        (m.heading, 0.0, 0.0),
+                    );
+                    cmd.vehicles[i] = Wrench { force: 0.0, torque };
                 }
             }
         }
