@@ -1,7 +1,11 @@
 //! Slack recovery (issue 6): `geometric_recovery` re-tensions slack cables gently and hands back
 //! to the paper's law. From `worlds/slack_start.toml` (both cables 30 % slack) it tracks where the
-//! plain `geometric` controller loses the load, with snaps several times gentler; with cables
-//! that stay taut (`worlds/paper_tank.toml`) it never intervenes and runs exactly like `geometric`.
+//! plain `geometric` controller loses the load, with snaps several times gentler. After the load
+//! drifts toward a vehicle (`worlds/load_drift.toml` with the gust made 1.5× and 2× stronger) the
+//! plain law's formation folds and it loses the load, while the recovery regroups on the virtual
+//! structure and tracks again. With cables that stay taut and a formation that holds it never
+//! intervenes and runs exactly like `geometric`; from the paper tank's full start offset it
+//! regroups briefly and still settles within 1 cm.
 
 use flotilla::control::registry;
 use flotilla::metrics::Metrics;
@@ -40,10 +44,13 @@ fn recovery_tracks_from_a_slack_start_where_the_plain_law_loses_the_load() {
         "recovery settled {} m",
         rec.tracking_rms_settled_m
     );
-    // taut once recovered: no slack after the settling time, one snap per cable (the start's)
+    // taut once recovered: no slack after the settling time; the start's snap per cable, plus at
+    // most one more where the team regrouped (the 15° start folds vehicle 0's cable angle), and
+    // every one of them gentle
     assert_eq!(rec.slack_fraction_settled, 0.0);
     for c in &rec.cables {
-        assert_eq!(c.snaps, 1, "{c:?}");
+        assert!((1..=2).contains(&c.snaps), "{c:?}");
+        assert!(c.max_snap_impulse_ns < 1e-3, "{c:?}");
     }
     assert!(
         max_snap(&rec) < 0.3 * max_snap(&plain),
@@ -82,15 +89,69 @@ fn recovery_tracks_from_a_larger_slack_in_a_current() {
 
 #[test]
 fn recovery_is_inert_while_cables_stay_taut() {
-    let plain = run("paper_tank", "geometric", &[]);
+    for (world, set) in [
+        ("paper_tank_near_ideal", vec![]),
+        ("paper_tank", vec!["load.start.heading=0.1".to_string()]),
+    ] {
+        let plain = run(world, "geometric", &set);
+        let rec = run(world, "geometric_recovery", &set);
+        assert_eq!(
+            rec.controller_flags.get("recovering").copied().unwrap_or(0),
+            0,
+            "{world}"
+        );
+        assert_eq!(rec.tracking_rms_settled_m, plain.tracking_rms_settled_m);
+        assert_eq!(rec.tracking_max_m, plain.tracking_max_m);
+        assert_eq!(rec.peak_tension_n, plain.peak_tension_n);
+    }
+}
+
+#[test]
+fn paper_tank_start_regroups_briefly_and_settles() {
     let rec = run("paper_tank", "geometric_recovery", &[]);
-    assert_eq!(
-        rec.controller_flags.get("recovering").copied().unwrap_or(0),
-        0
+    let ticks = rec.controller_flags.get("recovering").copied().unwrap_or(0);
+    // the 15° start swings vehicle 0's cable ~48° off its angle: the team regroups for a while
+    assert!(ticks > 0 && ticks < 600, "regrouping ticks {ticks}");
+    assert!(
+        rec.tracking_rms_settled_m < 0.01,
+        "{}",
+        rec.tracking_rms_settled_m
     );
-    assert_eq!(rec.tracking_rms_settled_m, plain.tracking_rms_settled_m);
-    assert_eq!(rec.tracking_max_m, plain.tracking_max_m);
-    assert_eq!(rec.peak_tension_n, plain.peak_tension_n);
+}
+
+/// `worlds/load_drift.toml` with its gust scaled by `k`.
+fn drift(k: f64) -> Vec<String> {
+    vec![format!(
+        "disturbances.gusts_at.0.force=[{},{}]",
+        0.00127 * k,
+        0.00272 * k
+    )]
+}
+
+#[test]
+fn load_drifting_onto_a_vehicle_folds_the_plain_formation_but_not_the_recovery() {
+    for k in [1.5, 2.0] {
+        let plain = run("load_drift", "geometric", &drift(k));
+        let rec = run("load_drift", "geometric_recovery", &drift(k));
+        assert!(
+            plain.tracking_rms_settled_m > 0.1,
+            "{k}× gust, plain {}",
+            plain.tracking_rms_settled_m
+        );
+        assert!(
+            rec.tracking_rms_settled_m < 0.03,
+            "{k}× gust, recovery {}",
+            rec.tracking_rms_settled_m
+        );
+        assert_eq!(rec.cable_breaks, 0);
+    }
+}
+
+#[test]
+fn the_shipped_drift_needs_no_recovery() {
+    // the paper's observation: at the shipped gust the plain law re-tensions by slowing down
+    let plain = run("load_drift", "geometric", &[]);
+    assert!(plain.tracking_rms_settled_m < 0.01);
 }
 
 #[test]
@@ -111,6 +172,10 @@ fn recovery_parameters_are_checked() {
         build("k1 = 0.0").unwrap().contains("k1"),
         "the law's parameters too"
     );
+    assert!(build("angle_exit = 0.9\nangle_enter = 0.8")
+        .unwrap()
+        .contains("angle_exit"));
+    assert!(build("angle_enter = 4.0").unwrap().contains("angle_enter"));
     assert!(build("no_such_key = 1.0").is_some());
     assert!(build("t_min = 1e-3\nspeed = 0.08").is_none());
 }

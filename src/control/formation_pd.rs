@@ -73,6 +73,59 @@ impl FormationPd {
     }
 }
 
+impl FormationPd {
+    /// Vehicle `i`'s command towards its slot, from its measurement `m` (after `reset`).
+    /// `geometric_recovery` falls back on this when its formation has folded.
+    pub(crate) fn vehicle_command(
+        &self,
+        i: usize,
+        m: &super::BodyMeasurement,
+        r: &super::ReferenceSample,
+    ) -> super::Wrench {
+        let Some(plant) = self.plant.as_ref() else {
+            return Default::default();
+        };
+        let n = plant.vehicles.len().max(1) as f64;
+        let tow = nominal_tow_force(&plant.load, r);
+        let rr = rot(r.heading);
+        let (wn, z) = (self.p.omega_n, self.p.zeta);
+        let (hwn, hz) = (self.p.heading_omega_n, self.p.heading_zeta);
+        let v = &plant.vehicles[i];
+        let (w, phi) = self.slots[i];
+        let rw = rr * w;
+        let ps = r.position + rw;
+        let vs = r.velocity + r.turn_rate * perp(rw);
+        let as_ = r.acceleration + r.turn_accel * perp(rw) - r.turn_rate.powi(2) * rw;
+        let cable_dir = rr * unit(phi);
+        let tension = tow / (n * phi.cos().max(0.2));
+        let mass = v.body.mass;
+        let hdg = unit(m.heading);
+        let u = m.velocity.dot(&hdg);
+        let d = &v.body.drag;
+        let drag = (d.xu * u + d.xuu * u.abs() * u) * hdg;
+        let f_des = mass * (as_ + 2.0 * z * wn * (vs - m.velocity) + wn * wn * (ps - m.position))
+            + tension * cable_dir
+            + drag;
+        // head along the desired velocity (an underactuated hull cannot sway on demand:
+        // its keel takes the lateral part of the cable force), thrust the force's surge part
+        let v_des = vs + wn / (2.0 * z) * (ps - m.position);
+        let theta_d = if v_des.norm() > 1e-3 {
+            v_des.y.atan2(v_des.x)
+        } else {
+            r.heading
+        };
+        let e = wrap_angle(m.heading - theta_d);
+        let wd = r.turn_rate;
+        let alpha = -2.0 * hz * hwn * (m.yaw_rate - wd) - hwn * hwn * e;
+        super::Wrench {
+            force: f_des.dot(&hdg),
+            torque: v.body.inertia * alpha
+                + d.nr * m.yaw_rate
+                + d.nrr * m.yaw_rate.abs() * m.yaw_rate,
+        }
+    }
+}
+
 /// The 90° rotation J.
 fn perp(v: Vector2<f64>) -> Vector2<f64> {
     Vector2::new(-v.y, v.x)
@@ -108,48 +161,11 @@ impl Controller for FormationPd {
             .as_ref()
             .ok_or_else(|| ControlError("update before reset".into()))?;
         self.held.update(obs);
-        let r = &obs.reference;
-        let n = plant.vehicles.len().max(1) as f64;
-        let tow = nominal_tow_force(&plant.load, r);
-        let rr = rot(r.heading);
-        let (wn, z) = (self.p.omega_n, self.p.zeta);
-        let (hwn, hz) = (self.p.heading_omega_n, self.p.heading_zeta);
         for i in 0..plant.vehicles.len() {
-            let Some(m) = self.held.vehicles[i] else {
-                cmd.vehicles[i] = Default::default();
-                continue;
+            cmd.vehicles[i] = match self.held.vehicles[i] {
+                Some(m) => self.vehicle_command(i, &m, &obs.reference),
+                None => Default::default(),
             };
-            let v = &plant.vehicles[i];
-            let (w, phi) = self.slots[i];
-            let rw = rr * w;
-            let ps = r.position + rw;
-            let vs = r.velocity + r.turn_rate * perp(rw);
-            let as_ = r.acceleration + r.turn_accel * perp(rw) - r.turn_rate.powi(2) * rw;
-            let cable_dir = rr * unit(phi);
-            let tension = tow / (n * phi.cos().max(0.2));
-            let mass = v.body.mass;
-            let hdg = unit(m.heading);
-            let u = m.velocity.dot(&hdg);
-            let d = &v.body.drag;
-            let drag = (d.xu * u + d.xuu * u.abs() * u) * hdg;
-            let f_des = mass
-                * (as_ + 2.0 * z * wn * (vs - m.velocity) + wn * wn * (ps - m.position))
-                + tension * cable_dir
-                + drag;
-            // head along the desired velocity (an underactuated hull cannot sway on demand:
-            // its keel takes the lateral part of the cable force), thrust the force's surge part
-            let v_des = vs + wn / (2.0 * z) * (ps - m.position);
-            let theta_d = if v_des.norm() > 1e-3 {
-                v_des.y.atan2(v_des.x)
-            } else {
-                r.heading
-            };
-            let e = wrap_angle(m.heading - theta_d);
-            let wd = r.turn_rate;
-            let alpha = -2.0 * hz * hwn * (m.yaw_rate - wd) - hwn * hwn * e;
-            cmd.vehicles[i].force = f_des.dot(&hdg);
-            cmd.vehicles[i].torque =
-                v.body.inertia * alpha + d.nr * m.yaw_rate + d.nrr * m.yaw_rate.abs() * m.yaw_rate;
         }
         Ok(())
     }

@@ -412,6 +412,11 @@ impl Geometric {
         })
     }
 
+    /// The nominal cable angles φ_i* in the load frame (rad), set at reset.
+    pub(crate) fn phi_star(&self) -> &[f64] {
+        &self.phi_star
+    }
+
     /// Planned tensions of the last evaluation (N).
     pub fn planned_tensions(&self) -> &[f64] {
         &self.tensions

@@ -1,7 +1,7 @@
 //! `geometric_recovery`: the geometric controller with slack recovery (beyond the paper, which
 //! assumes taut cables and leaves slack to future work).
 //!
-//! Each vehicle is in one of three modes, judged from the measured poses (not from the plant's
+//! Each vehicle is in one of four modes, judged from the measured poses (not from the plant's
 //! cable state, which a real team would not have):
 //! - *tracking*: the paper's law ([`Geometric`]); its allocation uses only the cables in this
 //!   mode, and it is tension-aware: when the demand is infeasible the vehicles plan for the load
@@ -12,6 +12,16 @@
 //!   outward speed min(`speed`, `gain`·slack): bounded, and falling to a few mm/s as the slack
 //!   closes, so the cable comes taut without jerking the load; below `slack_exit`·l it hands
 //!   back to the tracking law;
+//! - *regrouping*, the whole team at once, when any cable angle φ_i (in the load frame) is
+//!   more than `angle_enter` from its nominal φ_i*: the formation is folding. With a cable far
+//!   off its angle the vehicle's speed along the cable is too small for the cable-angle law to
+//!   steer it back, and after a strong push on the load the vehicles end up beside or behind it,
+//!   pulling the wrong way. The team then falls back on the virtual structure
+//!   ([`FormationPd`]'s slot law: slots fixed to the reference, the load towed as a trailer),
+//!   which does not depend on the cable angles, until every angle is within `angle_exit`; then
+//!   back to tracking (or recovering, if a cable is slack). Regrouping early, at a 46° error by
+//!   default, matters: entered late (> 1 rad) the slots are behind the vehicles, which then pull
+//!   outwards against each other on either side of the load and stay there;
 //! - *broken* (the cable reports broken): left out of the allocation for good; the vehicle stops.
 //!
 //! Parameters: every `geometric` parameter, plus the recovery ones below, in one table
@@ -20,6 +30,7 @@
 use nalgebra::Vector2;
 use serde::Deserialize;
 
+use super::formation_pd::{FormationPd, Params as SlotParams};
 use super::geometric::{heading_torque, Geometric, Params as LawParams};
 use super::registry::params;
 use super::{
@@ -46,6 +57,10 @@ pub struct RecoveryParams {
     /// the hand-back the shift fades out with this time constant (s), so the error the slack
     /// episode left is closed smoothly instead of by a saturating demand.
     pub return_time: f64,
+    /// Cable-angle error (rad) above which the team regroups on the virtual structure.
+    pub angle_enter: f64,
+    /// Cable-angle error (rad) below which every cable must be for the team to hand back.
+    pub angle_exit: f64,
 }
 
 impl Default for RecoveryParams {
@@ -57,17 +72,21 @@ impl Default for RecoveryParams {
             gain: 2.0,
             speed_gain: 4.0,
             return_time: 4.0,
+            angle_enter: 0.8,
+            angle_exit: 0.3,
         }
     }
 }
 
-const RECOVERY_KEYS: [&str; 6] = [
+const RECOVERY_KEYS: [&str; 8] = [
     "slack_enter",
     "slack_exit",
     "speed",
     "gain",
     "speed_gain",
     "return_time",
+    "angle_enter",
+    "angle_exit",
 ];
 
 /// What a vehicle is doing.
@@ -75,6 +94,7 @@ const RECOVERY_KEYS: [&str; 6] = [
 pub enum Mode {
     Tracking,
     Recovering,
+    Regrouping,
     Broken,
 }
 
@@ -88,6 +108,8 @@ struct VehicleConsts {
 
 pub struct GeometricRecovery {
     law: Geometric,
+    /// The virtual structure the team falls back on while it regroups.
+    fallback: FormationPd,
     rp: RecoveryParams,
     omega_n: f64,
     zeta: f64,
@@ -95,6 +117,8 @@ pub struct GeometricRecovery {
     vehicles: Vec<VehicleConsts>,
     modes: Vec<Mode>,
     slack: Vec<f64>,
+    /// Each cable's angle error φ_i − φ_i* (rad, wrapped).
+    angle_err: Vec<f64>,
     /// Each cable as measured: tow point → cable end on the vehicle (m).
     cable: Vec<Vector2<f64>>,
     held: HeldMeasurements,
@@ -125,7 +149,16 @@ impl GeometricRecovery {
             ("gain", rp.gain),
             ("speed_gain", rp.speed_gain),
             ("return_time", rp.return_time),
+            ("angle_enter", rp.angle_enter),
+            ("angle_exit", rp.angle_exit),
         ])?;
+        if rp.angle_exit >= rp.angle_enter || rp.angle_enter >= std::f64::consts::PI {
+            return Err(format!(
+                "need 0 < angle_exit < angle_enter < π (got {} and {})",
+                rp.angle_exit, rp.angle_enter
+            ));
+        }
+
         if rp.slack_exit >= rp.slack_enter || rp.slack_enter >= 1.0 {
             return Err(format!(
                 "need 0 < slack_exit < slack_enter < 1 (got {} and {})",
@@ -133,10 +166,15 @@ impl GeometricRecovery {
             ));
         }
         let (omega_n, zeta) = (lp.heading_omega_n, lp.heading_zeta);
+        let fallback = FormationPd::new(SlotParams {
+            cable_angles: lp.cable_angles.clone(),
+            ..SlotParams::default()
+        })?;
         let mut law = Geometric::new(lp)?;
         law.consistent = true;
         Ok(GeometricRecovery {
             law,
+            fallback,
             rp,
             omega_n,
             zeta,
@@ -144,6 +182,7 @@ impl GeometricRecovery {
             vehicles: Vec::new(),
             modes: Vec::new(),
             slack: Vec::new(),
+            angle_err: Vec::new(),
             cable: Vec::new(),
             held: HeldMeasurements::default(),
             meas: Vec::new(),
@@ -162,12 +201,19 @@ impl GeometricRecovery {
     fn recover(&self, i: usize, load: &BodyMeasurement, m: &BodyMeasurement) -> Wrench {
         let c = &self.vehicles[i];
         let tow_off = rot(load.heading) * self.tow;
-        let tow_vel = load.velocity + load.yaw_rate * Vector2::new(-tow_off.y, tow_off.x);
+        let tow_vel = load.velocity + load.yaw_rate * perp(tow_off);
         let fwd = super::unit(m.heading);
         let r = self.cable[i];
         let rho = if r.norm() > 1e-9 { r / r.norm() } else { fwd };
         let out = (self.rp.gain * self.slack[i] * c.length).min(self.rp.speed);
-        let want = tow_vel + out * rho;
+        self.drive(i, m, tow_vel + out * rho, rho.y.atan2(rho.x))
+    }
+
+    /// Vehicle `i`'s thrust and torque to move its hull at velocity `want` while heading to
+    /// `heading`: a surge-speed loop (with drag feedforward) and the linear heading controller.
+    fn drive(&self, i: usize, m: &BodyMeasurement, want: Vector2<f64>, heading: f64) -> Wrench {
+        let c = &self.vehicles[i];
+        let fwd = super::unit(m.heading);
         let surge = m.velocity.dot(&fwd);
         let force = c.mass * self.rp.speed_gain * (want.dot(&fwd) - surge)
             + c.drag.xu * surge
@@ -178,15 +224,21 @@ impl GeometricRecovery {
             self.omega_n,
             self.zeta,
             m,
-            (rho.y.atan2(rho.x), 0.0, 0.0),
+            (heading, 0.0, 0.0),
         );
         Wrench { force, torque }
     }
 }
 
+/// The 90° rotation J.
+fn perp(v: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-v.y, v.x)
+}
+
 impl Controller for GeometricRecovery {
     fn reset(&mut self, plant: &PlantInfo, seed: u64) -> Result<(), ControlError> {
         self.law.reset(plant, seed)?;
+        self.fallback.reset(plant, seed)?;
         let n = plant.vehicles.len();
         self.tow = plant
             .vehicles
@@ -208,6 +260,7 @@ impl Controller for GeometricRecovery {
         self.fade = (-plant.control_period / self.rp.return_time).exp();
         self.law.reference_offset = (Vector2::zeros(), 0.0);
         self.slack = vec![0.0; n];
+        self.angle_err = vec![0.0; n];
         self.cable = vec![Vector2::zeros(); n];
         self.held = HeldMeasurements::new(n);
         self.meas = vec![BodyMeasurement::default(); n];
@@ -231,23 +284,43 @@ impl Controller for GeometricRecovery {
             return Ok(());
         };
         let tow = load.position + rot(load.heading) * self.tow;
+        let (mut folded, mut home) = (false, true);
         for i in 0..self.modes.len() {
             let v = &self.vehicles[i];
             let m = &self.meas[i];
             self.cable[i] = m.position + rot(m.heading) * v.attach - tow;
             // slack as a fraction of the cable length, from the measured poses
             self.slack[i] = 1.0 - self.cable[i].norm() / v.length;
+            let psi = self.cable[i].y.atan2(self.cable[i].x);
+            let err = wrap_angle(psi - load.heading - self.law.phi_star()[i]);
+            self.angle_err[i] = err;
+            if obs.cables.get(i).is_some_and(|c| c.broken) {
+                self.modes[i] = Mode::Broken;
+            }
+            if self.modes[i] != Mode::Broken {
+                folded |= err.abs() > self.rp.angle_enter;
+                home &= err.abs() < self.rp.angle_exit;
+            }
+        }
+        // the team regroups together: one folded vehicle is enough to leave the law's domain
+        let regrouping = self.modes.contains(&Mode::Regrouping);
+        for i in 0..self.modes.len() {
+            let slack = self.slack[i];
             self.modes[i] = match self.modes[i] {
-                _ if obs.cables.get(i).is_some_and(|c| c.broken) => Mode::Broken,
                 Mode::Broken => Mode::Broken,
-                Mode::Tracking if self.slack[i] > self.rp.slack_enter => Mode::Recovering,
-                Mode::Recovering if self.slack[i] < self.rp.slack_exit => Mode::Tracking,
+                Mode::Regrouping if home && slack > self.rp.slack_enter => Mode::Recovering,
+                Mode::Regrouping if home => Mode::Tracking,
+                Mode::Regrouping => Mode::Regrouping,
+                _ if folded && !regrouping => Mode::Regrouping,
+                Mode::Tracking if slack > self.rp.slack_enter => Mode::Recovering,
+                Mode::Recovering if slack < self.rp.slack_exit => Mode::Tracking,
                 keep => keep,
             };
             self.law.active[i] = self.modes[i] == Mode::Tracking;
         }
         let r = &obs.reference;
-        self.law.reference_offset = if self.modes.contains(&Mode::Recovering) {
+        let regain = |m: &Mode| matches!(m, Mode::Recovering | Mode::Regrouping);
+        self.law.reference_offset = if self.modes.iter().any(regain) {
             (
                 r.position - load.position,
                 wrap_angle(r.heading - load.heading),
@@ -264,6 +337,10 @@ impl Controller for GeometricRecovery {
                 Mode::Recovering => {
                     recovering = true;
                     cmd.vehicles[i] = self.recover(i, &load, &self.meas[i]);
+                }
+                Mode::Regrouping => {
+                    recovering = true;
+                    cmd.vehicles[i] = self.fallback.vehicle_command(i, &self.meas[i], r);
                 }
                 Mode::Broken => {
                     // nothing to tow with: coast, damping the yaw rate
@@ -286,13 +363,14 @@ impl Controller for GeometricRecovery {
 }
 
 impl GeometricRecovery {
-    /// Each vehicle's mode (0 tracking, 1 recovering, 2 broken) and slack fraction.
+    /// Each vehicle's mode (0 tracking, 1 recovering, 2 broken, 3 regrouping) and slack fraction.
     fn report(&self, recovering: bool, diag: &mut Diagnostics) {
         for (i, names) in self.names.iter().enumerate() {
             let mode = match self.modes[i] {
                 Mode::Tracking => 0.0,
                 Mode::Recovering => 1.0,
                 Mode::Broken => 2.0,
+                Mode::Regrouping => 3.0,
             };
             diag.set(&names[0], mode);
             diag.set(&names[1], self.slack[i]);
