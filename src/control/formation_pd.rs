@@ -13,7 +13,7 @@ use super::{
     check_positive, formation_angles, nominal_tow_force, unit, wrap_angle, Command, ControlError,
     Controller, Diagnostics, Observation, PlantInfo,
 };
-use super::{rot, HeldMeasurements};
+use super::{perp, rot, HeldMeasurements};
 
 /// Parameters of `formation_pd` (`[controller.params.formation_pd]`); every field has a default.
 #[derive(Debug, Clone, Deserialize)]
@@ -71,9 +71,7 @@ impl FormationPd {
             held: HeldMeasurements::default(),
         })
     }
-}
 
-impl FormationPd {
     /// Vehicle `i`'s command towards its slot, from its measurement `m` (after `reset`).
     /// `geometric_recovery` falls back on this when its formation has folded.
     pub(crate) fn vehicle_command(
@@ -124,11 +122,6 @@ impl FormationPd {
                 + d.nrr * m.yaw_rate.abs() * m.yaw_rate,
         }
     }
-}
-
-/// The 90° rotation J.
-fn perp(v: Vector2<f64>) -> Vector2<f64> {
-    Vector2::new(-v.y, v.x)
 }
 
 impl Controller for FormationPd {

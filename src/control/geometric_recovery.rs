@@ -34,7 +34,7 @@ use super::formation_pd::{FormationPd, Params as SlotParams};
 use super::geometric::{heading_torque, Geometric, Params as LawParams};
 use super::registry::params;
 use super::{
-    check_positive, rot, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
+    check_positive, perp, rot, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
     Diagnostics, HeldMeasurements, Observation, PlantInfo, Wrench,
 };
 use crate::world::Drag;
@@ -117,8 +117,6 @@ pub struct GeometricRecovery {
     vehicles: Vec<VehicleConsts>,
     modes: Vec<Mode>,
     slack: Vec<f64>,
-    /// Each cable's angle error φ_i − φ_i* (rad, wrapped).
-    angle_err: Vec<f64>,
     /// Each cable as measured: tow point → cable end on the vehicle (m).
     cable: Vec<Vector2<f64>>,
     held: HeldMeasurements,
@@ -158,7 +156,6 @@ impl GeometricRecovery {
                 rp.angle_exit, rp.angle_enter
             ));
         }
-
         if rp.slack_exit >= rp.slack_enter || rp.slack_enter >= 1.0 {
             return Err(format!(
                 "need 0 < slack_exit < slack_enter < 1 (got {} and {})",
@@ -182,7 +179,6 @@ impl GeometricRecovery {
             vehicles: Vec::new(),
             modes: Vec::new(),
             slack: Vec::new(),
-            angle_err: Vec::new(),
             cable: Vec::new(),
             held: HeldMeasurements::default(),
             meas: Vec::new(),
@@ -206,14 +202,7 @@ impl GeometricRecovery {
         let r = self.cable[i];
         let rho = if r.norm() > 1e-9 { r / r.norm() } else { fwd };
         let out = (self.rp.gain * self.slack[i] * c.length).min(self.rp.speed);
-        self.drive(i, m, tow_vel + out * rho, rho.y.atan2(rho.x))
-    }
-
-    /// Vehicle `i`'s thrust and torque to move its hull at velocity `want` while heading to
-    /// `heading`: a surge-speed loop (with drag feedforward) and the linear heading controller.
-    fn drive(&self, i: usize, m: &BodyMeasurement, want: Vector2<f64>, heading: f64) -> Wrench {
-        let c = &self.vehicles[i];
-        let fwd = super::unit(m.heading);
+        let want = tow_vel + out * rho;
         let surge = m.velocity.dot(&fwd);
         let force = c.mass * self.rp.speed_gain * (want.dot(&fwd) - surge)
             + c.drag.xu * surge
@@ -224,15 +213,10 @@ impl GeometricRecovery {
             self.omega_n,
             self.zeta,
             m,
-            (heading, 0.0, 0.0),
+            (rho.y.atan2(rho.x), 0.0, 0.0),
         );
         Wrench { force, torque }
     }
-}
-
-/// The 90° rotation J.
-fn perp(v: Vector2<f64>) -> Vector2<f64> {
-    Vector2::new(-v.y, v.x)
 }
 
 impl Controller for GeometricRecovery {
@@ -260,7 +244,6 @@ impl Controller for GeometricRecovery {
         self.fade = (-plant.control_period / self.rp.return_time).exp();
         self.law.reference_offset = (Vector2::zeros(), 0.0);
         self.slack = vec![0.0; n];
-        self.angle_err = vec![0.0; n];
         self.cable = vec![Vector2::zeros(); n];
         self.held = HeldMeasurements::new(n);
         self.meas = vec![BodyMeasurement::default(); n];
@@ -293,7 +276,6 @@ impl Controller for GeometricRecovery {
             self.slack[i] = 1.0 - self.cable[i].norm() / v.length;
             let psi = self.cable[i].y.atan2(self.cable[i].x);
             let err = wrap_angle(psi - load.heading - self.law.phi_star()[i]);
-            self.angle_err[i] = err;
             if obs.cables.get(i).is_some_and(|c| c.broken) {
                 self.modes[i] = Mode::Broken;
             }

@@ -269,6 +269,11 @@ pub(crate) fn unit(a: f64) -> Vector2<f64> {
     Vector2::new(a.cos(), a.sin())
 }
 
+/// The 90° rotation J: `perp(v)` is `v` turned counter-clockwise by π/2.
+pub(crate) fn perp(v: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-v.y, v.x)
+}
+
 /// Rotation by angle `a` (body frame → world frame for a heading `a`).
 pub(crate) fn rot(a: f64) -> nalgebra::Matrix2<f64> {
     let (s, c) = a.sin_cos();
