@@ -8,8 +8,8 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use flotilla::bench::star_world;
 use flotilla::control::registry;
 use flotilla::control::{Command, ControlError, Controller, Diagnostics, Observation, PlantInfo};
-use flotilla::runner::Runner;
-use flotilla::world::{load_world, World};
+use flotilla::runner::{PlantKind, Runner};
+use flotilla::world::{load_world, Model, World};
 
 /// No controller: zero commands.
 struct Idle;
@@ -35,7 +35,8 @@ fn runner(w: &World, controller: &str) -> Runner {
         "none" => Box::new(Idle),
         name => registry::build(&w.controller, Some(name)).expect("controller"),
     };
-    let mut r = Runner::new(&w, ctrl);
+    let model = Model::compile(&w, &registry::Registry::builtin()).expect("bench world");
+    let mut r = Runner::new(&model, PlantKind::Rapier, ctrl).expect("runner");
     for _ in 0..480 {
         r.step(); // 2 s: cables taut, controller settled
     }

@@ -1,12 +1,18 @@
 //! A user's controller: each vehicle steers toward a point ahead of the load's reference (pure
 //! pursuit) and thrusts in proportion to its distance. Registered next to the bundled
-//! controllers and run on the paper tank: `cargo run --release --example custom_controller`.
+//! controllers, it is named in its own world file (`examples/custom_controller.toml`:
+//! `[controller] kind = "pursuit"`), which the library compiles against the registry.
+//!
+//! `cargo run --release --example custom_controller` runs that world through the library;
+//! with arguments the example is the whole `flotilla` command line over the extended
+//! registry: `cargo run --release --example custom_controller -- compare
+//! examples/custom_controller.toml --controllers pursuit,geometric`.
 
 use flotilla::control::registry::{Entry, Registry};
 use flotilla::control::{wrap_angle, Command, ControlError, Controller, Diagnostics};
 use flotilla::control::{Observation, PlantInfo};
-use flotilla::runner::Runner;
-use flotilla::world::load_world;
+use flotilla::runner::Episode;
+use flotilla::world::Model;
 use nalgebra::Vector2;
 
 struct Pursuit {
@@ -42,26 +48,48 @@ impl Controller for Pursuit {
     }
 }
 
-/// Builds from `[controller.params.pursuit]` (`gain`, optional).
+/// Builds from `[controller.params.pursuit]` (`gain`, optional, > 0).
 fn build(t: &toml::Table) -> Result<Box<dyn Controller>, String> {
-    let gain = t.get("gain").and_then(|g| g.as_float()).unwrap_or(0.05);
+    let gain = match t.get("gain") {
+        None => 0.05,
+        Some(g) => g
+            .as_float()
+            .filter(|g| g.is_finite() && *g > 0.0)
+            .ok_or("gain must be a finite number > 0")?,
+    };
     Ok(Box::new(Pursuit { gain, plant: None }))
 }
 
-/// Registers `pursuit`, runs it on the paper tank, returns the settled tracking RMS (m).
-pub fn run() -> Result<f64, String> {
+/// The bundled controllers and `pursuit`.
+pub fn registry() -> Registry {
     let mut registry = Registry::builtin();
     let summary = "pure pursuit of a point ahead";
-    registry.register(Entry {
-        name: "pursuit",
-        summary,
-        build,
-    })?;
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
-    let world = load_world(file.as_ref(), &[]).map_err(|e| format!("{e:?}"))?;
-    let ctrl = registry.build(&world.controller, Some("pursuit"))?;
-    let m = Runner::new(&world, ctrl).run(None::<std::io::Sink>);
-    let m = m.map_err(|e| e.to_string())?;
+    registry
+        .register(Entry {
+            name: "pursuit",
+            summary,
+            build,
+        })
+        .expect("a new name");
+    registry
+}
+
+/// The example's world file, which names `pursuit`.
+pub const WORLD: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/examples/custom_controller.toml"
+);
+
+/// Compiles the example's world against the extended registry and runs its episode; returns
+/// the settled tracking RMS (m).
+pub fn run() -> Result<f64, String> {
+    let registry = registry();
+    let model = Model::load(WORLD.as_ref(), &[], &registry).map_err(|e| format!("{e:?}"))?;
+    let m = Episode::of(&model)
+        .runner(&model, &registry)
+        .map_err(|e| e.to_string())?
+        .run(None::<std::io::Sink>)
+        .map_err(|e| e.to_string())?;
     println!(
         "pursuit: {}, settled rms {:.4} m",
         m.termination.as_str(),
@@ -71,9 +99,15 @@ pub fn run() -> Result<f64, String> {
 }
 
 #[allow(dead_code)]
-fn main() {
-    if let Err(e) = run() {
-        eprintln!("error: {e}");
-        std::process::exit(1);
+fn main() -> std::process::ExitCode {
+    if std::env::args_os().len() > 1 {
+        return flotilla::cli::main_with(&registry());
+    }
+    match run() {
+        Ok(_) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
     }
 }

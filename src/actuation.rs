@@ -5,8 +5,8 @@
 //! This sits between the controller and the plant, so what a controller asks for and what the
 //! plant gets are both on record.
 
-use crate::control::Wrench;
 use crate::plant::BodyState;
+use crate::plant::Wrench;
 use crate::world::{Drag, SpeedLoop, ThrusterSide, Thrusters, Vehicle};
 
 /// The speed loop's state of one vehicle.

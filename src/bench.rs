@@ -10,11 +10,11 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::control::registry;
+use crate::control::registry::Registry;
 use crate::control::Wrench;
 use crate::physics::RapierPlant;
-use crate::runner::Runner;
-use crate::world::{validate, VehicleStart, World};
+use crate::runner::Episode;
+use crate::world::{Model, VehicleStart, World};
 
 /// Vehicles per ring of the star and the angle between neighbours on a ring.
 const PER_RING: usize = 16;
@@ -24,6 +24,17 @@ const SPACING_DEG: f64 = 10.7;
 /// (ring k has cable length L + 0.15 k, its vehicles fanned over at least ±30°), validated like
 /// any world.
 pub fn star_world(base: &World, n: usize) -> Result<World, String> {
+    let w = star_spec(base, n)?;
+    match crate::world::validate(&w).as_slice() {
+        [] => Ok(w),
+        problems => Err(format!(
+            "the star of {n} is not a valid world: {problems:?}"
+        )),
+    }
+}
+
+/// The star's spec, not yet checked.
+fn star_spec(base: &World, n: usize) -> Result<World, String> {
     let proto = base
         .vehicles
         .first()
@@ -51,14 +62,7 @@ pub fn star_world(base: &World, n: usize) -> Result<World, String> {
             w.vehicles.push(v);
         }
     }
-    let problems = validate(&w);
-    if problems.is_empty() {
-        Ok(w)
-    } else {
-        Err(format!(
-            "the star of {n} is not a valid world: {problems:?}"
-        ))
-    }
+    Ok(w)
 }
 
 /// The split of one step (µs).
@@ -88,19 +92,24 @@ fn per_step(d: Duration, steps: usize) -> f64 {
     d.as_secs_f64() * 1e6 / steps.max(1) as f64
 }
 
-/// Measures the star of `n` vehicles with `controller` over `steps` steps.
+/// Measures the star of `n` vehicles with `controller` (from `registry`) over `steps` steps.
 pub fn measure(
     base: &World,
     n: usize,
     steps: usize,
     controller: &str,
+    registry: &Registry,
 ) -> Result<BenchResult, String> {
-    let mut w = star_world(base, n)?;
+    let mut w = star_spec(base, n)?;
     let dt = w.simulation.dt;
     let warm = (2.0 / dt) as usize;
     w.simulation.duration = (warm + 2 * steps + 10) as f64 * dt;
-    let ctrl = registry::build(&w.controller, Some(controller))?;
-    let mut r = Runner::new(&w, ctrl);
+    w.controller.kind = controller.to_string();
+    let model = Model::compile(&w, registry)
+        .map_err(|e| format!("the star of {n} is not a valid world: {e:?}"))?;
+    let mut r = Episode::of(&model)
+        .runner(&model, registry)
+        .map_err(|e| e.to_string())?;
     // the applied wrenches are recorded so the bare scene gets exactly the same forces
     let mut record: Vec<Wrench> = Vec::with_capacity((warm + steps) * n);
     for _ in 0..warm {
@@ -123,7 +132,7 @@ pub fn measure(
     let tm = r.timings().unwrap_or_default();
     let termination = r.finish(0.0).termination.as_str().to_string();
 
-    let mut bare = RapierPlant::new(&w);
+    let mut bare = RapierPlant::new(&model);
     let (warm_cmds, timed_cmds) = record.split_at(warm * n);
     for cmd in warm_cmds.chunks_exact(n.max(1)) {
         bare.step_bare(cmd);
@@ -155,8 +164,14 @@ pub fn measure(
     })
 }
 
-/// Monte-Carlo throughput (runs/s) of `runs` episodes of `world` on `threads` threads.
-pub fn monte_carlo(world: &World, runs: usize, threads: usize) -> Result<f64, String> {
+/// Monte-Carlo throughput (runs/s) of `runs` episodes of `model` (seeds counted up from its
+/// own) on `threads` threads.
+pub fn monte_carlo(
+    model: &Model,
+    registry: &Registry,
+    runs: usize,
+    threads: usize,
+) -> Result<f64, String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -164,10 +179,10 @@ pub fn monte_carlo(world: &World, runs: usize, threads: usize) -> Result<f64, St
     let t = Instant::now();
     pool.install(|| {
         (0..runs).into_par_iter().try_for_each(|k| {
-            let mut w = world.clone();
-            w.simulation.seed = w.simulation.seed.wrapping_add(k as u64);
-            let ctrl = registry::build(&w.controller, None)?;
-            Runner::new(&w, ctrl)
+            let mut ep = Episode::of(model);
+            ep.seed = ep.seed.wrapping_add(k as u64);
+            ep.runner(model, registry)
+                .map_err(|e| e.to_string())?
                 .run(None::<std::io::Sink>)
                 .map(|_| ())
                 .map_err(|e| e.to_string())

@@ -14,8 +14,8 @@ use crate::control::registry::Registry;
 use crate::metrics::{Metrics, Termination};
 use crate::report::fig2::{write_overlays, Overlay};
 use crate::report::replay::Track;
-use crate::runner::Runner;
-use crate::world::World;
+use crate::runner::{Episode, Runner};
+use crate::world::{Model, World};
 
 /// One run of a comparison.
 pub struct CompareRun {
@@ -29,20 +29,20 @@ pub struct CompareRun {
     pub track: Option<Track>,
 }
 
-/// Runs `controllers` × `seeds` on `world` in parallel. A controller that cannot be built ends
+/// Runs `controllers` × `seeds` on `model` in parallel. A controller that cannot be built ends
 /// its runs as `controller_failed` with the message; the others go on.
 pub fn run_all(
-    world: &World,
+    model: &Model,
     registry: &Registry,
     controllers: &[String],
     seeds: &[u64],
 ) -> Vec<CompareRun> {
-    run_all_with(world, registry, controllers, seeds, false)
+    run_all_with(model, registry, controllers, seeds, false)
 }
 
 /// [`run_all`], also keeping each run's [`Track`] (for `compare --replay`) when `tracks`.
 pub fn run_all_with(
-    world: &World,
+    model: &Model,
     registry: &Registry,
     controllers: &[String],
     seeds: &[u64],
@@ -54,27 +54,24 @@ pub fn run_all_with(
         .collect();
     jobs.par_iter()
         .map(|(name, seed)| {
-            let mut w = world.clone();
-            w.simulation.seed = *seed;
-            w.controller.kind = (*name).clone();
-            let ctrl = registry.build(&w.controller, Some(name));
+            let episode = Episode {
+                seed: *seed,
+                controller: (*name).clone(),
+                ..Episode::of(model)
+            };
             let start = Instant::now();
             let (mut path, mut error) = (Vec::new(), Vec::new());
-            let mut track = tracks.then(|| Track::new(name, &w));
-            let metrics = match ctrl {
-                Err(msg) => {
-                    let r = Runner::new(&w, Box::new(Unbuildable(msg.clone())));
-                    r.finish(0.0)
-                }
-                Ok(c) => {
-                    let mut r = Runner::new(&w, c);
-                    let every = w.simulation.log_every();
+            let mut track = tracks.then(|| Track::new(name, model.world()));
+            let metrics = match episode.runner(model, registry) {
+                Err(e) => stand_in(model, e).finish(0.0),
+                Ok(mut r) => {
+                    let every = model.log_every();
                     let mut k = 0usize;
                     loop {
                         if k % every == 0 {
                             let s = r.plant().state();
                             let p = s.load.position;
-                            let r = w.reference.sample(s.t);
+                            let r = model.world().reference.sample(s.t);
                             path.push((p.x, p.y));
                             error.push((s.t, (p - r.position).norm()));
                             if let Some(tr) = &mut track {
@@ -101,16 +98,14 @@ pub fn run_all_with(
         .collect()
 }
 
-/// Controller `name` for world `w`, or, when it cannot be built, a stand-in that fails at reset
-/// with the build error, so the run records it as `controller_failed` and the others go on.
-pub(crate) fn build_or_stand_in(
-    registry: &Registry,
-    w: &World,
-    name: &str,
-) -> Box<dyn crate::control::Controller> {
-    registry
-        .build(&w.controller, Some(name))
-        .unwrap_or_else(|msg| Box::new(Unbuildable(msg)))
+/// A runner of `model` whose controller fails at reset with `why` (an episode that could not
+/// be set up), so the run records it as `controller_failed` and the other runs go on.
+pub(crate) fn stand_in(model: &Model, why: impl std::fmt::Display) -> Runner {
+    Runner::with_plant(
+        model,
+        Box::new(crate::physics::RapierPlant::new(model)),
+        Box::new(Unbuildable(why.to_string())),
+    )
 }
 
 /// A stand-in that fails at reset with the build error, so the run records it.

@@ -2,8 +2,29 @@
 //! on cables that can go slack, for testing towing controllers against dynamics they do not
 //! model. See `README.md` for the workflow and `docs/` for the model.
 //!
-//! Layers, each using only those below it: `cli` → `runner` → (`physics`, `sensing`,
-//! `actuation`, `control`, `metrics`, `record`) → (`plant`, `hydro`, `trajectory`) → `world`.
+//! Data flow: a world file (plus `--set` overrides) is read into a [`world::World`], the
+//! editable spec; [`world::Model::compile`] checks it against every rule, the controller
+//! section against a [`control::registry::Registry`] (bundled and user controllers alike), and
+//! folds it into an immutable [`world::Model`]. A [`runner::Episode`] (seed, controller,
+//! duration, plant) makes a [`runner::Runner`], the mutable data of one run, whose
+//! [`runner::Observer`]s (the log writer, ...) see every log-rate frame;
+//! [`rundir::write_run`] is the one call that writes a run directory.
+//!
+//! Layers, bottom first; each uses only layers below it (pinned by
+//! `tests/controller_contract.rs`, which fails on an upward `use` or an import circle):
+//!
+//! 1. `geometry`, `trajectory`: the paper's objects and references (pure math)
+//! 2. `world`: the spec, its loader and rules, the compiled `Model` and the `PlantInfo` it gives
+//!    controllers
+//! 3. `plant` (the plant interface, `Wrench`), `water`, `hydro`, `disturbance`
+//! 4. `physics` (the Rapier plant; the only module that imports rapier), `ideal`
+//! 5. `control`: the controller boundary, the registry and the controllers
+//! 6. `sensing`, `actuation`, `metrics`, `record` (the log schema), `manifest`
+//! 7. `report`: figures, replay, MCAP
+//! 8. `runner`: the loop, episodes and observers
+//! 9. `rundir`, `compare`, `bench`: one run directory, many runs, step rates
+//! 10. `sweep`: grids of runs (builds on `compare`'s metric columns)
+//! 11. `cli`: one file per command
 
 pub mod actuation;
 pub mod bench;
@@ -14,11 +35,13 @@ pub mod disturbance;
 pub mod geometry;
 pub mod hydro;
 pub mod ideal;
+pub mod manifest;
 pub mod metrics;
 pub mod physics;
 pub mod plant;
 pub mod record;
 pub mod report;
+pub mod rundir;
 pub mod runner;
 pub mod sensing;
 pub mod sweep;

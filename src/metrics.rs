@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use crate::control::wrap_angle;
+use crate::geometry::wrap_angle;
 use crate::plant::{CableCondition, PlantState};
 use crate::trajectory::ReferenceSample;
 

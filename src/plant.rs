@@ -5,7 +5,18 @@
 use nalgebra::Vector2;
 use thiserror::Error;
 
-use crate::control::Wrench;
+/// Tension below which a cable counts as slack (N): the f32 momentum balance of a 45 g hull
+/// resolves ~1e-7 N at dt = 1/240 (shared by every plant).
+pub const TAUT_THRESHOLD: f64 = 1e-6;
+
+/// Surge force and yaw torque of one vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Wrench {
+    /// Surge force along the hull's +x (N).
+    pub force: f64,
+    /// Yaw torque, counter-clockwise positive (N m).
+    pub torque: f64,
+}
 
 /// True planar rigid-body state (world frame).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

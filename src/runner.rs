@@ -1,25 +1,210 @@
 //! The loop every harness shares: fixed dt, the controller called at the control rate with the
 //! command held in between, thrusters downstream of the request, monitors that end a run with a
-//! named termination, metrics every step and a log row at the log rate. Scheduled faults fire
-//! and gusts are handed to the plant at the start of a step. `run`, and later `compare`,
-//! `sweep` and `bench`, are thin layers over [`Runner`].
+//! named termination, metrics every step and, at the log rate, a [`Frame`] handed to the
+//! attached [`Observer`]s (the log writer, replay frames, ...). Scheduled faults fire and gusts
+//! are handed to the plant at the start of a step. A [`Runner`] is the mutable data of one
+//! [`Episode`] over an immutable [`Model`]; `run`, `compare`, `sweep` and `bench` are thin
+//! layers over it.
 
 use std::io::Write;
 use std::time::Instant;
 
 use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
 
 use crate::actuation::Actuators;
-use crate::control::{
-    CableReading, Command, Controller, Diagnostics, Observation, PlantInfo, Wrench,
-};
+use crate::control::registry::Registry;
+use crate::control::{CableReading, Command, Controller, Diagnostics, Observation, Wrench};
 use crate::disturbance::{step_window, Gusts};
+use crate::ideal::IdealPlant;
 use crate::metrics::{Metrics, MetricsAccumulator, Termination};
 use crate::physics::RapierPlant;
-use crate::plant::{CableCondition, Plant};
+use crate::plant::{CableCondition, Plant, PlantState};
 use crate::record::LogWriter;
 use crate::sensing::Sensing;
-use crate::world::{Fault, ThrusterSide, World};
+use crate::trajectory::ReferenceSample;
+use crate::world::{Fault, Model, ThrusterSide, WorldError};
+
+/// Which plant simulates a model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlantKind {
+    /// Rigid hulls, rope joints, drag and walls in Rapier.
+    #[default]
+    Rapier,
+    /// The reduced model the geometric controller assumes (no sway, taut cables).
+    Ideal,
+}
+
+impl PlantKind {
+    pub const ALL: [PlantKind; 2] = [PlantKind::Rapier, PlantKind::Ideal];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            PlantKind::Rapier => "rapier",
+            PlantKind::Ideal => "ideal",
+        }
+    }
+
+    /// The plant of `model`; the ideal plant refuses worlds it cannot represent.
+    pub fn build(self, model: &Model) -> Result<Box<dyn Plant>, SetupError> {
+        Ok(match self {
+            PlantKind::Rapier => Box::new(RapierPlant::new(model)),
+            PlantKind::Ideal => {
+                Box::new(IdealPlant::new(model).map_err(|e| SetupError::Plant(e.to_string()))?)
+            }
+        })
+    }
+}
+
+impl std::str::FromStr for PlantKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        PlantKind::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("unknown plant `{s}` (known: rapier, ideal)"))
+    }
+}
+
+/// Why an episode could not start: all of them are bad input.
+#[derive(Debug, Error)]
+pub enum SetupError {
+    /// The world with the episode's settings breaks a rule.
+    #[error(transparent)]
+    World(#[from] WorldError),
+    /// The controller cannot be built (unknown name, bad parameters).
+    #[error("controller: {0}")]
+    Controller(String),
+    /// The chosen plant cannot represent the world.
+    #[error("{0}")]
+    Plant(String),
+}
+
+/// What varies between runs of one model: the seed, the controller, the run length and the
+/// plant. [`Episode::of`] gives the world's own choices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Episode {
+    pub seed: u64,
+    /// Registry name of the controller.
+    pub controller: String,
+    /// Run length (s).
+    pub duration: f64,
+    pub plant: PlantKind,
+}
+
+impl Episode {
+    /// The episode the world file describes (its seed, controller and duration; Rapier).
+    pub fn of(model: &Model) -> Self {
+        let w = model.world();
+        Episode {
+            seed: w.simulation.seed,
+            controller: w.controller.kind.clone(),
+            duration: w.simulation.duration,
+            plant: PlantKind::Rapier,
+        }
+    }
+
+    /// The model this episode runs: `model` itself when the episode is the world's own, else
+    /// the world with the episode's seed, controller and duration compiled again, so every
+    /// rule (fault times within the run, the reference long enough, ...) holds for it too.
+    pub fn model(&self, model: &Model, registry: &Registry) -> Result<Model, WorldError> {
+        let w = model.world();
+        if w.simulation.seed == self.seed
+            && w.controller.kind == self.controller
+            && w.simulation.duration == self.duration
+        {
+            return Ok(model.clone());
+        }
+        let mut w = w.clone();
+        w.simulation.seed = self.seed;
+        w.simulation.duration = self.duration;
+        w.controller.kind.clone_from(&self.controller);
+        Model::compile(&w, registry)
+    }
+
+    /// A runner for this episode: the model with its settings, the plant and the controller
+    /// built from the registry (with the world's parameters for it).
+    pub fn runner(&self, model: &Model, registry: &Registry) -> Result<Runner, SetupError> {
+        let m = self.model(model, registry)?;
+        let ctrl = registry
+            .build(&m.world().controller, None)
+            .map_err(SetupError::Controller)?;
+        let plant = self.plant.build(&m)?;
+        Ok(Runner::with_plant(&m, plant, ctrl))
+    }
+}
+
+/// What the runner shows its observers at each log row: the state at t, the reference, the
+/// command requested at the last tick and applied over [t, t + dt), and the diagnostics.
+pub struct Frame<'a> {
+    pub state: &'a PlantState,
+    pub reference: &'a ReferenceSample,
+    pub requested: &'a [Wrench],
+    pub applied: &'a [Wrench],
+    pub saturated: &'a [bool],
+    /// Values in the order of the names given to [`Observer::start`].
+    pub diagnostics: &'a [f64],
+}
+
+/// An output attached to a run: it sees every log-rate [`Frame`] (log writer, replay frames,
+/// a Python callback, ...). The runner itself writes nothing.
+pub trait Observer {
+    /// Before the first frame, once the controller's diagnostics are named (after its first
+    /// tick).
+    fn start(&mut self, vehicles: usize, diagnostics: &[String]) -> std::io::Result<()>;
+    fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()>;
+    /// After the last frame.
+    fn finish(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// The `log.csv` writer as an observer.
+pub struct LogObserver<W: Write> {
+    out: Option<W>,
+    writer: Option<LogWriter<W>>,
+}
+
+impl<W: Write> LogObserver<W> {
+    pub fn new(out: W) -> Self {
+        LogObserver {
+            out: Some(out),
+            writer: None,
+        }
+    }
+}
+
+impl<W: Write> Observer for LogObserver<W> {
+    fn start(&mut self, vehicles: usize, diagnostics: &[String]) -> std::io::Result<()> {
+        if let Some(out) = self.out.take() {
+            self.writer = Some(LogWriter::new(out, vehicles, diagnostics)?);
+        }
+        Ok(())
+    }
+
+    fn frame(&mut self, f: &Frame<'_>) -> std::io::Result<()> {
+        match self.writer.as_mut() {
+            Some(w) => w.row(
+                f.state,
+                f.reference,
+                f.requested,
+                f.applied,
+                f.saturated,
+                f.diagnostics,
+            ),
+            None => Ok(()),
+        }
+    }
+
+    fn finish(&mut self) -> std::io::Result<()> {
+        match self.writer.take() {
+            Some(w) => w.finish().map(|_| ()),
+            None => Ok(()),
+        }
+    }
+}
 
 /// Where a profiled run spent its time (see [`Runner::set_profiling`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -34,9 +219,9 @@ pub struct RunTimings {
     pub metrics: std::time::Duration,
 }
 
-/// One episode of a world with a controller.
+/// One episode of a model with a controller: the mutable data of a run.
 pub struct Runner {
-    world: World,
+    model: Model,
     plant: Box<dyn Plant>,
     controller: Box<dyn Controller>,
     sensing: Sensing,
@@ -61,23 +246,27 @@ pub struct Runner {
 }
 
 impl Runner {
-    /// A runner on the Rapier plant; `reset(seed)` is done here.
-    pub fn new(world: &World, controller: Box<dyn Controller>) -> Self {
-        Self::with_plant(world, Box::new(RapierPlant::new(world)), controller)
+    /// A runner of `model` on the plant `plant`; the controller's `reset(seed)` is done here.
+    pub fn new(
+        model: &Model,
+        plant: PlantKind,
+        controller: Box<dyn Controller>,
+    ) -> Result<Self, SetupError> {
+        Ok(Self::with_plant(model, plant.build(model)?, controller))
     }
 
     /// A runner on any plant.
     pub fn with_plant(
-        world: &World,
+        model: &Model,
         plant: Box<dyn Plant>,
         mut controller: Box<dyn Controller>,
     ) -> Self {
-        let n = world.vehicles.len();
+        let world = model.world();
+        let n = model.vehicle_count();
         let sim = world.simulation;
-        let info = PlantInfo::from_world(world);
         let mut termination = None;
         let reset = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            controller.reset(&info, sim.seed)
+            controller.reset(model.plant_info(), sim.seed)
         }));
         match reset {
             Ok(Ok(())) => {}
@@ -118,11 +307,11 @@ impl Runner {
             saturated: vec![false; n],
             metrics,
             step: 0,
-            control_every: sim.control_every(),
-            log_every: sim.log_every(),
+            control_every: model.control_every(),
+            log_every: model.log_every(),
             termination,
             profile: None,
-            world: world.clone(),
+            model: model.clone(),
             plant,
             controller,
         }
@@ -148,14 +337,14 @@ impl Runner {
     }
 
     pub fn is_done(&self) -> bool {
-        self.termination.is_some() || self.step >= self.world.simulation.steps()
+        self.termination.is_some() || self.step >= self.model.steps()
     }
 
     fn control_tick(&mut self) {
         let s = self.plant.state();
-        let t = self.step as f64 * self.world.simulation.dt;
+        let t = self.step as f64 * self.model.dt();
         self.obs.t = t;
-        self.obs.reference = self.world.reference.sample(t);
+        self.obs.reference = self.model.world().reference.sample(t);
         for (o, c) in self.obs.cables.iter_mut().zip(&s.cables) {
             *o = CableReading {
                 length: c.length,
@@ -206,7 +395,7 @@ impl Runner {
 
     /// Fires the faults due at this step.
     fn fire_faults(&mut self) {
-        let dt = self.world.simulation.dt;
+        let dt = self.model.dt();
         while let Some(&(at, f)) = self.faults.get(self.next_fault) {
             if at > self.step {
                 break;
@@ -294,19 +483,19 @@ impl Runner {
     /// Second half: the physics step and the metrics.
     fn advance(&mut self) -> bool {
         if let Err(f) = self.plant.step(&self.applied) {
-            let t = (self.step + 1) as f64 * self.world.simulation.dt;
+            let t = (self.step + 1) as f64 * self.model.dt();
             self.termination = Some((Termination::Diverged, format!("{f} at t = {t:.4} s")));
             return false;
         }
         self.step += 1;
         let t0 = self.profile.is_some().then(Instant::now);
         let s = self.plant.state();
-        let r = self.world.reference.sample(s.t);
+        let r = self.model.world().reference.sample(s.t);
         let effort = (0..self.applied.len())
             .map(|i| self.actuators.effort(i))
             .sum();
         self.metrics
-            .on_step(s, &r, effort, &self.saturated, self.world.simulation.dt);
+            .on_step(s, &r, effort, &self.saturated, self.model.dt());
         if self.step % self.log_every == 0 {
             self.metrics.sample_separation(s);
         }
@@ -321,45 +510,54 @@ impl Runner {
         self.prepare() && self.advance()
     }
 
-    fn row<W: Write>(&self, log: &mut LogWriter<W>) -> std::io::Result<()> {
+    fn frame(&self, observers: &mut [&mut dyn Observer]) -> std::io::Result<()> {
         let s = self.plant.state();
-        log.row(
-            s,
-            &self.world.reference.sample(s.t),
-            &self.requested.vehicles,
-            &self.applied,
-            &self.saturated,
-            self.diagnostics.values(),
-        )
+        let r = self.model.world().reference.sample(s.t);
+        let f = Frame {
+            state: s,
+            reference: &r,
+            requested: &self.requested.vehicles,
+            applied: &self.applied,
+            saturated: &self.saturated,
+            diagnostics: self.diagnostics.values(),
+        };
+        for o in observers.iter_mut() {
+            o.frame(&f)?;
+        }
+        Ok(())
     }
 
     /// Runs to the end, writing `log.csv` rows into `log` when given. Returns the metrics.
-    pub fn run<W: Write>(mut self, log: Option<W>) -> std::io::Result<Metrics> {
+    pub fn run<W: Write>(self, log: Option<W>) -> std::io::Result<Metrics> {
+        match log {
+            Some(out) => self.run_observed(&mut [&mut LogObserver::new(out)]),
+            None => self.run_observed(&mut []),
+        }
+    }
+
+    /// Runs to the end, showing every log-rate frame to `observers`. Returns the metrics.
+    pub fn run_observed(mut self, observers: &mut [&mut dyn Observer]) -> std::io::Result<Metrics> {
         let start = Instant::now();
         self.metrics.sample_separation(self.plant.state());
-        let mut log = log;
-        let mut writer: Option<LogWriter<W>> = None;
+        let mut started = false;
         loop {
             let ready = self.prepare();
             if self.step % self.log_every == 0 || !ready {
-                if let Some(out) = log.take() {
-                    // the header needs the diagnostics' names, known after the first tick
-                    writer = Some(LogWriter::new(
-                        out,
-                        self.world.vehicles.len(),
-                        self.diagnostics.names(),
-                    )?);
+                if !started {
+                    // the diagnostics' names are known after the first tick
+                    for o in observers.iter_mut() {
+                        o.start(self.model.vehicle_count(), self.diagnostics.names())?;
+                    }
+                    started = true;
                 }
-                if let Some(w) = writer.as_mut() {
-                    self.row(w)?;
-                }
+                self.frame(observers)?;
             }
             if !ready || !self.advance() {
                 break;
             }
         }
-        if let Some(w) = writer {
-            w.finish()?;
+        for o in observers.iter_mut() {
+            o.finish()?;
         }
         Ok(self.finish(start.elapsed().as_secs_f64()))
     }
@@ -370,11 +568,7 @@ impl Runner {
             .termination
             .clone()
             .unwrap_or((Termination::Completed, String::new()));
-        self.metrics.finish(
-            term,
-            detail,
-            self.step as f64 * self.world.simulation.dt,
-            wall,
-        )
+        self.metrics
+            .finish(term, detail, self.step as f64 * self.model.dt(), wall)
     }
 }

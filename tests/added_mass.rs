@@ -5,7 +5,6 @@
 
 mod support;
 
-use flotilla::runner::Runner;
 use flotilla::world::{validate, AddedMass, BodyRef, LoadName, ScheduledGust, World};
 
 /// Speed of the free load after pushing it along world x for 2 s, facing `heading`.
@@ -20,7 +19,7 @@ fn pushed(heading: f64, added: AddedMass) -> f64 {
         duration: 2.0,
     }];
     support::assert_valid(&w);
-    let mut r = Runner::new(&w, Box::new(support::Idle));
+    let mut r = support::runner(&w, Box::new(support::Idle));
     while r.step() {}
     let s = r.plant().state().load;
     assert!(s.yaw_rate.abs() < 1e-6, "turned: r = {}", s.yaw_rate);

@@ -206,3 +206,234 @@ fn controller_modules_do_not_import_the_engine() {
     }
     assert!(checked >= 5);
 }
+
+/// The layers of `src/`, bottom first (the same list as `lib.rs`'s docs): a module may use only
+/// modules of lower layers.
+const LAYERS: &[&[&str]] = &[
+    &["geometry", "trajectory"],
+    &["world"],
+    &["plant", "water", "hydro", "disturbance"],
+    &["physics", "ideal"],
+    &["control"],
+    &["sensing", "actuation", "metrics", "record", "manifest"],
+    &["report"],
+    &["runner"],
+    &["rundir", "compare", "bench"],
+    &["sweep"],
+    &["cli"],
+];
+
+/// Every `.rs` file under `src/` with its module path (`src/control/mod.rs` → `control`).
+fn source_modules() -> Vec<(Vec<String>, std::path::PathBuf)> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for e in std::fs::read_dir(dir).expect("src dir") {
+            let p = e.expect("entry").path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src"));
+    let mut files = Vec::new();
+    walk(root, &mut files);
+    files.sort();
+    files
+        .into_iter()
+        .map(|p| {
+            let rel = p.strip_prefix(root).expect("under src").with_extension("");
+            let mut m: Vec<String> = rel
+                .iter()
+                .map(|s| s.to_string_lossy().into_owned())
+                .collect();
+            if matches!(m.last().map(String::as_str), Some("mod" | "lib" | "main")) {
+                m.pop();
+            }
+            (m, p)
+        })
+        .collect()
+}
+
+/// The module paths a file's code names through `crate::`, `super::` and `self::` (brace
+/// groups expanded), resolved against the file's module `m`; comments are skipped.
+fn named_paths(code: &str, m: &[String]) -> Vec<Vec<String>> {
+    fn ws(s: &[u8], i: &mut usize) {
+        while *i < s.len() && s[*i].is_ascii_whitespace() {
+            *i += 1;
+        }
+    }
+    fn ident(s: &[u8], i: &mut usize) -> String {
+        let start = *i;
+        while *i < s.len() && (s[*i].is_ascii_alphanumeric() || s[*i] == b'_') {
+            *i += 1;
+        }
+        String::from_utf8_lossy(&s[start..*i]).into_owned()
+    }
+    fn tree(s: &[u8], i: &mut usize, mut path: Vec<String>, out: &mut Vec<Vec<String>>) {
+        loop {
+            ws(s, i);
+            if s.get(*i) == Some(&b'{') {
+                *i += 1;
+                while *i < s.len() {
+                    ws(s, i);
+                    match s.get(*i) {
+                        Some(b'}') => {
+                            *i += 1;
+                            return;
+                        }
+                        Some(b',') => *i += 1,
+                        _ => {
+                            let before = *i;
+                            tree(s, i, path.clone(), out);
+                            if *i == before {
+                                *i += 1; // `*`, `as`, anything else: step over it
+                            }
+                        }
+                    }
+                }
+                return;
+            }
+            let id = ident(s, i);
+            if id.is_empty() {
+                out.push(path);
+                return;
+            }
+            path.push(id);
+            if s[*i..].starts_with(b"::") {
+                *i += 2;
+            } else {
+                out.push(path);
+                return;
+            }
+        }
+    }
+    let code: String = code
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let s = code.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < s.len() {
+        let boundary = i == 0 || !(s[i - 1].is_ascii_alphanumeric() || s[i - 1] == b'_');
+        let head = ["crate::", "super::", "self::"]
+            .into_iter()
+            .find(|h| boundary && s[i..].starts_with(h.as_bytes()));
+        let Some(head) = head else {
+            i += 1;
+            continue;
+        };
+        i += head.len();
+        let mut base: Vec<String> = match head {
+            "crate::" => Vec::new(),
+            "self::" => m.to_vec(),
+            _ => m[..m.len().saturating_sub(1)].to_vec(),
+        };
+        // further `super::`s climb on
+        while s[i..].starts_with(b"super::") {
+            base.pop();
+            i += "super::".len();
+        }
+        tree(s, &mut i, base, &mut out);
+    }
+    out
+}
+
+/// Module-to-module uses in `src/`, each as (user, used, file, the path named).
+fn module_uses() -> Vec<(Vec<String>, Vec<String>, std::path::PathBuf, String)> {
+    let modules = source_modules();
+    let known: Vec<&Vec<String>> = modules.iter().map(|(m, _)| m).collect();
+    let mut uses = Vec::new();
+    for (m, p) in &modules {
+        let code = std::fs::read_to_string(p).expect("read");
+        for path in named_paths(&code, m) {
+            // the longest prefix of the path that is a module of ours
+            let used = (1..=path.len())
+                .rev()
+                .map(|k| path[..k].to_vec())
+                .find(|q| known.contains(&q));
+            if let Some(used) = used {
+                if &used != m {
+                    uses.push((m.clone(), used, p.clone(), path.join("::")));
+                }
+            }
+        }
+    }
+    uses
+}
+
+fn layer_of(top: &str) -> usize {
+    LAYERS
+        .iter()
+        .position(|l| l.contains(&top))
+        .unwrap_or_else(|| panic!("module `{top}` is in no layer: add it to LAYERS and lib.rs"))
+}
+
+#[test]
+fn modules_use_only_layers_below_their_own() {
+    let uses = module_uses();
+    assert!(
+        uses.len() > 100,
+        "the scan found too few uses: {}",
+        uses.len()
+    );
+    let mut upward = Vec::new();
+    for (user, used, file, path) in &uses {
+        let (Some(a), Some(b)) = (user.first(), used.first()) else {
+            continue; // lib.rs and main.rs
+        };
+        if a != b && layer_of(b) >= layer_of(a) {
+            upward.push(format!(
+                "{}: `{a}` (layer {}) uses `{path}` (layer {})",
+                file.display(),
+                layer_of(a),
+                layer_of(b)
+            ));
+        }
+    }
+    assert!(
+        upward.is_empty(),
+        "uses that are not downward:\n{}",
+        upward.join("\n")
+    );
+}
+
+#[test]
+fn no_import_circles_between_modules() {
+    // a module and its own submodules name each other by nature (`mod x;`, `use super::T`);
+    // every other pair of modules must not reach each other
+    let uses = module_uses();
+    let nested = |a: &[String], b: &[String]| a.starts_with(b) || b.starts_with(a);
+    let mut edges: Vec<(Vec<String>, Vec<String>)> = uses
+        .into_iter()
+        .filter(|(a, b, _, _)| !nested(a, b))
+        .map(|(a, b, _, _)| (a, b))
+        .collect();
+    edges.sort();
+    edges.dedup();
+    let next = |m: &Vec<String>| -> Vec<Vec<String>> {
+        edges
+            .iter()
+            .filter(|(a, _)| a == m)
+            .map(|(_, b)| b.clone())
+            .collect()
+    };
+    for (start, _) in &edges {
+        // depth-first from `start`: reaching it again is a circle
+        let mut stack = vec![(start.clone(), vec![start.join("::")])];
+        let mut seen: Vec<Vec<String>> = Vec::new();
+        while let Some((m, trail)) = stack.pop() {
+            for n in next(&m) {
+                let mut t = trail.clone();
+                t.push(n.join("::"));
+                assert!(&n != start, "import circle: {}", t.join(" → "));
+                if !seen.contains(&n) {
+                    seen.push(n.clone());
+                    stack.push((n, t));
+                }
+            }
+        }
+    }
+}

@@ -78,7 +78,9 @@ fn failing_controllers_end_their_own_runs_and_the_rest_complete() {
     let names: Vec<String> = ["errs", "geometric", "nans", "panics", "formation_pd"]
         .map(String::from)
         .to_vec();
-    let runs = run_all(&w, &registry(), &names, &[1, 2]);
+    let reg = registry();
+    let model = flotilla::world::Model::compile(&w, &reg).expect("valid world");
+    let runs = run_all(&model, &reg, &names, &[1, 2]);
     assert_eq!(runs.len(), 10);
     for r in &runs {
         let m = &r.metrics;

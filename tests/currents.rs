@@ -126,7 +126,7 @@ fn a_hull_at_rest_in_a_vortex_is_carried_round_it() {
         core_radius: 0.05,
     };
     support::assert_valid(&w);
-    let mut p = RapierPlant::new(&w);
+    let mut p = RapierPlant::new(&support::model(&w));
     for _ in 0..240 {
         p.step(&[]).expect("step");
     }

@@ -4,13 +4,12 @@
 mod support;
 
 use flotilla::control::registry;
-use flotilla::runner::Runner;
 use flotilla::world::World;
 
 fn log_of(w: &World) -> Vec<u8> {
     let ctrl = registry::build(&w.controller, None).expect("controller");
     let mut out = Vec::new();
-    let m = Runner::new(w, ctrl).run(Some(&mut out)).expect("run");
+    let m = support::runner(w, ctrl).run(Some(&mut out)).expect("run");
     assert_eq!(m.termination.as_str(), "completed");
     out
 }

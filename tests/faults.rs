@@ -10,7 +10,6 @@ use flotilla::control::{registry, Command, ControlError, Controller, Diagnostics
 use flotilla::control::{PlantInfo, Wrench};
 use flotilla::metrics::Termination;
 use flotilla::plant::CableCondition;
-use flotilla::runner::Runner;
 use flotilla::world::{load_world, BodyRef, Fault, LoadName, ThrusterSide, World};
 use std::sync::{Arc, Mutex};
 
@@ -27,7 +26,7 @@ fn a_broken_cable_carries_nothing_forever_and_the_run_completes() {
     let w = world("cable_break");
     let dt = w.simulation.dt;
     let ctrl = registry::build(&w.controller, None).unwrap();
-    let mut r = Runner::new(&w, ctrl);
+    let mut r = support::runner(&w, ctrl);
     let mut after = 0;
     while r.step() {
         let s = r.plant().state();
@@ -72,7 +71,7 @@ fn a_dead_thruster_applies_zero_thrust_after_its_time() {
     support::assert_valid(&w);
     let dt = w.simulation.dt;
     let ctrl = registry::build(&w.controller, None).unwrap();
-    let mut r = Runner::new(&w, ctrl);
+    let mut r = support::runner(&w, ctrl);
     let (mut before, mut dead_steps, mut sat) = (0.0f64, 0, 0);
     while r.step() {
         let t = r.plant().state().t; // after the step: this step started at t − dt
@@ -141,7 +140,7 @@ fn a_sensor_blackout_gives_none_exactly_during_its_window() {
     ];
     support::assert_valid(&w);
     let log = Arc::new(Mutex::new(Vec::new()));
-    let m = Runner::new(&w, Box::new(Recorder(log.clone())))
+    let m = support::runner(&w, Box::new(Recorder(log.clone())))
         .run(None::<std::io::Sink>)
         .unwrap();
     let ticks = log.lock().unwrap().clone();

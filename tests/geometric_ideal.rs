@@ -110,7 +110,7 @@ struct Trace {
 
 /// RK4 of the reduced model with the law evaluated at every stage.
 fn continuous(w: &World, t_end: f64, dt: f64) -> Trace {
-    let plant = IdealPlant::new(w).expect("ideal");
+    let plant = IdealPlant::new(&support::model(w)).expect("ideal");
     let (q0, nu0) = plant.coordinates();
     let (mut q, mut nu) = (q0.clone(), nu0.clone());
     let m = plant.model().clone();
@@ -217,9 +217,9 @@ fn on_reference_start_tracks_to_1e_5_with_100_hz_zero_order_hold() {
     for v in &mut w.vehicles {
         v.thrusters.lag = 0.0; // the hold is the only difference to the continuous law
     }
-    let plant = Box::new(IdealPlant::new(&w).expect("ideal"));
+    let plant = Box::new(IdealPlant::new(&support::model(&w)).expect("ideal"));
     let ctrl = Box::new(controller(&w, Params::default()));
-    let mut r = Runner::with_plant(&w, plant, ctrl);
+    let mut r = Runner::with_plant(&support::model(&w), plant, ctrl);
     let mut worst: f64 = 0.0;
     while r.step() {
         let s = r.plant().state();

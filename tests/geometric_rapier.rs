@@ -16,9 +16,10 @@ use flotilla::world::{load_world, World};
 fn run(w: &World, ideal: bool) -> (Metrics, String) {
     let ctrl = registry::build(&w.controller, Some("geometric")).expect("controller");
     let runner = if ideal {
-        Runner::with_plant(w, Box::new(IdealPlant::new(w).expect("ideal")), ctrl)
+        let m = support::model(w);
+        Runner::with_plant(&m, Box::new(IdealPlant::new(&m).expect("ideal")), ctrl)
     } else {
-        Runner::new(w, ctrl)
+        support::runner(w, ctrl)
     };
     let mut log = Vec::new();
     let m = runner.run(Some(&mut log)).expect("run");

@@ -7,7 +7,6 @@ mod support;
 
 use flotilla::control::registry;
 use flotilla::disturbance::Gusts;
-use flotilla::runner::Runner;
 use flotilla::world::{BodyRef, Disturbances, GustTargets, LoadName, RandomGusts, ScheduledGust};
 use nalgebra::Vector2;
 
@@ -23,7 +22,7 @@ fn a_scheduled_gust_changes_the_load_momentum_by_its_impulse() {
         duration: 0.5,
     }];
     support::assert_valid(&w);
-    let mut r = Runner::new(&w, Box::new(support::Idle));
+    let mut r = support::runner(&w, Box::new(support::Idle));
     let mut p_before = None;
     while r.step() {
         let s = r.plant().state();
@@ -100,7 +99,7 @@ fn random_gusts_in_a_run_are_reproducible_from_the_world_seed() {
     let run = |seed| {
         let mut w = w.clone();
         w.simulation.seed = seed;
-        let mut r = Runner::new(&w, registry::build(&w.controller, None).unwrap());
+        let mut r = support::runner(&w, registry::build(&w.controller, None).unwrap());
         while r.step() {}
         (r.plant().state().load, r.finish(0.0))
     };

@@ -1,7 +1,7 @@
 //! The ideal plant itself (not just the reduced model): stepped through the `Plant` interface
 //! with constant thrusts from the paper tank's start (cables at the vehicles' centres), its
 //! trajectory agrees with the independently integrated KKT DAE to ≤ 1e-8 m over 3 s at
-//! dt = 0.01, its cable constraints drift ≤ 1e-10 m² without projection, and a cable whose
+//! dt = 1/120 s (a step the world's rules accept; plants are built only for valid worlds), its cable constraints drift ≤ 1e-10 m² without projection, and a cable whose
 //! multiplier goes negative is reported slack (and counted) instead of being carried on silently.
 
 mod support;
@@ -18,14 +18,17 @@ fn world() -> flotilla::world::World {
     for v in &mut w.vehicles {
         v.cable.vehicle_attach = [0.0, 0.0];
     }
-    w.simulation.dt = 0.01;
+    w.simulation.dt = DT;
     w
 }
+
+/// The step: the largest the world's rules allow below 0.01 s at the paper tank's 60 Hz control.
+const DT: f64 = 1.0 / 120.0;
 
 #[test]
 fn ideal_plant_matches_the_kkt_dae_over_three_seconds() {
     let w = world();
-    let mut p = IdealPlant::new(&w).expect("ideal");
+    let mut p = IdealPlant::new(&support::model(&w)).expect("ideal");
     let model = p.model().clone();
     let (q0, nu0) = (p.coordinates().0.clone(), p.coordinates().1.clone());
     let (mut q, mut qd) = (q0.clone(), model.qdot(&q0, &nu0));
@@ -40,9 +43,9 @@ fn ideal_plant_matches_the_kkt_dae_over_three_seconds() {
         .collect();
     let law = |_: f64, _: &DVector<f64>, _: &DVector<f64>| inputs.to_vec();
     let (mut worst, mut drift): (f64, f64) = (0.0, 0.0);
-    for k in 0..300 {
+    for k in 0..360 {
         p.step(&cmd).expect("step");
-        (q, qd) = dae_rk4_step(&model, &law, k as f64 * 0.01, &q, &qd, 0.01);
+        (q, qd) = dae_rk4_step(&model, &law, k as f64 * DT, &q, &qd, DT);
         let (qi, _) = p.coordinates();
         for i in 0..model.n() + 1 {
             let e =
@@ -65,7 +68,7 @@ fn ideal_plant_matches_the_kkt_dae_over_three_seconds() {
 #[test]
 fn negative_multiplier_is_reported_as_slack() {
     let w = world();
-    let mut p = IdealPlant::new(&w).expect("ideal");
+    let mut p = IdealPlant::new(&support::model(&w)).expect("ideal");
     let mut m = MetricsAccumulator::new(0.0, p.state(), vec![0.3, 0.3]);
     let r = w.reference.sample(0.0);
     // vehicles reverse: a real cable would go slack, the bilateral model would push
@@ -74,9 +77,9 @@ fn negative_multiplier_is_reported_as_slack() {
         torque: 0.0,
     }; 2];
     let mut slack = false;
-    for _ in 0..50 {
+    for _ in 0..60 {
         p.step(&cmd).expect("step");
-        m.on_step(p.state(), &r, 0.0, &[false, false], 0.01);
+        m.on_step(p.state(), &r, 0.0, &[false, false], DT);
         slack |= p
             .state()
             .cables

@@ -3,10 +3,11 @@
 //! controller, only during the episode; without the gust the same world has no slack, and the
 //! run completes either way.
 
+mod support;
+
 use flotilla::control::registry;
 use flotilla::metrics::Termination;
 use flotilla::plant::CableCondition;
-use flotilla::runner::Runner;
 use flotilla::world::load_world;
 
 #[test]
@@ -19,7 +20,7 @@ fn the_gust_slackens_the_cable_toward_which_it_drives_the_load() {
     let mut calm = w.clone();
     calm.disturbances.gusts_at.clear();
     for (world, gusty) in [(&w, true), (&calm, false)] {
-        let mut r = Runner::new(world, registry::build(&world.controller, None).unwrap());
+        let mut r = support::runner(world, registry::build(&world.controller, None).unwrap());
         let mut slack_times = Vec::new();
         while r.step() {
             let s = r.plant().state();

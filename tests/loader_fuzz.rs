@@ -1,11 +1,12 @@
 //! The loader never panics: thousands of randomly mutated paper-tank worlds (deleted and
 //! duplicated lines, swapped values, random numbers including nan/inf/huge, random strings)
-//! either fail with problems that name a field and a rule, or load as valid worlds that the
-//! plant can build and step.
+//! either fail (to parse or to compile) with problems that name a field and a rule, or compile
+//! into models that the plant can build and step.
 
+use flotilla::control::registry::Registry;
 use flotilla::physics::RapierPlant;
 use flotilla::plant::Plant;
-use flotilla::world::load_str;
+use flotilla::world::{load_str, Model};
 use proptest::prelude::*;
 
 fn base() -> Vec<String> {
@@ -109,16 +110,16 @@ proptest! {
             apply(&mut lines, m);
         }
         let text = lines.join("\n");
-        match load_str(&text, "fuzz.toml") {
+        match load_str(&text, "fuzz.toml").and_then(|w| Model::compile(&w, &Registry::builtin())) {
             Err(e) => {
                 prop_assert!(!e.problems.is_empty());
                 for p in &e.problems {
                     prop_assert!(!p.rule.is_empty() && !p.field.is_empty(), "{p:?}");
                 }
             }
-            Ok(w) => {
-                let mut p = RapierPlant::new(&w);
-                let cmd = vec![flotilla::control::Wrench::default(); w.vehicles.len()];
+            Ok(m) => {
+                let mut p = RapierPlant::new(&m);
+                let cmd = vec![flotilla::control::Wrench::default(); m.vehicle_count()];
                 for _ in 0..5 {
                     if p.step(&cmd).is_err() {
                         break;

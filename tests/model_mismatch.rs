@@ -32,7 +32,10 @@ fn belief_factors_change_plant_info_only() {
         assert_eq!(x.cable_length, y.cable_length);
     }
     // the plant is the truth: identical under identical inputs
-    let (mut p, mut q) = (RapierPlant::new(&w), RapierPlant::new(&wb));
+    let (mut p, mut q) = (
+        RapierPlant::new(&support::model(&w)),
+        RapierPlant::new(&support::model(&wb)),
+    );
     let u = [
         Wrench {
             force: 0.03,

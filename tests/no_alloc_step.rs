@@ -5,6 +5,8 @@
 //! modified-object lists, the island solver's sync, active joint selection, broad-phase pairs;
 //! that is the engine's cost, reported in the bench notes.)
 
+mod support;
+
 use flotilla::control::registry;
 use flotilla::ideal::IdealPlant;
 use flotilla::runner::Runner;
@@ -60,16 +62,16 @@ fn stepping_the_full_loop_does_not_allocate() {
             let inside = Arc::new(AtomicU64::new(0));
             let plant: Box<dyn Plant> = if ideal {
                 Box::new(Counted {
-                    inner: IdealPlant::new(&w).unwrap(),
+                    inner: IdealPlant::new(&support::model(&w)).unwrap(),
                     inside: inside.clone(),
                 })
             } else {
                 Box::new(Counted {
-                    inner: RapierPlant::new(&w),
+                    inner: RapierPlant::new(&support::model(&w)),
                     inside: inside.clone(),
                 })
             };
-            let mut r = Runner::with_plant(&w, plant, ctrl);
+            let mut r = Runner::with_plant(&support::model(&w), plant, ctrl);
             for _ in 0..600 {
                 r.step();
             }

@@ -21,7 +21,7 @@ fn slack_cable_carries_exactly_zero_tension_then_snaps_once() {
         slack: 0.5,
     };
     support::assert_valid(&w);
-    let mut p = RapierPlant::new(&w);
+    let mut p = RapierPlant::new(&support::model(&w));
     let mut m = MetricsAccumulator::new(0.0, p.state(), vec![0.3]);
     let r = w.reference.sample(0.0);
     let cmd = [Wrench {
@@ -77,7 +77,7 @@ fn taut_rope_stretches_less_than_0_05_percent_under_random_thrust() {
     w.tank.size = [40.0, 40.0];
     support::assert_valid(&w);
     let dt = w.simulation.dt;
-    let mut p = RapierPlant::new(&w);
+    let mut p = RapierPlant::new(&support::model(&w));
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut cmd = [Wrench::default(); 2];
     let (mut max_stretch, mut taut_steps): (f64, usize) = (0.0, 0);
@@ -113,7 +113,7 @@ fn cable_over_its_breaking_load_breaks_and_goes_quiet() {
     let mut w = support::single_tow();
     w.vehicles[0].cable.breaking_load = Some(0.005);
     w.vehicles[0].cable.model = CableModel::Rope;
-    let mut p = RapierPlant::new(&w);
+    let mut p = RapierPlant::new(&support::model(&w));
     let cmd = [Wrench {
         force: 0.05,
         torque: 0.0,
@@ -145,7 +145,7 @@ fn elastic_cable_steady_tension_matches_the_rope() {
                 backstop: 1.05,
             };
         }
-        let mut p = RapierPlant::new(&w);
+        let mut p = RapierPlant::new(&support::model(&w));
         let cmd = [Wrench {
             force: 0.01,
             torque: 0.0,

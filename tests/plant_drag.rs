@@ -2,6 +2,8 @@
 //! u(t) = u0·e^(−d·t/m), with quadratic drag u0/(1 + c·u0·t/m), and the error shrinks with dt
 //! (drag is held over each step, so the scheme is first order).
 
+mod support;
+
 use flotilla::physics::RapierPlant;
 use flotilla::plant::Plant;
 use flotilla::world::{load_world, validate, Drag, World};
@@ -27,7 +29,7 @@ fn coasting_world(dt: f64, drag: Drag) -> World {
 /// Largest |u_sim − u_exact| over 3 s.
 fn coast_error(dt: f64, drag: Drag, exact: impl Fn(f64) -> f64) -> f64 {
     let w = coasting_world(dt, drag);
-    let mut p = RapierPlant::new(&w);
+    let mut p = RapierPlant::new(&support::model(&w));
     let mut worst: f64 = 0.0;
     let steps = (3.0 / dt).round() as usize;
     for _ in 0..steps {
@@ -90,7 +92,7 @@ fn drag_acts_on_velocity_relative_to_the_current() {
     w.water.current = flotilla::world::Current::Uniform {
         velocity: [0.0, 0.05],
     };
-    let mut p = RapierPlant::new(&w);
+    let mut p = RapierPlant::new(&support::model(&w));
     for _ in 0..(30.0 * 240.0) as usize {
         p.step(&[]).expect("step");
     }

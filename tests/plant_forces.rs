@@ -21,7 +21,7 @@ fn one_step_of_thrust_then_only_drag() {
     let dt = w.simulation.dt;
     let v = &w.vehicles[0];
     let m = v.mass;
-    let mut p = RapierPlant::new(&w);
+    let mut p = RapierPlant::new(&support::model(&w));
     let f = 0.02;
     p.step(&[Wrench {
         force: f,

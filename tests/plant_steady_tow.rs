@@ -17,7 +17,7 @@ fn steady_tow_speed_and_tension_match_the_force_balance() {
     let u_exp = (-b + (b * b + 4.0 * a * f).sqrt()) / (2.0 * a);
     let t_exp = dl.xu * u_exp + dl.xuu * u_exp * u_exp;
 
-    let mut p = RapierPlant::new(&w);
+    let mut p = RapierPlant::new(&support::model(&w));
     let cmd = [Wrench {
         force: f,
         torque: 0.0,

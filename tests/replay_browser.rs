@@ -5,8 +5,10 @@
 //! displayed time, and a screenshot is written. The page's state comes back through
 //! `chromium --dump-dom` reading `<pre id="status">`, which the page keeps up to date.
 //!
-//! Without chromium this test FAILS and says how to install it (`.ci/run` installs it); it
-//! never passes silently. `FLOTILLA_CHROMIUM` names another binary;
+//! The test needs chromium, which a fresh machine lacks, so plain `cargo test` lists it as
+//! ignored (visibly, with the command that runs it); `.ci/run` installs chromium and runs it
+//! with `cargo test --test replay_browser -- --ignored`, where a missing or failing browser
+//! fails CI: it never passes silently. `FLOTILLA_CHROMIUM` names another binary;
 //! `FLOTILLA_UPDATE_SCREENSHOT=1` also copies the screenshot to `docs/img/replay.png`.
 
 mod common;
@@ -109,6 +111,7 @@ fn shown_time(s: &serde_json::Value, key: &str) -> f64 {
 }
 
 #[test]
+#[ignore = "needs chromium: cargo test --test replay_browser -- --ignored (.ci/run does)"]
 fn chromium_renders_the_paper_tank_replay_and_play_advances_time() {
     let browser = chromium();
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("replay_browser");

@@ -7,16 +7,17 @@
 //! intervenes and runs exactly like `geometric`; from the paper tank's full start offset it
 //! regroups briefly and still settles within 1 cm.
 
+mod support;
+
 use flotilla::control::registry;
 use flotilla::metrics::Metrics;
-use flotilla::runner::Runner;
 use flotilla::world::load_world;
 
 fn run(world: &str, controller: &str, set: &[String]) -> Metrics {
     let path = format!("{}/worlds/{world}.toml", env!("CARGO_MANIFEST_DIR"));
     let w = load_world(path.as_ref(), set).expect("bundled world");
     let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
-    let m = Runner::new(&w, ctrl)
+    let m = support::runner(&w, ctrl)
         .run(None::<std::io::Sink>)
         .expect("run");
     assert_eq!(m.termination.as_str(), "completed", "{world} {controller}");

@@ -3,9 +3,10 @@
 //! their impulse; the plain geometric controller, which assumes taut cables, loses the load there
 //! (the paper's own caveat), while formation_pd, which never relies on cable tension, tracks.
 
+mod support;
+
 use flotilla::control::registry;
 use flotilla::metrics::Metrics;
-use flotilla::runner::Runner;
 use flotilla::world::load_world;
 
 fn run(controller: &str) -> Metrics {
@@ -15,7 +16,7 @@ fn run(controller: &str) -> Metrics {
     )
     .expect("bundled world");
     let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
-    let m = Runner::new(&w, ctrl)
+    let m = support::runner(&w, ctrl)
         .run(None::<std::io::Sink>)
         .expect("run");
     assert_eq!(m.termination.as_str(), "completed");

@@ -25,7 +25,12 @@ fn with_world(body: &str) -> String {
 }
 
 fn plan(body: &str) -> Plan {
-    Plan::parse(&with_world(body), Path::new("test.toml")).unwrap_or_else(|e| panic!("{e}"))
+    Plan::parse(
+        &with_world(body),
+        Path::new("test.toml"),
+        &flotilla::control::registry::Registry::builtin(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn float(v: &toml::Value) -> f64 {
@@ -139,7 +144,13 @@ fn one_parameter_sets_several_keys_and_fills_a_template() {
             format!("water.current={{kind=\"uniform\",velocity=[{cur},0.0]}}"),
         ]
     );
-    let w = flotilla::world::load_world(&p.world_path(), &o).expect("valid world");
+    let m = flotilla::world::Model::load(
+        &p.world_path(),
+        &o,
+        &flotilla::control::registry::Registry::builtin(),
+    )
+    .expect("valid world");
+    let w = m.world();
     assert_eq!(
         w.water.current,
         flotilla::world::Current::Uniform {

@@ -1,7 +1,9 @@
-//! Bundled worlds: every file in worlds/ loads, round-trips through serialize/deserialize to
-//! an equal world, starts with the schema comment, and worlds/world.schema.json is current.
+//! Bundled worlds: every file in worlds/ compiles against the bundled controllers, round-trips
+//! through serialize/deserialize to an equal world, starts with the schema comment, and
+//! worlds/world.schema.json is current.
 
-use flotilla::world::{load_str, load_world};
+use flotilla::control::registry::Registry;
+use flotilla::world::{load_str, Model};
 
 fn bundled() -> Vec<std::path::PathBuf> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds");
@@ -18,10 +20,12 @@ fn bundled() -> Vec<std::path::PathBuf> {
 #[test]
 fn every_bundled_world_loads_and_round_trips() {
     for p in bundled() {
-        let w = load_world(&p, &[]).unwrap_or_else(|e| panic!("{}: {e:?}", p.display()));
+        let m = Model::load(&p, &[], &Registry::builtin())
+            .unwrap_or_else(|e| panic!("{}: {e:?}", p.display()));
+        let w = m.world();
         let text = toml::to_string(&w).expect("serialize");
         let back = load_str(&text, "round-trip").unwrap_or_else(|e| panic!("{e:?}\n{text}"));
-        assert_eq!(w, back, "{}", p.display());
+        assert_eq!(w, &back, "{}", p.display());
     }
 }
 

@@ -32,7 +32,7 @@ use serde::Deserialize;
 
 use super::formation_pd::{FormationPd, Params as SlotParams};
 use super::geometric::{heading_torque, Geometric, Params as LawParams};
-use super::registry::params;
+use super::params;
 use super::{
     check_positive, perp, rot, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
     Diagnostics, HeldMeasurements, Observation, PlantInfo, Wrench,

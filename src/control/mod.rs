@@ -16,98 +16,17 @@ pub mod tension_allocation;
 use nalgebra::Vector2;
 use thiserror::Error;
 
+use serde::de::DeserializeOwned;
+
+pub use crate::geometry::wrap_angle;
+pub use crate::plant::Wrench;
 pub use crate::trajectory::ReferenceSample;
-use crate::world::{Drag, Thrusters, World};
+pub use crate::world::{BodyInfo, PlantInfo, VehicleInfo};
 
 /// Why a controller could not produce a command.
 #[derive(Debug, Clone, Error, PartialEq)]
 #[error("{0}")]
 pub struct ControlError(pub String);
-
-/// Inertia and drag of one body, as the controller believes them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BodyInfo {
-    /// Mass including the added mass folded into the rigid body (kg).
-    pub mass: f64,
-    /// Yaw inertia including added inertia (kg m²).
-    pub inertia: f64,
-    pub drag: Drag,
-}
-
-/// One vehicle as the controller believes it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct VehicleInfo {
-    pub body: BodyInfo,
-    pub thrusters: Thrusters,
-    /// Cable length (m).
-    pub cable_length: f64,
-    /// Cable attach point in the vehicle frame (m).
-    pub vehicle_attach: Vector2<f64>,
-    /// Cable attach point in the load frame (m).
-    pub load_attach: Vector2<f64>,
-}
-
-/// The immutable plant description handed to a controller at `reset`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlantInfo {
-    pub load: BodyInfo,
-    pub vehicles: Vec<VehicleInfo>,
-    /// Time between two `update` calls (s).
-    pub control_period: f64,
-    /// Inner tank size [x, y] (m), centred on the origin.
-    pub tank_size: [f64; 2],
-}
-
-impl PlantInfo {
-    /// What a controller believes about a world: the nominal plant, with masses and drag
-    /// scaled by the world's `[controller.belief]` factors (all 1 = well informed).
-    pub fn from_world(w: &World) -> Self {
-        let b = &w.controller.belief;
-        let body =
-            |m: f64, j: f64, a: &crate::world::AddedMass, d: &Drag, mf: f64, df: f64| BodyInfo {
-                mass: mf * (m + 0.5 * (a.surge + a.sway)),
-                inertia: mf * (j + a.yaw),
-                drag: Drag {
-                    xu: df * d.xu,
-                    xuu: df * d.xuu,
-                    yv: df * d.yv,
-                    yvv: df * d.yvv,
-                    nr: df * d.nr,
-                    nrr: df * d.nrr,
-                },
-            };
-        PlantInfo {
-            load: body(
-                w.load.mass,
-                w.load.inertia,
-                &w.load.added_mass,
-                &w.load.drag,
-                b.load_mass_factor,
-                b.load_drag_factor,
-            ),
-            vehicles: w
-                .vehicles
-                .iter()
-                .map(|v| VehicleInfo {
-                    body: body(
-                        v.mass,
-                        v.inertia,
-                        &v.added_mass,
-                        &v.drag,
-                        b.vehicle_mass_factor,
-                        b.vehicle_drag_factor,
-                    ),
-                    thrusters: v.thrusters,
-                    cable_length: v.cable.length,
-                    vehicle_attach: Vector2::from(v.cable.vehicle_attach),
-                    load_attach: Vector2::from(v.cable.load_point(&w.load)),
-                })
-                .collect(),
-            control_period: 1.0 / w.simulation.control_rate,
-            tank_size: w.tank.size,
-        }
-    }
-}
 
 /// A measured planar rigid-body state (world frame).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -169,15 +88,6 @@ pub struct CableReading {
     pub tension: f64,
     pub taut: bool,
     pub broken: bool,
-}
-
-/// Surge force and yaw torque of one vehicle.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Wrench {
-    /// Surge force along the hull's +x (N).
-    pub force: f64,
-    /// Yaw torque, counter-clockwise positive (N m).
-    pub torque: f64,
 }
 
 /// Everything a controller may read at one tick.
@@ -280,16 +190,6 @@ pub(crate) fn rot(a: f64) -> nalgebra::Matrix2<f64> {
     nalgebra::Matrix2::new(c, -s, s, c)
 }
 
-/// Angle wrapped into (−π, π].
-pub fn wrap_angle(a: f64) -> f64 {
-    let r = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    if r <= -std::f64::consts::PI {
-        r + std::f64::consts::TAU
-    } else {
-        r
-    }
-}
-
 /// Default cable angles of a formation of `n` vehicles in the load frame: symmetric about the
 /// load's axis, 60° apart in total for two (±30°, model notes §4.3), spread over ±35° for more.
 pub fn default_cable_angles(n: usize) -> impl Iterator<Item = f64> {
@@ -301,6 +201,12 @@ pub fn default_cable_angles(n: usize) -> impl Iterator<Item = f64> {
             spread - 2.0 * spread * i as f64 / (n as f64 - 1.0)
         }
     })
+}
+
+/// Reads a controller's parameter table into its typed parameters (use
+/// `#[serde(deny_unknown_fields, default)]` on them, so typos are errors).
+pub fn params<P: DeserializeOwned>(t: &toml::Table) -> Result<P, String> {
+    P::deserialize(toml::Value::Table(t.clone())).map_err(|e| e.message().trim().to_string())
 }
 
 /// Checks that every named parameter is a finite number > 0 (the controllers' constructors).

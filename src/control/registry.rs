@@ -2,13 +2,11 @@
 //! constructors that read the controller's own parameter table. Bundled and user controllers
 //! are chosen the same way.
 
-use serde::de::DeserializeOwned;
-
 use super::{
-    formation_pd, geometric, geometric_recovery, kinematic, open_loop, tension_allocation,
+    formation_pd, geometric, geometric_recovery, kinematic, open_loop, params, tension_allocation,
     Controller,
 };
-use crate::world::ControllerSpec;
+use crate::world::{ControllerCatalog, ControllerSpec};
 
 /// Builds a controller from its parameter table (empty table = defaults).
 pub type Build = fn(&toml::Table) -> Result<Box<dyn Controller>, String>;
@@ -19,12 +17,6 @@ pub struct Entry {
     pub name: &'static str,
     pub summary: &'static str,
     pub build: Build,
-}
-
-/// Reads a controller's parameter table into its typed parameters (use
-/// `#[serde(deny_unknown_fields, default)]` on them, so typos are errors).
-pub fn params<P: DeserializeOwned>(t: &toml::Table) -> Result<P, String> {
-    P::deserialize(toml::Value::Table(t.clone())).map_err(|e| e.message().trim().to_string())
 }
 
 const BUILTIN: &[Entry] = &[
@@ -115,9 +107,12 @@ impl Registry {
         let empty = toml::Table::new();
         (e.build)(spec.params.get(name).unwrap_or(&empty)).map_err(|m| format!("{name}: {m}"))
     }
+}
 
-    /// The world-file rules of the controller section, as (path, rule) pairs.
-    pub fn check_spec(&self, spec: &ControllerSpec) -> Vec<(String, String)> {
+/// A world's controller section is judged against the registry it is run with, so a world may
+/// name a controller that user code registered.
+impl ControllerCatalog for Registry {
+    fn check(&self, spec: &ControllerSpec) -> Vec<(String, String)> {
         let mut out = Vec::new();
         if self.find(&spec.kind).is_none() {
             out.push((
@@ -154,12 +149,7 @@ pub fn entries() -> &'static [Entry] {
     BUILTIN
 }
 
-/// Builds a bundled controller (see [`Registry::build`]).
+/// Builds a bundled controller (see [`Registry::build`]); a user's registry builds its own.
 pub fn build(spec: &ControllerSpec, name: Option<&str>) -> Result<Box<dyn Controller>, String> {
     Registry::builtin().build(spec, name)
-}
-
-/// The controller section's rules against the bundled controllers.
-pub fn check_spec(spec: &ControllerSpec) -> Vec<(String, String)> {
-    Registry::builtin().check_spec(spec)
 }

@@ -224,3 +224,13 @@ impl TowModel {
         ke
     }
 }
+
+/// Angle wrapped into (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    let r = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+    if r <= -std::f64::consts::PI {
+        r + std::f64::consts::TAU
+    } else {
+        r
+    }
+}

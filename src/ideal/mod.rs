@@ -7,10 +7,10 @@
 use nalgebra::{DVector, Vector2};
 use thiserror::Error;
 
-use crate::control::Wrench;
 use crate::geometry::{TowModel, VehicleModel};
+use crate::plant::Wrench;
 use crate::plant::{BodyState, CableCondition, CableState, Plant, PlantFault, PlantState};
-use crate::world::World;
+use crate::world::Model;
 
 /// Why a world cannot be run on the ideal plant.
 #[derive(Debug, Error, PartialEq)]
@@ -18,7 +18,8 @@ use crate::world::World;
 pub struct IdealError(pub String);
 
 /// The geometric model of a world as the ideal plant (and the geometric controller) sees it.
-pub fn tow_model(w: &World) -> Result<TowModel, IdealError> {
+pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
+    let w = m.world();
     if !w.disturbances.is_none() {
         return Err(IdealError(
             "gusts ([disturbances]) act outside the reduced model".into(),
@@ -51,19 +52,20 @@ pub fn tow_model(w: &World) -> Result<TowModel, IdealError> {
             )));
         }
     }
-    let folded = |m: f64, a: &crate::world::AddedMass| m + 0.5 * (a.surge + a.sway);
+    let load = m.load_mass();
     Ok(TowModel {
-        load_mass: folded(w.load.mass, &w.load.added_mass),
-        load_inertia: w.load.inertia + w.load.added_mass.yaw,
+        load_mass: load.mass,
+        load_inertia: load.inertia,
         load_drag_v: w.load.drag.xu,
         load_drag_w: w.load.drag.nr,
         tow_offset: tp[0],
         vehicles: w
             .vehicles
             .iter()
-            .map(|v| VehicleModel {
-                mass: folded(v.mass, &v.added_mass),
-                inertia: v.inertia + v.added_mass.yaw,
+            .enumerate()
+            .map(|(i, v)| VehicleModel {
+                mass: m.vehicle_mass(i).mass,
+                inertia: m.vehicle_mass(i).inertia,
                 drag_v: v.drag.xu,
                 drag_w: v.drag.nr,
                 cable_length: v.cable.length,
@@ -91,10 +93,11 @@ pub struct IdealPlant {
 }
 
 impl IdealPlant {
-    pub fn new(w: &World) -> Result<Self, IdealError> {
-        let model = tow_model(w)?;
+    pub fn new(m: &Model) -> Result<Self, IdealError> {
+        let w = m.world();
+        let model = tow_model(m)?;
         let n = model.n();
-        let lp = w.load_start();
+        let lp = m.load_start();
         let mut q = DVector::zeros(model.dim_q());
         q[0] = lp.x;
         q[1] = lp.y;
@@ -109,7 +112,7 @@ impl IdealPlant {
         nu[0] = u0;
         nu[1] = r0;
         for (i, v) in w.vehicles.iter().enumerate() {
-            let vp = w.vehicle_start(i);
+            let vp = m.vehicle_start(i);
             let p = vp.transform(v.cable.vehicle_attach);
             q[3 + 3 * i] = p[0];
             q[4 + 3 * i] = p[1];
@@ -195,7 +198,7 @@ impl IdealPlant {
             self.state.cables[i] = CableState {
                 length: t.len,
                 tension: tension.max(0.0),
-                condition: if tension > crate::physics::TAUT_THRESHOLD {
+                condition: if tension > crate::plant::TAUT_THRESHOLD {
                     CableCondition::Taut
                 } else {
                     CableCondition::Slack

@@ -15,17 +15,15 @@ use std::sync::atomic::{AtomicI32, AtomicU32};
 use nalgebra::Vector2;
 use rapier2d::prelude::*;
 
-use crate::control::Wrench;
 use crate::hydro::{added_mass_force, drag_force, to_body};
+use crate::plant::Wrench;
 use crate::plant::{
     BodyState, CableCondition, CableState, Plant, PlantFault, PlantState, PlantTimings,
 };
 use crate::water::CurrentField;
-use crate::world::{AddedMass, CableModel, Drag, Hull, Pose2, World};
+use crate::world::{AddedMass, CableModel, Drag, Hull, MassProps, Model, Pose2};
 
-/// Tension below which a cable counts as slack (N): the f32 momentum balance of a 45 g hull
-/// resolves ~1e-7 N at dt = 1/240.
-pub const TAUT_THRESHOLD: f64 = 1e-6;
+pub use crate::plant::TAUT_THRESHOLD;
 
 fn v2(v: Vector) -> Vector2<f64> {
     Vector2::new(v.x as f64, v.y as f64)
@@ -192,8 +190,9 @@ fn body_builder(p: &Pose2, mass: f64, inertia: f64, vel: [f64; 3]) -> RigidBodyB
 }
 
 impl RapierPlant {
-    /// Builds the plant of a validated world.
-    pub fn new(w: &World) -> Self {
+    /// Builds the plant of a compiled (so valid) world.
+    pub fn new(m: &Model) -> Self {
+        let w = m.world();
         let params = IntegrationParameters {
             dt: w.simulation.dt as f32,
             num_solver_iterations: w.simulation.substeps as usize,
@@ -223,13 +222,8 @@ impl RapierPlant {
         }
 
         let mut make =
-            |hull: &Hull, pose: Pose2, vel: [f64; 3], drag: Drag, m: f64, j: f64, a: AddedMass| {
-                let handle = bodies.insert(body_builder(
-                    &pose,
-                    m + 0.5 * (a.surge + a.sway),
-                    j + a.yaw,
-                    vel,
-                ));
+            |hull: &Hull, pose: Pose2, vel: [f64; 3], drag: Drag, p: MassProps, a: AddedMass| {
+                let handle = bodies.insert(body_builder(&pose, p.mass, p.inertia, vel));
                 let collider = colliders.insert_with_parent(
                     collider(hull)
                         .density(0.0)
@@ -242,7 +236,7 @@ impl RapierPlant {
                 Body {
                     handle,
                     collider,
-                    mass: m + 0.5 * (a.surge + a.sway),
+                    mass: p.mass,
                     drag,
                     added: a,
                     prev_uv: Vector2::zeros(),
@@ -251,11 +245,10 @@ impl RapierPlant {
         let l = &w.load;
         let load = make(
             &l.hull,
-            w.load_start(),
+            m.load_start(),
             l.initial_velocity,
             l.drag,
-            l.mass,
-            l.inertia,
+            m.load_mass(),
             l.added_mass,
         );
         let vehicles: Vec<Body> = w
@@ -265,11 +258,10 @@ impl RapierPlant {
             .map(|(i, v)| {
                 make(
                     &v.hull,
-                    w.vehicle_start(i),
+                    m.vehicle_start(i),
                     v.initial_velocity,
                     v.drag,
-                    v.mass,
-                    v.inertia,
+                    m.vehicle_mass(i),
                     v.added_mass,
                 )
             })
@@ -278,17 +270,15 @@ impl RapierPlant {
             .vehicles
             .iter()
             .zip(&vehicles)
-            .map(|(v, b)| {
+            .enumerate()
+            .map(|(i, (v, b))| {
+                let hitch = m.hitch(i);
                 let joint_length = match v.cable.model {
-                    CableModel::Rope => v.cable.length,
-                    CableModel::Elastic { backstop, .. } => backstop * v.cable.length,
+                    CableModel::Rope => hitch.length,
+                    CableModel::Elastic { backstop, .. } => backstop * hitch.length,
                 };
-                let va = Vector::new(
-                    v.cable.vehicle_attach[0] as f32,
-                    v.cable.vehicle_attach[1] as f32,
-                );
-                let lp = v.cable.load_point(&w.load);
-                let la = Vector::new(lp[0] as f32, lp[1] as f32);
+                let va = Vector::new(hitch.vehicle[0] as f32, hitch.vehicle[1] as f32);
+                let la = Vector::new(hitch.load[0] as f32, hitch.load[1] as f32);
                 let joint = joints.insert(
                     b.handle,
                     load.handle,

@@ -76,11 +76,11 @@ use serde_json::json;
 
 pub use spec::{Plan, RunId, SpecError};
 
-use crate::compare::{build_or_stand_in, columns, median};
+use crate::compare::{columns, median, stand_in};
 use crate::control::registry::Registry;
 use crate::metrics::Metrics;
-use crate::runner::Runner;
-use crate::world::{load_world, World, WorldError};
+use crate::runner::Episode;
+use crate::world::{Model, WorldError};
 
 /// Why a sweep or merge stopped: bad input (exit 2) or an I/O failure (exit 1).
 #[derive(Debug, Clone, PartialEq)]
@@ -191,7 +191,7 @@ fn metric_columns(m: &Metrics) -> Vec<(String, String)> {
 struct Prepared {
     plan: Plan,
     hash: String,
-    worlds: Vec<World>,
+    worlds: Vec<Model>,
     values: Vec<Vec<toml::Value>>,
     header: Vec<String>,
 }
@@ -205,8 +205,8 @@ fn dotted(field: &str) -> String {
     field.replace('[', ".").replace(']', "")
 }
 
-fn prepare(spec_path: &Path) -> Result<Prepared, SweepError> {
-    let plan = Plan::load(spec_path)?;
+fn prepare(spec_path: &Path, reg: &Registry) -> Result<Prepared, SweepError> {
+    let plan = Plan::load(spec_path, reg)?;
     let file = spec_path.display();
     let world_path = plan.world_path();
     let world_text = std::fs::read_to_string(&world_path).map_err(|e| {
@@ -215,7 +215,7 @@ fn prepare(spec_path: &Path) -> Result<Prepared, SweepError> {
             world_path.display()
         ))
     })?;
-    load_world(&world_path, &plan.spec.set).map_err(|e| {
+    Model::load(&world_path, &plan.spec.set, reg).map_err(|e| {
         SweepError::Bad(format!(
             "{file}: the base world with `set` is invalid:{}",
             world_problems(&e)
@@ -227,7 +227,7 @@ fn prepare(spec_path: &Path) -> Result<Prepared, SweepError> {
     for cell in 0..plan.cells {
         for draw in 0..draws {
             let v = plan.values(cell, draw);
-            let w = load_world(&world_path, &plan.overrides(cell, draw)).map_err(|e| {
+            let w = Model::load(&world_path, &plan.overrides(cell, draw), reg).map_err(|e| {
                 // name the parameters whose keys the problems point at (all when none does)
                 let blamed: Vec<usize> = (0..plan.params.len())
                     .filter(|&i| {
@@ -268,14 +268,9 @@ fn prepare(spec_path: &Path) -> Result<Prepared, SweepError> {
     // the header: the metric columns of the world with the most cables
     let widest = worlds
         .iter()
-        .max_by_key(|w| w.vehicles.len())
+        .max_by_key(|w| w.vehicle_count())
         .expect("at least one cell");
-    let reg = Registry::builtin();
-    let template = Runner::new(
-        widest,
-        build_or_stand_in(&reg, widest, &plan.spec.controllers[0]),
-    )
-    .finish(0.0);
+    let template = stand_in(widest, "the header's template").finish(0.0);
     let mut header: Vec<String> = ["run", "cell", "draw", "controller", "seed"]
         .iter()
         .map(|s| s.to_string())
@@ -360,14 +355,15 @@ fn read_results(path: &Path) -> Result<(String, BTreeMap<u64, String>), SweepErr
     Ok((header, rows))
 }
 
-/// Runs (or resumes) a sweep into `out`.
+/// Runs (or resumes) a sweep into `out`, with the controllers of `reg`.
 pub fn sweep(
     spec_path: &Path,
+    reg: &Registry,
     jobs: Option<usize>,
     shard: Option<Shard>,
     out: &Path,
 ) -> Result<Outcome, SweepError> {
-    let p = prepare(spec_path)?;
+    let p = prepare(spec_path, reg)?;
     let plan = &p.plan;
     let total = plan.total_runs().expect("checked");
     let mine = |i: &u64| shard.is_none_or(|s| i % s.n == s.k);
@@ -438,9 +434,8 @@ pub fn sweep(
             indicatif::ProgressBar::hidden()
         }
     };
-    let reg = Registry::builtin();
     let run_one = |i: &u64| -> Result<(), SweepError> {
-        let line = run_row(&p, &reg, *i);
+        let line = run_row(&p, reg, *i);
         let mut f = writer.lock().unwrap_or_else(|e| e.into_inner());
         f.write_all(line.as_bytes())
             .and_then(|_| f.flush())
@@ -487,12 +482,16 @@ fn run_row(p: &Prepared, reg: &Registry, i: u64) -> String {
     let plan = &p.plan;
     let id = plan.run(i);
     let k = (id.cell * plan.spec.draws + id.draw) as usize;
-    let mut w = p.worlds[k].clone();
-    w.simulation.seed = plan.world_seed(i);
+    let model = &p.worlds[k];
     let name = &plan.spec.controllers[id.controller];
-    w.controller.kind = name.clone();
-    let ctrl = build_or_stand_in(reg, &w, name);
-    let m = Runner::new(&w, ctrl)
+    let episode = Episode {
+        seed: plan.world_seed(i),
+        controller: name.clone(),
+        ..Episode::of(model)
+    };
+    let m = episode
+        .runner(model, reg)
+        .unwrap_or_else(|e| stand_in(model, e))
         .run(None::<std::io::Sink>)
         .expect("no log, no i/o");
     let mut cells = vec![
@@ -500,7 +499,7 @@ fn run_row(p: &Prepared, reg: &Registry, i: u64) -> String {
         id.cell.to_string(),
         id.draw.to_string(),
         name.clone(),
-        w.simulation.seed.to_string(),
+        episode.seed.to_string(),
     ];
     cells.extend(p.values[k].iter().map(spec::csv_text));
     cells.push(plan.spec.success.judge(&m).to_string());
@@ -797,7 +796,7 @@ fn heatmaps(plan: &Plan, t: &Table, out: &Path) -> Result<Vec<PathBuf>, SweepErr
 
 /// Joins shard directories into `out`: the same results.csv, summary.md and heatmaps as one
 /// unsharded sweep. Refuses mixed specs, duplicate runs and missing runs.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Outcome, SweepError> {
+pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, SweepError> {
     let bad = SweepError::Bad;
     let mut first: Option<(serde_json::Value, String, PathBuf)> = None;
     let mut rows: BTreeMap<u64, String> = BTreeMap::new();
@@ -849,7 +848,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Outcome, SweepError> {
     let spec: spec::Spec = serde_json::from_value(m0["spec"].clone())
         .map_err(|e| bad(format!("{}: sweep.json: bad spec: {e}", dirs[0].display())))?;
     let spec_file = PathBuf::from(m0["spec_file"].as_str().unwrap_or("spec.toml"));
-    let plan = Plan::from_spec(spec, &spec_file)?;
+    let plan = Plan::from_spec(spec, &spec_file, reg)?;
     let total = plan.total_runs().expect("checked");
     let missing: Vec<u64> = (0..total).filter(|i| !rows.contains_key(i)).collect();
     if !missing.is_empty() {

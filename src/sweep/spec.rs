@@ -8,6 +8,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::Distribution;
 use serde::{Deserialize, Serialize};
 
+use crate::control::registry::Registry;
+
 /// A sweep spec, as written in the TOML file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -242,15 +244,15 @@ impl std::fmt::Display for SpecError {
 
 impl Plan {
     /// Reads and checks a spec file.
-    pub fn load(path: &Path) -> Result<Plan, SpecError> {
+    pub fn load(path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| SpecError(format!("{file}: cannot read the sweep spec: {e}")))?;
-        Plan::parse(&text, path)
+        Plan::parse(&text, path, registry)
     }
 
     /// Parses and checks spec text; `path` names it in messages (and anchors `world`).
-    pub fn parse(text: &str, path: &Path) -> Result<Plan, SpecError> {
+    pub fn parse(text: &str, path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
         let file = path.display().to_string();
         let at = |off: usize| {
             let (l, c) = crate::world::line_col(text, off);
@@ -277,17 +279,18 @@ impl Plan {
                 .unwrap_or_else(|| file.clone());
             SpecError(format!("{loc}: {}", e.message().trim().replace('\n', " ")))
         })?;
-        Plan::from_spec(spec, path)
+        Plan::from_spec(spec, path, registry)
     }
 
-    /// Checks a parsed spec (also used for the copy kept in `sweep.json`).
-    pub fn from_spec(spec: Spec, path: &Path) -> Result<Plan, SpecError> {
+    /// Checks a parsed spec (also used for the copy kept in `sweep.json`); its controllers must
+    /// be in `registry`.
+    pub fn from_spec(spec: Spec, path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
         let file = path.display().to_string();
         let bad = |field: &str, rule: String| SpecError(format!("{file}: {field}: {rule}"));
         if spec.controllers.is_empty() {
             return Err(bad("controllers", "names no controller".into()));
         }
-        let reg = crate::control::registry::Registry::builtin();
+        let reg = registry;
         for (i, c) in spec.controllers.iter().enumerate() {
             if reg.find(c).is_none() {
                 return Err(bad(

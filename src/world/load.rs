@@ -1,16 +1,96 @@
-//! Reading a world file: TOML syntax, strict serde types, a scan for non-finite numbers, then the
-//! semantic rules; every problem carries file, line, column, field and rule (miette spans).
+//! Reading a world file: TOML syntax, strict serde types and a scan for non-finite numbers. The
+//! world keeps its source text and the span of every field, so that [`super::Model::compile`]
+//! (the semantic rules) reports file, line, column, field and rule too (miette spans).
 //! `--set` overrides are applied to the TOML document before any of this, so they get exactly
 //! the same checks as the file.
 
 use std::ops::Range;
 use std::path::Path;
+use std::sync::Arc;
 
 use miette::{Diagnostic, NamedSource, SourceSpan};
 use thiserror::Error;
 use toml_edit::{Document, DocumentMut, Item, Value};
 
-use super::{validate, World};
+use super::World;
+
+/// The text a world was read from and the span of every field in it; shared by the clones of
+/// the world. Not part of the world's value: two worlds compare equal whatever their source.
+#[derive(Clone, Default)]
+pub struct Source(Option<Arc<SourceText>>);
+
+struct SourceText {
+    file: String,
+    text: String,
+    spans: Vec<(String, Range<usize>)>,
+}
+
+impl PartialEq for Source {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.0 {
+            Some(s) => write!(f, "Source({})", s.file),
+            None => f.write_str("Source(none)"),
+        }
+    }
+}
+
+impl Source {
+    /// The file name the world was read from (`<world>` for one built in code).
+    pub fn file(&self) -> &str {
+        self.0.as_ref().map_or("<world>", |s| s.file.as_str())
+    }
+
+    /// The broken rules as an error located in the source (no position for a world built in
+    /// code, or for a field the file does not contain).
+    pub fn error(&self, rules: Vec<(String, String)>) -> WorldError {
+        let file = self.file();
+        let (text, spans): (&str, &[(String, Range<usize>)]) = match &self.0 {
+            Some(s) => (&s.text, &s.spans),
+            None => ("", &[]),
+        };
+        let src = NamedSource::new(file, text.to_string());
+        WorldError {
+            file: file.to_string(),
+            problems: rules
+                .into_iter()
+                .map(|(path, rule)| {
+                    let span = span_of(spans, &path);
+                    problem(text, file, &src, path, rule, span)
+                })
+                .collect(),
+        }
+    }
+}
+
+fn problem(
+    text: &str,
+    file: &str,
+    src: &NamedSource<String>,
+    field: String,
+    rule: String,
+    span: Option<Range<usize>>,
+) -> Problem {
+    let (line, col) = span
+        .as_ref()
+        .map(|s| line_col(text, s.start))
+        .unwrap_or((0, 0));
+    Problem {
+        file: file.to_string(),
+        line,
+        col,
+        field,
+        rule,
+        src: src.clone(),
+        span: span
+            .map(|s| SourceSpan::from(s.start..s.end.max(s.start + 1).min(text.len().max(1)))),
+    }
+}
 
 /// One broken rule, located in the file.
 #[derive(Debug, Error, Diagnostic)]
@@ -55,7 +135,8 @@ impl WorldError {
     }
 }
 
-/// Reads, overrides (`key.path=value`), parses and validates a world file.
+/// Reads, overrides (`key.path=value`) and parses a world file: syntax, types and finite
+/// numbers. The semantic rules are [`super::Model::compile`]'s.
 pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
@@ -137,24 +218,12 @@ pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Parses and validates world text; `file` names it in messages.
+/// Parses world text (syntax, types, finite numbers); `file` names it in messages. The world
+/// keeps the text for [`super::Model::compile`]'s messages.
 pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
     let src = NamedSource::new(file, text.to_string());
     let make = |field: String, rule: String, span: Option<Range<usize>>| {
-        let (line, col) = span
-            .as_ref()
-            .map(|s| line_col(text, s.start))
-            .unwrap_or((0, 0));
-        Problem {
-            file: file.to_string(),
-            line,
-            col,
-            field,
-            rule,
-            src: src.clone(),
-            span: span
-                .map(|s| SourceSpan::from(s.start..s.end.max(s.start + 1).min(text.len().max(1)))),
-        }
+        problem(text, file, &src, field, rule, span)
     };
     let fail = |problems: Vec<Problem>| WorldError {
         file: file.to_string(),
@@ -180,7 +249,7 @@ pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
         ));
     }
 
-    let world: World = match toml::from_str(text) {
+    let mut world: World = match toml::from_str(text) {
         Ok(w) => w,
         Err(e) => {
             let span = e.span();
@@ -201,17 +270,15 @@ pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
             return Err(fail(problems));
         }
     };
-    if problems.is_empty() {
-        for (path, rule) in validate(&world) {
-            let span = span_of(&spans, &path);
-            problems.push(make(path, rule, span));
-        }
+    if !problems.is_empty() {
+        return Err(fail(problems));
     }
-    if problems.is_empty() {
-        Ok(world)
-    } else {
-        Err(fail(problems))
-    }
+    world.source = Source(Some(Arc::new(SourceText {
+        file: file.to_string(),
+        text: text.to_string(),
+        spans,
+    })));
+    Ok(world)
 }
 
 /// 1-based (line, column) of a byte offset.

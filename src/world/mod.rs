@@ -9,6 +9,7 @@
 mod events;
 mod hull;
 mod load;
+mod model;
 mod validate;
 
 use std::collections::BTreeMap;
@@ -22,8 +23,11 @@ pub use events::{
     ThrusterSide,
 };
 pub use hull::{hull_aabb, hulls_overlap};
-pub use load::{apply_override, load_str, load_world, Problem, WorldError};
+pub use load::{apply_override, load_str, load_world, Problem, Source, WorldError};
 pub(crate) use load::{line_col, non_finite};
+pub use model::{
+    BodyInfo, ControllerCatalog, Hitch, MassProps, Model, NoControllers, PlantInfo, VehicleInfo,
+};
 pub use validate::{stiffest_time_constant, validate};
 
 /// A complete scenario: tank, water, load, vehicles with their cables, sensors, reference,
@@ -54,6 +58,10 @@ pub struct World {
     /// Scheduled faults (`[[faults]]`); none when omitted.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<Fault>,
+    /// The text the world was read from, for located messages; not part of its value.
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub source: Source,
 }
 
 /// A rectangular tank centred on the origin.
@@ -178,6 +186,12 @@ pub struct AddedMass {
 }
 
 impl AddedMass {
+    /// The rigid body's mass with the mean added mass (surge + sway)/2 folded in: what a body
+    /// with one scalar mass (Rapier's, the reduced model's, a controller's) carries.
+    pub fn folded_mass(&self, mass: f64) -> f64 {
+        mass + 0.5 * (self.surge + self.sway)
+    }
+
     /// Δ = (surge − sway)/2 when the anisotropic part is on, else 0.
     pub fn delta(&self) -> f64 {
         if self.anisotropic {

@@ -25,7 +25,7 @@ pub fn stiffest_time_constant(w: &World) -> (f64, String) {
         if a.anisotropic {
             m + a.surge.min(a.sway)
         } else {
-            m + 0.5 * (a.surge + a.sway)
+            a.folded_mass(m)
         }
     };
     let mut body = |name: &str, m: f64, j: f64, d: &Drag| {
@@ -42,7 +42,7 @@ pub fn stiffest_time_constant(w: &World) -> (f64, String) {
             format!("{name} yaw drag τ = I/(Nr + 2·Nrr·{CHAR_YAW_RATE} rad/s)"),
         );
     };
-    let lm = w.load.mass + 0.5 * (w.load.added_mass.surge + w.load.added_mass.sway);
+    let lm = w.load.added_mass.folded_mass(w.load.mass);
     body(
         "load",
         lin(w.load.mass, &w.load.added_mass),
@@ -51,7 +51,7 @@ pub fn stiffest_time_constant(w: &World) -> (f64, String) {
     );
     let mut springs = Vec::new();
     for (i, v) in w.vehicles.iter().enumerate() {
-        let m = v.mass + 0.5 * (v.added_mass.surge + v.added_mass.sway);
+        let m = v.added_mass.folded_mass(v.mass);
         body(
             &format!("vehicles[{i}]"),
             lin(v.mass, &v.added_mass),
@@ -80,7 +80,7 @@ fn added_mass(out: &mut Vec<(String, String)>, path: &str, m: f64, a: &AddedMass
     for (k, v) in [("surge", a.surge), ("sway", a.sway), ("yaw", a.yaw)] {
         nonneg(out, format!("{path}.{k}"), v);
     }
-    let total = m + 0.5 * (a.surge + a.sway);
+    let total = a.folded_mass(m);
     let d = a.delta();
     if total > 0.0 && d.abs() > ANISOTROPY_MAX * total {
         out.push((
@@ -187,7 +187,8 @@ fn whole_steps(out: &mut Vec<(String, String)>, path: &str, what: &str, rate: f6
     }
 }
 
-/// Every semantic rule broken by `w`.
+/// Every semantic rule broken by `w`, except the controller section's, which only the
+/// controller catalogue can judge (see [`super::Model::compile`]).
 pub fn validate(w: &World) -> Vec<(String, String)> {
     let mut out = Vec::new();
     let o = &mut out;
@@ -342,7 +343,6 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
     for (k, rule) in w.reference.validate() {
         o.push((format!("reference.{k}"), rule));
     }
-    o.extend(crate::control::registry::check_spec(&w.controller));
 
     let sim = &w.simulation;
     pos(o, "simulation.dt".into(), sim.dt);

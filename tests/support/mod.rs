@@ -1,7 +1,10 @@
 //! Worlds derived from the bundled paper tank for the plant tests.
 #![allow(dead_code)]
 
-use flotilla::world::{load_world, validate, VehicleStart, World};
+use flotilla::control::registry::Registry;
+use flotilla::control::Controller;
+use flotilla::runner::{PlantKind, Runner};
+use flotilla::world::{load_world, validate, Model, VehicleStart, World};
 
 pub fn paper() -> World {
     load_world(
@@ -29,6 +32,23 @@ pub fn single_tow() -> World {
     };
     assert_valid(&w);
     w
+}
+
+/// `w` compiled against the bundled controllers (the test's world must be valid).
+pub fn model(w: &World) -> Model {
+    Model::compile(w, &Registry::builtin()).unwrap_or_else(|e| panic!("test world invalid: {e:?}"))
+}
+
+/// A runner of `w` on the Rapier plant.
+pub fn runner(w: &World, controller: Box<dyn Controller>) -> Runner {
+    Runner::new(&model(w), PlantKind::Rapier, controller).expect("rapier runner")
+}
+
+/// The world's own controller, from the bundled registry.
+pub fn world_controller(w: &World) -> Box<dyn Controller> {
+    Registry::builtin()
+        .build(&w.controller, None)
+        .expect("controller")
 }
 
 pub fn assert_valid(w: &World) {

@@ -1,0 +1,126 @@
+//! `flotilla bench`: step rates of the star scene per N and Monte-Carlo throughput.
+
+use std::path::PathBuf;
+
+use serde_json::json;
+
+use super::{load, out, worlds_dir, CliError};
+use crate::control::registry::Registry;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Vehicle counts of the star scene (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,4,8,16,32,64,128")]
+    vehicles: Vec<usize>,
+    /// Timed steps per N.
+    #[arg(long, default_value_t = 20000)]
+    steps: usize,
+    /// Controller of the full loop.
+    #[arg(long, default_value = "geometric")]
+    controller: String,
+    /// The scene's world file (one template vehicle).
+    #[arg(long, default_value = "worlds/bench_star.toml")]
+    world: PathBuf,
+    /// Episodes for the Monte-Carlo throughput (0 skips it).
+    #[arg(long, default_value_t = 16)]
+    mc_runs: usize,
+    /// Print the figures as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The Monte-Carlo episodes: the paper tank cut to 5 s (settled after 1 s).
+const MC_EPISODE: [&str; 2] = ["simulation.duration=5.0", "simulation.settle_time=1.0"];
+
+pub fn bench(reg: &Registry, a: Args) -> Result<(), CliError> {
+    let base = load(reg, &a.world, &[])?;
+    let controller = a.controller.as_str();
+    if reg.find(controller).is_none() {
+        return Err(CliError::Bad(format!("unknown controller `{controller}`")));
+    }
+    if a.steps == 0 || a.vehicles.is_empty() || a.vehicles.contains(&0) {
+        return Err(CliError::Bad(
+            "--steps and every --vehicles count must be ≥ 1".into(),
+        ));
+    }
+    let w = base.world();
+    let mut rows = Vec::new();
+    if !a.json {
+        out!(
+            "{:>4} {:>11} {:>9} {:>8} {:>12} {:>9} | split µs/step: {:>8} {:>7} {:>10} {:>7}",
+            "N",
+            "steps/s",
+            "µs/step",
+            "RTF",
+            "bare st/s",
+            "overhead",
+            "physics",
+            "hydro",
+            "controller",
+            "metrics"
+        );
+    }
+    for &n in &a.vehicles {
+        let r = crate::bench::measure(w, n, a.steps, controller, reg)
+            .map_err(|m| CliError::Bad(format!("N = {n}: {m}")))?;
+        if !a.json {
+            out!(
+                "{:>4} {:>11.0} {:>9.2} {:>8.0} {:>12.0} {:>8.2}× | {:>22.2} {:>7.2} {:>10.2} {:>7.2}{}",
+                r.vehicles,
+                r.steps_per_s,
+                r.us_per_step,
+                r.real_time_factor,
+                r.bare_rapier_steps_per_s,
+                r.overhead_ratio,
+                r.split_us.physics,
+                r.split_us.hydro,
+                r.split_us.controller,
+                r.split_us.metrics,
+                if r.termination == "completed" { String::new() } else { format!("  ({})", r.termination) }
+            );
+        }
+        rows.push(r);
+    }
+    let (slope, icpt) = crate::bench::linear_fit(&rows);
+    let mc = if a.mc_runs > 0 {
+        let episode: Vec<String> = MC_EPISODE.iter().map(|s| s.to_string()).collect();
+        let pm = load(reg, &worlds_dir().join("paper_tank.toml"), &episode)?;
+        let cores = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1);
+        let one = crate::bench::monte_carlo(&pm, reg, a.mc_runs, 1);
+        let all = crate::bench::monte_carlo(&pm, reg, a.mc_runs, cores);
+        match (one, all) {
+            (Ok(x), Ok(y)) => Some((x, y, cores)),
+            (Err(e), _) | (_, Err(e)) => {
+                return Err(CliError::Io(format!("Monte Carlo: {e}")));
+            }
+        }
+    } else {
+        None
+    };
+    let machine = crate::bench::machine();
+    let mc_runs = a.mc_runs;
+    if a.json {
+        let v = json!({
+            "results": rows,
+            "machine": machine,
+            "dt": w.simulation.dt,
+            "substeps": w.simulation.substeps,
+            "controller": controller,
+            "us_per_vehicle": slope,
+            "us_intercept": icpt,
+            "monte_carlo": mc.map(|(x, y, c)| json!({
+                "episode_s": 5.0, "runs": mc_runs, "runs_per_s_1_thread": x,
+                "runs_per_s_all_threads": y, "threads": c, "speedup": y / x })),
+        });
+        out!("{}", serde_json::to_string_pretty(&v).expect("json"));
+    } else {
+        out!("fit: {slope:.3} µs per vehicle + {icpt:.2} µs; dt = {} s, {} substeps, controller {controller}", w.simulation.dt, w.simulation.substeps);
+        if let Some((x, y, c)) = mc {
+            out!("Monte Carlo (paper tank, 5 s episodes, {mc_runs} runs): {x:.1} runs/s on 1 thread, {y:.1} on {c} ({:.2}×)", y / x);
+        }
+        out!("machine: {machine}");
+    }
+    Ok(())
+}

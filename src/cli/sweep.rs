@@ -1,0 +1,77 @@
+//! `flotilla sweep` and `flotilla merge`.
+
+use std::path::{Path, PathBuf};
+
+use super::{out, CliError};
+use crate::control::registry::Registry;
+use crate::sweep::{Outcome, Shard};
+
+#[derive(clap::Args)]
+pub struct SweepArgs {
+    /// Sweep spec (TOML; format in README and `flotilla::sweep`).
+    spec: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run only the run indices i with i % N == K (0-based K), e.g. --shard 0/4.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Output directory (default: runs/<spec name>-sweep/); rerun on it to resume.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct MergeArgs {
+    /// Shard output directories (each written by `flotilla sweep --shard`).
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Output directory (default: the parent of the first directory).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn sweep(reg: &Registry, a: SweepArgs) -> Result<(), CliError> {
+    let shard = a
+        .shard
+        .as_deref()
+        .map(str::parse::<Shard>)
+        .transpose()
+        .map_err(CliError::Bad)?;
+    if a.jobs == Some(0) {
+        return Err(CliError::Bad("--jobs must be ≥ 1".into()));
+    }
+    let out = a.out.unwrap_or_else(|| {
+        let stem = a.spec.file_stem().unwrap_or_default().to_string_lossy();
+        PathBuf::from("runs").join(format!("{stem}-sweep"))
+    });
+    let o = crate::sweep::sweep(&a.spec, reg, a.jobs, shard, &out)?;
+    print_outcome(&o, &out);
+    Ok(())
+}
+
+pub fn merge(reg: &Registry, a: MergeArgs) -> Result<(), CliError> {
+    let out = a.out.unwrap_or_else(|| {
+        a.dirs[0]
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."))
+    });
+    let o = crate::sweep::merge(&a.dirs, &out, reg)?;
+    print_outcome(&o, &out);
+    Ok(())
+}
+
+fn print_outcome(o: &Outcome, out: &Path) {
+    out!(
+        "{} runs in the sweep, {} in this shard: {} already done, {} executed",
+        o.total,
+        o.in_shard,
+        o.skipped,
+        o.executed
+    );
+    for (c, n, ok) in &o.overall {
+        out!("  {c}: {ok} of {n} runs succeeded");
+    }
+    out!("outputs in {}", out.display());
+}

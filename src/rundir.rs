@@ -1,0 +1,146 @@
+//! One run written to a directory, in one library call: `manifest.json`, `log.csv`,
+//! `metrics.json`, and the optional outputs drawn from the log (the Fig. 2 panels,
+//! `replay.html`, `run.mcap`). `flotilla run` is this call (and the Python bindings will be).
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
+
+use crate::control::registry::Registry;
+use crate::manifest::{sorted_json, RunManifest};
+use crate::metrics::Metrics;
+use crate::report::fig2::ReportError;
+use crate::report::mcap::McapSummary;
+use crate::runner::{Episode, LogObserver, SetupError};
+use crate::world::Model;
+
+/// What to write besides `manifest.json` and `metrics.json`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct RunOutputs {
+    /// `log.csv` (needed by the three below).
+    pub log: bool,
+    /// The Fig. 2 panels (`fig2_*.svg`).
+    pub plots: bool,
+    /// `replay.html`.
+    pub replay: bool,
+    /// `run.mcap`.
+    pub mcap: bool,
+}
+
+/// Where the world came from, recorded in the manifest.
+#[derive(Debug, Clone, Default)]
+pub struct Provenance {
+    pub world_file: String,
+    pub overrides: Vec<String>,
+}
+
+/// Why a run directory could not be written.
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// The episode cannot start (bad input).
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// The plots, replay and MCAP are drawn from the log.
+    #[error("plots, replay and mcap need the log")]
+    NoLog,
+    #[error("{what} {}: {source}", path.display())]
+    Io {
+        what: &'static str,
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{what}: {source}")]
+    Report {
+        what: &'static str,
+        source: ReportError,
+    },
+}
+
+impl RunError {
+    /// Bad input (exit 2) rather than a failure to write (exit 1).
+    pub fn is_bad_input(&self) -> bool {
+        matches!(self, RunError::Setup(_) | RunError::NoLog)
+    }
+}
+
+/// What a written run directory holds.
+#[derive(Debug)]
+pub struct RunRecord {
+    pub dir: PathBuf,
+    pub manifest: RunManifest,
+    pub metrics: Metrics,
+    /// The Fig. 2 panels written.
+    pub figures: Vec<PathBuf>,
+    /// Size of `replay.html` (bytes), when written.
+    pub replay_bytes: Option<u64>,
+    pub mcap: Option<McapSummary>,
+}
+
+/// Runs `episode` of `model` (controllers from `registry`) and writes its directory `dir`.
+/// The manifest is written before the run, so a directory always says what it holds.
+pub fn write_run(
+    model: &Model,
+    episode: &Episode,
+    registry: &Registry,
+    dir: &Path,
+    outputs: RunOutputs,
+    provenance: &Provenance,
+) -> Result<RunRecord, RunError> {
+    if !outputs.log && (outputs.plots || outputs.replay || outputs.mcap) {
+        return Err(RunError::NoLog);
+    }
+    // the episode's own model, compiled once; the runner reuses it as it is
+    let run_model = episode.model(model, registry).map_err(SetupError::from)?;
+    let runner = episode.runner(&run_model, registry)?;
+    let io = |what: &'static str, path: &Path| {
+        let path = path.to_path_buf();
+        move |source| RunError::Io { what, path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io("cannot create", dir))?;
+    let manifest = RunManifest::new(
+        run_model.world(),
+        &provenance.world_file,
+        &provenance.overrides,
+        episode.plant.name(),
+    );
+    let path = dir.join("manifest.json");
+    std::fs::write(&path, sorted_json(&manifest)).map_err(io("cannot write", &path))?;
+    let log_path = dir.join("log.csv");
+    let metrics = if outputs.log {
+        let f = File::create(&log_path).map_err(io("cannot create", &log_path))?;
+        runner.run_observed(&mut [&mut LogObserver::new(BufWriter::new(f))])
+    } else {
+        runner.run_observed(&mut [])
+    }
+    .map_err(io("cannot write", &log_path))?;
+    let path = dir.join("metrics.json");
+    std::fs::write(&path, sorted_json(&metrics)).map_err(io("cannot write", &path))?;
+    let mut record = RunRecord {
+        dir: dir.to_path_buf(),
+        manifest,
+        metrics,
+        figures: Vec::new(),
+        replay_bytes: None,
+        mcap: None,
+    };
+    let report = |what| move |source| RunError::Report { what, source };
+    if outputs.plots {
+        record.figures =
+            crate::report::fig2::write_fig2(&log_path, dir).map_err(report("plotting"))?;
+    }
+    if outputs.replay {
+        let track = crate::report::replay::Track::from_run_dir(dir).map_err(report("replay"))?;
+        let n = crate::report::replay::write_replay(&[track], &dir.join("replay.html"))
+            .map_err(report("replay"))?;
+        record.replay_bytes = Some(n);
+    }
+    if outputs.mcap {
+        let log = crate::report::runlog::RunLog::read(&log_path).map_err(report("mcap"))?;
+        let s =
+            crate::report::mcap::write_mcap(&log, &dir.join("run.mcap")).map_err(report("mcap"))?;
+        record.mcap = Some(s);
+    }
+    Ok(record)
+}
