@@ -76,3 +76,32 @@ fn non_positive_belief() {
         &["controller.belief.load_mass_factor", "must be > 0"],
     );
 }
+
+#[test]
+fn a_duration_override_that_ends_the_run_before_a_fault_is_rejected() {
+    // cable_break.toml breaks a cable at t = 12 s; a run cut to 10 s (by `--set` or by `run
+    // --duration`) must meet the fault-time rule like the file itself, before anything runs
+    let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/cable_break.toml");
+    let text = std::fs::read_to_string(world).expect("bundled world");
+    let fault_line = line_of(&text, "t = 12.0");
+    for args in [
+        vec!["check", world, "--set", "simulation.duration=10.0"],
+        vec!["run", world, "--duration", "10", "--no-log", "--out"],
+    ] {
+        let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cut_before_fault");
+        let mut args: Vec<String> = args.into_iter().map(String::from).collect();
+        if args[0] == "run" {
+            args.push(out.display().to_string());
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, stdout, err) = flotilla(&args);
+        assert_eq!(code, 2, "{args:?}\nstdout: {stdout}\nstderr: {err}");
+        assert!(
+            err.contains(&format!("cable_break.toml:{fault_line}:"))
+                && err.contains("faults[0].t")
+                && err.contains("must be within the run"),
+            "{args:?}: {err}"
+        );
+        assert!(!out.exists(), "nothing may be written for a rejected run");
+    }
+}
