@@ -1,5 +1,8 @@
-//! Worlds derived from the bundled paper tank for the plant tests.
+//! Worlds derived from the bundled paper tank for the plant tests, models and runners of them,
+//! and (in `geometry`) the reduced model's samples for the geometry tests.
 #![allow(dead_code)]
+
+pub mod geometry;
 
 use flotilla::control::registry::Registry;
 use flotilla::control::Controller;
@@ -94,4 +97,13 @@ pub fn free_load(heading: f64) -> World {
     w.simulation.settle_time = 0.0;
     assert_valid(&w);
     w
+}
+
+/// A fresh scratch directory under Cargo's per-target temp dir (names are unique per test:
+/// the tests of one binary run in parallel).
+pub fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
 }

@@ -1,0 +1,182 @@
+//! Slack recovery (issue 6): `geometric_recovery` re-tensions slack cables gently and hands back
+//! to the paper's law. From `worlds/slack_start.toml` (both cables 30 % slack) it tracks where the
+//! plain `geometric` controller loses the load, with snaps several times gentler. After the load
+//! drifts toward a vehicle (`worlds/load_drift.toml` with the gust made 1.5× and 2× stronger) the
+//! plain law's formation folds and it loses the load, while the recovery regroups on the virtual
+//! structure and tracks again. With cables that stay taut and a formation that holds it never
+//! intervenes and runs exactly like `geometric`; from the paper tank's full start offset it
+//! regroups briefly and still settles within 1 cm.
+
+use crate::support;
+
+use flotilla::control::registry;
+use flotilla::metrics::Metrics;
+use flotilla::world::load_world;
+
+fn run(world: &str, controller: &str, set: &[String]) -> Metrics {
+    let path = format!("{}/worlds/{world}.toml", env!("CARGO_MANIFEST_DIR"));
+    let w = load_world(path.as_ref(), set).expect("bundled world");
+    let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
+    let m = support::runner(&w, ctrl)
+        .run(None::<std::io::Sink>)
+        .expect("run");
+    assert_eq!(m.termination.as_str(), "completed", "{world} {controller}");
+    m
+}
+
+fn max_snap(m: &Metrics) -> f64 {
+    m.cables
+        .iter()
+        .map(|c| c.max_snap_impulse_ns)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn recovery_tracks_from_a_slack_start_where_the_plain_law_loses_the_load() {
+    let plain = run("slack_start", "geometric", &[]);
+    let rec = run("slack_start", "geometric_recovery", &[]);
+    assert!(
+        plain.tracking_rms_settled_m > 0.1,
+        "plain {}",
+        plain.tracking_rms_settled_m
+    );
+    assert!(
+        rec.tracking_rms_settled_m < 0.02,
+        "recovery settled {} m",
+        rec.tracking_rms_settled_m
+    );
+    // taut once recovered: no slack after the settling time; the start's snap per cable, plus at
+    // most one more where the team regrouped (the 15° start folds vehicle 0's cable angle), and
+    // every one of them gentle
+    assert_eq!(rec.slack_fraction_settled, 0.0);
+    for c in &rec.cables {
+        assert!((1..=2).contains(&c.snaps), "{c:?}");
+        assert!(c.max_snap_impulse_ns < 1e-3, "{c:?}");
+    }
+    assert!(
+        max_snap(&rec) < 0.3 * max_snap(&plain),
+        "snap impulse recovery {} vs plain {} N s",
+        max_snap(&rec),
+        max_snap(&plain)
+    );
+    let recovering = rec.controller_flags.get("recovering").copied().unwrap_or(0);
+    assert!(
+        recovering > 0,
+        "the recovery mode ran: {:?}",
+        rec.controller_flags
+    );
+}
+
+#[test]
+fn recovery_tracks_from_a_larger_slack_in_a_current() {
+    let set = [
+        "vehicles.0.start.slack=0.45".to_string(),
+        "vehicles.1.start.slack=0.45".to_string(),
+        "water.current={kind=\"uniform\",velocity=[0.01,0.0]}".to_string(),
+    ];
+    let plain = run("slack_start", "geometric", &set);
+    let rec = run("slack_start", "geometric_recovery", &set);
+    assert!(
+        plain.tracking_rms_settled_m > 0.1,
+        "plain {}",
+        plain.tracking_rms_settled_m
+    );
+    assert!(
+        rec.tracking_rms_settled_m < 0.05,
+        "recovery {}",
+        rec.tracking_rms_settled_m
+    );
+}
+
+#[test]
+fn recovery_is_inert_while_cables_stay_taut() {
+    for (world, set) in [
+        ("paper_tank_near_ideal", vec![]),
+        ("paper_tank", vec!["load.start.heading=0.1".to_string()]),
+    ] {
+        let plain = run(world, "geometric", &set);
+        let rec = run(world, "geometric_recovery", &set);
+        assert_eq!(
+            rec.controller_flags.get("recovering").copied().unwrap_or(0),
+            0,
+            "{world}"
+        );
+        assert_eq!(rec.tracking_rms_settled_m, plain.tracking_rms_settled_m);
+        assert_eq!(rec.tracking_max_m, plain.tracking_max_m);
+        assert_eq!(rec.peak_tension_n, plain.peak_tension_n);
+    }
+}
+
+#[test]
+fn paper_tank_start_regroups_briefly_and_settles() {
+    let rec = run("paper_tank", "geometric_recovery", &[]);
+    let ticks = rec.controller_flags.get("recovering").copied().unwrap_or(0);
+    // the 15° start swings vehicle 0's cable ~48° off its angle: the team regroups for a while
+    assert!(ticks > 0 && ticks < 600, "regrouping ticks {ticks}");
+    assert!(
+        rec.tracking_rms_settled_m < 0.01,
+        "{}",
+        rec.tracking_rms_settled_m
+    );
+}
+
+/// `worlds/load_drift.toml` with its gust scaled by `k`.
+fn drift(k: f64) -> Vec<String> {
+    vec![format!(
+        "disturbances.gusts_at.0.force=[{},{}]",
+        0.00127 * k,
+        0.00272 * k
+    )]
+}
+
+#[test]
+fn load_drifting_onto_a_vehicle_folds_the_plain_formation_but_not_the_recovery() {
+    for k in [1.5, 2.0] {
+        let plain = run("load_drift", "geometric", &drift(k));
+        let rec = run("load_drift", "geometric_recovery", &drift(k));
+        assert!(
+            plain.tracking_rms_settled_m > 0.1,
+            "{k}× gust, plain {}",
+            plain.tracking_rms_settled_m
+        );
+        assert!(
+            rec.tracking_rms_settled_m < 0.03,
+            "{k}× gust, recovery {}",
+            rec.tracking_rms_settled_m
+        );
+        assert_eq!(rec.cable_breaks, 0);
+    }
+}
+
+#[test]
+fn the_shipped_drift_needs_no_recovery() {
+    // the paper's observation: at the shipped gust the plain law re-tensions by slowing down
+    let plain = run("load_drift", "geometric", &[]);
+    assert!(plain.tracking_rms_settled_m < 0.01);
+}
+
+#[test]
+fn recovery_parameters_are_checked() {
+    let build = |t: &str| {
+        let table: toml::Table = t.parse().expect("toml");
+        registry::Registry::builtin()
+            .find("geometric_recovery")
+            .map(|e| (e.build)(&table).err())
+            .expect("registered")
+    };
+    assert!(build("slack_exit = 0.05\nslack_enter = 0.02")
+        .unwrap()
+        .contains("slack_exit"));
+    assert!(build("speed = -1.0").unwrap().contains("speed"));
+    assert!(build("return_time = 0.0").unwrap().contains("return_time"));
+    assert!(
+        build("k1 = 0.0").unwrap().contains("k1"),
+        "the law's parameters too"
+    );
+    assert!(build("angle_exit = 0.9\nangle_enter = 0.8")
+        .unwrap()
+        .contains("angle_exit"));
+    assert!(build("angle_enter = 4.0").unwrap().contains("angle_enter"));
+    assert!(build("no_such_key = 1.0").is_some());
+    assert!(build("t_min = 1e-3\nspeed = 0.08").is_none());
+}

@@ -1,0 +1,18 @@
+//! The harnesses and outputs: compare and the user-controller example, sweeps and their
+//! specs, bench, the Fig. 2 panels, the replay page and MCAP.
+//!
+//! One test binary of several modules (a binary per file cost a link each); each module
+//! opens with the contract it pins. Shared helpers are in `tests/support` and `tests/common`.
+
+#[path = "../common/mod.rs"]
+mod common;
+#[path = "../support/mod.rs"]
+mod support;
+
+mod bench_cli;
+mod compare_and_example;
+mod mcap_export;
+mod replay;
+mod report_fig2;
+mod sweep;
+mod sweep_spec;

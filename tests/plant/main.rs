@@ -1,0 +1,20 @@
+//! The plants against physics: cables, drag, forces, a steady tow, thrusters, added mass,
+//! currents, gusts, faults, model mismatch and the ideal plant itself.
+//!
+//! One test binary of several modules (a binary per file cost a link each); each module
+//! opens with the contract it pins. Shared helpers are in `tests/support` and `tests/common`.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod actuators;
+mod added_mass;
+mod currents;
+mod faults;
+mod gusts;
+mod ideal_plant;
+mod model_mismatch;
+mod plant_cables;
+mod plant_drag;
+mod plant_forces;
+mod plant_steady_tow;
