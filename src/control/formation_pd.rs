@@ -10,8 +10,8 @@ use nalgebra::Vector2;
 use serde::Deserialize;
 
 use super::{
-    check_positive, formation_angles, nominal_tow_force, unit, wrap_angle, Command, ControlError,
-    Controller, Diagnostics, Observation, PlantInfo,
+    after_reset, check_positive, formation_angles, nominal_tow_force, unit, wrap_angle, Command,
+    ControlError, Controller, Diagnostics, Observation, PlantInfo,
 };
 use super::{perp, rot, HeldMeasurements};
 
@@ -149,10 +149,7 @@ impl Controller for FormationPd {
         cmd: &mut Command,
         _diag: &mut Diagnostics,
     ) -> Result<(), ControlError> {
-        let plant = self
-            .plant
-            .as_ref()
-            .ok_or_else(|| ControlError("update before reset".into()))?;
+        let plant = after_reset(&self.plant)?;
         self.held.update(obs);
         for i in 0..plant.vehicles.len() {
             cmd.vehicles[i] = match self.held.vehicles[i] {

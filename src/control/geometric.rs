@@ -22,8 +22,8 @@ use serde::Deserialize;
 use super::allocation::{distribute, AllocStatus};
 use super::HeldMeasurements;
 use super::{
-    check_positive, formation_angles, wrap_angle, BodyMeasurement, Command, ControlError,
-    Controller, Diagnostics, Observation, PlantInfo, ReferenceSample,
+    after_reset, check_positive, formation_angles, wrap_angle, BodyMeasurement, Command,
+    ControlError, Controller, Diagnostics, Observation, PlantInfo, ReferenceSample,
 };
 use crate::geometry::{n, u, CableTerms, TowModel, VehicleModel};
 
@@ -256,10 +256,7 @@ impl Geometric {
         r: &ReferenceSample,
         out: &mut [super::Wrench],
     ) -> Result<LawReport, ControlError> {
-        let model = self
-            .model
-            .as_ref()
-            .ok_or_else(|| ControlError("update before reset".into()))?;
+        let model = after_reset(&self.model)?;
         let p = &self.p;
         let nv = model.n();
         // state in the model's chart
@@ -485,10 +482,7 @@ impl Controller for Geometric {
         let mut meas = std::mem::take(&mut self.meas);
         let Some(load) = self.held.complete(&mut meas) else {
             self.meas = meas;
-            // nothing measured yet: hold still
-            for c in cmd.vehicles.iter_mut() {
-                *c = Default::default();
-            }
+            cmd.idle(); // nothing measured yet: hold still
             return Ok(());
         };
         let result = self.law(&load, &meas, &obs.reference, &mut cmd.vehicles);

@@ -66,6 +66,20 @@ impl HeldMeasurements {
         Some(load)
     }
 
+    /// Takes the observation's measurements ([`HeldMeasurements::update`]) and returns the
+    /// load's latest; while the load has never been measured, idles `cmd` and returns `None`.
+    pub fn load_or_idle(
+        &mut self,
+        obs: &Observation,
+        cmd: &mut Command,
+    ) -> Option<BodyMeasurement> {
+        self.update(obs);
+        if self.load.is_none() {
+            cmd.idle();
+        }
+        self.load
+    }
+
     /// Takes every measurement the observation delivers; keeps the old one where it has none.
     pub fn update(&mut self, obs: &Observation) {
         if obs.load.is_some() {
@@ -110,6 +124,20 @@ pub struct Observation {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Command {
     pub vehicles: Vec<Wrench>,
+}
+
+impl Command {
+    /// Requests nothing from any vehicle (nothing measured yet: hold still).
+    pub fn idle(&mut self) {
+        self.vehicles.fill(Wrench::default());
+    }
+}
+
+/// What a controller kept at `reset` (its plant description, its model), or the error of an
+/// `update` called before `reset`.
+pub(crate) fn after_reset<T>(kept: &Option<T>) -> Result<&T, ControlError> {
+    kept.as_ref()
+        .ok_or_else(|| ControlError("update before reset".into()))
 }
 
 /// Named scalars a controller reports at each tick (Lyapunov value, planned tensions, modes…).

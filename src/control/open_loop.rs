@@ -6,7 +6,8 @@
 use serde::Deserialize;
 
 use super::{
-    nominal_tow_force, Command, ControlError, Controller, Diagnostics, Observation, PlantInfo,
+    after_reset, nominal_tow_force, Command, ControlError, Controller, Diagnostics, Observation,
+    PlantInfo,
 };
 
 /// Parameters of `open_loop` (`[controller.params.open_loop]`).
@@ -44,10 +45,7 @@ impl Controller for OpenLoop {
         cmd: &mut Command,
         _diag: &mut Diagnostics,
     ) -> Result<(), ControlError> {
-        let plant = self
-            .plant
-            .as_ref()
-            .ok_or_else(|| ControlError("update before reset".into()))?;
+        let plant = after_reset(&self.plant)?;
         let r = &obs.reference;
         let n = plant.vehicles.len().max(1) as f64;
         let share = nominal_tow_force(&plant.load, r) / n;

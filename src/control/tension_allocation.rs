@@ -12,8 +12,8 @@ use serde::Deserialize;
 use super::allocation::{distribute, AllocStatus};
 use super::geometric::heading_torque;
 use super::{
-    check_positive, formation_angles, wrap_angle, Command, ControlError, Controller, Diagnostics,
-    Observation, PlantInfo,
+    after_reset, check_positive, formation_angles, wrap_angle, Command, ControlError, Controller,
+    Diagnostics, Observation, PlantInfo,
 };
 use super::{rot, HeldMeasurements};
 use crate::geometry::{n, u};
@@ -117,16 +117,9 @@ impl Controller for TensionAllocation {
         cmd: &mut Command,
         diag: &mut Diagnostics,
     ) -> Result<(), ControlError> {
-        let plant = self
-            .plant
-            .as_ref()
-            .ok_or_else(|| ControlError("update before reset".into()))?;
+        let plant = after_reset(&self.plant)?;
         let p = &self.p;
-        self.held.update(obs);
-        let Some(load) = self.held.load else {
-            cmd.vehicles
-                .iter_mut()
-                .for_each(|c| *c = Default::default());
+        let Some(load) = self.held.load_or_idle(obs, cmd) else {
             return Ok(());
         };
         let r = &obs.reference;
