@@ -6,7 +6,6 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use rayon::prelude::*;
 
@@ -14,7 +13,7 @@ use crate::control::registry::Registry;
 use crate::metrics::{Metrics, Termination};
 use crate::report::fig2::{write_overlays, Overlay};
 use crate::report::replay::Track;
-use crate::runner::{Episode, Runner};
+use crate::runner::{Episode, Frame, Observer, Runner};
 use crate::world::{Model, World};
 
 /// One run of a comparison.
@@ -59,43 +58,50 @@ pub fn run_all_with(
                 controller: (*name).clone(),
                 ..Episode::of(model)
             };
-            let start = Instant::now();
-            let (mut path, mut error) = (Vec::new(), Vec::new());
-            let mut track = tracks.then(|| Track::new(name, model.world()));
+            let mut trace = Trace {
+                path: Vec::new(),
+                error: Vec::new(),
+                track: tracks.then(|| Track::new(name, model.world())),
+            };
             let metrics = match episode.runner(model, registry) {
                 Err(e) => stand_in(model, e).finish(0.0),
-                Ok(mut r) => {
-                    let every = model.log_every();
-                    let mut k = 0usize;
-                    loop {
-                        if k % every == 0 {
-                            let s = r.plant().state();
-                            let p = s.load.position;
-                            let r = model.world().reference.sample(s.t);
-                            path.push((p.x, p.y));
-                            error.push((s.t, (p - r.position).norm()));
-                            if let Some(tr) = &mut track {
-                                tr.push(s, &r);
-                            }
-                        }
-                        if !r.step() {
-                            break;
-                        }
-                        k += 1;
-                    }
-                    r.finish(start.elapsed().as_secs_f64())
-                }
+                Ok(r) => r.run_observed(&mut [&mut trace]).expect("no i/o"),
             };
             CompareRun {
                 controller: (*name).clone(),
                 seed: *seed,
                 metrics,
-                path,
-                error,
-                track,
+                path: trace.path,
+                error: trace.error,
+                track: trace.track,
             }
         })
         .collect()
+}
+
+/// What a comparison keeps of a run, at the log rate: the load's path, its tracking error and,
+/// for a replay, the states.
+struct Trace {
+    path: Vec<(f64, f64)>,
+    error: Vec<(f64, f64)>,
+    track: Option<Track>,
+}
+
+impl Observer for Trace {
+    fn start(&mut self, _: usize, _: &[String]) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    fn frame(&mut self, f: &Frame<'_>) -> std::io::Result<()> {
+        let p = f.state.load.position;
+        self.path.push((p.x, p.y));
+        self.error
+            .push((f.state.t, (p - f.reference.position).norm()));
+        if let Some(t) = &mut self.track {
+            t.push(f.state, f.reference);
+        }
+        Ok(())
+    }
 }
 
 /// A runner of `model` whose controller fails at reset with `why` (an episode that could not
