@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use crate::control::registry::Registry;
 use crate::metrics::{Metrics, Termination};
-use crate::report::fig2::{write_overlays, Overlay};
+use crate::report::overlay::{write_overlays, Overlay};
 use crate::report::replay::Track;
 use crate::runner::Runner;
 use crate::world::World;

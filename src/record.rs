@@ -1,59 +1,291 @@
-//! The run log (`log.csv`): one row per logged step with the reference, the load, every vehicle
-//! (pose, velocity, requested and applied wrench, saturation) and every cable (length, tension,
-//! condition), then the controller's diagnostics (`d_<name>`). A row holds the state at t and
-//! the command requested at the last tick and applied over [t, t + dt). Numbers are written in Rust's shortest round-trip form, so equal runs give
-//! byte-identical files.
+//! The run log (`log.csv`) and its schema: one row per logged step with the reference, the load,
+//! every vehicle (pose, velocity, requested and applied wrench, saturation) and every cable
+//! (length, tension, condition), then the controller's diagnostics (`d_<name>`). A row holds the
+//! state at t and the command requested at the last tick and applied over [t, t + dt). Numbers
+//! are written in Rust's shortest round-trip form, so equal runs give byte-identical files.
+//!
+//! [`LogSchema`] is the one definition of the columns: the writer ([`LogWriter`]) writes its
+//! header and rows in its order, and readers (`report::runlog`) and tests look columns up
+//! through it.
 
 use std::fmt::Write as _;
 use std::io::Write;
 
 use crate::control::Wrench;
-use crate::plant::PlantState;
+use crate::plant::{BodyState, CableState, PlantState};
 use crate::trajectory::ReferenceSample;
 
-/// Writes `log.csv` rows into any writer, reusing one line buffer.
+/// The time column.
+pub const TIME: &str = "t";
+
+/// The reference's columns, in log order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RefField {
+    X,
+    Y,
+    Heading,
+}
+
+impl RefField {
+    pub const ALL: [RefField; 3] = [RefField::X, RefField::Y, RefField::Heading];
+
+    /// The column's name (`ref_x`, …).
+    pub fn column(self) -> &'static str {
+        match self {
+            RefField::X => "ref_x",
+            RefField::Y => "ref_y",
+            RefField::Heading => "ref_heading",
+        }
+    }
+}
+
+/// A body's pose and velocity, `<prefix>_<field>`: the load (`load_x`) and each vehicle (`v0_x`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BodyField {
+    X,
+    Y,
+    Heading,
+    Vx,
+    Vy,
+    R,
+}
+
+impl BodyField {
+    pub const ALL: [BodyField; 6] = [
+        BodyField::X,
+        BodyField::Y,
+        BodyField::Heading,
+        BodyField::Vx,
+        BodyField::Vy,
+        BodyField::R,
+    ];
+
+    pub fn suffix(self) -> &'static str {
+        match self {
+            BodyField::X => "x",
+            BodyField::Y => "y",
+            BodyField::Heading => "heading",
+            BodyField::Vx => "vx",
+            BodyField::Vy => "vy",
+            BodyField::R => "r",
+        }
+    }
+
+    fn value(self, b: &BodyState) -> f64 {
+        match self {
+            BodyField::X => b.position.x,
+            BodyField::Y => b.position.y,
+            BodyField::Heading => b.heading,
+            BodyField::Vx => b.velocity.x,
+            BodyField::Vy => b.velocity.y,
+            BodyField::R => b.yaw_rate,
+        }
+    }
+}
+
+/// A vehicle's columns, `v<i>_<field>`, in log order: its body, then its requested and applied
+/// (surge force, yaw torque) and whether the command was saturated (0 or 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VehicleField {
+    Body(BodyField),
+    FReq,
+    TauReq,
+    FApp,
+    TauApp,
+    Saturated,
+}
+
+impl VehicleField {
+    pub const ALL: [VehicleField; 11] = [
+        VehicleField::Body(BodyField::X),
+        VehicleField::Body(BodyField::Y),
+        VehicleField::Body(BodyField::Heading),
+        VehicleField::Body(BodyField::Vx),
+        VehicleField::Body(BodyField::Vy),
+        VehicleField::Body(BodyField::R),
+        VehicleField::FReq,
+        VehicleField::TauReq,
+        VehicleField::FApp,
+        VehicleField::TauApp,
+        VehicleField::Saturated,
+    ];
+
+    pub fn suffix(self) -> &'static str {
+        match self {
+            VehicleField::Body(b) => b.suffix(),
+            VehicleField::FReq => "f_req",
+            VehicleField::TauReq => "tau_req",
+            VehicleField::FApp => "f_app",
+            VehicleField::TauApp => "tau_app",
+            VehicleField::Saturated => "saturated",
+        }
+    }
+}
+
+/// A cable's columns, `c<i>_<field>`, in log order. `State` is `taut`, `slack` or `broken`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CableField {
+    Length,
+    Tension,
+    State,
+}
+
+impl CableField {
+    pub const ALL: [CableField; 3] = [CableField::Length, CableField::Tension, CableField::State];
+
+    pub fn suffix(self) -> &'static str {
+        match self {
+            CableField::Length => "length",
+            CableField::Tension => "tension",
+            CableField::State => "state",
+        }
+    }
+}
+
+/// What a column holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnKind {
+    /// A number (booleans as 0 or 1).
+    Number,
+    /// A cable condition: `taut`, `slack` or `broken`.
+    CableState,
+}
+
+/// The columns of a `log.csv`: `t`, the reference, the load, every vehicle, every cable, then
+/// the diagnostics.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LogSchema {
+    vehicles: usize,
+    cables: usize,
+    diagnostics: Vec<String>,
+}
+
+impl LogSchema {
+    /// The schema the runner writes: `n` vehicles, one cable each, and the controller's
+    /// diagnostics (names without `d_`).
+    pub fn new(n: usize, diagnostics: &[String]) -> Self {
+        LogSchema {
+            vehicles: n,
+            cables: n,
+            diagnostics: diagnostics.to_vec(),
+        }
+    }
+
+    /// The schema of a header: as many vehicles as `v<i>_x` columns, as many cables as
+    /// `c<i>_length` columns, the `d_<name>` columns as diagnostics (in header order).
+    pub fn from_header<'a>(names: impl IntoIterator<Item = &'a str> + Clone) -> Self {
+        let count = |prefix: &str, field: &str| {
+            names
+                .clone()
+                .into_iter()
+                .filter(|n| {
+                    n.strip_prefix(prefix)
+                        .and_then(|rest| rest.strip_suffix(field))
+                        .and_then(|rest| rest.strip_suffix('_'))
+                        .and_then(|i| i.parse::<usize>().ok().filter(|v| v.to_string() == i))
+                        .is_some()
+                })
+                .count()
+        };
+        LogSchema {
+            vehicles: count("v", VehicleField::Body(BodyField::X).suffix()),
+            cables: count("c", CableField::Length.suffix()),
+            diagnostics: names
+                .into_iter()
+                .filter_map(|n| n.strip_prefix("d_"))
+                .map(str::to_owned)
+                .collect(),
+        }
+    }
+
+    pub fn vehicles(&self) -> usize {
+        self.vehicles
+    }
+
+    pub fn cables(&self) -> usize {
+        self.cables
+    }
+
+    /// The diagnostics' names (without `d_`).
+    pub fn diagnostics(&self) -> &[String] {
+        &self.diagnostics
+    }
+
+    /// The load's column for `f` (`load_x`, …).
+    pub fn load(f: BodyField) -> String {
+        format!("load_{}", f.suffix())
+    }
+
+    /// Vehicle `i`'s column for `f` (`v0_f_app`, …).
+    pub fn vehicle(i: usize, f: VehicleField) -> String {
+        format!("v{i}_{}", f.suffix())
+    }
+
+    /// Cable `i`'s column for `f` (`c0_length`, …).
+    pub fn cable(i: usize, f: CableField) -> String {
+        format!("c{i}_{}", f.suffix())
+    }
+
+    /// The column of diagnostic `name` (`d_<name>`).
+    pub fn diagnostic(name: &str) -> String {
+        format!("d_{name}")
+    }
+
+    /// Every column with its kind, in log order.
+    pub fn columns(&self) -> Vec<(String, ColumnKind)> {
+        let num = |s: String| (s, ColumnKind::Number);
+        let mut out = vec![num(TIME.to_owned())];
+        out.extend(RefField::ALL.map(|f| num(f.column().to_owned())));
+        out.extend(BodyField::ALL.map(|f| num(Self::load(f))));
+        for i in 0..self.vehicles {
+            out.extend(VehicleField::ALL.map(|f| num(Self::vehicle(i, f))));
+        }
+        for i in 0..self.cables {
+            out.extend(CableField::ALL.map(|f| {
+                let kind = match f {
+                    CableField::State => ColumnKind::CableState,
+                    _ => ColumnKind::Number,
+                };
+                (Self::cable(i, f), kind)
+            }));
+        }
+        out.extend(self.diagnostics.iter().map(|d| num(Self::diagnostic(d))));
+        out
+    }
+
+    /// The header: every column's name, in log order.
+    pub fn header(&self) -> Vec<String> {
+        self.columns().into_iter().map(|(n, _)| n).collect()
+    }
+}
+
+/// Writes `log.csv` rows into any writer through the `csv` crate, formatting each number into
+/// one reused buffer (no allocation per row).
 pub struct LogWriter<W: Write> {
-    out: W,
-    line: String,
+    out: csv::Writer<W>,
+    field: String,
 }
 
 impl<W: Write> LogWriter<W> {
     /// Writes the header for `n` vehicles and the controller's diagnostics.
-    pub fn new(mut out: W, n: usize, diagnostics: &[String]) -> std::io::Result<Self> {
-        let mut h = String::from(
-            "t,ref_x,ref_y,ref_heading,load_x,load_y,load_heading,load_vx,load_vy,load_r",
-        );
-        for i in 0..n {
-            for k in [
-                "x",
-                "y",
-                "heading",
-                "vx",
-                "vy",
-                "r",
-                "f_req",
-                "tau_req",
-                "f_app",
-                "tau_app",
-                "saturated",
-            ] {
-                let _ = write!(h, ",v{i}_{k}");
-            }
-        }
-        for i in 0..n {
-            for k in ["length", "tension", "state"] {
-                let _ = write!(h, ",c{i}_{k}");
-            }
-        }
-        for d in diagnostics {
-            let _ = write!(h, ",d_{d}");
-        }
-        h.push('\n');
-        out.write_all(h.as_bytes())?;
+    pub fn new(out: W, n: usize, diagnostics: &[String]) -> std::io::Result<Self> {
+        Self::with_schema(out, &LogSchema::new(n, diagnostics))
+    }
+
+    /// Writes the header of `schema`.
+    pub fn with_schema(out: W, schema: &LogSchema) -> std::io::Result<Self> {
+        let mut out = csv::Writer::from_writer(out);
+        out.write_record(schema.header())?;
         Ok(LogWriter {
             out,
-            line: String::with_capacity(h.len() * 2),
+            field: String::with_capacity(32),
         })
+    }
+
+    fn num(&mut self, v: impl std::fmt::Display) -> std::io::Result<()> {
+        self.field.clear();
+        let _ = write!(self.field, "{v}");
+        Ok(self.out.write_field(self.field.as_bytes())?)
     }
 
     /// Appends one row.
@@ -66,52 +298,51 @@ impl<W: Write> LogWriter<W> {
         saturated: &[bool],
         diagnostics: &[f64],
     ) -> std::io::Result<()> {
-        let l = &mut self.line;
-        l.clear();
-        let b = &s.load;
-        let _ = write!(
-            l,
-            "{},{},{},{},{},{},{},{},{},{}",
-            s.t,
-            r.position.x,
-            r.position.y,
-            r.heading,
-            b.position.x,
-            b.position.y,
-            b.heading,
-            b.velocity.x,
-            b.velocity.y,
-            b.yaw_rate
-        );
+        self.num(s.t)?;
+        for f in RefField::ALL {
+            self.num(match f {
+                RefField::X => r.position.x,
+                RefField::Y => r.position.y,
+                RefField::Heading => r.heading,
+            })?;
+        }
+        for f in BodyField::ALL {
+            self.num(f.value(&s.load))?;
+        }
         for (i, v) in s.vehicles.iter().enumerate() {
-            let _ = write!(
-                l,
-                ",{},{},{},{},{},{},{},{},{},{},{}",
-                v.position.x,
-                v.position.y,
-                v.heading,
-                v.velocity.x,
-                v.velocity.y,
-                v.yaw_rate,
-                requested[i].force,
-                requested[i].torque,
-                applied[i].force,
-                applied[i].torque,
-                saturated[i] as u8
-            );
+            for f in VehicleField::ALL {
+                match f {
+                    VehicleField::Body(b) => self.num(b.value(v))?,
+                    VehicleField::FReq => self.num(requested[i].force)?,
+                    VehicleField::TauReq => self.num(requested[i].torque)?,
+                    VehicleField::FApp => self.num(applied[i].force)?,
+                    VehicleField::TauApp => self.num(applied[i].torque)?,
+                    VehicleField::Saturated => self.num(saturated[i] as u8)?,
+                }
+            }
         }
         for c in &s.cables {
-            let _ = write!(l, ",{},{},{}", c.length, c.tension, c.condition.as_str());
+            self.cable(c)?;
         }
         for d in diagnostics {
-            let _ = write!(l, ",{d}");
+            self.num(d)?;
         }
-        l.push('\n');
-        self.out.write_all(l.as_bytes())
+        Ok(self.out.write_record(None::<&[u8]>)?)
+    }
+
+    fn cable(&mut self, c: &CableState) -> std::io::Result<()> {
+        for f in CableField::ALL {
+            match f {
+                CableField::Length => self.num(c.length)?,
+                CableField::Tension => self.num(c.tension)?,
+                CableField::State => self.out.write_field(c.condition.as_str())?,
+            }
+        }
+        Ok(())
     }
 
     pub fn finish(mut self) -> std::io::Result<W> {
         self.out.flush()?;
-        Ok(self.out)
+        self.out.into_inner().map_err(|e| e.into_error())
     }
 }

@@ -1,19 +1,20 @@
 //! The geometric controller on the paper's experiment (worlds/paper_tank.toml): on the Rapier
 //! plant the load converges to the curve (settled RMS ≤ 2 cm, settled slack ≤ 5 %), on the ideal
-//! plant to ≤ 1 mm, and thrust and torque fall after convergence as in the paper's Fig. 2. On
-//! the near-ideal Rapier world (cables at the vehicles' centres) the torque falls to almost
-//! nothing, and the gap to the ideal plant (the cost of the dynamics the model
-//! leaves out) stays below 1 mm.
+//! plant to ≤ 1 mm, and thrust and torque (read back from `log.csv` through `report::runlog`)
+//! fall after convergence as in the paper's Fig. 2. On the near-ideal Rapier world (cables at
+//! the vehicles' centres) the torque falls to almost nothing, and the gap to the ideal plant
+//! (the cost of the dynamics the model leaves out) stays below 1 mm.
 
 mod support;
 
 use flotilla::control::registry;
 use flotilla::ideal::IdealPlant;
 use flotilla::metrics::Metrics;
+use flotilla::report::runlog::RunLog;
 use flotilla::runner::Runner;
 use flotilla::world::{load_world, World};
 
-fn run(w: &World, ideal: bool) -> (Metrics, String) {
+fn run(w: &World, ideal: bool) -> (Metrics, RunLog) {
     let ctrl = registry::build(&w.controller, Some("geometric")).expect("controller");
     let runner = if ideal {
         Runner::with_plant(w, Box::new(IdealPlant::new(w).expect("ideal")), ctrl)
@@ -23,34 +24,27 @@ fn run(w: &World, ideal: bool) -> (Metrics, String) {
     let mut log = Vec::new();
     let m = runner.run(Some(&mut log)).expect("run");
     assert_eq!(m.termination.as_str(), "completed", "{m:?}");
-    (m, String::from_utf8(log).expect("utf8"))
+    let log = RunLog::from_reader(&log[..], "log.csv".as_ref()).expect("the log reads back");
+    (m, log)
 }
 
-/// Largest |column| over rows with t in [t0, t1).
-fn max_abs(log: &str, col: &str, t0: f64, t1: f64) -> f64 {
-    let mut lines = log.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let c = header
+/// Largest |value| of a series over rows with t in [t0, t1).
+fn max_abs(log: &RunLog, values: &[f64], t0: f64, t1: f64) -> f64 {
+    log.t
         .iter()
-        .position(|h| *h == col)
-        .unwrap_or_else(|| panic!("no column {col}"));
-    let mut m: f64 = 0.0;
-    for l in lines {
-        let f: Vec<&str> = l.split(',').collect();
-        let t: f64 = f[0].parse().unwrap();
-        if t >= t0 && t < t1 {
-            m = m.max(f[c].parse::<f64>().unwrap().abs());
-        }
-    }
-    m
+        .zip(values)
+        .filter(|(t, _)| **t >= t0 && **t < t1)
+        .fold(0.0, |m: f64, (_, v)| m.max(v.abs()))
 }
 
 /// Thrust and torque peak during convergence and fall after it (the paper's Fig. 2). `torque_ratio`
 /// bounds late over early peak torque.
-fn falls_after_convergence(log: &str, torque_ratio: f64) {
-    for v in ["v0", "v1"] {
-        let tau = |a, b| max_abs(log, &format!("{v}_tau_app"), a, b);
-        let f = |a, b| max_abs(log, &format!("{v}_f_app"), a, b);
+fn falls_after_convergence(log: &RunLog, torque_ratio: f64) {
+    assert!(!log.vehicles.is_empty(), "the log has vehicle columns");
+    for (v, vehicle) in log.vehicles.iter().enumerate() {
+        let v = format!("v{v}");
+        let tau = |a, b| max_abs(log, &vehicle.tau_app, a, b);
+        let f = |a, b| max_abs(log, &vehicle.f_app, a, b);
         let (tau0, tau1) = (tau(0.0, 8.0), tau(20.0, 28.5));
         assert!(
             tau1 < torque_ratio * tau0,

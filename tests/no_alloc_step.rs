@@ -3,7 +3,8 @@
 //! for every bundled controller on both plants, and the ideal plant's own step allocates
 //! nothing. (Rapier 0.36's `PhysicsPipeline::step` itself allocates ~4 small buffers per step:
 //! modified-object lists, the island solver's sync, active joint selection, broad-phase pairs;
-//! that is the engine's cost, reported in the bench notes.)
+//! that is the engine's cost, reported in the bench notes.) Writing a `log.csv` row (through the
+//! `csv` crate) allocates nothing either.
 
 use flotilla::control::registry;
 use flotilla::ideal::IdealPlant;
@@ -105,4 +106,39 @@ fn stepping_the_full_loop_does_not_allocate() {
         checked >= 7,
         "only {checked} controller × plant pairs ran 2000 steps"
     );
+}
+
+#[test]
+fn writing_a_log_row_does_not_allocate() {
+    use flotilla::record::LogWriter;
+    let w = load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
+        &[],
+    )
+    .unwrap();
+    let plant = IdealPlant::new(&w).unwrap();
+    let s = plant.state().clone();
+    let n = s.vehicles.len();
+    let r = w.reference.sample(s.t);
+    let wrenches = vec![
+        Wrench {
+            force: 1.0 / 3.0,
+            torque: -2.5e-7
+        };
+        n
+    ];
+    let saturated = vec![true; n];
+    let names = vec!["lyapunov".to_string(), "b_small".to_string()];
+    let diagnostics = [std::f64::consts::PI, f64::NAN];
+    let mut log = LogWriter::new(std::io::sink(), n, &names).unwrap();
+    log.row(&s, &r, &wrenches, &wrenches, &saturated, &diagnostics)
+        .unwrap();
+    let before = allocations();
+    for _ in 0..1000 {
+        log.row(&s, &r, &wrenches, &wrenches, &saturated, &diagnostics)
+            .unwrap();
+    }
+    let during = allocations() - before;
+    log.finish().unwrap();
+    assert_eq!(during, 0, "{during} allocations in 1000 log rows");
 }

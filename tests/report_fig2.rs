@@ -9,6 +9,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use flotilla::record::LogSchema;
 use flotilla::report::fig2::{write_fig2, ReportError};
 
 const PANELS: [&str; 6] = [
@@ -32,44 +33,8 @@ fn scratch(name: &str) -> PathBuf {
 /// 5 s ≤ t < 8 s. `drop` names a column to leave out; `chatter` makes the wrenches flip sign
 /// every step (the worst case for file size).
 fn synthetic_log(n: usize, n_rows: usize, drop: Option<&str>, chatter: bool) -> String {
-    let mut names: Vec<String> = [
-        "t",
-        "ref_x",
-        "ref_y",
-        "ref_heading",
-        "load_x",
-        "load_y",
-        "load_heading",
-        "load_vx",
-        "load_vy",
-        "load_r",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for i in 0..n {
-        for k in [
-            "x",
-            "y",
-            "heading",
-            "vx",
-            "vy",
-            "r",
-            "f_req",
-            "tau_req",
-            "f_app",
-            "tau_app",
-            "saturated",
-        ] {
-            names.push(format!("v{i}_{k}"));
-        }
-    }
-    for i in 0..n {
-        for k in ["length", "tension", "state"] {
-            names.push(format!("c{i}_{k}"));
-        }
-    }
-    names.push("d_lyapunov".into());
+    // the writer's own column list; the rows below push their values in its order
+    let names = LogSchema::new(n, &["lyapunov".to_string()]).header();
 
     let mut rows: Vec<Vec<String>> = Vec::new();
     for step in 0..n_rows {

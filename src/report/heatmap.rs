@@ -1,5 +1,5 @@
 //! Heatmaps of a two-parameter sweep grid as SVG: one panel per controller side by side, a
-//! filled rectangle per cell coloured by its value (viridis-like, one scale for all panels) with
+//! filled rectangle per cell coloured by its value (plotters' viridis map, one scale for all panels) with
 //! the value printed in it, the first parameter along x and the second along y (its first value
 //! at the bottom). Cells without a value are grey and show `–`. The SVG holds exactly one
 //! `<rect>` for the background and one per cell per panel; text is SVG `<text>` (no fonts).
@@ -7,7 +7,8 @@
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::fig2::{ReportError, FONT};
+use super::error::ReportError;
+use super::plot::FONT;
 
 /// The grid's axes.
 pub struct Grid2 {
@@ -39,21 +40,9 @@ const GAP: i32 = 24;
 const TOP: i32 = 76;
 const BOTTOM: i32 = 52;
 const NO_VALUE: RGBColor = RGBColor(215, 215, 215);
-const STOPS: [(f64, f64, f64); 5] = [
-    (68.0, 1.0, 84.0),
-    (59.0, 82.0, 139.0),
-    (33.0, 145.0, 140.0),
-    (94.0, 201.0, 98.0),
-    (253.0, 231.0, 37.0),
-];
-
+/// The cell colour for `t` in [0, 1]: plotters' viridis map, dark to light.
 fn colour(t: f64) -> RGBColor {
-    let t = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
-    let k = (t.floor() as usize).min(STOPS.len() - 2);
-    let f = t - k as f64;
-    let (a, b) = (STOPS[k], STOPS[k + 1]);
-    let mix = |x: f64, y: f64| (x + (y - x) * f).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    ViridisRGB::get_color(t.clamp(0.0, 1.0))
 }
 
 fn text_of(v: f64, scale: Scale) -> String {

@@ -21,7 +21,7 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 
-use super::fig2::{io_error, ReportError};
+use super::error::{io_error, ReportError};
 use super::runlog::{BodySeries, RunLog};
 
 fn mcap_error(e: mcap::McapError) -> ReportError {

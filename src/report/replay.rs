@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 
-use super::fig2::{io_error, ReportError};
+use super::error::{io_error, ReportError};
 use super::runlog::RunLog;
 use crate::plant::{CableCondition, PlantState};
 use crate::trajectory::ReferenceSample;

@@ -1,11 +1,20 @@
-//! A run's whole `log.csv` as typed series (read with the Fig. 2 reader's column picker, so
-//! there is one CSV parser): the reference, the load, every vehicle with its commands, every
-//! cable, and the controller's diagnostics. The replay and the MCAP export read runs through it.
+//! The one `log.csv` reader: a run's whole log as typed series (the reference, the load, every
+//! vehicle with its commands, every cable, and the controller's diagnostics), parsed with the
+//! `csv` crate and looked up through [`LogSchema`], the writer's own column list. Fig. 2, the
+//! replay and the MCAP export read runs through it.
+//!
+//! The schema is taken from the header (vehicles from the `v<i>_x` columns, cables from the
+//! `c<i>_length` columns, diagnostics from the `d_` ones); every column it implies must be there,
+//! others are ignored. Fields are trimmed; blank lines are skipped. Errors name the file and the
+//! line or column.
 
+use std::collections::HashMap;
+use std::io::Read;
 use std::path::Path;
 
-use super::fig2::{count_indexed, read_columns, BodyCols, ReportError, Schema};
+use super::error::{io_error, ReportError};
 use crate::plant::CableCondition;
+use crate::record::{BodyField, CableField, ColumnKind, LogSchema, RefField, VehicleField, TIME};
 
 /// One body's pose and velocity over the log.
 #[derive(Debug, Clone, Default)]
@@ -52,109 +61,176 @@ pub struct RunLog {
     pub diagnostics: Vec<(String, Vec<f64>)>,
 }
 
-struct Picked {
-    t: usize,
-    reference: [usize; 3],
-    load: (BodyCols, usize),
-    vehicles: Vec<((BodyCols, usize), [usize; 5])>,
-    cables: Vec<(usize, usize, usize)>,
-    diagnostics: Vec<(String, usize)>,
+/// Shortens a field for an error message.
+fn excerpt(s: &str) -> String {
+    let mut out: String = s.chars().take(40).collect();
+    if out.len() < s.len() {
+        out.push('…');
+    }
+    out
 }
 
-fn body(schema: &mut Schema<'_>, prefix: &str) -> Result<(BodyCols, usize), ReportError> {
-    Ok((
-        schema.body(prefix)?,
-        schema.num(&format!("{prefix}_heading"))?,
-    ))
+fn condition(field: &str) -> Option<CableCondition> {
+    [
+        CableCondition::Taut,
+        CableCondition::Slack,
+        CableCondition::Broken,
+    ]
+    .into_iter()
+    .find(|c| c.as_str() == field)
+}
+
+/// The parsed columns by name.
+#[derive(Default)]
+struct Parsed {
+    num: HashMap<String, Vec<f64>>,
+    states: HashMap<String, Vec<CableCondition>>,
+}
+
+impl Parsed {
+    fn num(&mut self, name: &str) -> Vec<f64> {
+        self.num.remove(name).unwrap_or_default()
+    }
+
+    fn body(&mut self, column: impl Fn(BodyField) -> String) -> BodySeries {
+        let mut get = |f| self.num(&column(f));
+        BodySeries {
+            x: get(BodyField::X),
+            y: get(BodyField::Y),
+            heading: get(BodyField::Heading),
+            vx: get(BodyField::Vx),
+            vy: get(BodyField::Vy),
+            r: get(BodyField::R),
+        }
+    }
 }
 
 impl RunLog {
     /// Reads the `log.csv` at `path`; errors name the file and the line or column.
     pub fn read(path: &Path) -> Result<RunLog, ReportError> {
-        let mut c = read_columns(path, |s, names| {
-            let n_vehicles = count_indexed(names, "v", "_x");
-            let n_cables = count_indexed(names, "c", "_length");
-            Ok(Picked {
-                t: s.num("t")?,
-                reference: [s.num("ref_x")?, s.num("ref_y")?, s.num("ref_heading")?],
-                load: body(s, "load")?,
-                vehicles: (0..n_vehicles)
-                    .map(|i| {
-                        let b = body(s, &format!("v{i}"))?;
-                        let mut k = |what: &str| s.num(&format!("v{i}_{what}"));
-                        let cmd = [
-                            k("f_req")?,
-                            k("tau_req")?,
-                            k("f_app")?,
-                            k("tau_app")?,
-                            k("saturated")?,
-                        ];
-                        Ok((b, cmd))
-                    })
-                    .collect::<Result<_, ReportError>>()?,
-                cables: (0..n_cables)
-                    .map(|i| {
-                        Ok((
-                            s.num(&format!("c{i}_length"))?,
-                            s.num(&format!("c{i}_tension"))?,
-                            s.state(&format!("c{i}_state"))?,
-                        ))
-                    })
-                    .collect::<Result<_, ReportError>>()?,
-                diagnostics: names
-                    .iter()
-                    .filter_map(|n| n.strip_prefix("d_"))
-                    .map(|d| Ok((d.to_string(), s.num(&format!("d_{d}"))?)))
-                    .collect::<Result<_, ReportError>>()?,
-            })
-        })?;
-        let p = &c.picked;
-        let mut take = |i: usize| std::mem::take(&mut c.num[i]);
-        let mut series = |(b, h): &(BodyCols, usize)| BodySeries {
-            x: take(b.x),
-            y: take(b.y),
-            heading: take(*h),
-            vx: take(b.vx),
-            vy: take(b.vy),
-            r: take(b.r),
+        let file = std::fs::File::open(path).map_err(|e| io_error(e, "cannot open", path))?;
+        RunLog::from_reader(std::io::BufReader::new(file), path)
+    }
+
+    /// Reads a `log.csv` from `input`; `path` names it in errors.
+    pub fn from_reader(input: impl Read, path: &Path) -> Result<RunLog, ReportError> {
+        let format = |msg: String| ReportError::Format(format!("{}: {msg}", path.display()));
+        let csv_error = |e: csv::Error| -> ReportError {
+            let line = e.position().map(|p| p.line()).unwrap_or(0);
+            match e.into_kind() {
+                csv::ErrorKind::Io(e) => io_error(e, "cannot read", path),
+                csv::ErrorKind::Utf8 { .. } => format(format!("line {line} is not valid UTF-8")),
+                other => format(format!("line {line}: {other:?}")),
+            }
         };
-        let load = series(&p.load);
-        let mut vehicles = Vec::with_capacity(p.vehicles.len());
-        for (b, _) in &p.vehicles {
-            vehicles.push(VehicleSeries {
-                body: series(b),
-                ..VehicleSeries::default()
-            });
-        }
-        for (v, (_, [f_req, tau_req, f_app, tau_app, sat])) in vehicles.iter_mut().zip(&p.vehicles)
-        {
-            v.f_req = take(*f_req);
-            v.tau_req = take(*tau_req);
-            v.f_app = take(*f_app);
-            v.tau_app = take(*tau_app);
-            v.saturated = take(*sat);
-        }
-        let cables = p
-            .cables
+        let mut reader = csv::ReaderBuilder::new()
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(input);
+        let names: Vec<String> = reader
+            .headers()
+            .map_err(csv_error)?
             .iter()
-            .map(|&(length, tension, state)| CableSeries {
-                length: take(length),
-                tension: take(tension),
-                state: std::mem::take(&mut c.states[state]),
+            .map(str::to_owned)
+            .collect();
+        if names.is_empty() {
+            return Err(format("empty file, expected a header line".into()));
+        }
+        let mut index = HashMap::with_capacity(names.len());
+        for (i, n) in names.iter().enumerate() {
+            if index.insert(n.as_str(), i).is_some() {
+                return Err(format(format!("column `{n}` appears twice in the header")));
+            }
+        }
+        let schema = LogSchema::from_header(names.iter().map(String::as_str));
+        let columns = schema
+            .columns()
+            .into_iter()
+            .map(|(name, kind)| match index.get(name.as_str()) {
+                Some(&at) => Ok((at, name, kind)),
+                None => Err(format(format!("missing column `{name}` in the header"))),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+
+        let mut num: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+        let mut states: Vec<Vec<CableCondition>> = vec![Vec::new(); columns.len()];
+        let mut record = csv::StringRecord::new();
+        while reader.read_record(&mut record).map_err(csv_error)? {
+            let line = record.position().map(|p| p.line()).unwrap_or(0);
+            if record.len() == 1 && record[0].is_empty() {
+                continue;
+            }
+            if record.len() != names.len() {
+                return Err(format(format!(
+                    "line {line} has {} fields but the header has {}",
+                    record.len(),
+                    names.len()
+                )));
+            }
+            for (k, (at, name, kind)) in columns.iter().enumerate() {
+                let field = &record[*at];
+                match kind {
+                    ColumnKind::Number => num[k].push(field.parse::<f64>().map_err(|_| {
+                        format(format!(
+                            "line {line}, column `{name}`: `{}` is not a number",
+                            excerpt(field)
+                        ))
+                    })?),
+                    ColumnKind::CableState => {
+                        states[k].push(condition(field).ok_or_else(|| {
+                            format(format!(
+                                "line {line}, column `{name}`: `{}` is not taut, slack or broken",
+                                excerpt(field)
+                            ))
+                        })?)
+                    }
+                }
+            }
+        }
+        let mut p = Parsed::default();
+        for ((_, name, kind), (n, s)) in columns.into_iter().zip(num.into_iter().zip(states)) {
+            match kind {
+                ColumnKind::Number => p.num.insert(name, n).map(drop),
+                ColumnKind::CableState => p.states.insert(name, s).map(drop),
+            };
+        }
+
+        let load = p.body(LogSchema::load);
+        let vehicles = (0..schema.vehicles())
+            .map(|i| {
+                let column = |f| LogSchema::vehicle(i, f);
+                VehicleSeries {
+                    body: p.body(|b| column(VehicleField::Body(b))),
+                    f_req: p.num(&column(VehicleField::FReq)),
+                    tau_req: p.num(&column(VehicleField::TauReq)),
+                    f_app: p.num(&column(VehicleField::FApp)),
+                    tau_app: p.num(&column(VehicleField::TauApp)),
+                    saturated: p.num(&column(VehicleField::Saturated)),
+                }
+            })
+            .collect();
+        let cables = (0..schema.cables())
+            .map(|i| CableSeries {
+                length: p.num(&LogSchema::cable(i, CableField::Length)),
+                tension: p.num(&LogSchema::cable(i, CableField::Tension)),
+                state: p
+                    .states
+                    .remove(&LogSchema::cable(i, CableField::State))
+                    .unwrap_or_default(),
             })
             .collect();
         Ok(RunLog {
-            t: take(p.t),
-            ref_x: take(p.reference[0]),
-            ref_y: take(p.reference[1]),
-            ref_heading: take(p.reference[2]),
+            t: p.num(TIME),
+            ref_x: p.num(RefField::X.column()),
+            ref_y: p.num(RefField::Y.column()),
+            ref_heading: p.num(RefField::Heading.column()),
             load,
             vehicles,
             cables,
-            diagnostics: p
-                .diagnostics
+            diagnostics: schema
+                .diagnostics()
                 .iter()
-                .map(|(n, i)| (n.clone(), take(*i)))
+                .map(|d| (d.clone(), p.num(&LogSchema::diagnostic(d))))
                 .collect(),
         })
     }
