@@ -134,7 +134,8 @@ impl crate::control::Controller for Unbuildable {
 }
 
 /// Every metric of a run as (column, value) pairs: numbers, termination, flags flattened
-/// (`flag_<name>`), per-cable figures as `c<i>_<field>`. Shared by `compare` and `sweep`.
+/// (`flag_<name>`), per-cable figures as `c<i>_<field>`. Shared by `compare` and `sweep`, which
+/// write them through the `csv` crate (a field with a comma or a quote is quoted).
 pub(crate) fn columns(m: &Metrics) -> Vec<(String, String)> {
     let v = serde_json::to_value(m).expect("metrics serialize");
     let mut out = Vec::new();
@@ -156,7 +157,7 @@ pub(crate) fn columns(m: &Metrics) -> Vec<(String, String)> {
                         }
                     }
                 }
-                serde_json::Value::String(s) => out.push((k, s.replace(',', ";"))),
+                serde_json::Value::String(s) => out.push((k, s)),
                 serde_json::Value::Null => out.push((k, "nan".into())),
                 other => out.push((k, other.to_string())),
             }
@@ -222,21 +223,25 @@ pub fn write_outputs(
             }
         }
     }
-    let mut csv = format!("controller,seed,{}\n", header.join(","));
-    for (r, row) in runs.iter().zip(&rows) {
-        let cells: Vec<&str> = header
-            .iter()
-            .map(|h| {
-                row.iter()
-                    .find(|(k, _)| k == h)
-                    .map(|(_, v)| v.as_str())
-                    .unwrap_or("")
-            })
-            .collect();
-        let _ = writeln!(csv, "{},{},{}", r.controller, r.seed, cells.join(","));
-    }
     let csv_path = out.join("compare.csv");
-    std::fs::write(&csv_path, csv)?;
+    let mut csv = csv::Writer::from_path(&csv_path)?;
+    csv.write_record(
+        ["controller", "seed"]
+            .into_iter()
+            .chain(header.iter().map(String::as_str)),
+    )?;
+    for (r, row) in runs.iter().zip(&rows) {
+        let seed = r.seed.to_string();
+        let cells = header.iter().map(|h| {
+            row.iter()
+                .find(|(k, _)| k == h)
+                .map(|(_, v)| v.as_str())
+                .unwrap_or("")
+        });
+        csv.write_record([r.controller.as_str(), &seed].into_iter().chain(cells))?;
+    }
+    csv.flush()?;
+    drop(csv);
     let md_path = out.join("summary.md");
     std::fs::write(
         &md_path,

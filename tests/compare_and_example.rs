@@ -1,6 +1,7 @@
 //! `flotilla compare` runs every registered controller on the same world and seeds and writes
 //! compare.csv, summary.md, trajectories.svg and errors.svg with a row per controller and finite
-//! metrics; the custom-controller example compiles, registers and runs.
+//! metrics; compare.csv quotes a field with commas (real CSV); the custom-controller example
+//! compiles, registers and runs.
 
 #[path = "../examples/custom_controller.rs"]
 mod custom_controller;
@@ -87,4 +88,38 @@ fn compare_writes_a_table_with_every_controller() {
 fn custom_controller_example_registers_and_runs() {
     let rms = custom_controller::run().expect("example runs");
     assert!(rms.is_finite() && rms < 0.5, "settled rms {rms}");
+}
+
+/// compare.csv is real CSV: a field with commas (an unbuildable controller's message lists the
+/// known ones) is quoted, and every row reads back with the header's width and that message.
+#[test]
+fn compare_csv_quotes_fields_with_commas() {
+    use flotilla::control::registry::Registry;
+    let world = flotilla::world::load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
+        &[
+            "simulation.duration=0.5".to_string(),
+            "simulation.settle_time=0.2".to_string(),
+        ],
+    )
+    .unwrap();
+    let controllers = ["geometric".to_string(), "nope".to_string()];
+    let runs = flotilla::compare::run_all(&world, &Registry::builtin(), &controllers, &[1]);
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("compare_quoting");
+    let _ = std::fs::remove_dir_all(&out);
+    flotilla::compare::write_outputs(&world, &runs, &controllers, &out).unwrap();
+    let mut csv = csv::Reader::from_path(out.join("compare.csv")).unwrap();
+    let header = csv.headers().unwrap().clone();
+    let detail = header
+        .iter()
+        .position(|h| h == "termination_detail")
+        .expect("a termination_detail column");
+    let rows: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), 2);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    let message = &rows[1][detail];
+    assert!(
+        message.contains("unknown controller `nope`") && message.contains(", "),
+        "{message}"
+    );
 }

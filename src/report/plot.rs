@@ -1,4 +1,4 @@
-//! The line-plot renderer behind Fig. 2 and the compare overlays: a [`Panel`] (lines, markers
+//! The line-plot renderer behind Fig. 2 and the compare overlays: a `Panel` (lines, markers
 //! and legend entries in data coordinates) drawn as a 600 × 400 SVG with plotters, with the
 //! axis-range and tick-label helpers, the legend, and the decimation that bounds file sizes.
 //!

@@ -48,7 +48,8 @@
 //!
 //! - `results.csv`: a row per run: `run, cell, draw, controller, seed`, each parameter, `success`,
 //!   then every metric (compare's flattening without the wall-clock columns, the controller's
-//!   flags in one `controller_flags` column as `name=count;...`). Rows are appended as runs end
+//!   flags in one `controller_flags` column as `name=count;...`), read and written with the `csv`
+//!   crate (a field with a comma or a quote is quoted). Rows are appended as runs end
 //!   and the file is rewritten sorted by run index at the end, so it is the same bytes whatever
 //!   `--jobs`, interruptions and shards.
 //! - `sweep.json`: the spec (and its hash with the base world's text), run counts, the shard.
@@ -62,21 +63,35 @@
 //! last line is dropped) and only the other runs are done; a directory written by another spec
 //! (or shard) is refused. `--shard K/N` does the runs with index % N == K; `merge` joins shard
 //! directories into what one unsharded sweep writes, refusing mixed specs, duplicates and gaps.
+//!
+//! # Modules
+//!
+//! This module loads and checks the worlds (`prepare`) and runs the sweep; [`spec`] parses the
+//! spec and enumerates the runs; `results` holds the results.csv I/O and the resume check,
+//! `manifest` the typed `sweep.json`, `summary` summary.md and the heatmaps, `merge` the merge.
 
+mod manifest;
+mod merge;
+mod results;
 pub mod spec;
+mod summary;
 
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
-use serde_json::json;
+use serde::{Deserialize, Serialize};
 
+pub use merge::merge;
 pub use spec::{Plan, RunId, SpecError};
 
-use crate::compare::{build_or_stand_in, columns, median};
+use manifest::Manifest;
+use results::{read_results, write_rows, Row};
+use summary::{heatmaps, overall, summary, Table};
+
+use crate::compare::{build_or_stand_in, columns};
 use crate::control::registry::Registry;
 use crate::metrics::Metrics;
 use crate::runner::Runner;
@@ -112,13 +127,13 @@ impl From<SpecError> for SweepError {
     }
 }
 
-fn io_err(what: &str, path: &Path) -> impl FnOnce(std::io::Error) -> SweepError {
+pub(crate) fn io_err(what: &str, path: &Path) -> impl FnOnce(std::io::Error) -> SweepError {
     let what = format!("{what} {}", path.display());
     move |e| SweepError::Io(format!("{what}: {e}"))
 }
 
 /// `--shard K/N`: this process does the runs with index % N == K.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
     pub k: u64,
     pub n: u64,
@@ -299,67 +314,6 @@ fn prepare(spec_path: &Path) -> Result<Prepared, SweepError> {
     })
 }
 
-/// The `sweep.json` manifest.
-fn manifest(
-    plan: &Plan,
-    hash: &str,
-    shard: Option<Shard>,
-    counts: (u64, u64, u64, u64),
-    complete: bool,
-) -> serde_json::Value {
-    let (total, in_shard, skipped, executed) = counts;
-    json!({
-        "spec_file": plan.spec_file.display().to_string(),
-        "spec_hash": hash,
-        "spec": plan.spec,
-        "name": plan.name,
-        "cells": plan.cells,
-        "runs_total": total,
-        "shard": shard.map(|s| json!({"k": s.k, "n": s.n})),
-        "runs_in_shard": in_shard,
-        "skipped_existing": skipped,
-        "executed": executed,
-        "complete": complete,
-        "crate_version": env!("CARGO_PKG_VERSION"),
-    })
-}
-
-fn write_json(path: &Path, v: &serde_json::Value) -> Result<(), SweepError> {
-    std::fs::write(path, serde_json::to_string_pretty(v).expect("json") + "\n")
-        .map_err(io_err("cannot write", path))
-}
-
-fn read_manifest(dir: &Path) -> Result<Option<serde_json::Value>, SweepError> {
-    let p = dir.join("sweep.json");
-    if !p.exists() {
-        return Ok(None);
-    }
-    let text = std::fs::read_to_string(&p).map_err(io_err("cannot read", &p))?;
-    serde_json::from_str(&text)
-        .map(Some)
-        .map_err(|e| SweepError::Bad(format!("{}: not a sweep manifest: {e}", p.display())))
-}
-
-/// The complete rows of a `results.csv` by run index, and its header line. A last line without
-/// its newline (an interrupted write) and lines of the wrong width are dropped.
-fn read_results(path: &Path) -> Result<(String, BTreeMap<u64, String>), SweepError> {
-    let text = std::fs::read_to_string(path).map_err(io_err("cannot read", path))?;
-    let mut lines = text.split_inclusive('\n').filter(|l| l.ends_with('\n'));
-    let header = lines.next().unwrap_or("").trim_end().to_string();
-    let width = header.split(',').count();
-    let mut rows = BTreeMap::new();
-    for l in lines {
-        let l = l.trim_end_matches('\n');
-        if l.split(',').count() != width {
-            continue;
-        }
-        if let Some(i) = l.split(',').next().and_then(|f| f.parse::<u64>().ok()) {
-            rows.insert(i, l.to_string());
-        }
-    }
-    Ok((header, rows))
-}
-
 /// Runs (or resumes) a sweep into `out`.
 pub fn sweep(
     spec_path: &Path,
@@ -375,55 +329,16 @@ pub fn sweep(
 
     // an existing directory must come from this very spec and shard
     let results = out.join("results.csv");
-    match read_manifest(out)? {
-        Some(m) => {
-            let same_spec = m["spec_hash"] == json!(p.hash);
-            let same_shard = m["shard"] == json!(shard.map(|s| json!({"k": s.k, "n": s.n})));
-            if !same_spec || !same_shard {
-                return Err(SweepError::Bad(format!(
-                    "{}: written by a different {} (spec hash {} here, {} there); use another --out or remove it",
-                    out.display(),
-                    if same_spec { "shard" } else { "sweep spec" },
-                    p.hash,
-                    m["spec_hash"]
-                )));
-            }
-        }
-        None if results.exists() => {
-            return Err(SweepError::Bad(format!(
-                "{}: has results.csv but no sweep.json; refusing to mix outputs",
-                out.display()
-            )))
-        }
-        None => {}
-    }
+    let done = results::resume(out, &p.hash, shard, &p.header, total, mine)?;
     std::fs::create_dir_all(out).map_err(io_err("cannot create", out))?;
-    let header = p.header.join(",");
-    let done = if results.exists() {
-        let (h, rows) = read_results(&results)?;
-        if h != header {
-            return Err(SweepError::Bad(format!(
-                "{}: its columns differ from this sweep's (another flotilla version?); use another --out",
-                results.display()
-            )));
-        }
-        rows.into_iter()
-            .filter(|(i, _)| *i < total && mine(i))
-            .collect()
-    } else {
-        BTreeMap::new()
-    };
     let skipped = done.len() as u64;
     let todo: Vec<u64> = (0..total)
         .filter(|i| mine(i) && !done.contains_key(i))
         .collect();
     let mpath = out.join("sweep.json");
-    write_json(
-        &mpath,
-        &manifest(plan, &p.hash, shard, (total, in_shard, skipped, 0), false),
-    )?;
+    Manifest::new(plan, &p.hash, shard, (total, in_shard, skipped, 0), false).write(&mpath)?;
     // start from the kept rows (drops a partial last line), then append as runs end
-    write_rows(&results, &header, &done)?;
+    write_rows(&results, &p.header, &done)?;
     let file = std::fs::OpenOptions::new()
         .append(true)
         .open(&results)
@@ -442,7 +357,7 @@ pub fn sweep(
     let run_one = |i: &u64| -> Result<(), SweepError> {
         let line = run_row(&p, &reg, *i);
         let mut f = writer.lock().unwrap_or_else(|e| e.into_inner());
-        f.write_all(line.as_bytes())
+        f.write_all(&line)
             .and_then(|_| f.flush())
             .map_err(io_err("cannot write", &results))?;
         bar.inc(1);
@@ -461,16 +376,14 @@ pub fn sweep(
 
     let (_, rows) = read_results(&results)?;
     let mut files = finish(plan, &p.header, &rows, out)?;
-    write_json(
-        &mpath,
-        &manifest(
-            plan,
-            &p.hash,
-            shard,
-            (total, in_shard, skipped, todo.len() as u64),
-            true,
-        ),
-    )?;
+    Manifest::new(
+        plan,
+        &p.hash,
+        shard,
+        (total, in_shard, skipped, todo.len() as u64),
+        true,
+    )
+    .write(&mpath)?;
     files.push(mpath);
     Ok(Outcome {
         total,
@@ -483,7 +396,7 @@ pub fn sweep(
 }
 
 /// Simulates run `i` and formats its `results.csv` line.
-fn run_row(p: &Prepared, reg: &Registry, i: u64) -> String {
+fn run_row(p: &Prepared, reg: &Registry, i: u64) -> Vec<u8> {
     let plan = &p.plan;
     let id = plan.run(i);
     let k = (id.cell * plan.spec.draws + id.draw) as usize;
@@ -515,409 +428,22 @@ fn run_row(p: &Prepared, reg: &Registry, i: u64) -> String {
                 .unwrap_or_default(),
         );
     }
-    cells.join(",") + "\n"
-}
-
-fn write_rows(path: &Path, header: &str, rows: &BTreeMap<u64, String>) -> Result<(), SweepError> {
-    let mut s =
-        String::with_capacity(header.len() + 1 + rows.values().map(|r| r.len() + 1).sum::<usize>());
-    s += header;
-    s.push('\n');
-    for r in rows.values() {
-        s += r;
-        s.push('\n');
-    }
-    // through a temporary file, so an interruption never leaves half a rewrite
-    let tmp = path.with_extension("csv.tmp");
-    std::fs::write(&tmp, s).map_err(io_err("cannot write", &tmp))?;
-    std::fs::rename(&tmp, path).map_err(io_err("cannot replace", path))
+    results::line(&cells)
 }
 
 /// Writes the sorted results.csv, summary.md and the heatmaps of `rows` into `out`.
-fn finish(
+pub(crate) fn finish(
     plan: &Plan,
     header: &[String],
-    rows: &BTreeMap<u64, String>,
+    rows: &BTreeMap<u64, Row>,
     out: &Path,
 ) -> Result<Vec<PathBuf>, SweepError> {
     let csv = out.join("results.csv");
-    write_rows(&csv, &header.join(","), rows)?;
+    write_rows(&csv, header, rows)?;
     let table = Table::new(header, rows);
     let md = out.join("summary.md");
     std::fs::write(&md, summary(plan, &table)).map_err(io_err("cannot write", &md))?;
     let mut files = vec![csv, md];
     files.extend(heatmaps(plan, &table, out)?);
     Ok(files)
-}
-
-/// The parsed rows: controller, cell, success and the numeric columns.
-struct Table {
-    rows: Vec<(String, u64, bool, Vec<f64>)>,
-    names: Vec<String>,
-}
-
-/// The metrics summary.md and the heatmaps report, with their labels.
-const KEY_METRICS: [(&str, &str); 5] = [
-    ("tracking_rms_settled_m", "settled RMS (m)"),
-    ("tracking_max_m", "max error (m)"),
-    ("slack_fraction", "slack fraction"),
-    ("peak_tension_n", "peak tension (N)"),
-    ("thrust_effort_ns", "effort (N s)"),
-];
-
-impl Table {
-    fn new(header: &[String], rows: &BTreeMap<u64, String>) -> Table {
-        let col = |n: &str| header.iter().position(|h| h == n);
-        let (c_ctrl, c_cell, c_ok) = (col("controller"), col("cell"), col("success"));
-        let metric_cols: Vec<Option<usize>> = KEY_METRICS.iter().map(|(k, _)| col(k)).collect();
-        let rows = rows
-            .values()
-            .map(|line| {
-                let f: Vec<&str> = line.split(',').collect();
-                let get = |c: Option<usize>| c.and_then(|c| f.get(c).copied()).unwrap_or("");
-                (
-                    get(c_ctrl).to_string(),
-                    get(c_cell).parse().unwrap_or(u64::MAX),
-                    get(c_ok) == "true",
-                    metric_cols
-                        .iter()
-                        .map(|&c| get(c).parse().unwrap_or(f64::NAN))
-                        .collect(),
-                )
-            })
-            .collect();
-        Table {
-            rows,
-            names: KEY_METRICS.iter().map(|(k, _)| k.to_string()).collect(),
-        }
-    }
-
-    fn select<'a>(
-        &'a self,
-        controller: &'a str,
-        cell: Option<u64>,
-    ) -> impl Iterator<Item = &'a (String, u64, bool, Vec<f64>)> + 'a {
-        self.rows
-            .iter()
-            .filter(move |r| r.0 == controller && cell.is_none_or(|c| r.1 == c))
-    }
-
-    /// (runs, successes, per key metric the finite values) of a controller (and cell).
-    fn stats(&self, controller: &str, cell: Option<u64>) -> (u64, u64, Vec<Vec<f64>>) {
-        let mut v = vec![Vec::new(); self.names.len()];
-        let (mut n, mut ok) = (0, 0);
-        for r in self.select(controller, cell) {
-            n += 1;
-            ok += r.2 as u64;
-            for (k, x) in r.3.iter().enumerate() {
-                if x.is_finite() {
-                    v[k].push(*x);
-                }
-            }
-        }
-        (n, ok, v)
-    }
-}
-
-/// The nearest-rank 90th percentile (NaN when empty).
-fn p90(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[((0.9 * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1]
-}
-
-fn sci(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.3e}")
-    } else {
-        "–".into()
-    }
-}
-
-fn rate(ok: u64, n: u64) -> f64 {
-    if n == 0 {
-        f64::NAN
-    } else {
-        ok as f64 / n as f64
-    }
-}
-
-fn percent(r: f64) -> String {
-    if r.is_finite() {
-        format!("{:.0} %", 100.0 * r)
-    } else {
-        "–".into()
-    }
-}
-
-/// summary.md: per controller a table of its cells and an overall line.
-fn summary(plan: &Plan, t: &Table) -> String {
-    let s = &plan.spec;
-    let mut md = format!(
-        "# sweep `{}`: {} runs ({} cell(s) × {} draw(s) × {} seed(s) × {} controller(s))\n\nsuccess: {}\n",
-        plan.name,
-        plan.total_runs().unwrap_or(0),
-        plan.cells,
-        s.draws,
-        s.seeds,
-        s.controllers.len(),
-        s.success.describe()
-    );
-    let random: Vec<&str> = plan
-        .params
-        .iter()
-        .filter(|p| !matches!(p.axis, spec::Axis::Grid(_)))
-        .map(|p| p.name.as_str())
-        .collect();
-    if !random.is_empty() {
-        let _ = writeln!(
-            md,
-            "\nrandom parameters (over the draws of each cell): {}",
-            random.join(", ")
-        );
-    }
-    let grid_names: Vec<&str> = plan
-        .grid
-        .iter()
-        .map(|&i| plan.params[i].name.as_str())
-        .collect();
-    for c in &s.controllers {
-        let _ = write!(md, "\n## {c}\n\n| cell |");
-        for n in &grid_names {
-            let _ = write!(md, " {n} |");
-        }
-        md += " runs | success |";
-        for (_, label) in KEY_METRICS {
-            let _ = write!(md, " {label} median / p90 |");
-        }
-        md += "\n|---|";
-        md += &"---|".repeat(grid_names.len() + 2 + KEY_METRICS.len());
-        md.push('\n');
-        let line = |md: &mut String, label: String, cols: Vec<String>, cell: Option<u64>| {
-            let (n, ok, v) = t.stats(c, cell);
-            let _ = write!(md, "| {label} |");
-            for x in cols {
-                let _ = write!(md, " {x} |");
-            }
-            let _ = write!(md, " {n} | {} |", percent(rate(ok, n)));
-            for x in v {
-                let _ = write!(md, " {} / {} |", sci(median(x.clone())), sci(p90(x)));
-            }
-            md.push('\n');
-        };
-        for cell in 0..plan.cells {
-            let pos = plan.cell_position(cell);
-            let cols = plan
-                .grid
-                .iter()
-                .zip(&pos)
-                .map(|(&i, &k)| spec::csv_text(&plan.grid_values(i)[k]))
-                .collect();
-            line(&mut md, cell.to_string(), cols, Some(cell));
-        }
-        line(
-            &mut md,
-            "all".into(),
-            vec![String::new(); grid_names.len()],
-            None,
-        );
-    }
-    md
-}
-
-/// Per controller: (name, runs, successes).
-fn overall(
-    plan: &Plan,
-    header: &[String],
-    rows: &BTreeMap<u64, String>,
-) -> Vec<(String, u64, u64)> {
-    let t = Table::new(header, rows);
-    plan.spec
-        .controllers
-        .iter()
-        .map(|c| {
-            let (n, ok, _) = t.stats(c, None);
-            (c.clone(), n, ok)
-        })
-        .collect()
-}
-
-/// With exactly two grid parameters: heatmap_success_rate.svg and the median heatmaps.
-fn heatmaps(plan: &Plan, t: &Table, out: &Path) -> Result<Vec<PathBuf>, SweepError> {
-    use crate::report::heatmap::{render, Grid2, Panel, Scale};
-    if plan.grid.len() != 2 {
-        return Ok(Vec::new());
-    }
-    let labels =
-        |i: usize| -> Vec<String> { plan.grid_values(i).iter().map(spec::csv_text).collect() };
-    let grid = Grid2 {
-        x_name: plan.params[plan.grid[0]].name.clone(),
-        x_labels: labels(plan.grid[0]),
-        y_name: plan.params[plan.grid[1]].name.clone(),
-        y_labels: labels(plan.grid[1]),
-    };
-    let mut files = Vec::new();
-    let metrics: [(&str, &str, Option<usize>); 3] = [
-        ("success_rate", "success rate", None),
-        ("tracking_rms_settled_m", "median settled RMS (m)", Some(0)),
-        ("slack_fraction", "median slack fraction", Some(2)),
-    ];
-    for (file_key, title, metric) in metrics {
-        let panels: Vec<Panel> = plan
-            .spec
-            .controllers
-            .iter()
-            .map(|c| Panel {
-                title: c.clone(),
-                values: (0..plan.cells)
-                    .map(|cell| {
-                        let (n, ok, v) = t.stats(c, Some(cell));
-                        match metric {
-                            None => rate(ok, n),
-                            Some(k) => median(v[k].clone()),
-                        }
-                    })
-                    .collect(),
-            })
-            .collect();
-        let scale = match metric {
-            None => Scale::Percent,
-            Some(_) => Scale::Scientific,
-        };
-        let svg = render(&format!("{}: {title}", plan.name), &grid, &panels, scale)
-            .map_err(|e| SweepError::Io(format!("heatmap {file_key}: {e}")))?;
-        let path = out.join(format!("heatmap_{file_key}.svg"));
-        std::fs::write(&path, svg).map_err(io_err("cannot write", &path))?;
-        files.push(path);
-    }
-    Ok(files)
-}
-
-/// Joins shard directories into `out`: the same results.csv, summary.md and heatmaps as one
-/// unsharded sweep. Refuses mixed specs, duplicate runs and missing runs.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Outcome, SweepError> {
-    let bad = SweepError::Bad;
-    let mut first: Option<(serde_json::Value, String, PathBuf)> = None;
-    let mut rows: BTreeMap<u64, String> = BTreeMap::new();
-    let mut origin: BTreeMap<u64, usize> = BTreeMap::new();
-    for (d, dir) in dirs.iter().enumerate() {
-        let m = read_manifest(dir)?.ok_or_else(|| {
-            bad(format!(
-                "{}: no sweep.json (not a sweep output?)",
-                dir.display()
-            ))
-        })?;
-        let (header, mine) = read_results(&dir.join("results.csv"))?;
-        match &first {
-            None => first = Some((m, header, dir.clone())),
-            Some((m0, h0, d0)) => {
-                if m0["spec_hash"] != m["spec_hash"] {
-                    return Err(bad(format!(
-                        "{} and {} come from different sweep specs (hash {} and {})",
-                        d0.display(),
-                        dir.display(),
-                        m0["spec_hash"],
-                        m["spec_hash"]
-                    )));
-                }
-                if *h0 != header {
-                    return Err(bad(format!(
-                        "{} and {} have different results.csv columns",
-                        d0.display(),
-                        dir.display()
-                    )));
-                }
-            }
-        }
-        for (i, line) in mine {
-            if let Some(&e) = origin.get(&i) {
-                return Err(bad(format!(
-                    "run {i} appears in both {} and {}",
-                    dirs[e].display(),
-                    dir.display()
-                )));
-            }
-            origin.insert(i, d);
-            rows.insert(i, line);
-        }
-    }
-    let Some((m0, header, _)) = first else {
-        return Err(bad("merge: no directories given".into()));
-    };
-    let spec: spec::Spec = serde_json::from_value(m0["spec"].clone())
-        .map_err(|e| bad(format!("{}: sweep.json: bad spec: {e}", dirs[0].display())))?;
-    let spec_file = PathBuf::from(m0["spec_file"].as_str().unwrap_or("spec.toml"));
-    let plan = Plan::from_spec(spec, &spec_file)?;
-    let total = plan.total_runs().expect("checked");
-    let missing: Vec<u64> = (0..total).filter(|i| !rows.contains_key(i)).collect();
-    if !missing.is_empty() {
-        return Err(bad(format!(
-            "merge: {} of {total} runs missing: {} (an unfinished shard? rerun its `flotilla sweep` command to resume it)",
-            missing.len(),
-            ranges(&missing)
-        )));
-    }
-    if let Some((&i, _)) = rows.range(total..).next() {
-        return Err(bad(format!(
-            "merge: run {i} is beyond the sweep's {total} runs"
-        )));
-    }
-    if let Some(m) = read_manifest(out)? {
-        if m["spec_hash"] != m0["spec_hash"] {
-            return Err(bad(format!(
-                "{}: written by a different sweep spec; use another --out",
-                out.display()
-            )));
-        }
-    }
-    std::fs::create_dir_all(out).map_err(io_err("cannot create", out))?;
-    let header: Vec<String> = header.split(',').map(str::to_string).collect();
-    let mut files = finish(&plan, &header, &rows, out)?;
-    let mut man = manifest(
-        &plan,
-        m0["spec_hash"].as_str().unwrap_or(""),
-        None,
-        (total, total, 0, 0),
-        true,
-    );
-    man["merged_from"] = json!(dirs
-        .iter()
-        .map(|d| d.display().to_string())
-        .collect::<Vec<_>>());
-    let mpath = out.join("sweep.json");
-    write_json(&mpath, &man)?;
-    files.push(mpath);
-    Ok(Outcome {
-        total,
-        in_shard: total,
-        skipped: 0,
-        executed: 0,
-        overall: overall(&plan, &header, &rows),
-        files,
-    })
-}
-
-/// `1, 4-7, 9` (at most 20 pieces, then `…`).
-fn ranges(v: &[u64]) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    let mut k = 0;
-    while k < v.len() {
-        let mut j = k;
-        while j + 1 < v.len() && v[j + 1] == v[j] + 1 {
-            j += 1;
-        }
-        parts.push(if j > k {
-            format!("{}-{}", v[k], v[j])
-        } else {
-            v[k].to_string()
-        });
-        k = j + 1;
-    }
-    if parts.len() > 20 {
-        parts.truncate(20);
-        parts.push("…".into());
-    }
-    parts.join(", ")
 }
