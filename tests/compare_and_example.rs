@@ -57,10 +57,11 @@ fn compare_writes_a_table_with_every_controller() {
             "{n} missing from summary.md"
         );
     }
-    let csv = std::fs::read_to_string(out.join("compare.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let mut csv = csv::Reader::from_path(out.join("compare.csv")).unwrap();
+    let header_record = csv.headers().unwrap().clone();
+    let header: Vec<&str> = header_record.iter().collect();
+    let records: Vec<csv::StringRecord> = csv.records().map(Result::unwrap).collect();
+    let rows: Vec<Vec<&str>> = records.iter().map(|r| r.iter().collect()).collect();
     assert_eq!(rows.len(), names.len() * 2);
     for key in [
         "tracking_rms_settled_m",

@@ -1,8 +1,12 @@
 //! End to end: `flotilla run worlds/paper_tank.toml` completes with termination "completed",
-//! finite metrics with every documented key, a log with one row per logged step and a manifest
-//! that reproduces the run.
+//! finite metrics with every documented key, a log with one row per logged step whose header is
+//! exactly `record::LogSchema`'s (read back through `report::runlog`) and a manifest that
+//! reproduces the run.
 
 use std::process::Command;
+
+use flotilla::record::LogSchema;
+use flotilla::report::runlog::RunLog;
 
 #[test]
 fn paper_tank_run_completes_with_finite_metrics() {
@@ -54,21 +58,15 @@ fn paper_tank_run_completes_with_finite_metrics() {
     // the towed load is actually towed: it ends near the end of the reference
     assert!(m["tracking_max_m"].as_f64().unwrap() < 0.5);
 
-    let log = std::fs::read_to_string(out.join("log.csv")).unwrap();
-    let mut lines = log.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert!(
-        header.contains(&"v1_f_req")
-            && header.contains(&"v1_f_app")
-            && header.contains(&"c0_tension")
-    );
-    let rows: Vec<&str> = lines.collect();
-    assert_eq!(
-        rows.len(),
-        6840 / 12 + 1,
-        "20 Hz log over 28.5 s plus t = 0"
-    );
-    assert!(rows.iter().all(|r| r.split(',').count() == header.len()));
+    // the log reads back through the one reader, with exactly the writer's schema
+    let log = RunLog::read(&out.join("log.csv")).expect("log.csv reads back");
+    assert_eq!((log.vehicles.len(), log.cables.len()), (2, 2));
+    assert_eq!(log.len(), 6840 / 12 + 1, "20 Hz log over 28.5 s plus t = 0");
+    let names: Vec<String> = log.diagnostics.iter().map(|(n, _)| n.clone()).collect();
+    let mut csv = csv::Reader::from_path(out.join("log.csv")).unwrap();
+    let header: Vec<String> = csv.headers().unwrap().iter().map(String::from).collect();
+    assert_eq!(header, LogSchema::new(2, &names).header());
+    assert!(csv.records().all(|r| r.unwrap().len() == header.len()));
 
     let man: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();

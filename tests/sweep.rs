@@ -51,8 +51,9 @@ fn results_do_not_depend_on_the_thread_count() {
     let csv = read(&a.join("results.csv"));
     assert_eq!(csv, read(&b.join("results.csv")));
     assert_eq!(read(&a.join("summary.md")), read(&b.join("summary.md")));
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let header_record = reader.headers().unwrap().clone();
+    let header: Vec<&str> = header_record.iter().collect();
     assert_eq!(
         &header[..8],
         [
@@ -77,7 +78,8 @@ fn results_do_not_depend_on_the_thread_count() {
     ] {
         assert!(header.contains(&h), "{h} missing");
     }
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let records: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    let rows: Vec<Vec<&str>> = records.iter().map(|r| r.iter().collect()).collect();
     assert_eq!(rows.len(), RUNS);
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r.len(), header.len());
@@ -160,10 +162,9 @@ fn merged_shards_equal_the_unsharded_sweep() {
     let o0 = sweep(&s0, &["--shard", "0/2"]);
     assert!(o0.contains("8 runs in the sweep, 4 in this shard"), "{o0}");
     let rows0 = read(&s0.join("results.csv"));
-    assert!(rows0
-        .lines()
-        .skip(1)
-        .all(|l| l.split(',').next().unwrap().parse::<u64>().unwrap() % 2 == 0));
+    assert!(csv::Reader::from_reader(rows0.as_bytes())
+        .records()
+        .all(|r| r.unwrap()[0].parse::<u64>().unwrap() % 2 == 0));
 
     // one shard alone: the other's runs are reported missing
     let lone = root.join("lone");
