@@ -102,6 +102,11 @@ pub struct Metrics {
     pub tension_from_impulse_steps: u64,
     /// Control ticks at which each of the controller's `flag_*` diagnostics was raised.
     pub controller_flags: std::collections::BTreeMap<String, u64>,
+    /// Diagnostics the controller first set after the first logged tick, `;`-separated: they
+    /// are not in log.csv, whose columns are fixed by then (a controller must set every
+    /// diagnostic at every update). Omitted when none.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub late_diagnostics: String,
     /// Longest continuous slack episode of any cable (s).
     pub longest_slack_s: f64,
     /// Largest snap impulse of any cable (N s).
@@ -383,6 +388,7 @@ impl MetricsAccumulator {
             collisions: self.collisions,
             tension_from_impulse_steps: self.from_impulse,
             controller_flags: self.flags.iter().cloned().collect(),
+            late_diagnostics: String::new(),
             longest_slack_s: self
                 .per_cable
                 .iter()

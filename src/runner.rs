@@ -71,8 +71,8 @@ impl std::str::FromStr for PlantKind {
 /// Why an episode could not start: all of them are bad input.
 #[derive(Debug, Error)]
 pub enum SetupError {
-    /// The world with the episode's settings breaks a rule.
-    #[error(transparent)]
+    /// The world with the episode's settings breaks a rule (every problem in the message).
+    #[error("{}", problems(.0))]
     World(#[from] WorldError),
     /// The controller cannot be built (unknown name, bad parameters).
     #[error("controller: {0}")]
@@ -80,6 +80,12 @@ pub enum SetupError {
     /// The chosen plant cannot represent the world.
     #[error("{0}")]
     Plant(String),
+}
+
+/// A world error's problems on one line, each with its file, line, field and rule.
+fn problems(e: &WorldError) -> String {
+    let all: Vec<String> = e.problems.iter().map(|p| p.to_string()).collect();
+    all.join("; ")
 }
 
 /// What varies between runs of one model: the seed, the controller, the run length and the
@@ -242,6 +248,8 @@ pub struct Runner {
     external: Vec<Vector2<f64>>,
     /// Scheduled faults with the step they fire at, in firing order.
     faults: Vec<(usize, Fault)>,
+    /// How many diagnostics were named at the first log row: the log's columns.
+    logged_diagnostics: Option<usize>,
     next_fault: usize,
 }
 
@@ -293,6 +301,7 @@ impl Runner {
             external: vec![Vector2::zeros(); n + 1],
             faults,
             next_fault: 0,
+            logged_diagnostics: None,
             obs: Observation {
                 vehicles: vec![None; n],
                 cables: vec![CableReading::default(); n],
@@ -519,7 +528,8 @@ impl Runner {
             requested: &self.requested.vehicles,
             applied: &self.applied,
             saturated: &self.saturated,
-            diagnostics: self.diagnostics.values(),
+            // the columns fixed at the first row; names set later are reported in the metrics
+            diagnostics: &self.diagnostics.values()[..self.logged_diagnostics.unwrap_or(0)],
         };
         for o in observers.iter_mut() {
             o.frame(&f)?;
@@ -545,8 +555,10 @@ impl Runner {
             if self.step % self.log_every == 0 || !ready {
                 if !started {
                     // the diagnostics' names are known after the first tick
+                    let names = self.diagnostics.names();
+                    self.logged_diagnostics = Some(names.len());
                     for o in observers.iter_mut() {
-                        o.start(self.model.vehicle_count(), self.diagnostics.names())?;
+                        o.start(self.model.vehicle_count(), names)?;
                     }
                     started = true;
                 }
@@ -568,7 +580,12 @@ impl Runner {
             .termination
             .clone()
             .unwrap_or((Termination::Completed, String::new()));
-        self.metrics
-            .finish(term, detail, self.step as f64 * self.model.dt(), wall)
+        let mut m = self
+            .metrics
+            .finish(term, detail, self.step as f64 * self.model.dt(), wall);
+        if let Some(k) = self.logged_diagnostics {
+            m.late_diagnostics = self.diagnostics.names()[k..].join(";");
+        }
+        m
     }
 }

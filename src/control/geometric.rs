@@ -185,6 +185,24 @@ pub struct LawReport {
     pub no_yaw_authority: bool,
 }
 
+impl LawReport {
+    /// A tick without measurements: no errors to report (zeros: diagnostics are finite), no
+    /// guard tripped. Every diagnostic is still set, since the log's columns are the names of
+    /// the first tick.
+    pub const IDLE: LawReport = LawReport {
+        e1: 0.0,
+        e2: 0.0,
+        e3: 0.0,
+        lyapunov: 0.0,
+        a: 0.0,
+        alpha: 0.0,
+        infeasible: false,
+        b_small: false,
+        b_singular: false,
+        no_yaw_authority: false,
+    };
+}
+
 impl Geometric {
     pub fn new(p: Params) -> Result<Self, String> {
         check_positive(&[
@@ -480,14 +498,15 @@ impl Controller for Geometric {
     ) -> Result<(), ControlError> {
         self.held.update(obs);
         let mut meas = std::mem::take(&mut self.meas);
-        let Some(load) = self.held.complete(&mut meas) else {
-            self.meas = meas;
-            cmd.idle(); // nothing measured yet: hold still
-            return Ok(());
+        let rep = match self.held.complete(&mut meas) {
+            Some(load) => self.law(&load, &meas, &obs.reference, &mut cmd.vehicles),
+            None => {
+                cmd.idle(); // nothing measured yet: hold still
+                Ok(LawReport::IDLE)
+            }
         };
-        let result = self.law(&load, &meas, &obs.reference, &mut cmd.vehicles);
         self.meas = meas;
-        let rep = result?;
+        let rep = rep?;
         diag.set("lyapunov", rep.lyapunov);
         diag.set("e1", rep.e1);
         diag.set("e2", rep.e2);

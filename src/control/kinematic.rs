@@ -109,6 +109,10 @@ impl Controller for Kinematic {
         let plant = after_reset(&self.plant)?;
         let p = &self.p;
         let Some(load) = self.held.load_or_idle(obs, cmd) else {
+            // every diagnostic at every tick (the log's columns are the first tick's names);
+            // no command velocity yet
+            diag.set("v_c", 0.0);
+            diag.set("w_c", 0.0);
             return Ok(());
         };
         let r = &obs.reference;

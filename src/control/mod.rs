@@ -142,8 +142,10 @@ pub(crate) fn after_reset<T>(kept: &Option<T>) -> Result<&T, ControlError> {
 
 /// Named scalars a controller reports at each tick (Lyapunov value, planned tensions, modes…).
 /// They land in `log.csv` as `d_<name>` columns. Names starting with `flag_` are guards: the
-/// metrics count the ticks where they are non-zero. Set every diagnostic at every update: the
-/// log's columns are the names present after the first update. Setting a known name does not
+/// metrics count the ticks where they are non-zero. Set every diagnostic at every update (also
+/// on a tick without measurements, e.g. under sensor latency): the log's columns are the names
+/// present after the first update, and a name first set later is left out of the log and
+/// reported in `Metrics::late_diagnostics`. Setting a known name does not
 /// allocate.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Diagnostics {

@@ -69,6 +69,17 @@ pub struct TensionAllocation {
 }
 
 impl TensionAllocation {
+    /// The allocation's guard and the planned tensions (zero before the first plan).
+    fn report(&self, status: AllocStatus, diag: &mut Diagnostics) {
+        diag.set(
+            "flag_infeasible",
+            (status == AllocStatus::Soft) as u8 as f64,
+        );
+        for i in 0..self.tensions.len() {
+            diag.set(&self.names[i], self.tensions[i]);
+        }
+    }
+
     pub fn new(p: Params) -> Result<Self, String> {
         check_positive(&[
             ("kp", p.kp),
@@ -120,6 +131,8 @@ impl Controller for TensionAllocation {
         let plant = after_reset(&self.plant)?;
         let p = &self.p;
         let Some(load) = self.held.load_or_idle(obs, cmd) else {
+            // every diagnostic at every tick: the log's columns are the first tick's names
+            self.report(AllocStatus::Exact, diag);
             return Ok(());
         };
         let r = &obs.reference;
@@ -150,13 +163,7 @@ impl Controller for TensionAllocation {
             *rho = u(th + phi);
         }
         let status = distribute(&self.rho, force, p.t_min, p.t_max, &mut self.tensions);
-        diag.set(
-            "flag_infeasible",
-            (status == AllocStatus::Soft) as u8 as f64,
-        );
-        for i in 0..self.tensions.len() {
-            diag.set(&self.names[i], self.tensions[i]);
-        }
+        self.report(status, diag);
         let rl = rot(th);
         for i in 0..plant.vehicles.len() {
             let Some(m) = self.held.vehicles[i] else {

@@ -15,6 +15,7 @@ mod controller_failure;
 mod determinism;
 mod geometric_ideal;
 mod geometric_rapier;
+mod late_diagnostics;
 mod load_drift;
 mod run_paper_tank;
 mod slack_recovery;
