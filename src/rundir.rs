@@ -11,7 +11,7 @@ use thiserror::Error;
 use crate::control::registry::Registry;
 use crate::manifest::{sorted_json, RunManifest};
 use crate::metrics::Metrics;
-use crate::report::fig2::ReportError;
+use crate::report::error::ReportError;
 use crate::report::mcap::McapSummary;
 use crate::runner::{Episode, LogObserver, SetupError};
 use crate::world::Model;

@@ -19,6 +19,7 @@ use serde_json::json;
 
 use super::error::{io_error, ReportError};
 use super::runlog::RunLog;
+use crate::manifest::RunManifest;
 use crate::plant::{CableCondition, PlantState};
 use crate::trajectory::ReferenceSample;
 use crate::world::{Pose2, World};
@@ -109,12 +110,10 @@ impl Track {
     /// Reads a run directory written by `flotilla run`: the world from `manifest.json`, the
     /// motion from `log.csv`; the label is the manifest's controller.
     pub fn from_run_dir(dir: &Path) -> Result<Track, ReportError> {
-        let (manifest, world) = read_manifest(dir)?;
+        let manifest = read_manifest(dir)?;
+        let world = &manifest.world;
         let log = RunLog::read(&dir.join("log.csv"))?;
-        let label = manifest["controller"]
-            .as_str()
-            .unwrap_or(&world.controller.kind)
-            .to_string();
+        let label = manifest.controller.clone();
         if log.vehicles.len() != world.vehicles.len() || log.cables.len() != world.vehicles.len() {
             return Err(ReportError::Format(format!(
                 "{}: log.csv has {} vehicle(s) and {} cable(s), the manifest's world {}",
@@ -124,18 +123,16 @@ impl Track {
                 world.vehicles.len()
             )));
         }
-        Ok(Track::from_log(&label, &world, &log))
+        Ok(Track::from_log(&label, world, &log))
     }
 }
 
-/// Reads `manifest.json` of a run directory: the whole manifest and its resolved world.
-pub fn read_manifest(dir: &Path) -> Result<(serde_json::Value, World), ReportError> {
+/// Reads `manifest.json` of a run directory.
+pub fn read_manifest(dir: &Path) -> Result<RunManifest, ReportError> {
     let path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&path).map_err(|e| io_error(e, "cannot read", &path))?;
-    let bad = |e: serde_json::Error| ReportError::Format(format!("{}: {e}", path.display()));
-    let manifest: serde_json::Value = serde_json::from_str(&text).map_err(bad)?;
-    let world: World = serde_json::from_value(manifest["world"].clone()).map_err(bad)?;
-    Ok((manifest, world))
+    serde_json::from_str(&text)
+        .map_err(|e| ReportError::Format(format!("{}: not a run manifest: {e}", path.display())))
 }
 
 /// A number for the page: `decimals` after the point, trailing zeros dropped; `null` when it

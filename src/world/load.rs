@@ -237,8 +237,7 @@ pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
             return Err(fail(vec![make("-".into(), rule, e.span())]));
         }
     };
-    let mut spans = Vec::new();
-    walk(doc.as_item(), String::new(), &mut spans);
+    let spans = walk(doc.as_item());
 
     let mut problems = Vec::new();
     for (path, span, v) in non_finite(doc.as_item()) {
@@ -298,93 +297,86 @@ fn join(path: &str, key: &str) -> String {
     }
 }
 
-/// Every item's dotted path and span.
-fn walk(item: &Item, path: String, out: &mut Vec<(String, Range<usize>)>) {
+/// One node of a TOML document met by [`visit`].
+enum Node<'a> {
+    /// A table (its header or inline span).
+    Table(Option<Range<usize>>),
+    /// A key of a table.
+    Key(Option<Range<usize>>),
+    /// A value (arrays and inline tables are entered too).
+    Value(&'a Value),
+}
+
+/// Visits every table, key and value of `item` with its dotted path (`vehicles[0].cable`),
+/// a key before its value.
+fn visit<'a>(item: &'a Item, path: &str, f: &mut dyn FnMut(&str, Node<'a>)) {
     match item {
         Item::None => {}
-        Item::Value(v) => walk_value(v, path, out),
-        Item::Table(t) => {
-            if let Some(s) = t.span() {
-                out.push((path.clone(), s));
-            }
-            for (k, it) in t.iter() {
-                let p = join(&path, k);
-                if let Some((key, _)) = t.get_key_value(k) {
-                    if let Some(s) = key.span() {
-                        out.push((p.clone(), s));
-                    }
-                }
-                walk(it, p, out);
-            }
-        }
+        Item::Value(v) => visit_value(v, path, f),
+        Item::Table(t) => visit_table(t, path, f),
         Item::ArrayOfTables(a) => {
             for (i, t) in a.iter().enumerate() {
-                walk(&Item::Table(t.clone()), format!("{path}[{i}]"), out);
+                visit_table(t, &format!("{path}[{i}]"), f);
             }
         }
     }
 }
 
-fn walk_value(v: &Value, path: String, out: &mut Vec<(String, Range<usize>)>) {
-    if let Some(s) = v.span() {
-        out.push((path.clone(), s));
+fn visit_table<'a>(t: &'a toml_edit::Table, path: &str, f: &mut dyn FnMut(&str, Node<'a>)) {
+    f(path, Node::Table(t.span()));
+    for (k, it) in t.iter() {
+        let p = join(path, k);
+        f(
+            &p,
+            Node::Key(t.get_key_value(k).and_then(|(key, _)| key.span())),
+        );
+        visit(it, &p, f);
     }
+}
+
+fn visit_value<'a>(v: &'a Value, path: &str, f: &mut dyn FnMut(&str, Node<'a>)) {
+    f(path, Node::Value(v));
     match v {
         Value::Array(a) => {
             for (i, x) in a.iter().enumerate() {
-                walk_value(x, format!("{path}[{i}]"), out);
+                visit_value(x, &format!("{path}[{i}]"), f);
             }
         }
         Value::InlineTable(t) => {
             for (k, x) in t.iter() {
-                walk_value(x, join(&path, k), out);
+                visit_value(x, &join(path, k), f);
             }
         }
         _ => {}
     }
 }
 
+/// Every item's dotted path and span.
+fn walk(item: &Item) -> Vec<(String, Range<usize>)> {
+    let mut out = Vec::new();
+    visit(item, "", &mut |p, node| {
+        let span = match node {
+            Node::Table(s) | Node::Key(s) => s,
+            Node::Value(v) => v.span(),
+        };
+        if let Some(s) = span {
+            out.push((p.to_string(), s));
+        }
+    });
+    out
+}
+
 /// Every `nan`/`inf` float in the document, with its path and span.
 pub(crate) fn non_finite(item: &Item) -> Vec<(String, Range<usize>, f64)> {
-    let mut all = Vec::new();
-    fn visit(v: &Value, path: String, out: &mut Vec<(String, Range<usize>, f64)>) {
-        match v {
-            Value::Float(f) if !f.value().is_finite() => {
-                out.push((path, f.span().unwrap_or(0..0), *f.value()))
+    let mut out = Vec::new();
+    visit(item, "", &mut |p, node| {
+        if let Node::Value(Value::Float(f)) = node {
+            if !f.value().is_finite() {
+                out.push((p.to_string(), f.span().unwrap_or(0..0), *f.value()));
             }
-            Value::Array(a) => {
-                for (i, x) in a.iter().enumerate() {
-                    visit(x, format!("{path}[{i}]"), out);
-                }
-            }
-            Value::InlineTable(t) => {
-                for (k, x) in t.iter() {
-                    visit(x, join(&path, k), out);
-                }
-            }
-            _ => {}
         }
-    }
-    fn visit_item(item: &Item, path: String, out: &mut Vec<(String, Range<usize>, f64)>) {
-        match item {
-            Item::Value(v) => visit(v, path, out),
-            Item::Table(t) => {
-                for (k, it) in t.iter() {
-                    visit_item(it, join(&path, k), out);
-                }
-            }
-            Item::ArrayOfTables(a) => {
-                for (i, t) in a.iter().enumerate() {
-                    for (k, it) in t.iter() {
-                        visit_item(it, join(&format!("{path}[{i}]"), k), out);
-                    }
-                }
-            }
-            Item::None => {}
-        }
-    }
-    visit_item(item, String::new(), &mut all);
-    all
+    });
+    out
 }
 
 /// The innermost item whose span contains `pos`.

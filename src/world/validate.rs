@@ -128,6 +128,13 @@ fn pos(out: &mut Vec<(String, String)>, path: String, v: f64) {
     }
 }
 
+/// `v` ≥ 0, the rule said of `subject` ("{subject} must be ≥ 0").
+fn nonneg_as(out: &mut Vec<(String, String)>, path: String, v: f64, subject: &str) {
+    if v < 0.0 {
+        out.push((path, format!("{subject} must be ≥ 0 (got {v})")));
+    }
+}
+
 fn nonneg(out: &mut Vec<(String, String)>, path: String, v: f64) {
     if v < 0.0 {
         out.push((path, format!("must be ≥ 0 (got {v})")));
@@ -163,12 +170,12 @@ fn drag(out: &mut Vec<(String, String)>, path: &str, d: &Drag) {
         ("nr", d.nr),
         ("nrr", d.nrr),
     ] {
-        if v < 0.0 {
-            out.push((
-                format!("{path}.{k}"),
-                format!("drag coefficients are damping magnitudes and must be ≥ 0 (got {v})"),
-            ));
-        }
+        nonneg_as(
+            out,
+            format!("{path}.{k}"),
+            v,
+            "drag coefficients are damping magnitudes and",
+        );
     }
 }
 
@@ -304,12 +311,7 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         ("velocity_noise", s.velocity_noise),
         ("yaw_rate_noise", s.yaw_rate_noise),
     ] {
-        if x < 0.0 {
-            o.push((
-                format!("sensors.{k}"),
-                format!("a noise standard deviation must be ≥ 0 (got {x})"),
-            ));
-        }
+        nonneg_as(o, format!("sensors.{k}"), x, "a noise standard deviation");
     }
     nonneg(o, "sensors.latency".into(), s.latency);
     if s.latency > w.simulation.duration {
