@@ -19,7 +19,7 @@
 //! 3. `plant` (the plant interface, `Wrench`), `water`, `hydro`, `disturbance`
 //! 4. `physics` (the Rapier plant; the only module that imports rapier), `ideal`
 //! 5. `control`: the controller boundary, the registry and the controllers
-//! 6. `sensing`, `actuation`, `metrics`, `record` (the log schema), `manifest`
+//! 6. `sensing`, `actuation`, `metrics`, `record` (the log schema), `manifest`, `outdir`
 //! 7. `report`: figures, replay, MCAP
 //! 8. `runner`: the loop, episodes and observers
 //! 9. `rundir`, `compare`, `bench`: one run directory, many runs, step rates
@@ -37,6 +37,7 @@ pub mod hydro;
 pub mod ideal;
 pub mod manifest;
 pub mod metrics;
+pub mod outdir;
 pub mod physics;
 pub mod plant;
 pub mod record;

@@ -17,6 +17,8 @@ pub enum Termination {
     Diverged,
     /// The controller returned an error or a non-finite command.
     ControllerFailed,
+    /// Stopped before its end by a request (SIGINT or SIGTERM to `flotilla run`).
+    Interrupted,
 }
 
 impl Termination {
@@ -25,6 +27,7 @@ impl Termination {
             Termination::Completed => "completed",
             Termination::Diverged => "diverged",
             Termination::ControllerFailed => "controller_failed",
+            Termination::Interrupted => "interrupted",
         }
     }
 }

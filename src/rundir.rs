@@ -5,6 +5,8 @@
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 use thiserror::Error;
 
@@ -16,9 +18,9 @@ use crate::report::mcap::McapSummary;
 use crate::runner::{Episode, LogObserver, SetupError};
 use crate::world::Model;
 
-/// What to write besides `manifest.json` and `metrics.json`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct RunOutputs {
+/// What to write besides `manifest.json` and `metrics.json`, and how the run may be stopped.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
     /// `log.csv` (needed by the three below).
     pub log: bool,
     /// The Fig. 2 panels (`fig2_*.svg`).
@@ -27,6 +29,17 @@ pub struct RunOutputs {
     pub replay: bool,
     /// `run.mcap`.
     pub mcap: bool,
+    /// When set (by a signal handler, say), the run stops at its next step as `interrupted`;
+    /// metrics.json is still written and says so.
+    pub interrupt: Option<Arc<AtomicBool>>,
+}
+
+/// The files a run directory may hold from an earlier run: all cleared before a new one.
+fn ours(name: &str) -> bool {
+    matches!(
+        name,
+        "manifest.json" | "log.csv" | "metrics.json" | "replay.html" | "run.mcap"
+    ) || (name.starts_with("fig2_") && name.ends_with(".svg"))
 }
 
 /// Where the world came from, recorded in the manifest.
@@ -42,6 +55,9 @@ pub enum RunError {
     /// The episode cannot start (bad input).
     #[error(transparent)]
     Setup(#[from] SetupError),
+    /// Another process writes into the directory (bad input: choose another).
+    #[error("{0}")]
+    Busy(String),
     /// The plots, replay and MCAP are drawn from the log.
     #[error("plots, replay and mcap need the log")]
     NoLog,
@@ -61,7 +77,10 @@ pub enum RunError {
 impl RunError {
     /// Bad input (exit 2) rather than a failure to write (exit 1).
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, RunError::Setup(_) | RunError::NoLog)
+        matches!(
+            self,
+            RunError::Setup(_) | RunError::NoLog | RunError::Busy(_)
+        )
     }
 }
 
@@ -85,20 +104,32 @@ pub fn write_run(
     episode: &Episode,
     registry: &Registry,
     dir: &Path,
-    outputs: RunOutputs,
+    options: &RunOptions,
     provenance: &Provenance,
 ) -> Result<RunRecord, RunError> {
-    if !outputs.log && (outputs.plots || outputs.replay || outputs.mcap) {
+    if !options.log && (options.plots || options.replay || options.mcap) {
         return Err(RunError::NoLog);
     }
     // the episode's own model, compiled once; the runner reuses it as it is
     let run_model = episode.model(model, registry).map_err(SetupError::from)?;
-    let runner = episode.runner(&run_model, registry)?;
+    let mut runner = episode.runner(&run_model, registry)?;
+    if let Some(flag) = &options.interrupt {
+        runner.watch_interrupt(flag.clone());
+    }
     let io = |what: &'static str, path: &Path| {
         let path = path.to_path_buf();
         move |source| RunError::Io { what, path, source }
     };
-    std::fs::create_dir_all(dir).map_err(io("cannot create", dir))?;
+    // one writer at a time; then nothing of an earlier run stays beside the new options
+    let _held = crate::outdir::hold(dir).map_err(|e| match e {
+        crate::outdir::OutDirError::Busy(_) => RunError::Busy(e.to_string()),
+        crate::outdir::OutDirError::Io(_, source) => RunError::Io {
+            what: "cannot lock",
+            path: dir.to_path_buf(),
+            source,
+        },
+    })?;
+    crate::outdir::clear(dir, ours).map_err(io("cannot clear", dir))?;
     let manifest = RunManifest::new(
         run_model.world(),
         &provenance.world_file,
@@ -108,7 +139,7 @@ pub fn write_run(
     let path = dir.join("manifest.json");
     std::fs::write(&path, sorted_json(&manifest)).map_err(io("cannot write", &path))?;
     let log_path = dir.join("log.csv");
-    let metrics = if outputs.log {
+    let metrics = if options.log {
         let f = File::create(&log_path).map_err(io("cannot create", &log_path))?;
         runner.run_observed(&mut [&mut LogObserver::new(BufWriter::new(f))])
     } else {
@@ -126,17 +157,17 @@ pub fn write_run(
         mcap: None,
     };
     let report = |what| move |source| RunError::Report { what, source };
-    if outputs.plots {
+    if options.plots {
         record.figures =
             crate::report::fig2::write_fig2(&log_path, dir).map_err(report("plotting"))?;
     }
-    if outputs.replay {
+    if options.replay {
         let track = crate::report::replay::Track::from_run_dir(dir).map_err(report("replay"))?;
         let n = crate::report::replay::write_replay(&[track], &dir.join("replay.html"))
             .map_err(report("replay"))?;
         record.replay_bytes = Some(n);
     }
-    if outputs.mcap {
+    if options.mcap {
         let log = crate::report::runlog::RunLog::read(&log_path).map_err(report("mcap"))?;
         let s =
             crate::report::mcap::write_mcap(&log, &dir.join("run.mcap")).map_err(report("mcap"))?;

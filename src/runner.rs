@@ -7,6 +7,8 @@
 //! layers over it.
 
 use std::io::Write;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::Vector2;
@@ -250,6 +252,8 @@ pub struct Runner {
     faults: Vec<(usize, Fault)>,
     /// How many diagnostics were named at the first log row: the log's columns.
     logged_diagnostics: Option<usize>,
+    /// Set from outside (a signal handler) to stop the run early as `interrupted`.
+    interrupt: Option<Arc<AtomicBool>>,
     next_fault: usize,
 }
 
@@ -302,6 +306,7 @@ impl Runner {
             faults,
             next_fault: 0,
             logged_diagnostics: None,
+            interrupt: None,
             obs: Observation {
                 vehicles: vec![None; n],
                 cables: vec![CableReading::default(); n],
@@ -402,6 +407,12 @@ impl Runner {
         }
     }
 
+    /// Ends the run as `interrupted` at the next step once `flag` is set (by a signal handler,
+    /// a user interface, a Python `KeyboardInterrupt`); the outputs so far are kept.
+    pub fn watch_interrupt(&mut self, flag: Arc<AtomicBool>) {
+        self.interrupt = Some(flag);
+    }
+
     /// Fires the faults due at this step.
     fn fire_faults(&mut self) {
         let dt = self.model.dt();
@@ -443,6 +454,18 @@ impl Runner {
         if self.is_done() {
             return false;
         }
+        if self
+            .interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+        {
+            let t = self.step as f64 * self.model.dt();
+            self.termination = Some((
+                Termination::Interrupted,
+                format!("interrupted at t = {t:.4} s"),
+            ));
+            return false;
+        }
         self.fire_faults();
         if self.gusts.any() {
             self.gusts.step(self.step, &mut self.external);
@@ -452,7 +475,7 @@ impl Runner {
         }
         let t0 = self.profile.is_some().then(Instant::now);
         self.sensing.on_step(self.step, self.plant.state());
-        if self.step % self.control_every == 0 {
+        if self.step.is_multiple_of(self.control_every) {
             self.control_tick();
             if self.termination.is_some() {
                 return false;
@@ -505,7 +528,7 @@ impl Runner {
             .sum();
         self.metrics
             .on_step(s, &r, effort, &self.saturated, self.model.dt());
-        if self.step % self.log_every == 0 {
+        if self.step.is_multiple_of(self.log_every) {
             self.metrics.sample_separation(s);
         }
         if let (Some(p), Some(t0)) = (self.profile.as_mut(), t0) {
@@ -552,7 +575,7 @@ impl Runner {
         let mut started = false;
         loop {
             let ready = self.prepare();
-            if self.step % self.log_every == 0 || !ready {
+            if self.step.is_multiple_of(self.log_every) || !ready {
                 if !started {
                     // the diagnostics' names are known after the first tick
                     let names = self.diagnostics.names();

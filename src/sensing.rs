@@ -117,7 +117,7 @@ impl Sensing {
 
     /// Called once per physics step with the state at the start of step `step`.
     pub fn on_step(&mut self, step: usize, s: &PlantState) {
-        if self.every > 0 && step % self.every == 0 {
+        if self.every > 0 && step.is_multiple_of(self.every) {
             self.take_sample(step, s);
         }
     }

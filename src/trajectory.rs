@@ -38,6 +38,7 @@ pub enum ReferenceSpec {
     /// Straight line from `start` along `heading` (rad) at `speed` (m/s).
     Line {
         /// Position at t = 0 [x, y] (m).
+        #[serde(deserialize_with = "exact")]
         start: [f64; 2],
         /// Direction of travel, counter-clockwise from +x (rad).
         heading: f64,
@@ -48,6 +49,7 @@ pub enum ReferenceSpec {
     /// (rad), counter-clockwise unless `clockwise = true` (default false).
     Circle {
         /// Centre [x, y] (m).
+        #[serde(deserialize_with = "exact")]
         center: [f64; 2],
         /// Radius (m).
         radius: f64,
@@ -64,6 +66,7 @@ pub enum ReferenceSpec {
     /// w = 2π/period; `half_width` = a.
     Lemniscate {
         /// Centre (the crossing point) [x, y] (m).
+        #[serde(deserialize_with = "exact")]
         center: [f64; 2],
         /// Half the width along x, a (m).
         half_width: f64,
@@ -428,4 +431,28 @@ impl ReferenceSpec {
             }
         }
     }
+}
+
+/// Reads a fixed-size array of exactly `N` numbers. serde's array impl stops after `N`
+/// elements and the TOML reader drops the rest, so `size = [3, 3, 3]` would pass as `[3, 3]`;
+/// every fixed-size array of the world format goes through this (`deserialize_with`).
+pub(crate) fn exact<'de, D, const N: usize>(d: D) -> Result<[f64; N], D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let v = Vec::<f64>::deserialize(d)?;
+    let n = v.len();
+    v.try_into().map_err(|_| {
+        serde::de::Error::invalid_length(n, &format!("an array of length {N}").as_str())
+    })
+}
+
+/// [`exact`] for an optional array.
+pub(crate) fn exact_opt<'de, D, const N: usize>(d: D) -> Result<Option<[f64; N]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    #[derive(Deserialize)]
+    struct Exact<const M: usize>(#[serde(deserialize_with = "exact")] [f64; M]);
+    Ok(Option::<Exact<N>>::deserialize(d)?.map(|e| e.0))
 }

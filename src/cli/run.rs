@@ -1,11 +1,13 @@
 //! `flotilla run`: one world, one episode, one run directory ([`crate::rundir::write_run`]).
 
 use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, OnceLock};
 
 use super::{load, out, CliError};
 use crate::control::registry::Registry;
 use crate::metrics::Termination;
-use crate::rundir::{write_run, Provenance, RunError, RunOutputs};
+use crate::rundir::{write_run, Provenance, RunError, RunOptions};
 use crate::runner::{Episode, PlantKind};
 
 #[derive(clap::Args)]
@@ -45,6 +47,22 @@ pub struct Args {
     mcap: bool,
 }
 
+/// A flag that SIGINT and SIGTERM set, so a run stops as `interrupted` with its metrics
+/// written; a second signal ends the process at once. Registered once per process.
+fn interrupt_flag() -> Option<Arc<AtomicBool>> {
+    static FLAG: OnceLock<Option<Arc<AtomicBool>>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        for sig in signal_hook::consts::TERM_SIGNALS {
+            // order matters: the shutdown fires only when the flag is already set
+            signal_hook::flag::register_conditional_shutdown(*sig, 1, flag.clone()).ok()?;
+            signal_hook::flag::register(*sig, flag.clone()).ok()?;
+        }
+        Some(flag)
+    })
+    .clone()
+}
+
 pub fn run(registry: &Registry, a: Args) -> Result<(), CliError> {
     // the choices become overrides, so the manifest's file + overrides reproduce the run and
     // the world's rules (fault times within the run, ...) judge them like the file
@@ -80,22 +98,24 @@ pub fn run(registry: &Registry, a: Args) -> Result<(), CliError> {
             w.name, w.controller.kind, episode.seed
         ))
     });
-    let outputs = RunOutputs {
+    let options = RunOptions {
         log: !a.no_log,
         plots: a.plots,
         replay: a.replay,
         mcap: a.mcap,
+        interrupt: interrupt_flag(),
     };
     let provenance = Provenance {
         world_file: a.world.display().to_string(),
         overrides: set,
     };
-    let r =
-        write_run(&model, &episode, registry, &dir, outputs, &provenance).map_err(|e| match e {
+    let r = write_run(&model, &episode, registry, &dir, &options, &provenance).map_err(
+        |e| match e {
             RunError::Setup(crate::runner::SetupError::World(e)) => CliError::World(e),
             e if e.is_bad_input() => CliError::Bad(format!("{}: {e}", a.world.display())),
             e => CliError::Io(e.to_string()),
-        })?;
+        },
+    )?;
     let m = &r.metrics;
     out!(
         "{} with {} on the {} plant (seed {}): {} after {:.2} s simulated in {:.2} s ({:.0}× real time)",

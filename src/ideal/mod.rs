@@ -33,6 +33,20 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
             "its cables cannot break (a cable_break fault)".into(),
         ));
     }
+    if w.water.current != crate::world::Current::None {
+        return Err(IdealError(
+            "its drag acts on the velocity over ground: a water current (water.current) would be ignored".into(),
+        ));
+    }
+    if let Some(i) = w
+        .vehicles
+        .iter()
+        .position(|v| !matches!(v.cable.model, crate::world::CableModel::Rope))
+    {
+        return Err(IdealError(format!(
+            "its cables are inextensible: vehicles[{i}].cable is elastic, which would be ignored"
+        )));
+    }
     if w.load.added_mass.anisotropic || w.vehicles.iter().any(|v| v.added_mass.anisotropic) {
         return Err(IdealError(
             "anisotropic added mass needs sway, which the reduced model does not have".into(),

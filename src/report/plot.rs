@@ -249,7 +249,7 @@ fn stride_decimate(run: Vec<(f64, f64)>, max_points: usize) -> Vec<(f64, f64)> {
     }
     let stride = n.div_ceil(max_points - 1);
     let mut out: Vec<_> = run.iter().copied().step_by(stride).collect();
-    if (n - 1) % stride != 0 {
+    if !(n - 1).is_multiple_of(stride) {
         out.push(run[n - 1]);
     }
     out

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::manifest::Manifest;
 use super::results::{read_results, Row};
 use super::summary::overall;
-use super::{finish, io_err, Outcome, Plan, SweepError};
+use super::{finish, Outcome, Plan, SweepError};
 use crate::control::registry::Registry;
 
 /// Joins shard directories into `out`: the same results.csv, summary.md and heatmaps as one
@@ -84,7 +84,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
             )));
         }
     }
-    std::fs::create_dir_all(out).map_err(io_err("cannot create", out))?;
+    let _held = super::hold(out)?;
     let header: Vec<String> = header.iter().map(str::to_string).collect();
     let mut files = finish(&plan, &header, &rows, out)?;
     let mut man = Manifest::new(&plan, &m0.spec_hash, None, (total, total, 0, 0), true);

@@ -127,6 +127,14 @@ impl From<SpecError> for SweepError {
     }
 }
 
+/// Takes `out` for this process (created if needed); another writer is bad input.
+fn hold(out: &Path) -> Result<crate::outdir::Held, SweepError> {
+    crate::outdir::hold(out).map_err(|e| match e {
+        crate::outdir::OutDirError::Busy(_) => SweepError::Bad(e.to_string()),
+        crate::outdir::OutDirError::Io(..) => SweepError::Io(e.to_string()),
+    })
+}
+
 pub(crate) fn io_err(what: &str, path: &Path) -> impl FnOnce(std::io::Error) -> SweepError {
     let what = format!("{what} {}", path.display());
     move |e| SweepError::Io(format!("{what}: {e}"))
@@ -323,10 +331,11 @@ pub fn sweep(
     let mine = |i: &u64| shard.is_none_or(|s| i % s.n == s.k);
     let in_shard = (0..total).filter(mine).count() as u64;
 
-    // an existing directory must come from this very spec and shard
+    // one sweep writes a directory at a time; an existing one must come from this very spec
+    // and shard
+    let _held = hold(out)?;
     let results = out.join("results.csv");
     let done = results::resume(out, &p.hash, shard, &p.header, total, mine)?;
-    std::fs::create_dir_all(out).map_err(io_err("cannot create", out))?;
     let skipped = done.len() as u64;
     let todo: Vec<u64> = (0..total)
         .filter(|i| mine(i) && !done.contains_key(i))

@@ -93,6 +93,7 @@ pub struct ScheduledGust {
     /// `"load"` or a vehicle index.
     pub body: BodyRef,
     /// World-frame force [fx, fy] (N) at the centre of mass.
+    #[serde(deserialize_with = "crate::trajectory::exact")]
     pub force: [f64; 2],
     /// How long it blows (s).
     pub duration: f64,

@@ -163,6 +163,13 @@ pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
         .split_once('=')
         .ok_or_else(|| format!("--set expects key=value, got `{spec}`"))?;
     let key = key.trim();
+    if key.chars().chain(raw.chars()).any(char::is_control) {
+        // a newline would let `a=1\nb=2` set `a` and silently drop the rest
+        return Err(format!(
+            "--set `{}`: keys and values must be one line without control characters",
+            spec.escape_debug()
+        ));
+    }
     let value: Value = match format!("v = {}", raw.trim()).parse::<DocumentMut>() {
         Ok(d) => match d.get("v").and_then(|i| i.as_value()) {
             Some(v) => v.clone(),

@@ -18,6 +18,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 pub use crate::trajectory::ReferenceSpec;
+use crate::trajectory::{exact, exact_opt};
 pub use events::{
     Belief, BodyRef, Disturbances, Fault, GustTargets, LoadName, RandomGusts, ScheduledGust,
     ThrusterSide,
@@ -69,6 +70,7 @@ pub struct World {
 #[serde(deny_unknown_fields)]
 pub struct Tank {
     /// Inner size [x extent, y extent] (m).
+    #[serde(deserialize_with = "exact")]
     pub size: [f64; 2],
     /// Whether the walls exist as static colliders.
     pub walls: bool,
@@ -90,11 +92,15 @@ pub enum Current {
     /// Still water.
     None,
     /// The same velocity [vx, vy] (m/s) everywhere.
-    Uniform { velocity: [f64; 2] },
+    Uniform {
+        #[serde(deserialize_with = "exact")]
+        velocity: [f64; 2],
+    },
     /// A uniform current whose velocity is a Gauss–Markov (Ornstein–Uhlenbeck) process about
     /// `mean` (m/s): each component has stationary standard deviation `sigma` (m/s) and
     /// correlation time `tau` (s); seeded from the world's seed.
     GaussMarkov {
+        #[serde(deserialize_with = "exact")]
         mean: [f64; 2],
         sigma: f64,
         tau: f64,
@@ -102,6 +108,7 @@ pub enum Current {
     /// A Lamb–Oseen point vortex at `center`: tangential speed Γ/(2πr)·(1 − e^(−r²/r_c²)),
     /// counter-clockwise for `circulation` Γ > 0 (m²/s), core radius `core_radius` (m).
     PointVortex {
+        #[serde(deserialize_with = "exact")]
         center: [f64; 2],
         circulation: f64,
         core_radius: f64,
@@ -216,10 +223,11 @@ pub struct Load {
     pub added_mass: AddedMass,
     /// Default cable attach point in the load frame (m). Ahead of the centre (x > 0) so the
     /// cables can turn the load (model notes E18).
+    #[serde(deserialize_with = "exact")]
     pub tow_point: [f64; 2],
     pub start: LoadStart,
     /// Initial body-frame velocity [u, v, r] (m/s, m/s, rad/s); at rest when omitted.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact")]
     pub initial_velocity: [f64; 3],
 }
 
@@ -255,7 +263,7 @@ pub struct Vehicle {
     pub cable: Cable,
     pub start: VehicleStart,
     /// Initial body-frame velocity [u, v, r]; at rest when omitted.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact")]
     pub initial_velocity: [f64; 3],
 }
 
@@ -321,9 +329,14 @@ pub struct Cable {
     /// Unstretched length (m).
     pub length: f64,
     /// Attach point in the vehicle frame (m).
+    #[serde(deserialize_with = "exact")]
     pub vehicle_attach: [f64; 2],
     /// Attach point in the load frame (m); the load's `tow_point` when omitted.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "exact_opt"
+    )]
     pub load_attach: Option<[f64; 2]>,
     pub model: CableModel,
     /// Tension (N) above which the cable breaks; unbreakable when omitted.

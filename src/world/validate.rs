@@ -94,6 +94,18 @@ fn added_mass(out: &mut Vec<(String, String)>, path: &str, m: f64, a: &AddedMass
     }
 }
 
+/// Longest world name (it becomes part of a directory name).
+const NAME_MAX: usize = 100;
+
+/// A name that is safe as one path component: no separators, no `..`, no control characters.
+fn valid_name(name: &str) -> bool {
+    name.len() <= NAME_MAX
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}
+
 /// A scheduled time must lie within the run.
 fn in_run(out: &mut Vec<(String, String)>, path: String, t: f64, duration: f64) {
     if !(0.0..=duration).contains(&t) {
@@ -201,6 +213,14 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
     let o = &mut out;
     if w.name.trim().is_empty() {
         o.push(("name".into(), "must not be empty".into()));
+    } else if !valid_name(&w.name) {
+        o.push((
+            "name".into(),
+            format!(
+                "names the run directory (runs/<name>-…): use 1 to {NAME_MAX} letters, digits, `_`, `-` and `.`, not starting with `.` (got {:?})",
+                w.name
+            ),
+        ));
     }
     pos(o, "tank.size[0]".into(), w.tank.size[0]);
     pos(o, "tank.size[1]".into(), w.tank.size[1]);

@@ -28,4 +28,5 @@ mod bad_unknown_key;
 mod bad_unknown_name;
 mod bad_wrong_type;
 mod loader_fuzz;
+mod silently_accepted;
 mod worlds;

@@ -14,5 +14,6 @@ mod compare_and_example;
 mod mcap_export;
 mod replay;
 mod report_fig2;
+mod run_dirs;
 mod sweep;
 mod sweep_spec;

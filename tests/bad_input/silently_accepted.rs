@@ -1,0 +1,87 @@
+//! Input that used to pass silently is rejected with its field and rule (exit 2): fixed-size
+//! arrays with extra elements (`tank.size = [3, 3, 3]` was read as `[3, 3]`), a `--set` whose
+//! value holds a newline (everything after it was dropped), a world name that is no safe
+//! directory name (it becomes `runs/<name>-…`: `../..`, `/abs`, NUL escaped or broke it), and
+//! a world the ideal plant would misrepresent (a current, elastic cables: it ignored them).
+
+use crate::common::*;
+
+#[test]
+fn an_array_with_extra_elements_is_rejected_not_truncated() {
+    let t = replace(&paper_text(), "size = [3.0, 3.0]", "size = [3.0, 3.0, 3.0]");
+    assert_rejected(
+        "bad_array_length",
+        &t,
+        line_of(&t, "size = [3.0, 3.0, 3.0]"),
+        &[
+            "tank.size",
+            "invalid length 3, expected an array of length 2",
+        ],
+    );
+    let t = replace(
+        &paper_text(),
+        "tow_point = [0.05, 0.0]",
+        "tow_point = [0.05, 0.0, 7.0]",
+    );
+    assert_rejected(
+        "bad_tow_point_length",
+        &t,
+        line_of(&t, "tow_point = [0.05, 0.0, 7.0]"),
+        &["load.tow_point", "invalid length 3"],
+    );
+}
+
+#[test]
+fn a_set_value_with_a_newline_is_rejected_not_cut_at_it() {
+    let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+    let (code, _, err) = flotilla(&["check", world, "--set", "load.mass=0.3\nload.inertia=-1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("one line without control characters"), "{err}");
+}
+
+#[test]
+fn a_world_name_that_is_no_safe_directory_name_is_rejected() {
+    for (name, shown) in [
+        ("../../escape", "\"../../escape\""),
+        ("/abs/path", "\"/abs/path\""),
+        ("nul\\u0000byte", "\"nul\\0byte\""),
+        ("tab\\there", "\"tab\\there\""),
+    ] {
+        let t = replace(
+            &paper_text(),
+            "name = \"paper_tank\"",
+            &format!("name = \"{name}\""),
+        );
+        assert_rejected(
+            "bad_name",
+            &t,
+            line_of(&t, "name = \""),
+            &["name", "names the run directory", shown],
+        );
+    }
+}
+
+#[test]
+fn the_ideal_plant_refuses_a_current_and_elastic_cables_it_would_ignore() {
+    let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+    let out = concat!(env!("CARGO_TARGET_TMPDIR"), "/ideal_refuses");
+    for (set, needle) in [
+        (
+            "water.current={kind=\"uniform\",velocity=[0.01,0.0]}",
+            "water current",
+        ),
+        (
+            "vehicles.1.cable.model={kind=\"elastic\",stiffness=50.0,damping=0.1}",
+            "vehicles[1].cable is elastic",
+        ),
+    ] {
+        let (code, _, err) = flotilla(&[
+            "run", world, "--plant", "ideal", "--no-log", "--out", out, "--set", set,
+        ]);
+        assert_eq!(code, 2, "{set}: {err}");
+        assert!(
+            err.contains("the ideal plant cannot represent this world") && err.contains(needle),
+            "{err}"
+        );
+    }
+}
