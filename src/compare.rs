@@ -185,8 +185,17 @@ pub fn summary(runs: &[CompareRun], controllers: &[String]) -> String {
     for c in controllers {
         let mine: Vec<&CompareRun> = runs.iter().filter(|r| &r.controller == c).collect();
         let count = |t: Termination| mine.iter().filter(|r| r.metrics.termination == t).count();
+        // over completed runs only: a run that diverged before the settle time has no settled
+        // samples, and its zeros would read as perfect tracking
         let stat = |f: &dyn Fn(&Metrics) -> f64| {
-            let v: Vec<f64> = mine.iter().map(|r| f(&r.metrics)).collect();
+            let v: Vec<f64> = mine
+                .iter()
+                .filter(|r| r.metrics.termination == Termination::Completed)
+                .map(|r| f(&r.metrics))
+                .collect();
+            if v.is_empty() {
+                return "— / —".to_string();
+            }
             let worst = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             format!("{:.3e} / {:.3e}", median(v), worst)
         };
@@ -203,6 +212,12 @@ pub fn summary(runs: &[CompareRun], controllers: &[String]) -> String {
             stat(&|m| m.peak_tension_n),
             stat(&|m| m.thrust_effort_ns),
         );
+    }
+    if runs
+        .iter()
+        .any(|r| r.metrics.termination != Termination::Completed)
+    {
+        s.push_str("\nFigures are over the completed runs only (— when none completed).\n");
     }
     s
 }

@@ -23,6 +23,8 @@ struct SourceText {
     file: String,
     text: String,
     spans: Vec<(String, Range<usize>)>,
+    /// The `--set` overrides applied to the file's text.
+    overrides: Vec<String>,
 }
 
 impl PartialEq for Source {
@@ -50,51 +52,84 @@ impl Source {
     /// code, or for a field the file does not contain).
     pub fn error(&self, rules: Vec<(String, String)>) -> WorldError {
         let file = self.file();
-        let (text, spans): (&str, &[(String, Range<usize>)]) = match &self.0 {
-            Some(s) => (&s.text, &s.spans),
-            None => ("", &[]),
+        let (text, spans, overrides) = match &self.0 {
+            Some(s) => (s.text.as_str(), s.spans.as_slice(), s.overrides.as_slice()),
+            None => ("", &[][..], &[][..]),
         };
-        let src = NamedSource::new(file, text.to_string());
+        let at = Locator {
+            text,
+            file,
+            src: NamedSource::new(file, text.to_string()),
+            overrides,
+        };
         WorldError {
             file: file.to_string(),
             problems: rules
                 .into_iter()
                 .map(|(path, rule)| {
                     let span = span_of(spans, &path);
-                    problem(text, file, &src, path, rule, span)
+                    at.problem(path, rule, span)
                 })
                 .collect(),
         }
     }
 }
 
-fn problem(
-    text: &str,
-    file: &str,
-    src: &NamedSource<String>,
-    field: String,
-    rule: String,
-    span: Option<Range<usize>>,
-) -> Problem {
-    let (line, col) = span
-        .as_ref()
-        .map(|s| line_col(text, s.start))
-        .unwrap_or((0, 0));
-    Problem {
-        file: file.to_string(),
-        line,
-        col,
-        field,
-        rule,
-        src: src.clone(),
-        span: span
-            .map(|s| SourceSpan::from(s.start..s.end.max(s.start + 1).min(text.len().max(1)))),
+/// Turns a rule broken at a field into a [`Problem`] located in the text, or in the override
+/// that set the field (the overridden text's lines need not be the file's).
+struct Locator<'a> {
+    text: &'a str,
+    file: &'a str,
+    src: NamedSource<String>,
+    overrides: &'a [String],
+}
+
+impl Locator<'_> {
+    fn problem(&self, field: String, rule: String, span: Option<Range<usize>>) -> Problem {
+        if let Some(o) = override_of(self.overrides, &field) {
+            return Problem {
+                file: format!("{} (--set {o})", self.file),
+                line: 0,
+                col: 0,
+                field,
+                rule,
+                src: NamedSource::new(self.file, String::new()),
+                span: None,
+            };
+        }
+        let text = self.text;
+        let (line, col) = span
+            .as_ref()
+            .map(|s| line_col(text, s.start))
+            .unwrap_or((0, 0));
+        Problem {
+            file: self.file.to_string(),
+            line,
+            col,
+            field,
+            rule,
+            src: self.src.clone(),
+            span: span
+                .map(|s| SourceSpan::from(s.start..s.end.max(s.start + 1).min(text.len().max(1)))),
+        }
     }
 }
 
-/// One broken rule, located in the file.
+/// The last `--set` override whose key is the field, a table holding it, or a key inside it
+/// (`vehicles.0.mass` for `vehicles[0].mass`).
+fn override_of<'a>(overrides: &'a [String], field: &str) -> Option<&'a str> {
+    let f = field.replace('[', ".").replace(']', "");
+    let within = |a: &str, b: &str| a == b || a.starts_with(&format!("{b}."));
+    overrides.iter().rev().map(String::as_str).find(|o| {
+        let key = o.split_once('=').map_or(*o, |(k, _)| k).trim();
+        within(&f, key) || within(key, &f)
+    })
+}
+
+/// One broken rule, located in the file (`file:line:col: field: rule`), or in the `--set`
+/// override that made it (`file (--set key=value): field: rule`).
 #[derive(Debug, Error, Diagnostic)]
-#[error("{file}:{line}:{col}: {field}: {rule}")]
+#[error("{}: {field}: {rule}", self.location())]
 pub struct Problem {
     pub file: String,
     pub line: usize,
@@ -106,6 +141,16 @@ pub struct Problem {
     src: NamedSource<String>,
     #[label("{rule}")]
     span: Option<SourceSpan>,
+}
+
+impl Problem {
+    fn location(&self) -> String {
+        if self.line == 0 {
+            self.file.clone()
+        } else {
+            format!("{}:{}:{}", self.file, self.line, self.col)
+        }
+    }
 }
 
 /// All the problems of one world file.
@@ -149,11 +194,14 @@ pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError
             Err(_) => return load_str(&text, &file), // report the syntax error itself
         };
         for o in overrides {
-            apply_override(&mut doc, o).map_err(|rule| WorldError::single(&file, o, rule))?;
+            apply_override(&mut doc, o).map_err(|rule| {
+                let key = o.split_once('=').map_or(o.as_str(), |(k, _)| k).trim();
+                WorldError::single(&format!("{file} (--set {o})"), key, rule)
+            })?;
         }
         doc.to_string()
     };
-    load_str(&text, &file)
+    load_text(&text, &file, overrides)
 }
 
 /// Applies one `dotted.path=value` override (array indices as numbers: `vehicles.0.mass`).
@@ -170,12 +218,21 @@ pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
             spec.escape_debug()
         ));
     }
-    let value: Value = match format!("v = {}", raw.trim()).parse::<DocumentMut>() {
+    let raw = raw.trim();
+    let value: Value = match format!("v = {raw}").parse::<DocumentMut>() {
         Ok(d) => match d.get("v").and_then(|i| i.as_value()) {
             Some(v) => v.clone(),
-            None => Value::from(raw.trim()),
+            None => Value::from(raw),
         },
-        Err(_) => Value::from(raw.trim()),
+        // a bare word is a string (`--set controller.kind=geometric`), but what starts like a
+        // number is one: `1e400` is an overflow, not the string "1e400"
+        Err(e) if raw.starts_with(|c: char| c.is_ascii_digit() || "+-.".contains(c)) => {
+            return Err(format!(
+                "`{raw}` is not a TOML number: {}",
+                e.message().trim()
+            ));
+        }
+        Err(_) => Value::from(raw),
     };
     let segs: Vec<&str> = key.split('.').collect();
     if segs.iter().any(|s| s.is_empty()) {
@@ -228,9 +285,19 @@ pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
 /// Parses world text (syntax, types, finite numbers); `file` names it in messages. The world
 /// keeps the text for [`super::Model::compile`]'s messages.
 pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
-    let src = NamedSource::new(file, text.to_string());
-    let make = |field: String, rule: String, span: Option<Range<usize>>| {
-        problem(text, file, &src, field, rule, span)
+    load_text(text, file, &[])
+}
+
+/// Most unknown keys reported (and dropped, to read on) from one file.
+const UNKNOWN_KEYS_MAX: usize = 64;
+
+/// [`load_str`] of a file's text after the `--set` `overrides`.
+fn load_text(text: &str, file: &str, overrides: &[String]) -> Result<World, WorldError> {
+    let at = Locator {
+        text,
+        file,
+        src: NamedSource::new(file, text.to_string()),
+        overrides,
     };
     let fail = |problems: Vec<Problem>| WorldError {
         file: file.to_string(),
@@ -241,50 +308,102 @@ pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
         Ok(d) => d,
         Err(e) => {
             let rule = format!("TOML syntax error: {}", e.message().trim());
-            return Err(fail(vec![make("-".into(), rule, e.span())]));
+            return Err(fail(vec![at.problem("-".into(), rule, e.span())]));
         }
     };
     let spans = walk(doc.as_item());
 
     let mut problems = Vec::new();
     for (path, span, v) in non_finite(doc.as_item()) {
-        problems.push(make(
+        problems.push(at.problem(
             path,
             format!("must be a finite number (got {v})"),
             Some(span),
         ));
     }
 
-    let mut world: World = match toml::from_str(text) {
-        Ok(w) => w,
-        Err(e) => {
-            let span = e.span();
-            let rule = e.message().trim().replace('\n', " ");
-            let field = span
-                .as_ref()
-                .and_then(|s| path_at(&spans, s.start))
-                .or_else(|| {
-                    // an unknown key at the top level: name the key itself
-                    let k = rule.strip_prefix("unknown field `")?.split('`').next()?;
-                    Some(k.to_string())
-                })
-                .unwrap_or_else(|| "(top level)".into());
-            // a non-finite number the type rejected is already reported above
-            if !problems.iter().any(|p| Some(&p.field) == Some(&field)) {
-                problems.push(make(field, rule, span));
+    // serde stops at the first error: an unknown key is reported, dropped, and the text read
+    // again, so every typo is reported at once and the rules still judge the rest
+    let mut work: DocumentMut = text.parse().expect("parsed above");
+    let mut parsed = None;
+    for _ in 0..=UNKNOWN_KEYS_MAX {
+        let current = work.to_string();
+        let e = match toml::from_str::<World>(&current) {
+            Ok(w) => {
+                parsed = Some(w);
+                break;
             }
-            return Err(fail(problems));
+            Err(e) => e,
+        };
+        let rule = e.message().trim().replace('\n', " ");
+        let here = Document::parse(current.clone()).map(|d| walk(d.as_item()));
+        let field = e
+            .span()
+            .zip(here.as_ref().ok())
+            .and_then(|(s, sp)| path_at(sp, s.start))
+            .or_else(|| {
+                // an unknown key at the top level: name the key itself
+                let k = rule.strip_prefix("unknown field `")?.split('`').next()?;
+                Some(k.to_string())
+            })
+            .unwrap_or_else(|| "(top level)".into());
+        // a non-finite number the type rejected is already reported above
+        if !problems.iter().any(|p| p.field == field) {
+            let span = span_of(&spans, &field);
+            problems.push(at.problem(field.clone(), rule.clone(), span));
         }
+        if !(rule.starts_with("unknown field") && remove(&mut work, &field)) {
+            break;
+        }
+    }
+    let Some(mut world) = parsed else {
+        return Err(fail(problems));
     };
     if !problems.is_empty() {
+        if problems.iter().all(|p| p.rule.starts_with("unknown field")) {
+            // the rest of the file, read without the unknown keys, is judged too
+            for (path, rule) in super::validate(&world) {
+                let span = span_of(&spans, &path);
+                problems.push(at.problem(path, rule, span));
+            }
+        }
         return Err(fail(problems));
     }
     world.source = Source(Some(Arc::new(SourceText {
         file: file.to_string(),
         text: text.to_string(),
         spans,
+        overrides: overrides.to_vec(),
     })));
     Ok(world)
+}
+
+/// Removes the item at a dotted path (`vehicles[0].cable.lenght`) from the document; false
+/// when there is none.
+fn remove(doc: &mut DocumentMut, path: &str) -> bool {
+    let segs: Vec<String> = path
+        .replace('[', ".")
+        .replace(']', "")
+        .split('.')
+        .map(str::to_string)
+        .collect();
+    let Some((last, parents)) = segs.split_last() else {
+        return false;
+    };
+    let mut item: &mut Item = doc.as_item_mut();
+    for seg in parents {
+        let next = match seg.parse::<usize>() {
+            Ok(i) => item.get_mut(i),
+            Err(_) => item.get_mut(seg.as_str()),
+        };
+        match next {
+            Some(n) => item = n,
+            None => return false,
+        }
+    }
+    item.as_table_like_mut()
+        .and_then(|t| t.remove(last))
+        .is_some()
 }
 
 /// 1-based (line, column) of a byte offset.

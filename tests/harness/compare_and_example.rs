@@ -96,8 +96,12 @@ fn custom_controller_example_registers_and_runs() {
 
 /// compare.csv is real CSV: a field with commas (an unbuildable controller's message lists the
 /// known ones) is quoted, and every row reads back with the header's width and that message.
-#[test]
-fn compare_csv_quotes_fields_with_commas() {
+/// Half a second of the paper tank with `geometric` and an unknown controller `nope`.
+fn geometric_and_nope() -> (
+    flotilla::world::Model,
+    Vec<String>,
+    Vec<flotilla::compare::CompareRun>,
+) {
     use flotilla::control::registry::Registry;
     let registry = Registry::builtin();
     let model = flotilla::world::Model::load(
@@ -109,8 +113,32 @@ fn compare_csv_quotes_fields_with_commas() {
         &registry,
     )
     .unwrap();
-    let controllers = ["geometric".to_string(), "nope".to_string()];
+    let controllers = vec!["geometric".to_string(), "nope".to_string()];
     let runs = flotilla::compare::run_all(&model, &registry, &controllers, &[1]);
+    (model, controllers, runs)
+}
+
+#[test]
+fn a_run_that_did_not_complete_shows_no_figures_instead_of_zero_error() {
+    let (_, controllers, runs) = geometric_and_nope();
+    let s = flotilla::compare::summary(&runs, &controllers);
+    let nope = s
+        .lines()
+        .find(|l| l.starts_with("| nope |"))
+        .expect("nope's row");
+    assert!(
+        nope.starts_with("| nope | 1 | 0 | 0 | 1 | — / — |"),
+        "{nope}"
+    );
+    assert!(!nope.contains("0.000e0"), "{nope}");
+    assert!(s.contains("over the completed runs only"), "{s}");
+    let geo = s.lines().find(|l| l.starts_with("| geometric |")).unwrap();
+    assert!(!geo.contains('—'), "{geo}");
+}
+
+#[test]
+fn compare_csv_quotes_fields_with_commas() {
+    let (model, controllers, runs) = geometric_and_nope();
     let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("compare_quoting");
     let _ = std::fs::remove_dir_all(&out);
     flotilla::compare::write_outputs(model.world(), &runs, &controllers, &out).unwrap();
