@@ -180,7 +180,7 @@ pub(crate) fn median(mut v: Vec<f64>) -> f64 {
 /// The per-controller summary as a Markdown table.
 pub fn summary(runs: &[CompareRun], controllers: &[String]) -> String {
     let mut s = String::from(
-        "| controller | runs | completed | diverged | failed | settled RMS (m) median / worst | max error (m) median / worst | slack fraction median / worst | peak tension (N) median / worst | effort (N s) median / worst |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| controller | runs | completed | diverged | unphysical | failed | settled RMS (m) median / worst | max error (m) median / worst | slack fraction median / worst | peak tension (N) median / worst | effort (N s) median / worst |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for c in controllers {
         let mine: Vec<&CompareRun> = runs.iter().filter(|r| &r.controller == c).collect();
@@ -192,10 +192,13 @@ pub fn summary(runs: &[CompareRun], controllers: &[String]) -> String {
         };
         let _ = writeln!(
             s,
-            "| {c} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {c} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             mine.len(),
             count(Termination::Completed),
             count(Termination::Diverged),
+            mine.iter()
+                .filter(|r| r.metrics.termination.is_unphysical())
+                .count(),
             count(Termination::ControllerFailed),
             stat(&|m| m.tracking_rms_settled_m),
             stat(&|m| m.tracking_max_m),

@@ -1,12 +1,14 @@
 //! Run metrics, accumulated step by step without allocation and written to `metrics.json`.
 //! Every figure a researcher compares controllers by, and every event that must not pass
-//! silently (slack, snaps, saturation, collisions, breaks, gusts, faults, divergence), is here.
+//! silently (slack, snaps, saturation, collisions, breaks, gusts, faults, divergence and the
+//! monitors' terminations), is here.
 
 use serde::Serialize;
 
 use crate::geometry::wrap_angle;
-use crate::plant::{CableCondition, PlantState};
+use crate::plant::{BodyState, CableCondition, PlantState};
 use crate::trajectory::ReferenceSample;
+use crate::world::{hull_distance, hull_radius, Hull, Model, Pose2};
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -17,6 +19,12 @@ pub enum Termination {
     Diverged,
     /// The controller returned an error or a non-finite command.
     ControllerFailed,
+    /// A body's centre left the tank (beyond the walls, or the extent plus `tank_margin`).
+    LeftTank,
+    /// A cable's attach points moved apart beyond its length × (1 + `max_stretch`).
+    RopeOverstretched,
+    /// A body's speed over ground exceeded `max_speed`.
+    SpeedExceeded,
 }
 
 impl Termination {
@@ -25,7 +33,18 @@ impl Termination {
             Termination::Completed => "completed",
             Termination::Diverged => "diverged",
             Termination::ControllerFailed => "controller_failed",
+            Termination::LeftTank => "left_tank",
+            Termination::RopeOverstretched => "rope_overstretched",
+            Termination::SpeedExceeded => "speed_exceeded",
         }
+    }
+
+    /// A physically impossible state ended the run (one of the monitors).
+    pub fn is_unphysical(&self) -> bool {
+        matches!(
+            self,
+            Termination::LeftTank | Termination::RopeOverstretched | Termination::SpeedExceeded
+        )
     }
 }
 
@@ -93,8 +112,8 @@ pub struct Metrics {
     pub thrust_effort_ns: f64,
     /// Fraction of vehicle-steps whose request was clamped by a thruster limit.
     pub saturation_fraction: f64,
-    /// Smallest centre-to-centre distance between two vehicles, or a vehicle and the load,
-    /// sampled at the log rate (m); infinite with no vehicles.
+    /// Smallest hull-to-hull distance between two vehicles, or a vehicle and the load, sampled
+    /// at the log rate (m): 0 when hulls touch; infinite with no vehicles.
     pub min_separation_m: f64,
     /// Contact onsets (hull–hull and hull–wall).
     pub collisions: u64,
@@ -160,6 +179,8 @@ pub struct MetricsAccumulator {
     from_impulse: u64,
     prev: Vec<CableCondition>,
     lengths: Vec<f64>,
+    /// Each body's hull and its radius, load first.
+    hulls: Vec<(Hull, f64)>,
     flags: Vec<(String, u64)>,
     per_cable: Vec<CableAcc>,
     dt: f64,
@@ -182,10 +203,13 @@ struct CableAcc {
 }
 
 impl MetricsAccumulator {
-    /// `initial` gives each cable's condition at t = 0 and `lengths` its unstretched length.
-    pub fn new(settle_time: f64, initial: &PlantState, lengths: Vec<f64>) -> Self {
+    /// The accumulator of a run of `model` starting from `initial` (each cable's condition at
+    /// t = 0).
+    pub fn new(model: &Model, initial: &PlantState) -> Self {
+        let w = model.world();
+        let hull = |h: &Hull| (*h, hull_radius(h));
         MetricsAccumulator {
-            settle_time,
+            settle_time: w.simulation.settle_time,
             n: 0,
             sq: 0.0,
             max: 0.0,
@@ -219,7 +243,13 @@ impl MetricsAccumulator {
                 })
                 .collect(),
             prev: initial.cables.iter().map(|c| c.condition).collect(),
-            lengths,
+            lengths: (0..w.vehicles.len())
+                .map(|i| model.hitch(i).length)
+                .collect(),
+            hulls: std::iter::once(&w.load.hull)
+                .chain(w.vehicles.iter().map(|v| &v.hull))
+                .map(hull)
+                .collect(),
             flags: Vec::new(),
             dt: 0.0,
             gusts: 0,
@@ -345,13 +375,30 @@ impl MetricsAccumulator {
         }
     }
 
-    /// Samples the closest approach between hulls' centres (O(N²): called at the log rate).
+    /// Samples the closest approach between hulls (O(N²) centre distances: called at the log
+    /// rate); the hull distance is computed only for pairs whose centres are close enough to
+    /// beat the smallest so far.
     pub fn sample_separation(&mut self, s: &PlantState) {
         for (i, a) in s.vehicles.iter().enumerate() {
-            self.min_sep = self.min_sep.min((a.position - s.load.position).norm());
-            for b in &s.vehicles[i + 1..] {
-                self.min_sep = self.min_sep.min((a.position - b.position).norm());
+            self.approach(&s.load, 0, a, i + 1);
+            for (j, b) in s.vehicles.iter().enumerate().skip(i + 1) {
+                self.approach(a, i + 1, b, j + 1);
             }
+        }
+    }
+
+    /// Bodies `a` (hull `ha`) and `b` (hull `hb`): the hulls' distance when it may be a new
+    /// minimum (it is at least the centres' distance less both radii).
+    fn approach(&mut self, a: &BodyState, ha: usize, b: &BodyState, hb: usize) {
+        let ((hull_a, ra), (hull_b, rb)) = (self.hulls[ha], self.hulls[hb]);
+        if (a.position - b.position).norm() - ra - rb < self.min_sep {
+            let pose = |s: &BodyState| Pose2 {
+                x: s.position.x,
+                y: s.position.y,
+                heading: s.heading,
+            };
+            let d = hull_distance(&hull_a, &pose(a), &hull_b, &pose(b));
+            self.min_sep = self.min_sep.min(d);
         }
     }
 

@@ -1,8 +1,9 @@
-//! Hull geometry for validation (parry2d): overlap of two hulls and a hull's bounding box.
-//! The plant builds its own colliders from the same [`Hull`] description.
+//! Hull geometry (parry2d) for validation and the separation metric: overlap and distance of
+//! two hulls, a hull's bounding box and radius. The plant builds its own colliders from the same
+//! [`Hull`] description.
 
 use parry2d::math::{Pose, Vector};
-use parry2d::query::intersection_test;
+use parry2d::query::{distance, intersection_test};
 use parry2d::shape::{Ball, Capsule, Cuboid, Shape};
 
 use super::{Hull, Pose2};
@@ -37,6 +38,28 @@ pub fn hulls_overlap(a: &Hull, pa: &Pose2, b: &Hull, pb: &Pose2) -> bool {
                 .unwrap_or(false)
         })
     })
+}
+
+/// Distance between two hulls at the given poses (m); 0 when they touch or overlap.
+pub fn hull_distance(a: &Hull, pa: &Pose2, b: &Hull, pb: &Pose2) -> f64 {
+    with_shape(a, |sa| {
+        with_shape(b, |sb| {
+            // every hull is convex, which parry's dispatcher always supports
+            distance(&pose(pa), sa, &pose(pb), sb)
+                .map(|d| d.distance as f64)
+                .unwrap_or(0.0)
+        })
+    })
+}
+
+/// Radius of the smallest centred disc holding the hull (m): the centres of two hulls closer
+/// than the sum of their radii may have hulls that touch.
+pub fn hull_radius(h: &Hull) -> f64 {
+    match *h {
+        Hull::Box { length, width } => 0.5 * length.hypot(width),
+        Hull::Capsule { length, .. } => 0.5 * length,
+        Hull::Circle { radius } => radius,
+    }
 }
 
 /// World-frame bounding box [xmin, ymin, xmax, ymax] of a hull at a pose.

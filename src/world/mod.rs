@@ -22,7 +22,7 @@ pub use events::{
     Belief, BodyRef, Disturbances, Fault, GustTargets, LoadName, RandomGusts, ScheduledGust,
     ThrusterSide,
 };
-pub use hull::{hull_aabb, hulls_overlap};
+pub use hull::{hull_aabb, hull_distance, hull_radius, hulls_overlap};
 pub use load::{apply_override, load_str, load_world, Problem, Source, WorldError};
 pub(crate) use load::{line_col, non_finite};
 pub use model::{
@@ -58,6 +58,9 @@ pub struct World {
     /// Scheduled faults (`[[faults]]`); none when omitted.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<Fault>,
+    /// Bounds of physical sanity that end a run (`[monitors]`); defaults when omitted.
+    #[serde(default, skip_serializing_if = "Monitors::is_default")]
+    pub monitors: Monitors,
     /// The text the world was read from, for located messages; not part of its value.
     #[serde(skip)]
     #[schemars(skip)]
@@ -74,6 +77,40 @@ pub struct Tank {
     pub walls: bool,
     /// Wall thickness (m), outside the inner size.
     pub wall_thickness: f64,
+}
+
+/// Bounds of physical sanity, checked after every step: a run that breaks one ends with a
+/// named termination (`left_tank`, `rope_overstretched`, `speed_exceeded`) instead of
+/// `completed`. The defaults sit far above anything a valid tank tow shows.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct Monitors {
+    /// Largest stretch of a cable, (d − L)/L for a rope, (d − b·L)/(b·L) against an elastic
+    /// cable's backstop b·L, where d is the distance between its attach points.
+    pub max_stretch: f64,
+    /// Largest speed over ground of any body (m/s).
+    pub max_speed: f64,
+    /// Without walls: how far (m) beyond the tank's extent a body's centre may go (with walls
+    /// the bound is the walls' outer face, ±size/2 + wall_thickness).
+    pub tank_margin: f64,
+}
+
+impl Default for Monitors {
+    fn default() -> Self {
+        // a holding rope joint stretches ≤ 1e-3; a tank tow runs at ~0.1 m/s (see
+        // docs/world-format.md for the figures behind these)
+        Monitors {
+            max_stretch: 0.05,
+            max_speed: 10.0,
+            tank_margin: 1.0,
+        }
+    }
+}
+
+impl Monitors {
+    pub fn is_default(&self) -> bool {
+        *self == Monitors::default()
+    }
 }
 
 /// The water: drag acts on velocity relative to the current.

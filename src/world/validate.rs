@@ -341,6 +341,20 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         pos(o, format!("controller.belief.{k}"), x);
     }
     events(w, o);
+    let m = &w.monitors;
+    for (k, v) in [
+        ("max_stretch", m.max_stretch),
+        ("max_speed", m.max_speed),
+        ("tank_margin", m.tank_margin),
+    ] {
+        // a world built in code skips the loader's finite-number scan
+        if !(v > 0.0 && v.is_finite()) {
+            o.push((
+                format!("monitors.{k}"),
+                format!("a monitor bound must be > 0 and finite (got {v})"),
+            ));
+        }
+    }
 
     for (k, rule) in w.reference.validate() {
         o.push((format!("reference.{k}"), rule));

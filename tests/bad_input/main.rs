@@ -16,6 +16,7 @@ mod bad_dt;
 mod bad_faults;
 mod bad_many_errors;
 mod bad_missing_key;
+mod bad_monitors;
 mod bad_negative_drag;
 mod bad_noise;
 mod bad_non_finite;

@@ -1,5 +1,5 @@
 //! The harnesses and outputs: compare and the user-controller example, sweeps and their
-//! specs, bench, the Fig. 2 panels, the replay page and MCAP.
+//! specs, bench, the Fig. 2 panels, the replay page, MCAP, and the exit code of a stopped run.
 //!
 //! One test binary of several modules (a binary per file cost a link each); each module
 //! opens with the contract it pins. Shared helpers are in `tests/support` and `tests/common`.
@@ -14,5 +14,6 @@ mod compare_and_example;
 mod mcap_export;
 mod replay;
 mod report_fig2;
+mod run_stopped;
 mod sweep;
 mod sweep_spec;

@@ -68,8 +68,9 @@ fn ideal_plant_matches_the_kkt_dae_over_three_seconds() {
 #[test]
 fn negative_multiplier_is_reported_as_slack() {
     let w = world();
-    let mut p = IdealPlant::new(&support::model(&w)).expect("ideal");
-    let mut m = MetricsAccumulator::new(0.0, p.state(), vec![0.3, 0.3]);
+    let model = support::model(&w);
+    let mut p = IdealPlant::new(&model).expect("ideal");
+    let mut m = MetricsAccumulator::new(&model, p.state());
     let r = w.reference.sample(0.0);
     // vehicles reverse: a real cable would go slack, the bilateral model would push
     let cmd = [Wrench {

@@ -1,5 +1,6 @@
 //! The plants against physics: cables, drag, forces, a steady tow, thrusters, added mass,
-//! currents, gusts, faults, model mismatch and the ideal plant itself.
+//! currents, gusts, faults, model mismatch, the monitors of physical sanity and the ideal
+//! plant itself.
 //!
 //! One test binary of several modules (a binary per file cost a link each); each module
 //! opens with the contract it pins. Shared helpers are in `tests/support` and `tests/common`.
@@ -14,6 +15,7 @@ mod faults;
 mod gusts;
 mod ideal_plant;
 mod model_mismatch;
+mod monitors;
 mod plant_cables;
 mod plant_drag;
 mod plant_forces;

@@ -21,8 +21,9 @@ fn slack_cable_carries_exactly_zero_tension_then_snaps_once() {
         slack: 0.5,
     };
     support::assert_valid(&w);
-    let mut p = RapierPlant::new(&support::model(&w));
-    let mut m = MetricsAccumulator::new(0.0, p.state(), vec![0.3]);
+    let model = support::model(&w);
+    let mut p = RapierPlant::new(&model);
+    let mut m = MetricsAccumulator::new(&model, p.state());
     let r = w.reference.sample(0.0);
     let cmd = [Wrench {
         force: 0.02,

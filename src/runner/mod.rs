@@ -6,6 +6,10 @@
 //! [`Episode`] over an immutable [`Model`]; `run`, `compare`, `sweep` and `bench` are thin
 //! layers over it.
 
+mod monitor;
+
+pub use monitor::Monitor;
+
 use std::io::Write;
 use std::time::Instant;
 
@@ -238,6 +242,7 @@ pub struct Runner {
     applied: Vec<Wrench>,
     saturated: Vec<bool>,
     metrics: MetricsAccumulator,
+    monitor: Monitor,
     step: usize,
     control_every: usize,
     log_every: usize,
@@ -283,11 +288,7 @@ impl Runner {
             }
             Err(_) => termination = Some((Termination::ControllerFailed, "reset panicked".into())),
         }
-        let metrics = MetricsAccumulator::new(
-            sim.settle_time,
-            plant.state(),
-            world.vehicles.iter().map(|v| v.cable.length).collect(),
-        );
+        let metrics = MetricsAccumulator::new(model, plant.state());
         let mut faults: Vec<(usize, Fault)> = world
             .faults
             .iter()
@@ -315,6 +316,7 @@ impl Runner {
             applied: vec![Wrench::default(); n],
             saturated: vec![false; n],
             metrics,
+            monitor: Monitor::new(model),
             step: 0,
             control_every: model.control_every(),
             log_every: model.log_every(),
@@ -489,7 +491,7 @@ impl Runner {
         })
     }
 
-    /// Second half: the physics step and the metrics.
+    /// Second half: the physics step, the metrics and the monitors.
     fn advance(&mut self) -> bool {
         if let Err(f) = self.plant.step(&self.applied) {
             let t = (self.step + 1) as f64 * self.model.dt();
@@ -508,8 +510,14 @@ impl Runner {
         if self.step % self.log_every == 0 {
             self.metrics.sample_separation(s);
         }
+        // the step counts in the metrics (its state is finite), then an impossible one ends it
+        let broken = self.monitor.check(s);
         if let (Some(p), Some(t0)) = (self.profile.as_mut(), t0) {
             p.metrics += t0.elapsed();
+        }
+        if broken.is_some() {
+            self.termination = broken;
+            return false;
         }
         true
     }
