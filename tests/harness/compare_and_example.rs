@@ -126,8 +126,9 @@ fn a_run_that_did_not_complete_shows_no_figures_instead_of_zero_error() {
         .lines()
         .find(|l| l.starts_with("| nope |"))
         .expect("nope's row");
+    // runs, completed, diverged, unphysical, failed, then the figures
     assert!(
-        nope.starts_with("| nope | 1 | 0 | 0 | 1 | — / — |"),
+        nope.starts_with("| nope | 1 | 0 | 0 | 0 | 1 | — / — |"),
         "{nope}"
     );
     assert!(!nope.contains("0.000e0"), "{nope}");
