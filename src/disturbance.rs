@@ -11,7 +11,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use crate::world::{Disturbances, GustTargets, RandomGusts};
+use crate::world::{Disturbances, GustTargets, RandomGusts, MAX_ACTIVE_GUSTS};
 
 /// Random stream of the gusts (distinct from the sensors' and the current's).
 pub const GUST_STREAM: u64 = 3;
@@ -56,9 +56,13 @@ impl Gusts {
             .gusts
             .map(|g| ((g.duration / dt).round() as usize).max(1))
             .unwrap_or(1);
+        // ten times the mean number active; the rule bounding that mean (MAX_ACTIVE_GUSTS)
+        // also bounds the reservation, whatever world reaches here
         let cap = d
             .gusts
-            .map(|g| (10.0 * g.rate * random_steps as f64 * dt) as usize + 16)
+            .map(|g| {
+                (10.0 * (g.rate * random_steps as f64 * dt).min(MAX_ACTIVE_GUSTS)) as usize + 16
+            })
             .unwrap_or(0);
         let scheduled = d
             .gusts_at

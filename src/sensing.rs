@@ -11,7 +11,7 @@ use rand_distr::StandardNormal;
 
 use crate::control::{BodyMeasurement, Observation};
 use crate::plant::{BodyState, PlantState};
-use crate::world::{steps_per, Sensors};
+use crate::world::{steps_per, Sensors, MAX_SAMPLES_IN_FLIGHT};
 
 /// Random stream of the sensors (streams of one seed never overlap).
 pub const SENSOR_STREAM: u64 = 1;
@@ -47,7 +47,8 @@ impl Sensing {
             0
         };
         let latency_steps = (cfg.latency / dt).round() as usize;
-        let cap = latency_steps / every.max(1) + 2;
+        // bounded by the rule on samples in flight, whatever world reaches here
+        let cap = (latency_steps / every.max(1)).min(MAX_SAMPLES_IN_FLIGHT as usize) + 2;
         let spare = (0..cap)
             .map(|_| Sample {
                 step: 0,

@@ -32,17 +32,60 @@ pub struct Args {
 /// The Monte-Carlo episodes: the paper tank cut to 5 s (settled after 1 s).
 const MC_EPISODE: [&str; 2] = ["simulation.duration=5.0", "simulation.settle_time=1.0"];
 
+/// Vehicles of one star scene (the default list goes to 128).
+const MAX_VEHICLES: usize = 1024;
+/// Timed steps per N (default 20 000).
+const MAX_STEPS: usize = 1_000_000;
+/// Vehicle-steps per N: the applied wrenches are recorded (16 bytes each, 160 MB) so the bare
+/// scene replays the same forces.
+const MAX_VEHICLE_STEPS: usize = 10_000_000;
+/// Monte-Carlo episodes (5 s each, run twice: on one thread and on all).
+const MAX_MC_RUNS: usize = 10_000;
+
+/// Refuses sizes that would not fit in memory or time, before anything is built.
+fn check_size(a: &Args) -> Result<(), CliError> {
+    if a.steps == 0 || a.vehicles.is_empty() || a.vehicles.contains(&0) {
+        return Err(CliError::Bad(
+            "--steps and every --vehicles count must be ≥ 1".into(),
+        ));
+    }
+    let n = a.vehicles.iter().copied().max().unwrap_or(1);
+    let bad = |m: String| Err(CliError::Bad(m));
+    if n > MAX_VEHICLES {
+        return bad(format!(
+            "--vehicles {n} is more than the limit of {MAX_VEHICLES}"
+        ));
+    }
+    if a.steps > MAX_STEPS {
+        return bad(format!(
+            "--steps {} is more than the limit of {MAX_STEPS}",
+            a.steps
+        ));
+    }
+    if a.steps * n > MAX_VEHICLE_STEPS {
+        return bad(format!(
+            "--steps {} × --vehicles {n} = {} vehicle-steps, more than the limit of \
+             {MAX_VEHICLE_STEPS} (the applied wrenches are recorded); use fewer steps for large N",
+            a.steps,
+            a.steps * n
+        ));
+    }
+    if a.mc_runs > MAX_MC_RUNS {
+        return bad(format!(
+            "--mc-runs {} is more than the limit of {MAX_MC_RUNS}",
+            a.mc_runs
+        ));
+    }
+    Ok(())
+}
+
 pub fn bench(reg: &Registry, a: Args) -> Result<(), CliError> {
     let base = load(reg, &a.world, &[])?;
     let controller = a.controller.as_str();
     if reg.find(controller).is_none() {
         return Err(CliError::Bad(format!("unknown controller `{controller}`")));
     }
-    if a.steps == 0 || a.vehicles.is_empty() || a.vehicles.contains(&0) {
-        return Err(CliError::Bad(
-            "--steps and every --vehicles count must be ≥ 1".into(),
-        ));
-    }
+    check_size(&a)?;
     let w = base.world();
     let mut rows = Vec::new();
     if !a.json {

@@ -25,6 +25,45 @@ pub struct Args {
     replay: bool,
 }
 
+/// Runs of one comparison (seeds × controllers): they run at once and every one is kept in memory
+/// until the figures are drawn; `flotilla sweep` streams any number to results.csv.
+const MAX_RUNS: u64 = 1000;
+/// Log-rate frames kept over all runs (the load's path and error, 32 bytes a frame: 640 MB).
+const MAX_FRAMES: u64 = 20_000_000;
+/// The largest seed: a TOML integer, as world files and `run --seed` require.
+const MAX_SEED: u64 = i64::MAX as u64;
+
+/// Refuses a comparison too large to hold, or whose seeds leave the world files' range.
+fn check_size(seeds: u64, controllers: usize, first: u64, rows: usize) -> Result<(), CliError> {
+    if seeds == 0 {
+        return Err(CliError::Bad("--seeds must be ≥ 1".into()));
+    }
+    if first
+        .checked_add(seeds - 1)
+        .is_none_or(|last| last > MAX_SEED)
+    {
+        return Err(CliError::Bad(format!(
+            "--seeds {seeds} counts from the world's seed {first} past 2^63 − 1 (seeds are TOML \
+             integers, as in world files and `run --seed`)"
+        )));
+    }
+    let runs = seeds.saturating_mul(controllers as u64);
+    if runs > MAX_RUNS {
+        return Err(CliError::Bad(format!(
+            "--seeds {seeds} × {controllers} controllers = {runs} runs, more than compare's limit \
+             of {MAX_RUNS} (it keeps every run in memory); use `flotilla sweep` for more"
+        )));
+    }
+    let frames = runs.saturating_mul(rows as u64);
+    if frames > MAX_FRAMES {
+        return Err(CliError::Bad(format!(
+            "{runs} runs × {rows} log rows = {frames} frames kept in memory, more than compare's \
+             limit of {MAX_FRAMES}; lower simulation.log_rate or use `flotilla sweep`"
+        )));
+    }
+    Ok(())
+}
+
 pub fn compare(reg: &Registry, a: Args) -> Result<(), CliError> {
     let model = load(reg, &a.world, &a.set)?;
     let w = model.world();
@@ -39,12 +78,13 @@ pub fn compare(reg: &Registry, a: Args) -> Result<(), CliError> {
             reg.names()
         )));
     }
-    if a.seeds == 0 {
-        return Err(CliError::Bad("--seeds must be ≥ 1".into()));
-    }
-    let seed_list: Vec<u64> = (0..a.seeds)
-        .map(|k| w.simulation.seed.wrapping_add(k))
-        .collect();
+    check_size(
+        a.seeds,
+        names.len(),
+        w.simulation.seed,
+        model.steps() / model.log_every(),
+    )?;
+    let seed_list: Vec<u64> = (0..a.seeds).map(|k| w.simulation.seed + k).collect();
     let dir = a
         .out
         .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", w.name)));

@@ -28,8 +28,10 @@ pub fn plot(a: PlotArgs) -> Result<(), CliError> {
             a.run_dir.display()
         )));
     }
-    let files = crate::report::fig2::write_fig2(&log, &a.run_dir)
-        .map_err(|e| CliError::Bad(format!("{}: {e}", log.display())))?;
+    let files = crate::report::fig2::write_fig2(&log, &a.run_dir).map_err(|e| match e {
+        e if e.is_write() => CliError::Io(e.to_string()),
+        e => CliError::Bad(format!("{}: {e}", log.display())),
+    })?;
     for f in files {
         out!("wrote {}", f.display());
     }
@@ -37,8 +39,11 @@ pub fn plot(a: PlotArgs) -> Result<(), CliError> {
 }
 
 pub fn replay(a: ReplayArgs) -> Result<(), CliError> {
-    let (path, n) = crate::report::replay::replay_run_dirs(&a.run_dirs, a.out)
-        .map_err(|e| CliError::Bad(format!("replay: {e}")))?;
+    let (path, n) =
+        crate::report::replay::replay_run_dirs(&a.run_dirs, a.out).map_err(|e| match e {
+            e if e.is_write() => CliError::Io(format!("replay: {e}")),
+            e => CliError::Bad(format!("replay: {e}")),
+        })?;
     out!("wrote {} ({} kB)", path.display(), n.div_ceil(1000));
     Ok(())
 }

@@ -31,6 +31,23 @@ pub struct MergeArgs {
     out: Option<PathBuf>,
 }
 
+/// Worker threads per core: more only add memory (a plant per thread) and contention; the
+/// slack covers a container reporting fewer cores than it may use.
+const JOBS_PER_CORE: usize = 8;
+
+fn check_jobs(jobs: Option<usize>) -> Result<(), CliError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match jobs {
+        Some(0) => Err(CliError::Bad("--jobs must be ≥ 1".into())),
+        Some(n) if n > JOBS_PER_CORE * cores => Err(CliError::Bad(format!(
+            "--jobs {n} is more than {JOBS_PER_CORE} × the {cores} cores this machine reports \
+             ({}): more threads than cores only add memory and contention",
+            JOBS_PER_CORE * cores
+        ))),
+        _ => Ok(()),
+    }
+}
+
 pub fn sweep(reg: &Registry, a: SweepArgs) -> Result<(), CliError> {
     let shard = a
         .shard
@@ -38,9 +55,7 @@ pub fn sweep(reg: &Registry, a: SweepArgs) -> Result<(), CliError> {
         .map(str::parse::<Shard>)
         .transpose()
         .map_err(CliError::Bad)?;
-    if a.jobs == Some(0) {
-        return Err(CliError::Bad("--jobs must be ≥ 1".into()));
-    }
+    check_jobs(a.jobs)?;
     let out = a.out.unwrap_or_else(|| {
         let stem = a.spec.file_stem().unwrap_or_default().to_string_lossy();
         PathBuf::from("runs").join(format!("{stem}-sweep"))

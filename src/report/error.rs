@@ -1,6 +1,6 @@
 //! Why a report could not be written, and i/o errors that name their file.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Why the figure could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -8,6 +8,12 @@ pub enum ReportError {
     /// Reading the log or writing a panel failed; the message names the file.
     #[error("i/o error: {0}")]
     Io(#[from] std::io::Error),
+    /// Writing an output failed: the command's fault is the disk, not its input (exit 1).
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     /// The log is malformed (missing column, wrong field count, non-numeric value, …).
     #[error("malformed log: {0}")]
     Format(String),
@@ -22,4 +28,19 @@ pub(crate) fn io_error(e: std::io::Error, what: &str, path: &Path) -> ReportErro
         e.kind(),
         format!("{what} {}: {e}", path.display()),
     ))
+}
+
+/// A failure to write the output `path`.
+pub(crate) fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> ReportError + '_ {
+    move |source| ReportError::Write {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+impl ReportError {
+    /// An output could not be written (exit 1); every other report error is about the input.
+    pub fn is_write(&self) -> bool {
+        matches!(self, ReportError::Write { .. })
+    }
 }

@@ -21,11 +21,15 @@ use std::path::Path;
 
 use serde_json::{json, Value};
 
-use super::error::{io_error, ReportError};
+use super::error::{write_error, ReportError};
 use super::runlog::{BodySeries, RunLog};
 
-fn mcap_error(e: mcap::McapError) -> ReportError {
-    ReportError::Format(format!("mcap: {e}"))
+fn mcap_error(e: mcap::McapError, out: &Path) -> ReportError {
+    match e {
+        mcap::McapError::Io(e) => write_error(out)(e),
+        // the writer only fails on its own bookkeeping otherwise (a full channel table, ...)
+        e => ReportError::Format(format!("mcap: {e}")),
+    }
 }
 
 fn number() -> Value {
@@ -130,7 +134,8 @@ pub struct McapSummary {
 
 /// Writes `log` as MCAP to `out`.
 pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, ReportError> {
-    let file = std::fs::File::create(out).map_err(|e| io_error(e, "cannot create", out))?;
+    let file = std::fs::File::create(out).map_err(write_error(out))?;
+    let mcap_error = |e| mcap_error(e, out);
     let mut w = mcap::WriteOptions::new()
         .compression(None)
         .profile("")
@@ -279,8 +284,8 @@ pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, Report
         }
     }
     w.finish().map_err(mcap_error)?;
-    w.into_inner().flush()?;
-    let bytes = std::fs::metadata(out)?.len();
+    w.into_inner().flush().map_err(write_error(out))?;
+    let bytes = std::fs::metadata(out).map_err(write_error(out))?.len();
     Ok(McapSummary {
         channels: channels.len(),
         messages,

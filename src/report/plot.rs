@@ -18,7 +18,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::error::{io_error, ReportError};
+use super::error::{write_error, ReportError};
 
 const WIDTH: u32 = 600;
 const HEIGHT: u32 = 400;
@@ -173,12 +173,12 @@ impl Panel {
 /// Renders every panel and writes it as `out_dir/<panel.file>` (creating `out_dir`); returns
 /// the paths written.
 pub(crate) fn write_panels(panels: &[Panel], out_dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
-    std::fs::create_dir_all(out_dir).map_err(|e| io_error(e, "cannot create", out_dir))?;
+    std::fs::create_dir_all(out_dir).map_err(write_error(out_dir))?;
     let mut written = Vec::with_capacity(panels.len());
     for panel in panels {
         let svg = render(panel)?;
         let path = out_dir.join(panel.file);
-        std::fs::write(&path, svg).map_err(|e| io_error(e, "cannot write", &path))?;
+        std::fs::write(&path, svg).map_err(write_error(&path))?;
         written.push(path);
     }
     Ok(written)

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 
-use super::error::{io_error, ReportError};
+use super::error::{io_error, write_error, ReportError};
 use super::runlog::RunLog;
 use crate::manifest::RunManifest;
 use crate::plant::{CableCondition, PlantState};
@@ -373,9 +373,9 @@ pub fn render(tracks: &[Track]) -> Result<String, ReportError> {
 pub fn write_replay(tracks: &[Track], out: &Path) -> Result<u64, ReportError> {
     let html = render(tracks)?;
     if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent)?;
+        std::fs::create_dir_all(parent).map_err(write_error(parent))?;
     }
-    std::fs::write(out, &html).map_err(|e| io_error(e, "cannot write", out))?;
+    std::fs::write(out, &html).map_err(write_error(out))?;
     Ok(html.len() as u64)
 }
 

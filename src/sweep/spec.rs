@@ -217,6 +217,12 @@ pub struct RunId {
     pub controller: usize,
 }
 
+/// Worlds (grid cells × draws) of a sweep: every one is compiled before the first run and kept.
+pub const MAX_WORLDS: u64 = 100_000;
+/// Runs of a sweep (worlds × seeds × controllers): each is a results.csv row (≈ 1 kB), and the
+/// rows are read back and sorted in memory at the end.
+pub const MAX_RUNS: u64 = 1_000_000;
+
 /// Streams with this bit set give the random draws; the others the world seeds.
 const DRAW_STREAM: u64 = 1 << 63;
 
@@ -364,6 +370,12 @@ impl Plan {
                 if l.num == 0 {
                     return Err(bad("linspace.num must be ≥ 1".into()));
                 }
+                if l.num > MAX_WORLDS {
+                    return Err(bad(format!(
+                        "linspace.num is {}, more than the limit of {MAX_WORLDS} worlds in a sweep",
+                        l.num
+                    )));
+                }
                 axes.push(Axis::Grid(linspace(l)));
             }
             if let Some(b) = p.uniform {
@@ -423,8 +435,33 @@ impl Plan {
             grid,
             cells,
         };
-        plan.total_runs()
-            .ok_or_else(|| bad("param", "the sweep has too many runs".into()))?;
+        let worlds = plan.cells.saturating_mul(plan.spec.draws);
+        if worlds > MAX_WORLDS {
+            return Err(bad(
+                "param",
+                format!(
+                    "{} grid cells × {} draws = {worlds} worlds, more than the limit of \
+                     {MAX_WORLDS} (each is compiled and kept in memory); split the sweep into \
+                     several specs",
+                    plan.cells, plan.spec.draws
+                ),
+            ));
+        }
+        let runs = worlds
+            .saturating_mul(plan.spec.seeds)
+            .saturating_mul(plan.spec.controllers.len() as u64);
+        if runs > MAX_RUNS {
+            return Err(bad(
+                "seeds",
+                format!(
+                    "{worlds} worlds × {} seeds × {} controllers = {runs} runs, more than the \
+                     limit of {MAX_RUNS} (results.csv is sorted in memory at the end); split the \
+                     sweep into several specs",
+                    plan.spec.seeds,
+                    plan.spec.controllers.len()
+                ),
+            ));
+        }
         Ok(plan)
     }
 

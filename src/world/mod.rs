@@ -29,7 +29,9 @@ pub(crate) use load::{line_col, non_finite};
 pub use model::{
     BodyInfo, ControllerCatalog, Hitch, MassProps, Model, NoControllers, PlantInfo, VehicleInfo,
 };
-pub use validate::{stiffest_time_constant, validate};
+pub use validate::{
+    stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS, MAX_SAMPLES_IN_FLIGHT,
+};
 
 /// A complete scenario: tank, water, load, vehicles with their cables, sensors, reference,
 /// controller and simulation settings.
@@ -454,6 +456,10 @@ pub struct Simulation {
     pub settle_time: f64,
     /// Root seed of every random stream.
     pub seed: u64,
+    /// Most physics steps (duration/dt) the run may take (default 10 000 000); raise it to
+    /// allow a longer run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
 }
 
 impl Simulation {

@@ -1,6 +1,7 @@
 //! World files and command lines that break a rule: every bad input is exit 2 with
-//! its file, line, field and rule (never a panic), the loader survives random mutations, and
-//! every bundled world compiles and round-trips.
+//! its file, line, field and rule (never a panic), sizes that drive memory or time are refused
+//! before any work, the loader and the whole command line survive random mutations, and every
+//! bundled world compiles and round-trips.
 //!
 //! One test binary of several modules (a binary per file cost a link each); each module
 //! opens with the contract it pins. Shared helpers are in `tests/support` and `tests/common`.
@@ -27,6 +28,8 @@ mod bad_thruster_limits;
 mod bad_unknown_key;
 mod bad_unknown_name;
 mod bad_wrong_type;
+mod cli_fuzz;
 mod loader_fuzz;
+mod resource_limits;
 mod silently_accepted;
 mod worlds;
