@@ -28,8 +28,10 @@ fn refused(args: &[&str], code: i32, needles: &[&str]) -> String {
     let (c, out, err) = flotilla(args);
     assert_eq!(c, code, "{args:?}\nstdout: {out}\nstderr: {err}");
     assert!(!err.contains("panicked"), "panic for {args:?}: {err}");
+    // miette wraps a long rule at 200 columns, where depends on the path's length
+    let flat = err.replace("\n  │ ", " ");
     for n in needles {
-        assert!(err.contains(n), "`{n}` missing from:\n{err}");
+        assert!(flat.contains(n), "`{n}` missing from:\n{err}");
     }
     err
 }
@@ -288,12 +290,7 @@ fn max_steps_raises_the_step_limit_but_not_the_log_row_limit() {
     refused(
         &[&["check", WORLD][..], &dt, &raised, &every_step].concat(),
         2,
-        &[
-            "simulation.log_rate",
-            "6.840e7 rows",
-            "limit of 1e6",
-            "lower log_rate",
-        ],
+        &["simulation.log_rate", "6.840e7 rows", "1e6; lower log_rate"],
     );
 }
 
