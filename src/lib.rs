@@ -11,7 +11,7 @@
 //! [`rundir::write_run`] is the one call that writes a run directory.
 //!
 //! Layers, bottom first; each uses only layers below it (pinned by
-//! `tests/controller_contract.rs`, which fails on an upward `use` or an import circle):
+//! `tests/control/controller_contract.rs`, which fails on an upward `use` or an import circle):
 //!
 //! 1. `geometry`, `trajectory`: the paper's objects and references (pure math)
 //! 2. `world`: the spec, its loader and rules, the compiled `Model` and the `PlantInfo` it gives
