@@ -1,7 +1,7 @@
 //! rapier2d (f32) against rapier2d-f64: the same star scene (N 45 g vehicles on rope joints to
 //! one 0.1 kg load, body-frame drag re-applied every step, dt = 1/240, 4 substeps) stepped in
-//! both precisions. This is the measurement behind the plant's choice of precision; flotilla
-//! itself builds on rapier2d (f32). Run: `cargo bench --bench precision --features precision-bench`.
+//! both precisions: the engine's own cost of the plant's choice of f64 (docs/plant.md,
+//! "Precision"; the tension figures are `examples/tension_precision.rs`). Run: `cargo bench --bench precision --features precision-bench`.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 

@@ -5,8 +5,8 @@
 use nalgebra::Vector2;
 use thiserror::Error;
 
-/// Tension below which a cable counts as slack (N): the f32 momentum balance of a 45 g hull
-/// resolves ~1e-7 N at dt = 1/240 (shared by every plant).
+/// Tension below which a cable counts as slack (N): the momentum balance of a 45 g hull
+/// resolves ~1e-10 N at dt = 1/240 in f64 (shared by every plant).
 pub const TAUT_THRESHOLD: f64 = 1e-6;
 
 /// Surge force and yaw torque of one vehicle.

@@ -13,7 +13,7 @@ use std::sync::atomic::Ordering::Relaxed;
 use std::sync::atomic::{AtomicI32, AtomicU32};
 
 use nalgebra::Vector2;
-use rapier2d::prelude::*;
+use rapier2d_f64::prelude::*;
 
 use crate::hydro::{added_mass_force, drag_force, to_body};
 use crate::plant::Wrench;
@@ -26,23 +26,21 @@ use crate::world::{AddedMass, CableModel, Drag, Hull, MassProps, Model, Pose2};
 pub use crate::plant::TAUT_THRESHOLD;
 
 fn v2(v: Vector) -> Vector2<f64> {
-    Vector2::new(v.x as f64, v.y as f64)
+    Vector2::new(v.x, v.y)
 }
 
 fn gv(v: Vector2<f64>) -> Vector {
-    Vector::new(v.x as f32, v.y as f32)
+    Vector::new(v.x, v.y)
 }
 
 fn collider(h: &Hull) -> ColliderBuilder {
     match *h {
-        Hull::Box { length, width } => {
-            ColliderBuilder::cuboid((length / 2.0) as f32, (width / 2.0) as f32)
-        }
+        Hull::Box { length, width } => ColliderBuilder::cuboid(length / 2.0, width / 2.0),
         Hull::Capsule { length, width } => {
             let r = width / 2.0;
-            ColliderBuilder::capsule_x((length / 2.0 - r).max(0.0) as f32, r as f32)
+            ColliderBuilder::capsule_x((length / 2.0 - r).max(0.0), r)
         }
-        Hull::Circle { radius } => ColliderBuilder::ball(radius as f32),
+        Hull::Circle { radius } => ColliderBuilder::ball(radius),
     }
 }
 
@@ -139,7 +137,7 @@ impl Body {
     }
 }
 
-/// A world simulated by Rapier (f32).
+/// A world simulated by Rapier (rapier2d-f64).
 pub struct RapierPlant {
     params: IntegrationParameters,
     pipeline: PhysicsPipeline,
@@ -172,18 +170,14 @@ pub struct RapierPlant {
 fn body_builder(p: &Pose2, mass: f64, inertia: f64, vel: [f64; 3]) -> RigidBodyBuilder {
     let (s, c) = p.heading.sin_cos();
     RigidBodyBuilder::dynamic()
-        .translation(Vector::new(p.x as f32, p.y as f32))
-        .rotation(p.heading as f32)
+        .translation(Vector::new(p.x, p.y))
+        .rotation(p.heading)
         .linvel(Vector::new(
-            (c * vel[0] - s * vel[1]) as f32,
-            (s * vel[0] + c * vel[1]) as f32,
+            c * vel[0] - s * vel[1],
+            s * vel[0] + c * vel[1],
         ))
-        .angvel(vel[2] as f32)
-        .additional_mass_properties(MassProperties::new(
-            Vector::ZERO,
-            mass as f32,
-            inertia as f32,
-        ))
+        .angvel(vel[2])
+        .additional_mass_properties(MassProperties::new(Vector::ZERO, mass, inertia))
         .linear_damping(0.0)
         .angular_damping(0.0)
         .can_sleep(false)
@@ -194,7 +188,7 @@ impl RapierPlant {
     pub fn new(m: &Model) -> Self {
         let w = m.world();
         let params = IntegrationParameters {
-            dt: w.simulation.dt as f32,
+            dt: w.simulation.dt,
             num_solver_iterations: w.simulation.substeps as usize,
             ..Default::default()
         };
@@ -213,8 +207,7 @@ impl RapierPlant {
                 (0.0, -hy - t / 2.0, hx + t, t / 2.0),
             ] {
                 colliders.insert_with_parent(
-                    ColliderBuilder::cuboid(ex as f32, ey as f32)
-                        .translation(Vector::new(cx as f32, cy as f32)),
+                    ColliderBuilder::cuboid(ex, ey).translation(Vector::new(cx, cy)),
                     walls,
                     &mut bodies,
                 );
@@ -277,12 +270,12 @@ impl RapierPlant {
                     CableModel::Rope => hitch.length,
                     CableModel::Elastic { backstop, .. } => backstop * hitch.length,
                 };
-                let va = Vector::new(hitch.vehicle[0] as f32, hitch.vehicle[1] as f32);
-                let la = Vector::new(hitch.load[0] as f32, hitch.load[1] as f32);
+                let va = Vector::new(hitch.vehicle[0], hitch.vehicle[1]);
+                let la = Vector::new(hitch.load[0], hitch.load[1]);
                 let joint = joints.insert(
                     b.handle,
                     load.handle,
-                    RopeJointBuilder::new(joint_length as f32)
+                    RopeJointBuilder::new(joint_length)
                         .local_anchor1(va)
                         .local_anchor2(la)
                         .contacts_enabled(false),
@@ -370,9 +363,9 @@ impl RapierPlant {
         let b = &self.bodies[h];
         BodyState {
             position: v2(b.translation()),
-            heading: b.rotation().angle() as f64,
+            heading: b.rotation().angle(),
             velocity: v2(b.linvel()),
-            yaw_rate: b.angvel() as f64,
+            yaw_rate: b.angvel(),
         }
     }
 
@@ -486,7 +479,7 @@ impl RapierPlant {
         lb.reset_forces(false);
         lb.reset_torques(false);
         lb.add_force(gv(f + self.external[0]), false);
-        lb.add_torque(n as f32, false);
+        lb.add_torque(n, false);
         for i in 0..self.vehicles.len() {
             // a vehicle without a command coasts
             let cmd = applied.get(i).copied().unwrap_or_default();
@@ -502,7 +495,7 @@ impl RapierPlant {
             b.reset_forces(false);
             b.reset_torques(false);
             b.add_force(gv(f), false);
-            b.add_torque(n as f32, false);
+            b.add_torque(n, false);
         }
         for i in 0..self.cables.len() {
             self.spring[i] = 0.0;
@@ -602,7 +595,7 @@ impl RapierPlant {
                 .expect("live joint")
                 .data
                 .limits(JointAxis::LinX)
-                .map(|l| l.impulse as f64)
+                .map(|l| l.impulse)
                 .unwrap_or(0.0);
             let was = self.state.cables[i].length;
             let engaged = (1.0 - 1e-6) * c.joint_length;

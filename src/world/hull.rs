@@ -1,32 +1,26 @@
-//! Hull geometry (parry2d) for validation and the separation metric: overlap and distance of
+//! Hull geometry (parry2d, f64) for validation and the separation metric: overlap and distance of
 //! two hulls, a hull's bounding box and radius. The plant builds its own colliders from the same
 //! [`Hull`] description.
 
-use parry2d::math::{Pose, Vector};
-use parry2d::query::{distance, intersection_test};
-use parry2d::shape::{Ball, Capsule, Cuboid, Shape};
+use parry2d_f64::math::{Pose, Vector};
+use parry2d_f64::query::{distance, intersection_test};
+use parry2d_f64::shape::{Ball, Capsule, Cuboid, Shape};
 
 use super::{Hull, Pose2};
 
 fn with_shape<R>(hull: &Hull, f: impl FnOnce(&dyn Shape) -> R) -> R {
     match *hull {
-        Hull::Box { length, width } => f(&Cuboid::new(Vector::new(
-            (length / 2.0) as f32,
-            (width / 2.0) as f32,
-        ))),
+        Hull::Box { length, width } => f(&Cuboid::new(Vector::new(length / 2.0, width / 2.0))),
         Hull::Capsule { length, width } => {
             let r = width / 2.0;
-            f(&Capsule::new_x(
-                ((length / 2.0 - r).max(0.0)) as f32,
-                r as f32,
-            ))
+            f(&Capsule::new_x((length / 2.0 - r).max(0.0), r))
         }
-        Hull::Circle { radius } => f(&Ball::new(radius as f32)),
+        Hull::Circle { radius } => f(&Ball::new(radius)),
     }
 }
 
 fn pose(p: &Pose2) -> Pose {
-    Pose::new(Vector::new(p.x as f32, p.y as f32), p.heading as f32)
+    Pose::new(Vector::new(p.x, p.y), p.heading)
 }
 
 /// Whether two hulls at the given poses overlap (touching counts).
@@ -46,7 +40,7 @@ pub fn hull_distance(a: &Hull, pa: &Pose2, b: &Hull, pb: &Pose2) -> f64 {
         with_shape(b, |sb| {
             // every hull is convex, which parry's dispatcher always supports
             distance(&pose(pa), sa, &pose(pb), sb)
-                .map(|d| d.distance as f64)
+                .map(|d| d.distance)
                 .unwrap_or(0.0)
         })
     })
@@ -66,11 +60,6 @@ pub fn hull_radius(h: &Hull) -> f64 {
 pub fn hull_aabb(h: &Hull, p: &Pose2) -> [f64; 4] {
     with_shape(h, |s| {
         let b = s.compute_aabb(&pose(p));
-        [
-            b.mins.x as f64,
-            b.mins.y as f64,
-            b.maxs.x as f64,
-            b.maxs.y as f64,
-        ]
+        [b.mins.x, b.mins.y, b.maxs.x, b.maxs.y]
     })
 }

@@ -1,5 +1,5 @@
 //! The plants against physics: cables, drag, forces, a steady tow, thrusters, added mass,
-//! currents, gusts, faults, model mismatch, the monitors of physical sanity and the ideal
+//! currents, gusts, faults, model mismatch, tension precision, the monitors of physical sanity and the ideal
 //! plant itself.
 //!
 //! One test binary of several modules (a binary per file cost a link each); each module
@@ -20,3 +20,4 @@ mod plant_cables;
 mod plant_drag;
 mod plant_forces;
 mod plant_steady_tow;
+mod tension_precision;

@@ -54,8 +54,8 @@ fn ten_mps_current_puts_a_vehicle_outside_the_walled_tank() {
     let m = run(&w);
     assert_eq!(m.termination, Termination::LeftTank, "{m:?}");
     let d = &m.termination_detail;
-    // measured: vehicle 0 at x = 1.575 m after 0.39 s, past the walls' outer face at 1.55 m
-    assert!(d.starts_with("vehicle 0 at t = 0.39"), "{d}");
+    // measured: vehicle 0 at x = 1.575 m after 0.3875 s, past the walls' outer face at 1.55 m
+    assert!(d.starts_with("vehicle 0 at t = 0.387"), "{d}");
     assert!(d.contains("centre (1.5"), "{d}");
     assert!(
         d.contains("beyond the walls' outer face, ±1.55 × ±1.55 m"),
@@ -138,7 +138,7 @@ fn lowered_max_speed_fires_on_a_normal_paper_tank_run() {
 #[test]
 fn lowered_max_stretch_fires_on_a_normal_paper_tank_run() {
     let mut w = support::paper();
-    // the paper tank's ropes stretch at most 7.4e-7 (f32 joint error)
+    // the paper tank's ropes stretch at most 4.0e-7 (the rope joint's solver residual)
     w.monitors.max_stretch = 1e-7;
     let m = run(&w);
     assert_ended(
