@@ -9,9 +9,6 @@
 //! stays right during snaps (the solver's last-substep impulse does not); while a vehicle
 //! touches something the balance includes the contact, so the rope impulse is used instead.
 
-use std::sync::atomic::Ordering::Relaxed;
-use std::sync::atomic::{AtomicI32, AtomicU32};
-
 use nalgebra::Vector2;
 use rapier2d_f64::prelude::*;
 
@@ -44,53 +41,72 @@ fn collider(h: &Hull) -> ColliderBuilder {
     }
 }
 
-/// Counts contact onsets and keeps, per collider, how many contacts it is in, from Rapier's
-/// collision events (O(1) per query, no allocation).
-#[derive(Default)]
-struct ContactCounter {
-    onsets: AtomicU32,
-    /// Indexed by the collider handle's arena index.
-    touching: Vec<AtomicI32>,
+/// Which colliders touch, and collisions: a pair touches when one of its contact points is at or
+/// inside contact (distance ≤ 0) or the solver pushed on it this step. Pairs merely inside
+/// Rapier's prediction distance (2 cm; speculative contacts with no impulse) do not, so hulls
+/// that pass close are no collision. A collision starts with a touch and lasts until the pair
+/// leaves the prediction distance, so a hull's rebounds off what it hit are the same collision.
+/// Bitsets over collider indices, allocated once.
+struct Touches {
+    /// Collider index bound (arena indices are below it).
+    n: usize,
+    now: Vec<u64>,
+    before: Vec<u64>,
+    /// Per collider: whether it touches anything this step.
+    collider: Vec<bool>,
 }
 
-impl ContactCounter {
-    fn touching(&self, c: ColliderHandle) -> bool {
-        let i = c.into_raw_parts().0 as usize;
-        self.touching.get(i).is_some_and(|t| t.load(Relaxed) > 0)
-    }
-}
-
-impl EventHandler for ContactCounter {
-    fn handle_collision_event(
-        &self,
-        _b: &RigidBodySet,
-        _c: &ColliderSet,
-        event: CollisionEvent,
-        _p: Option<&ContactPair>,
-    ) {
-        let (a, b, delta) = match event {
-            CollisionEvent::Started(a, b, _) => {
-                self.onsets.fetch_add(1, Relaxed);
-                (a, b, 1)
-            }
-            CollisionEvent::Stopped(a, b, _) => (a, b, -1),
-        };
-        for h in [a, b] {
-            if let Some(t) = self.touching.get(h.into_raw_parts().0 as usize) {
-                t.fetch_add(delta, Relaxed);
-            }
+impl Touches {
+    fn new(n: usize) -> Self {
+        let words = (n * n).div_ceil(64);
+        Touches {
+            n,
+            now: vec![0; words],
+            before: vec![0; words],
+            collider: vec![false; n],
         }
     }
-    fn handle_contact_force_event(
-        &self,
-        _dt: Real,
-        _b: &RigidBodySet,
-        _c: &ColliderSet,
-        _p: &ContactPair,
-        _f: Real,
-    ) {
+
+    /// Reads the narrow phase after a step; returns the number of pairs that started touching.
+    fn update(&mut self, narrow: &NarrowPhase) -> u32 {
+        std::mem::swap(&mut self.now, &mut self.before);
+        self.now.fill(0);
+        self.collider.fill(false);
+        for pair in narrow.contact_pairs() {
+            let (a, b) = (index(pair.collider1), index(pair.collider2));
+            if a >= self.n || b >= self.n {
+                continue;
+            }
+            let bit = a.min(b) * self.n + a.max(b);
+            let (word, mask) = (bit / 64, 1 << (bit % 64));
+            let touching = pair.total_impulse_magnitude() > 0.0
+                || pair
+                    .manifolds()
+                    .iter()
+                    .any(|m| m.points.iter().any(|c| c.dist <= 0.0));
+            let in_reach = pair.manifolds().iter().any(|m| !m.points.is_empty());
+            if touching {
+                self.collider[a] = true;
+                self.collider[b] = true;
+            }
+            if touching || (in_reach && self.before[word] & mask != 0) {
+                self.now[word] |= mask;
+            }
+        }
+        self.now
+            .iter()
+            .zip(&self.before)
+            .map(|(n, b)| (n & !b).count_ones())
+            .sum()
     }
-    fn handle_soft_body_tear_event(&self, _s: &SoftBodySet, _e: &SoftBodyTearEvent) {}
+
+    fn touching(&self, c: ColliderHandle) -> bool {
+        self.collider.get(index(c)).copied().unwrap_or(false)
+    }
+}
+
+fn index(c: ColliderHandle) -> usize {
+    c.into_raw_parts().0 as usize
 }
 
 struct Cable {
@@ -150,7 +166,9 @@ pub struct RapierPlant {
     multibody: MultibodyJointSet,
     soft: SoftBodySet,
     ccd: CCDSolver,
-    events: ContactCounter,
+    touches: Touches,
+    /// Pairs that started touching during the last step.
+    new_contacts: u32,
     load: Body,
     vehicles: Vec<Body>,
     cables: Vec<Cable>,
@@ -218,11 +236,7 @@ impl RapierPlant {
             |hull: &Hull, pose: Pose2, vel: [f64; 3], drag: Drag, p: MassProps, a: AddedMass| {
                 let handle = bodies.insert(body_builder(&pose, p.mass, p.inertia, vel));
                 let collider = colliders.insert_with_parent(
-                    collider(hull)
-                        .density(0.0)
-                        .friction(0.2)
-                        .restitution(0.1)
-                        .active_events(ActiveEvents::COLLISION_EVENTS),
+                    collider(hull).density(0.0).friction(0.2).restitution(0.1),
                     handle,
                     &mut bodies,
                 );
@@ -298,10 +312,7 @@ impl RapierPlant {
             .map(|(h, _)| h.into_raw_parts().0 as usize + 1)
             .max()
             .unwrap_or(0);
-        let events = ContactCounter {
-            onsets: AtomicU32::new(0),
-            touching: (0..max_index).map(|_| AtomicI32::new(0)).collect(),
-        };
+        let touches = Touches::new(max_index);
         let mut plant = RapierPlant {
             params,
             pipeline: PhysicsPipeline::new(),
@@ -314,7 +325,8 @@ impl RapierPlant {
             multibody: MultibodyJointSet::new(),
             soft: SoftBodySet::new(),
             ccd: CCDSolver::new(),
-            events,
+            touches,
+            new_contacts: 0,
             load,
             vehicles,
             cables,
@@ -408,7 +420,7 @@ impl RapierPlant {
     }
 
     fn in_contact(&self, c: ColliderHandle) -> bool {
-        self.events.touching(c)
+        self.touches.touching(c)
     }
 
     /// Removes cable `i`'s rope joint (an overload or a scheduled fault); idempotent.
@@ -526,7 +538,6 @@ impl RapierPlant {
     }
 
     fn engine_step(&mut self) {
-        self.events.onsets.store(0, Relaxed);
         self.pipeline.step(
             Vector::ZERO,
             &self.params,
@@ -540,8 +551,9 @@ impl RapierPlant {
             &mut self.soft,
             &mut self.ccd,
             &(),
-            &self.events,
+            &(),
         );
+        self.new_contacts = self.touches.update(&self.narrow_phase);
     }
 
     fn read_out(&mut self) -> Result<(), PlantFault> {
@@ -565,7 +577,7 @@ impl RapierPlant {
             return Err(PlantFault::Quarantine(what));
         }
         self.state.t += self.dt;
-        self.state.new_contacts = self.events.onsets.load(Relaxed);
+        self.state.new_contacts = self.new_contacts;
         self.read_bodies();
         if !self.state.load.is_finite() {
             return Err(PlantFault::NonFinite("the load".into()));

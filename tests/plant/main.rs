@@ -1,4 +1,4 @@
-//! The plants against physics: cables, drag, forces, a steady tow, thrusters, added mass,
+//! The plants against physics: cables, contacts, drag, forces, a steady tow, thrusters, added mass,
 //! currents, gusts, faults, model mismatch, tension precision, the monitors of physical sanity and the ideal
 //! plant itself.
 //!
@@ -10,6 +10,7 @@ mod support;
 
 mod actuators;
 mod added_mass;
+mod contacts;
 mod currents;
 mod faults;
 mod gusts;
