@@ -1,28 +1,35 @@
 //! Step-rate measurement (`flotilla bench`), the way MuJoCo's `testspeed` does it: the full loop
 //! (plant, drag, thrusters, sensing, controller, metrics; no CSV log) warmed up to a taut state
-//! and timed over a batch of steps, its split into physics, hydrodynamics + thrusters,
-//! controller and metrics, and in the same run the same scene stepped through bare Rapier (same
-//! bodies and joints, and the very wrenches the full loop applied, replayed; nothing else). Also Monte-Carlo throughput of short episodes at one
-//! thread and at all cores. Figures are measurements, never asserted.
+//! and timed in five batches (median, slowest, fastest), its split into physics, hydrodynamics
+//! and thrusters, controller and metrics, and in the same run the same scene stepped through bare
+//! Rapier (same bodies and joints, and the very wrenches the full loop applied, replayed; nothing
+//! else). Each row says whether the timed scene was a valid tow (tracking, slack, collisions).
+//! Also Monte-Carlo throughput of short episodes at one thread and at all cores. Figures are
+//! measurements, never asserted.
 
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::control::default_cable_angles;
 use crate::control::registry::Registry;
 use crate::control::Wrench;
+use crate::metrics::{Metrics, Termination};
 use crate::physics::RapierPlant;
 use crate::runner::Episode;
-use crate::world::{Model, VehicleStart, World};
+use crate::trajectory::ReferenceSpec;
+use crate::world::{hull_aabb, Model, Pose2, VehicleStart, World};
 
-/// Vehicles per ring of the star and the angle between neighbours on a ring.
-const PER_RING: usize = 16;
-const SPACING_DEG: f64 = 10.7;
+/// Clearance between neighbouring hulls in the star's formation (m): ~2.5 hull widths of the
+/// paper tank's mASV, room for the formation's transients.
+pub const CLEARANCE: f64 = 0.1;
 
-/// The benchmark star: `base`'s first vehicle replicated `n` times on rings ahead of the load
-/// (ring k has cable length L + 0.15 k, its vehicles fanned over at least ±30°), validated like
-/// any world.
+/// The benchmark star: `base`'s first vehicle replicated `n` times on one fan ahead of the load,
+/// at the cable angles every bundled controller holds by default (±30° for two, ±35° for more,
+/// evenly spaced), on cables long enough that neighbouring hulls pointing along their cables
+/// clear each other by [`CLEARANCE`]; the load's mass, inertia and drag scaled by n/2 so that
+/// each vehicle's share of the tow is the paper tank's. Validated like any world.
 pub fn star_world(base: &World, n: usize) -> Result<World, String> {
     let w = star_spec(base, n)?;
     match crate::world::validate(&w).as_slice() {
@@ -30,6 +37,22 @@ pub fn star_world(base: &World, n: usize) -> Result<World, String> {
         problems => Err(format!(
             "the star of {n} is not a valid world: {problems:?}"
         )),
+    }
+}
+
+/// The star's cable length for `n` vehicles of hull width `width` whose cables are at least
+/// `min_length` long: neighbours' sterns (the hull corners nearest each other when the hulls
+/// point along their cables) `CLEARANCE` apart.
+pub fn star_cable_length(n: usize, width: f64, min_length: f64) -> f64 {
+    let angles: Vec<f64> = default_cable_angles(n).collect();
+    let spacing = angles
+        .windows(2)
+        .map(|w| (w[0] - w[1]).abs())
+        .fold(f64::INFINITY, f64::min);
+    if spacing.is_finite() {
+        min_length.max((CLEARANCE + width) / (2.0 * (spacing / 2.0).sin()))
+    } else {
+        min_length
     }
 }
 
@@ -41,28 +64,50 @@ fn star_spec(base: &World, n: usize) -> Result<World, String> {
         .cloned()
         .ok_or("the bench world needs one template vehicle")?;
     let mut w = base.clone();
-    w.vehicles.clear();
-    for ring in 0..n.div_ceil(PER_RING) {
-        let here = (n - ring * PER_RING).min(PER_RING);
-        // at least the paper's 60° fan (cables far from parallel), neighbours ≥ 10.7° apart
-        let spacing = if here > 1 {
-            SPACING_DEG.max(60.0 / (here as f64 - 1.0))
-        } else {
-            0.0
-        };
-        for k in 0..here {
-            let a = (spacing * (k as f64 - (here as f64 - 1.0) / 2.0)).to_radians();
+    let aabb = hull_aabb(&proto.hull, &Pose2::default());
+    let length = star_cable_length(n, aabb[3] - aabb[1], proto.cable.length);
+    let scale = n as f64 / 2.0;
+    w.load.mass *= scale;
+    w.load.inertia *= scale;
+    let d = &mut w.load.drag;
+    for c in [
+        &mut d.xu, &mut d.xuu, &mut d.yv, &mut d.yvv, &mut d.nr, &mut d.nrr,
+    ] {
+        *c *= scale;
+    }
+    w.vehicles = default_cable_angles(n)
+        .map(|a| {
             let mut v = proto.clone();
-            v.cable.length = proto.cable.length + 0.15 * ring as f64;
+            v.cable.length = length;
             v.start = VehicleStart::Cable {
                 angle: a,
                 heading: a,
                 slack: 0.0,
             };
-            w.vehicles.push(v);
-        }
-    }
+            v
+        })
+        .collect();
+    let duration = w.simulation.duration;
+    fit_tank(&mut w, duration, length + 0.5);
     Ok(w)
+}
+
+/// `w` with its line reference starting so that a run of `duration` ends as far past the tank's
+/// centre as it started before it, and its tank grown to hold the tow (the load, and the fan
+/// of cables of `reach` ahead of it) all the way, with 1 m to spare.
+fn fit_tank(w: &mut World, duration: f64, reach: f64) {
+    if let ReferenceSpec::Line {
+        start,
+        heading,
+        speed,
+    } = &mut w.reference
+    {
+        let travel = *speed * duration;
+        let (s, c) = heading.sin_cos();
+        *start = [-c * travel / 2.0, -s * travel / 2.0];
+        let need = travel + 2.0 * (reach + 1.0);
+        w.tank.size = [w.tank.size[0].max(need), w.tank.size[1].max(need)];
+    }
 }
 
 /// The split of one step (µs).
@@ -74,25 +119,69 @@ pub struct Split {
     pub metrics: f64,
 }
 
+/// Timed batches per N: the rates are their median, with the slowest and fastest beside it, so
+/// that one cold or disturbed batch cannot make the figure.
+pub const BATCHES: usize = 5;
+
+/// Whether the tow was a tow (a benchmark of a failing scene times the wrong thing): settled
+/// tracking RMS below 2 cm, cables slack less than 5 % of the settled time, no collision, run
+/// completed.
+#[derive(Debug, Clone, Serialize)]
+pub struct TowCheck {
+    pub tracking_rms_settled_m: f64,
+    pub slack_fraction_settled: f64,
+    pub collisions: u64,
+    pub min_separation_m: f64,
+    pub termination: String,
+    pub holds: bool,
+}
+
+impl TowCheck {
+    pub fn of(m: &Metrics) -> Self {
+        TowCheck {
+            tracking_rms_settled_m: m.tracking_rms_settled_m,
+            slack_fraction_settled: m.slack_fraction_settled,
+            collisions: m.collisions,
+            min_separation_m: m.min_separation_m,
+            termination: m.termination.as_str().to_string(),
+            holds: m.termination == Termination::Completed
+                && m.tracking_rms_settled_m < 0.02
+                && m.slack_fraction_settled < 0.05
+                && m.collisions == 0,
+        }
+    }
+}
+
 /// One row of the table.
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchResult {
     pub vehicles: usize,
+    pub cable_length_m: f64,
     pub steps: usize,
+    /// Median over the batches, then the slowest and the fastest batch.
     pub steps_per_s: f64,
+    pub steps_per_s_min: f64,
+    pub steps_per_s_max: f64,
     pub us_per_step: f64,
     pub real_time_factor: f64,
     pub bare_rapier_steps_per_s: f64,
     pub overhead_ratio: f64,
     pub split_us: Split,
-    pub termination: String,
+    pub tow: TowCheck,
 }
 
 fn per_step(d: Duration, steps: usize) -> f64 {
     d.as_secs_f64() * 1e6 / steps.max(1) as f64
 }
 
-/// Measures the star of `n` vehicles with `controller` (from `registry`) over `steps` steps.
+/// Median, min and max of a few rates.
+fn spread(mut xs: [f64; BATCHES]) -> (f64, f64, f64) {
+    xs.sort_by(f64::total_cmp);
+    (xs[BATCHES / 2], xs[0], xs[BATCHES - 1])
+}
+
+/// Measures the star of `n` vehicles with `controller` (from `registry`) over `steps` steps,
+/// timed in [`BATCHES`] batches.
 pub fn measure(
     base: &World,
     n: usize,
@@ -103,7 +192,12 @@ pub fn measure(
     let mut w = star_spec(base, n)?;
     let dt = w.simulation.dt;
     let warm = (2.0 / dt) as usize;
+    let batch = steps.div_ceil(BATCHES);
+    let steps = batch * BATCHES;
     w.simulation.duration = (warm + 2 * steps + 10) as f64 * dt;
+    let reach = w.vehicles.first().map_or(0.0, |v| v.cable.length + 0.5);
+    let duration = w.simulation.duration;
+    fit_tank(&mut w, duration, reach);
     w.controller.kind = controller.to_string();
     let model = Model::compile(&w, registry)
         .map_err(|e| format!("the star of {n} is not a valid world: {e:?}"))?;
@@ -116,51 +210,67 @@ pub fn measure(
         r.step();
         record.extend_from_slice(r.applied());
     }
-    let t = Instant::now();
+    let mut rates = [0.0; BATCHES];
     let mut done = 0;
-    while done < steps && r.step() {
-        record.extend_from_slice(r.applied()); // within capacity: no allocation
-        done += 1;
+    for rate in &mut rates {
+        let t = Instant::now();
+        let mut k = 0;
+        while k < batch && r.step() {
+            record.extend_from_slice(r.applied()); // within capacity: no allocation
+            k += 1;
+        }
+        *rate = k as f64 / t.elapsed().as_secs_f64().max(1e-12);
+        done += k;
     }
-    let full = t.elapsed();
-    // a second batch with the per-part timers on (they cost a little, so not in the rate)
+    // a second run of steps with the per-part timers on (they cost a little, so not in the rate)
     r.set_profiling(true);
     let mut prof = 0;
     while prof < steps && r.step() {
         prof += 1;
     }
     let tm = r.timings().unwrap_or_default();
-    let termination = r.finish(0.0).termination.as_str().to_string();
+    // to the end of the episode, so the tow is judged on its settled part
+    while r.step() {}
+    let tow = TowCheck::of(&r.finish(0.0));
 
     let mut bare = RapierPlant::new(&model);
     let (warm_cmds, timed_cmds) = record.split_at(warm * n);
     for cmd in warm_cmds.chunks_exact(n.max(1)) {
         bare.step_bare(cmd);
     }
-    let t = Instant::now();
-    for cmd in timed_cmds.chunks_exact(n.max(1)) {
-        bare.step_bare(cmd);
+    let mut bare_rates = [0.0; BATCHES];
+    for (rate, cmds) in bare_rates
+        .iter_mut()
+        .zip(timed_cmds.chunks(batch * n.max(1)))
+    {
+        let t = Instant::now();
+        for cmd in cmds.chunks_exact(n.max(1)) {
+            bare.step_bare(cmd);
+        }
+        *rate = (cmds.len() / n.max(1)) as f64 / t.elapsed().as_secs_f64().max(1e-12);
     }
-    let bare_t = t.elapsed();
-    let bare_steps = timed_cmds.len() / n.max(1);
 
-    let us = per_step(full, done);
-    let bare_us = per_step(bare_t, bare_steps);
+    let (rate, lo, hi) = spread(rates);
+    let (bare_rate, _, _) = spread(bare_rates);
+    let us = 1e6 / rate;
     Ok(BenchResult {
         vehicles: n,
+        cable_length_m: w.vehicles.first().map_or(0.0, |v| v.cable.length),
         steps: done,
-        steps_per_s: 1e6 / us,
+        steps_per_s: rate,
+        steps_per_s_min: lo,
+        steps_per_s_max: hi,
         us_per_step: us,
-        real_time_factor: dt * 1e6 / us,
-        bare_rapier_steps_per_s: 1e6 / bare_us,
-        overhead_ratio: us / bare_us,
+        real_time_factor: dt * rate,
+        bare_rapier_steps_per_s: bare_rate,
+        overhead_ratio: bare_rate / rate,
         split_us: Split {
             physics: per_step(tm.physics, prof),
             hydro: per_step(tm.hydro, prof),
             controller: per_step(tm.controller, prof),
             metrics: per_step(tm.metrics, prof),
         },
-        termination,
+        tow,
     })
 }
 

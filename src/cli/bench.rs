@@ -15,9 +15,9 @@ pub struct Args {
     /// Timed steps per N.
     #[arg(long, default_value_t = 20000)]
     steps: usize,
-    /// Controller of the full loop.
-    #[arg(long, default_value = "geometric")]
-    controller: String,
+    /// Controller of the full loop [default: the world's, formation_pd in bench_star.toml].
+    #[arg(long)]
+    controller: Option<String>,
     /// The scene's world file (one template vehicle).
     #[arg(long, default_value = "worlds/bench_star.toml")]
     world: PathBuf,
@@ -81,7 +81,11 @@ fn check_size(a: &Args) -> Result<(), CliError> {
 
 pub fn bench(reg: &Registry, a: Args) -> Result<(), CliError> {
     let base = load(reg, &a.world, &[])?;
-    let controller = a.controller.as_str();
+    let controller = a
+        .controller
+        .clone()
+        .unwrap_or_else(|| base.world().controller.kind.clone());
+    let controller = controller.as_str();
     if reg.find(controller).is_none() {
         return Err(CliError::Bad(format!("unknown controller `{controller}`")));
     }
@@ -90,27 +94,34 @@ pub fn bench(reg: &Registry, a: Args) -> Result<(), CliError> {
     let mut rows = Vec::new();
     if !a.json {
         out!(
-            "{:>4} {:>11} {:>9} {:>8} {:>12} {:>9} | split µs/step: {:>8} {:>7} {:>10} {:>7}",
+            "{:>4} {:>9} {:>15} {:>8} {:>6} {:>10} {:>8} | split µs/step: {:>7} {:>6} {:>6} {:>6} | tow: {:>7} {:>6} {:>4} {:>7}",
             "N",
             "steps/s",
+            "(min–max)",
             "µs/step",
             "RTF",
             "bare st/s",
             "overhead",
             "physics",
             "hydro",
-            "controller",
-            "metrics"
+            "ctrl",
+            "metr",
+            "rms mm",
+            "slack",
+            "coll",
+            "sep mm"
         );
     }
     for &n in &a.vehicles {
         let r = crate::bench::measure(w, n, a.steps, controller, reg)
             .map_err(|m| CliError::Bad(format!("N = {n}: {m}")))?;
         if !a.json {
+            let t = &r.tow;
             out!(
-                "{:>4} {:>11.0} {:>9.2} {:>8.0} {:>12.0} {:>8.2}× | {:>22.2} {:>7.2} {:>10.2} {:>7.2}{}",
+                "{:>4} {:>9.0} {:>15} {:>8.2} {:>6.0} {:>10.0} {:>7.2}× | {:>21.2} {:>6.2} {:>6.2} {:>6.2} | {:>12.2} {:>5.1}% {:>4} {:>7.0}{}",
                 r.vehicles,
                 r.steps_per_s,
+                format!("({:.0}–{:.0})", r.steps_per_s_min, r.steps_per_s_max),
                 r.us_per_step,
                 r.real_time_factor,
                 r.bare_rapier_steps_per_s,
@@ -119,7 +130,15 @@ pub fn bench(reg: &Registry, a: Args) -> Result<(), CliError> {
                 r.split_us.hydro,
                 r.split_us.controller,
                 r.split_us.metrics,
-                if r.termination == "completed" { String::new() } else { format!("  ({})", r.termination) }
+                t.tracking_rms_settled_m * 1e3,
+                t.slack_fraction_settled * 100.0,
+                t.collisions,
+                t.min_separation_m * 1e3,
+                if t.holds {
+                    String::new()
+                } else {
+                    format!("  NOT A VALID TOW ({})", t.termination)
+                }
             );
         }
         rows.push(r);
@@ -159,7 +178,8 @@ pub fn bench(reg: &Registry, a: Args) -> Result<(), CliError> {
         });
         out!("{}", serde_json::to_string_pretty(&v).expect("json"));
     } else {
-        out!("fit: {slope:.3} µs per vehicle + {icpt:.2} µs; dt = {} s, {} substeps, controller {controller}", w.simulation.dt, w.simulation.substeps);
+        out!("fit: {slope:.3} µs per vehicle + {icpt:.2} µs; dt = {} s, {} substeps, controller {controller}; rates are the median of {} batches", w.simulation.dt, w.simulation.substeps, crate::bench::BATCHES);
+        out!("tow: settled tracking RMS, settled slack fraction, collisions, smallest hull gap (a valid tow: < 20 mm, < 5 %, 0)");
         if let Some((x, y, c)) = mc {
             out!("Monte Carlo (paper tank, 5 s episodes, {mc_runs} runs): {x:.1} runs/s on 1 thread, {y:.1} on {c} ({:.2}×)", y / x);
         }

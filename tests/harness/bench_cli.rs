@@ -1,5 +1,7 @@
 //! `flotilla bench --steps 2000` runs and prints finite figures for every N it was given, in the
-//! documented JSON shape. (Speed itself is reported, never asserted.)
+//! documented JSON shape: rates as the median of batches with the slowest and fastest beside
+//! it, and the verdict that the timed scene was a valid tow. (Speed itself is reported, never
+//! asserted.)
 
 use std::process::Command;
 
@@ -52,6 +54,12 @@ fn bench_prints_finite_figures_for_every_n() {
             assert!(x.is_finite() && x >= 0.0, "split {k} = {x}");
         }
         assert_eq!(r["steps"].as_u64(), Some(2000));
+        let lo = r["steps_per_s_min"].as_f64().unwrap_or(f64::NAN);
+        let hi = r["steps_per_s_max"].as_f64().unwrap_or(f64::NAN);
+        let mid = r["steps_per_s"].as_f64().unwrap();
+        assert!(lo <= mid && mid <= hi, "median {mid} outside ({lo}, {hi})");
+        // the timed scene is a valid tow (tests/harness/bench_scene.rs pins it at N = 2, 8, 32)
+        assert_eq!(r["tow"]["holds"].as_bool(), Some(true), "{}", r["tow"]);
     }
     assert!(v["machine"].as_str().is_some() && v["dt"].as_f64().is_some());
     assert!(v["monte_carlo"]["speedup"]

@@ -1,5 +1,5 @@
 //! The harnesses and outputs: compare and the user-controller example, sweeps and their
-//! specs, bench, the Fig. 2 panels, the replay page, MCAP, and the exit code of a stopped run.
+//! specs, bench and its scene, the Fig. 2 panels, the replay page, MCAP, and the exit code of a stopped run.
 //!
 //! One test binary of several modules (a binary per file cost a link each); each module
 //! opens with the contract it pins. Shared helpers are in `tests/support` and `tests/common`.
@@ -10,6 +10,7 @@ mod common;
 mod support;
 
 mod bench_cli;
+mod bench_scene;
 mod compare_and_example;
 mod mcap_export;
 mod replay;
