@@ -364,6 +364,14 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
     drag(o, "load.drag", &l.drag);
     added_mass(o, "load.added_mass", l.mass, &l.added_mass);
 
+    if w.vehicles.is_empty() {
+        o.push((
+            "vehicles".into(),
+            "a towing world needs at least one vehicle ([[vehicles]]); with none there is nothing \
+             to tow or control"
+                .into(),
+        ));
+    }
     for (i, v) in w.vehicles.iter().enumerate() {
         let p = format!("vehicles[{i}]");
         hull(o, &format!("{p}.hull"), &v.hull);

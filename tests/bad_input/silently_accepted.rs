@@ -2,7 +2,8 @@
 //! arrays with extra elements (`tank.size = [3, 3, 3]` was read as `[3, 3]`), a `--set` whose
 //! value holds a newline (everything after it was dropped), a world name that is no safe
 //! directory name (it becomes `runs/<name>-…`: `../..`, `/abs`, NUL escaped or broke it), and
-//! a world the ideal plant would misrepresent (a current, elastic cables: it ignored them).
+//! a world the ideal plant would misrepresent (a current, elastic cables: it ignored them), and
+//! a world without vehicles (`vehicles = []` ran to `completed`, "tracking" a load at rest).
 
 use crate::common::*;
 
@@ -84,4 +85,24 @@ fn the_ideal_plant_refuses_a_current_and_elastic_cables_it_would_ignore() {
             "{err}"
         );
     }
+}
+
+#[test]
+fn a_world_without_vehicles_is_rejected_not_run_to_completed() {
+    let t = paper_text();
+    let (a, b) = (
+        t.find("[[vehicles]]").unwrap(),
+        t.find("[reference]").unwrap(),
+    );
+    let t = replace(
+        &format!("{}{}", &t[..a], &t[b..]),
+        "[tank]",
+        "vehicles = []\n\n[tank]",
+    );
+    assert_rejected(
+        "bad_no_vehicles",
+        &t,
+        line_of(&t, "vehicles = []"),
+        &["vehicles", "at least one vehicle"],
+    );
 }

@@ -116,8 +116,9 @@ fn double_gyre_is_divergence_free_and_stays_in_the_tank() {
 #[test]
 fn a_hull_at_rest_in_a_vortex_is_carried_round_it() {
     let mut w = support::paper();
-    w.vehicles.clear();
+    support::lone_load(&mut w);
     w.tank.walls = false;
+    w.tank.size = [20.0, 20.0];
     let p0 = w.load_start();
     // the vortex centre 0.3 m east of the load: counter-clockwise flow points south (−y) here
     w.water.current = Current::PointVortex {

@@ -14,7 +14,7 @@ fn coasting_world(dt: f64, drag: Drag) -> World {
         &[],
     )
     .expect("bundled world");
-    w.vehicles.clear();
+    support::lone_load(&mut w);
     w.tank.walls = false;
     w.tank.size = [20.0, 20.0];
     w.load.drag = drag;

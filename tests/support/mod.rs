@@ -81,11 +81,26 @@ impl flotilla::control::Controller for Idle {
     }
 }
 
+/// `w` with its load effectively alone: one drag-free vehicle at rest 2.5 m ahead of it on a
+/// 5 m cable (50 % slack), too far to touch or pull it in a short test (a world needs a
+/// vehicle). The tank must hold it.
+pub fn lone_load(w: &mut World) {
+    w.vehicles.truncate(1);
+    let v = &mut w.vehicles[0];
+    v.drag = flotilla::world::Drag::ZERO;
+    v.cable.length = 5.0;
+    v.start = VehicleStart::Cable {
+        angle: 0.0,
+        heading: 0.0,
+        slack: 0.5,
+    };
+}
+
 /// The paper tank's load alone in open water without drag, at rest at the origin facing
 /// `heading` (free-body tests).
 pub fn free_load(heading: f64) -> World {
     let mut w = paper();
-    w.vehicles.clear();
+    lone_load(&mut w);
     w.tank.walls = false;
     w.tank.size = [40.0, 40.0];
     w.load.drag = flotilla::world::Drag::ZERO;
