@@ -165,6 +165,7 @@ pub struct BenchResult {
     pub us_per_step: f64,
     pub real_time_factor: f64,
     pub bare_rapier_steps_per_s: f64,
+    /// Median over the batches of full-loop time / bare time of the same batch.
     pub overhead_ratio: f64,
     pub split_us: Split,
     pub tow: TowCheck,
@@ -205,22 +206,38 @@ pub fn measure(
         .runner(&model, registry)
         .map_err(|e| e.to_string())?;
     // the applied wrenches are recorded so the bare scene gets exactly the same forces
-    let mut record: Vec<Wrench> = Vec::with_capacity((warm + steps) * n);
+    // the bare plant replays the very wrenches the full loop applied, batch by batch right after
+    // it, so both see the same machine (a slow spell of the host hits both, not the ratio)
+    let mut bare = RapierPlant::new(&model);
+    let nn = n.max(1);
+    let mut record: Vec<Wrench> = Vec::with_capacity(warm.max(batch) * nn);
     for _ in 0..warm {
         r.step();
         record.extend_from_slice(r.applied());
     }
-    let mut rates = [0.0; BATCHES];
+    for cmd in record.chunks_exact(nn) {
+        bare.step_bare(cmd);
+    }
+    let (mut rates, mut bare_rates, mut ratios) = ([0.0; BATCHES], [0.0; BATCHES], [0.0; BATCHES]);
     let mut done = 0;
-    for rate in &mut rates {
+    for k in 0..BATCHES {
+        record.clear();
         let t = Instant::now();
-        let mut k = 0;
-        while k < batch && r.step() {
+        let mut m = 0;
+        while m < batch && r.step() {
             record.extend_from_slice(r.applied()); // within capacity: no allocation
-            k += 1;
+            m += 1;
         }
-        *rate = k as f64 / t.elapsed().as_secs_f64().max(1e-12);
-        done += k;
+        let full = t.elapsed().as_secs_f64().max(1e-12);
+        let t = Instant::now();
+        for cmd in record.chunks_exact(nn) {
+            bare.step_bare(cmd);
+        }
+        let bare_t = t.elapsed().as_secs_f64().max(1e-12);
+        rates[k] = m as f64 / full;
+        bare_rates[k] = m as f64 / bare_t;
+        ratios[k] = full / bare_t;
+        done += m;
     }
     // a second run of steps with the per-part timers on (they cost a little, so not in the rate)
     r.set_profiling(true);
@@ -233,25 +250,9 @@ pub fn measure(
     while r.step() {}
     let tow = TowCheck::of(&r.finish(0.0));
 
-    let mut bare = RapierPlant::new(&model);
-    let (warm_cmds, timed_cmds) = record.split_at(warm * n);
-    for cmd in warm_cmds.chunks_exact(n.max(1)) {
-        bare.step_bare(cmd);
-    }
-    let mut bare_rates = [0.0; BATCHES];
-    for (rate, cmds) in bare_rates
-        .iter_mut()
-        .zip(timed_cmds.chunks(batch * n.max(1)))
-    {
-        let t = Instant::now();
-        for cmd in cmds.chunks_exact(n.max(1)) {
-            bare.step_bare(cmd);
-        }
-        *rate = (cmds.len() / n.max(1)) as f64 / t.elapsed().as_secs_f64().max(1e-12);
-    }
-
     let (rate, lo, hi) = spread(rates);
     let (bare_rate, _, _) = spread(bare_rates);
+    let (overhead, _, _) = spread(ratios);
     let us = 1e6 / rate;
     Ok(BenchResult {
         vehicles: n,
@@ -263,7 +264,7 @@ pub fn measure(
         us_per_step: us,
         real_time_factor: dt * rate,
         bare_rapier_steps_per_s: bare_rate,
-        overhead_ratio: bare_rate / rate,
+        overhead_ratio: overhead,
         split_us: Split {
             physics: per_step(tm.physics, prof),
             hydro: per_step(tm.hydro, prof),
