@@ -472,6 +472,9 @@ impl Controller for Geometric {
                     drag_v: v.body.drag.xu,
                     drag_w: v.body.drag.nr,
                     cable_length: v.cable_length,
+                    // the paper's law: the cable at the vehicle's no-sway point (the measured
+                    // pose is moved to the hitch, whose sway the law then ignores)
+                    hitch: 0.0,
                 })
                 .collect(),
         });

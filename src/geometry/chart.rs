@@ -40,8 +40,8 @@ pub fn metric_g_inv(model: &TowModel) -> DMatrix<f64> {
 /// The constraint codistribution A(q), (1 + 2N) × (3 + 3N), with D = ker A. Row order:
 /// * row 0: load no-sway, sinθ dx − cosθ dy (= −n·dp);
 /// * rows 1..=N: vehicle i no-sway, sinθ_i dx_i − cosθ_i dy_i;
-/// * rows N+1..=2N: cable i, dC_i/2 = d(½|p_i − p_a|²) = −r_i·dp − d (r_i·n) dθ + r_i·dp_i,
-///   with r_i = p_i − p_a and p_a = p + d u(θ).
+/// * rows N+1..=2N: cable i, dC_i/2 = d(½|r_i|²) = −r_i·dp − d (r_i·n) dθ + r_i·dp_i
+///   + h_i (r_i·n_i) dθ_i, with r_i = p_i + h_i u_i − p_a and p_a = p + d u(θ).
 pub fn constraint_a(model: &TowModel, q: &DVector<f64>) -> DMatrix<f64> {
     let nv = model.n();
     let mut a = DMatrix::zeros(1 + 2 * nv, model.dim_q());
@@ -52,23 +52,24 @@ pub fn constraint_a(model: &TowModel, q: &DVector<f64>) -> DMatrix<f64> {
     let nn = normal(th);
     for i in 0..nv {
         let k = 3 + 3 * i;
-        let (pi, thi) = TowModel::vehicle_pose(q, i);
+        let (_, thi) = TowModel::vehicle_pose(q, i);
         a[(1 + i, k)] = thi.sin();
         a[(1 + i, k + 1)] = -thi.cos();
-        let r = pi - pa;
+        let r = model.hitch_point(q, i) - pa;
         let row = 1 + nv + i;
         a[(row, 0)] = -r.x;
         a[(row, 1)] = -r.y;
         a[(row, 2)] = -model.tow_offset * r.dot(&nn);
         a[(row, k)] = r.x;
         a[(row, k + 1)] = r.y;
+        a[(row, k + 2)] = model.vehicles[i].hitch * r.dot(&normal(thi));
     }
     a
 }
 
 /// The constrained distribution as a (3 + 3N) × (N + 2) matrix B(q) whose columns are
-/// X_v = u·∂_p + Σ β_i u_i·∂_{p_i}, X_ω = ∂_θ + Σ γ_i u_i·∂_{p_i}, and ∂_{θ_1}, …, ∂_{θ_N}
-/// (β_i = a_i/b_i, γ_i = d c_i/b_i), so that `TowModel::qdot(q, ν) = B(q) ν`.
+/// X_v = u·∂_p + Σ β_i u_i·∂_{p_i}, X_ω = ∂_θ + Σ γ_i u_i·∂_{p_i}, and X_i = ∂_{θ_i} + η_i u_i·∂_{p_i}
+/// (β_i = a_i/b_i, γ_i = d c_i/b_i, η_i = −h_i e_i/b_i), so that `TowModel::qdot(q, ν) = B(q) ν`.
 pub fn distribution_b(model: &TowModel, q: &DVector<f64>) -> DMatrix<f64> {
     let nv = model.n();
     let mut b = DMatrix::zeros(model.dim_q(), 2 + nv);
@@ -85,6 +86,8 @@ pub fn distribution_b(model: &TowModel, q: &DVector<f64>) -> DMatrix<f64> {
         b[(k + 1, 0)] = t.beta * ui.y;
         b[(k, 1)] = t.gamma * ui.x;
         b[(k + 1, 1)] = t.gamma * ui.y;
+        b[(k, 2 + i)] = t.eta * ui.x;
+        b[(k + 1, 2 + i)] = t.eta * ui.y;
         b[(k + 2, 2 + i)] = 1.0;
     }
     b
@@ -177,8 +180,8 @@ pub fn lewis_acceleration(
     projected_force(model, q, qdot, inputs) - complement_p_rate(model, q, qdot) * qdot
 }
 
-/// A configuration on the constraint manifold: load pose (x, y, θ), vehicle i at
-/// p_i = p_a + l_i u(ψ_i) (ψ_i = world cable angle, `cable_angles[i]`) with heading `headings[i]`.
+/// A configuration on the constraint manifold: load pose (x, y, θ), vehicle i with its hitch at
+/// p_a + l_i u(ψ_i) (ψ_i = world cable angle, `cable_angles[i]`) and heading `headings[i]`.
 pub fn consistent_configuration(
     model: &TowModel,
     load: (f64, f64, f64),
@@ -191,7 +194,7 @@ pub fn consistent_configuration(
     q[2] = load.2;
     let pa = model.attach_point(&q);
     for (i, veh) in model.vehicles.iter().enumerate() {
-        let pi = pa + veh.cable_length * u(cable_angles[i]);
+        let pi = pa + veh.cable_length * u(cable_angles[i]) - veh.hitch * u(headings[i]);
         let k = 3 + 3 * i;
         q[k] = pi.x;
         q[k + 1] = pi.y;

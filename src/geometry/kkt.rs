@@ -29,8 +29,9 @@ pub struct KktSolution {
     pub keel_vehicles: Vec<f64>,
 }
 
-/// Ȧ q̇, analytically. Sway rows: θ̇ (u·ṗ) and θ̇_i (u_i·ṗ_i). Cable rows: |ṙ_i|² + d θ̇² a_i,
-/// with ṙ_i = ṗ_i − ṗ − d θ̇ n (so that d²/dt² ½|r_i|² = A_i q̈ + Ȧ_i q̇).
+/// Ȧ q̇, analytically. Sway rows: θ̇ (u·ṗ) and θ̇_i (u_i·ṗ_i). Cable rows:
+/// |ṙ_i|² + d θ̇² a_i − h_i θ̇_i² b_i, with ṙ_i = ṗ_i + h_i θ̇_i n_i − ṗ − d θ̇ n (so that
+/// d²/dt² ½|r_i|² = A_i q̈ + Ȧ_i q̇).
 pub fn constraint_a_dot_qdot(
     model: &TowModel,
     q: &DVector<f64>,
@@ -46,12 +47,14 @@ pub fn constraint_a_dot_qdot(
     let pa = model.attach_point(q);
     for i in 0..nv {
         let k = 3 + 3 * i;
-        let (pi, thi) = TowModel::vehicle_pose(q, i);
+        let (_, thi) = TowModel::vehicle_pose(q, i);
         let pid = Vector2::new(qdot[k], qdot[k + 1]);
-        out[1 + i] = qdot[k + 2] * (thi.cos() * pid.x + thi.sin() * pid.y);
-        let r = pi - pa;
-        let rd = pid - pd - d * thd * normal(th);
-        out[1 + nv + i] = rd.norm_squared() + d * thd * thd * r.dot(&super::u(th));
+        let (thid, h) = (qdot[k + 2], model.vehicles[i].hitch);
+        out[1 + i] = thid * (thi.cos() * pid.x + thi.sin() * pid.y);
+        let r = model.hitch_point(q, i) - pa;
+        let rd = pid + h * thid * normal(thi) - pd - d * thd * normal(th);
+        out[1 + nv + i] = rd.norm_squared() + d * thd * thd * r.dot(&super::u(th))
+            - h * thid * thid * r.dot(&super::u(thi));
     }
     out
 }
@@ -83,10 +86,7 @@ pub fn kkt_solve(
     let lambda = -sol.rows(nq, nc).into_owned();
     let pa = model.attach_point(q);
     let tensions = (0..nv)
-        .map(|i| {
-            let (pi, _) = TowModel::vehicle_pose(q, i);
-            -lambda[1 + nv + i] * (pi - pa).norm()
-        })
+        .map(|i| -lambda[1 + nv + i] * (model.hitch_point(q, i) - pa).norm())
         .collect();
     let keel_vehicles = (0..nv).map(|i| -lambda[1 + i]).collect();
     Some(KktSolution {

@@ -4,7 +4,9 @@
 //! the paper and the model notes so the code can be read next to them.
 //!
 //! Configuration q = (x, y, θ, x_1, y_1, θ_1, …, x_N, y_N, θ_N), where p_i = (x_i, y_i) is the
-//! point of vehicle i where its cable attaches; generalized velocities ν = (v, ω, ω_1, …, ω_N)
+//! no-sway point of vehicle i (its hull centre); its cable is fixed at the hitch
+//! p_i + h_i u(θ_i), a distance h_i along the vehicle's axis (h_i < 0 at the stern; h_i = 0 is
+//! the paper's model, cable at the no-sway point). Generalized velocities ν = (v, ω, ω_1, …, ω_N)
 //! span the constrained distribution D (rank N + 2, erratum E17).
 
 pub mod chart;
@@ -25,6 +27,9 @@ pub struct VehicleModel {
     pub drag_w: f64,
     /// l_i (m)
     pub cable_length: f64,
+    /// h_i: the cable's hitch along the vehicle's axis from its no-sway point (m; < 0 at the
+    /// stern, 0 in the paper's model)
+    pub hitch: f64,
 }
 
 /// The towing system: a passive load (f = τ = 0, erratum E18) and N vehicles.
@@ -59,7 +64,7 @@ pub fn n(phi: f64) -> Vector2<f64> {
 /// The per-cable quantities of the notes §3.1 at one state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CableTerms {
-    /// r_i = p_i − p_a (attach point → vehicle)
+    /// r_i = p_i + h_i u_i − p_a (load attach point → vehicle hitch)
     pub r: Vector2<f64>,
     /// |r_i|
     pub len: f64,
@@ -68,12 +73,14 @@ pub struct CableTerms {
     pub b: f64,
     pub c: f64,
     pub e: f64,
-    /// β_i = a_i/b_i, γ_i = d c_i/b_i, so that v_i = β_i v + γ_i ω
+    /// β_i = a_i/b_i, γ_i = d c_i/b_i, η_i = −h_i e_i/b_i, so that v_i = β_i v + γ_i ω + η_i ω_i
     pub beta: f64,
     pub gamma: f64,
-    /// v_i (m/s)
+    pub eta: f64,
+    /// v_i: surge speed of the vehicle's no-sway point (m/s)
     pub v_i: f64,
-    /// κ_i = (v ȧ_i + d ω ċ_i − v_i ḃ_i)/b_i, so that v̇_i = β_i v̇ + γ_i ω̇ + κ_i
+    /// κ_i = (v ȧ_i + d ω ċ_i − h_i ω_i ė_i − v_i ḃ_i)/b_i, so that
+    /// v̇_i = β_i v̇ + γ_i ω̇ + η_i ω̇_i + κ_i
     pub kappa: f64,
 }
 
@@ -98,10 +105,16 @@ impl TowModel {
         (Vector2::new(q[0], q[1]), q[2])
     }
 
-    /// Vehicle i's cable point p_i and heading θ_i.
+    /// Vehicle i's no-sway point p_i and heading θ_i.
     pub fn vehicle_pose(q: &DVector<f64>, i: usize) -> (Vector2<f64>, f64) {
         let k = 3 + 3 * i;
         (Vector2::new(q[k], q[k + 1]), q[k + 2])
+    }
+
+    /// Vehicle i's hitch, p_i + h_i u(θ_i), where its cable is fixed.
+    pub fn hitch_point(&self, q: &DVector<f64>, i: usize) -> Vector2<f64> {
+        let (pi, thi) = Self::vehicle_pose(q, i);
+        pi + self.vehicles[i].hitch * u(thi)
     }
 
     /// Attach point p_a = p + d u.
@@ -113,21 +126,25 @@ impl TowModel {
     /// The cable quantities of cable i (needs ν = (v, ω, ω_1..ω_N)).
     pub fn cable_terms(&self, q: &DVector<f64>, nu: &DVector<f64>, i: usize) -> CableTerms {
         let (_, th) = Self::load_pose(q);
-        let (pi, thi) = Self::vehicle_pose(q, i);
+        let (_, thi) = Self::vehicle_pose(q, i);
         let d = self.tow_offset;
-        let r = pi - self.attach_point(q);
+        let h = self.vehicles[i].hitch;
+        let r = self.hitch_point(q, i) - self.attach_point(q);
         let (uu, nn, ui, ni) = (u(th), n(th), u(thi), n(thi));
         let (a, c, b, e) = (r.dot(&uu), r.dot(&nn), r.dot(&ui), r.dot(&ni));
         let (v, w, wi) = (nu[0], nu[1], nu[2 + i]);
         let beta = a / b;
         let gamma = d * c / b;
-        let v_i = beta * v + gamma * w;
+        let eta = -h * e / b;
+        let v_i = beta * v + gamma * w + eta * wi;
         let dth = thi - th;
         let (sd, cd) = dth.sin_cos();
-        let a_dot = v_i * cd - v + w * c;
-        let c_dot = v_i * sd - d * w - w * a;
+        // ṙ_i = v_i u_i + h_i ω_i n_i − v u − d ω n
+        let a_dot = v_i * cd - h * wi * sd - v + w * c;
+        let c_dot = v_i * sd + h * wi * cd - d * w - w * a;
         let b_dot = v_i - v * cd - d * w * sd + wi * e;
-        let kappa = (v * a_dot + d * w * c_dot - v_i * b_dot) / b;
+        let e_dot = h * wi + v * sd - d * w * cd - wi * b;
+        let kappa = (v * a_dot + d * w * c_dot - h * wi * e_dot - v_i * b_dot) / b;
         CableTerms {
             r,
             len: r.norm(),
@@ -137,6 +154,7 @@ impl TowModel {
             e,
             beta,
             gamma,
+            eta,
             v_i,
             kappa,
         }
@@ -164,8 +182,10 @@ impl TowModel {
         }
     }
 
-    /// The reduced dynamics of the notes §3.3: ν̇ and the cable tensions T_i (the multipliers;
-    /// T_i < 0 means the taut bilateral model no longer holds).
+    /// The reduced dynamics of the notes §3.3 (with the hitch offsets of `docs/model.md`): ν̇ and
+    /// the cable tensions T_i (the multipliers; T_i < 0 means the taut bilateral model no longer
+    /// holds). The reduced mass matrix is an arrowhead: (v, ω) couple to every ω_i through the
+    /// hitch (η_i), the ω_i not to each other, so the ω̇_i are eliminated first (no allocation).
     pub fn reduced_dynamics(
         &self,
         q: &DVector<f64>,
@@ -179,12 +199,20 @@ impl TowModel {
         let mut rhs = Vector2::new(-self.load_drag_v * v, -self.load_drag_w * w);
         for (i, veh) in self.vehicles.iter().enumerate() {
             let t = self.cable_terms(q, nu, i);
+            let wi = nu[2 + i];
             let phi = inputs[i].0 - veh.drag_v * t.v_i - veh.mass * t.kappa;
-            m[(0, 0)] += veh.mass * t.beta * t.beta;
-            m[(0, 1)] += veh.mass * t.beta * t.gamma;
-            m[(1, 1)] += veh.mass * t.gamma * t.gamma;
-            rhs[0] += t.beta * phi;
-            rhs[1] += t.gamma * phi;
+            // row ω_i: (J_i + m η²) ω̇_i + m η (β v̇ + γ ω̇) = τ_i − c_ω ω_i + η φ; eliminate ω̇_i
+            let jj = veh.inertia + veh.mass * t.eta * t.eta;
+            let ri = inputs[i].1 - veh.drag_w * wi + t.eta * phi;
+            // m(1 − m η²/jj) = m J_i/jj: the vehicle's mass as the load feels it through a
+            // hitch that lets it yaw
+            let me = veh.mass * veh.inertia / jj;
+            let s = veh.mass * t.eta / jj;
+            m[(0, 0)] += me * t.beta * t.beta;
+            m[(0, 1)] += me * t.beta * t.gamma;
+            m[(1, 1)] += me * t.gamma * t.gamma;
+            rhs[0] += t.beta * (phi - s * ri);
+            rhs[1] += t.gamma * (phi - s * ri);
         }
         m[(1, 0)] = m[(0, 1)];
         let acc = m
@@ -196,20 +224,23 @@ impl TowModel {
         for (i, veh) in self.vehicles.iter().enumerate() {
             let t = self.cable_terms(q, nu, i);
             let wi = nu[2 + i];
-            nu_dot[2 + i] = (inputs[i].1 - veh.drag_w * wi) / veh.inertia;
-            let vdot_i = t.beta * acc[0] + t.gamma * acc[1] + t.kappa;
+            let phi = inputs[i].0 - veh.drag_v * t.v_i - veh.mass * t.kappa;
+            let jj = veh.inertia + veh.mass * t.eta * t.eta;
+            let ri = inputs[i].1 - veh.drag_w * wi + t.eta * phi;
+            let lin = t.beta * acc[0] + t.gamma * acc[1];
+            nu_dot[2 + i] = (ri - veh.mass * t.eta * lin) / jj;
+            let vdot_i = lin + t.eta * nu_dot[2 + i] + t.kappa;
             tensions[i] = (t.len / t.b) * (inputs[i].0 - veh.drag_v * t.v_i - veh.mass * vdot_i);
         }
     }
 
-    /// Holonomic cable constraints C_i = |p_i − p_a|² − l_i².
+    /// Holonomic cable constraints C_i = |p_i + h_i u_i − p_a|² − l_i².
     pub fn constraints(&self, q: &DVector<f64>) -> DVector<f64> {
         let pa = self.attach_point(q);
         DVector::from_iterator(
             self.n(),
             self.vehicles.iter().enumerate().map(|(i, veh)| {
-                let (pi, _) = Self::vehicle_pose(q, i);
-                (pi - pa).norm_squared() - veh.cable_length * veh.cable_length
+                (self.hitch_point(q, i) - pa).norm_squared() - veh.cable_length * veh.cable_length
             }),
         )
     }

@@ -1,5 +1,5 @@
-//! The ideal plant: exactly the model the geometric controller assumes (taut inextensible
-//! cables meeting at one tow point, perfect no-sway, linear drag), the reduced ODE of the model
+//! The ideal plant: exactly the geometric model (taut inextensible cables meeting at one tow
+//! point, each hitched on its vehicle's axis, perfect no-sway at the hull centres, linear drag), the reduced ODE of the model
 //! notes §3.3 integrated by RK4 at the world's dt with the inputs held over the step. A cable
 //! whose multiplier (tension) goes negative is reported slack: the bilateral model no longer
 //! holds there, and the run says so instead of carrying on silently.
@@ -60,6 +60,12 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
         )));
     }
     for (i, v) in w.vehicles.iter().enumerate() {
+        if v.cable.vehicle_attach[1] != 0.0 {
+            return Err(IdealError(format!(
+                "the hitch must lie on the vehicle's axis (vehicles[{i}].cable.vehicle_attach[1] = {})",
+                v.cable.vehicle_attach[1]
+            )));
+        }
         if v.cable.load_point(&w.load) != tp {
             return Err(IdealError(format!(
                 "every cable must attach at the load's tow point (vehicles[{i}].cable.load_attach differs)"
@@ -83,6 +89,7 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
                 drag_v: v.drag.xu,
                 drag_w: v.drag.nr,
                 cable_length: v.cable.length,
+                hitch: v.cable.vehicle_attach[0],
             })
             .collect(),
     })
@@ -93,8 +100,6 @@ pub struct IdealPlant {
     model: TowModel,
     q: DVector<f64>,
     nu: DVector<f64>,
-    /// Vehicle attach offsets in the vehicle frame, to report hull centres like the Rapier plant.
-    attach: Vec<Vector2<f64>>,
     dt: f64,
     state: PlantState,
     inputs: Vec<(f64, f64)>,
@@ -127,9 +132,9 @@ impl IdealPlant {
         nu[1] = r0;
         for (i, v) in w.vehicles.iter().enumerate() {
             let vp = m.vehicle_start(i);
-            let p = vp.transform(v.cable.vehicle_attach);
-            q[3 + 3 * i] = p[0];
-            q[4 + 3 * i] = p[1];
+            // the chart holds the hull centre (the no-sway point); the hitch is on the model
+            q[3 + 3 * i] = vp.x;
+            q[4 + 3 * i] = vp.y;
             q[5 + 3 * i] = vp.heading;
             nu[2 + i] = v.initial_velocity[2];
         }
@@ -146,11 +151,6 @@ impl IdealPlant {
         let dq = model.dim_q();
         let dn = model.dim_nu();
         let mut p = IdealPlant {
-            attach: w
-                .vehicles
-                .iter()
-                .map(|v| Vector2::from(v.cable.vehicle_attach))
-                .collect(),
             dt: w.simulation.dt,
             state: PlantState {
                 vehicles: vec![BodyState::default(); n],
@@ -198,15 +198,11 @@ impl IdealPlant {
         for i in 0..m.n() {
             let t = m.cable_terms(q, nu, i);
             let (pi, thi) = TowModel::vehicle_pose(q, i);
-            let wi = nu[2 + i];
-            let (s, c) = thi.sin_cos();
-            let a = self.attach[i];
-            let off = -Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y);
             self.state.vehicles[i] = BodyState {
-                position: pi + off,
+                position: pi,
                 heading: thi,
-                velocity: t.v_i * crate::geometry::u(thi) + wi * Vector2::new(-off.y, off.x),
-                yaw_rate: wi,
+                velocity: t.v_i * crate::geometry::u(thi),
+                yaw_rate: nu[2 + i],
             };
             let tension = self.tensions[i];
             self.state.cables[i] = CableState {

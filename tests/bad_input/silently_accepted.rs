@@ -63,7 +63,7 @@ fn a_world_name_that_is_no_safe_directory_name_is_rejected() {
 }
 
 #[test]
-fn the_ideal_plant_refuses_a_current_and_elastic_cables_it_would_ignore() {
+fn the_ideal_plant_refuses_a_current_elastic_cables_and_a_lateral_hitch_it_would_ignore() {
     let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
     let out = concat!(env!("CARGO_TARGET_TMPDIR"), "/ideal_refuses");
     for (set, needle) in [
@@ -74,6 +74,10 @@ fn the_ideal_plant_refuses_a_current_and_elastic_cables_it_would_ignore() {
         (
             "vehicles.1.cable.model={kind=\"elastic\",stiffness=50.0,damping=0.1}",
             "vehicles[1].cable is elastic",
+        ),
+        (
+            "vehicles.0.cable.vehicle_attach=[-0.06,0.01]",
+            "the hitch must lie on the vehicle's axis (vehicles[0].cable.vehicle_attach[1] = 0.01)",
         ),
     ] {
         let (code, _, err) = flotilla(&[

@@ -1,6 +1,7 @@
 //! The geometric controller on the paper's experiment (worlds/paper_tank.toml): on the Rapier
 //! plant the load converges to the curve (settled RMS ≤ 2 cm, settled slack ≤ 5 %), on the ideal
-//! plant to ≤ 1 mm, and thrust and torque (read back from `log.csv` through `report::runlog`)
+//! plant with the cables at the centres (the paper's model) to ≤ 0.1 mm and with them at the
+//! sterns (the paper's law then has its cables push 2.8 % of the time) to ≤ 1 mm, and thrust and torque (read back from `log.csv` through `report::runlog`)
 //! fall after convergence as in the paper's Fig. 2. On the near-ideal Rapier world (cables at
 //! the vehicles' centres) the torque falls to almost nothing, and the gap to the ideal plant
 //! (the cost of the dynamics the model leaves out) stays below 1 mm.
@@ -73,16 +74,44 @@ fn paper_tank_converges_on_the_rapier_plant() {
     falls_after_convergence(&log, 0.6);
 }
 
+/// The paper tank with its cables at the vehicles' centres: the paper's model, exactly.
+fn paper_centred() -> World {
+    let mut w = support::paper();
+    for v in &mut w.vehicles {
+        v.cable.vehicle_attach = [0.0, 0.0];
+    }
+    w
+}
+
 #[test]
 fn paper_tank_converges_on_the_ideal_plant() {
+    let (m, _) = run(&paper_centred(), true);
+    // measured 4.7e-5 m
+    assert!(
+        m.tracking_rms_settled_m <= 1e-4,
+        "settled rms {} m",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(m.slack_fraction, 0.0);
+    assert_eq!(m.controller_flags["infeasible"], 0);
+}
+
+#[test]
+fn stern_hitch_on_the_ideal_plant_makes_the_papers_law_push_on_its_cables() {
+    // the ideal plant has no-sway at the hull centres and the cables at the sterns (h = −0.06
+    // m); the paper's law, which puts the cable at the no-sway point, still converges but asks
+    // the cables to push 2.8 % of the time (6 slack events; settled RMS 6e-4 m, measured)
     let (m, _) = run(&support::paper(), true);
     assert!(
         m.tracking_rms_settled_m <= 1e-3,
         "settled rms {} m",
         m.tracking_rms_settled_m
     );
-    assert_eq!(m.slack_fraction, 0.0);
-    assert_eq!(m.controller_flags["infeasible"], 0);
+    assert!(
+        (0.02..0.04).contains(&m.slack_fraction),
+        "slack {}",
+        m.slack_fraction
+    );
 }
 
 #[test]

@@ -2,9 +2,10 @@
 //! velocities B(q)ν satisfy every no-sway and cable constraint (A B = 0), `TowModel::qdot` is
 //! exactly B ν, and P = B(BᵀGB)⁻¹BᵀG is a G-orthogonal (not oblique) projector onto D
 //! (P² = P, Pᵀ G (I − P) = 0, A P = 0), with rank A = 1 + 2N and rank D = N + 2 (erratum E17).
-//! Checked at 200 seeded random consistent states for each N = 1..4 and d ∈ {0, 0.05}.
+//! Checked at 200 seeded random consistent states for each N = 1..4, d ∈ {0, 0.05} and hitch
+//! h ∈ {0, −0.03, −0.06} m.
 
-use crate::support::geometry::{sample_state, tow_model};
+use crate::support::geometry::{sample_state, tow_model, tow_model_hitched};
 
 use flotilla::geometry::chart::{
     complement_p, constraint_a, distribution_b, metric_g, projector_p,
@@ -26,15 +27,17 @@ fn worst_over_states(
     let mut worst: f64 = 0.0;
     for n in 1..=4 {
         for d in [0.0, 0.05] {
-            let model = tow_model(n, d);
-            for _ in 0..STATES {
-                let (q, nu) = sample_state(&model, &mut rng);
-                let e = check(&model, &q, &nu);
-                assert!(
-                    e.is_finite(),
-                    "non-finite check value at N = {n}, d = {d}, q = {q}"
-                );
-                worst = worst.max(e);
+            for h in [0.0, -0.03, -0.06] {
+                let model = tow_model_hitched(n, d, h);
+                for _ in 0..STATES {
+                    let (q, nu) = sample_state(&model, &mut rng);
+                    let e = check(&model, &q, &nu);
+                    assert!(
+                        e.is_finite(),
+                        "non-finite check value at N = {n}, d = {d}, h = {h}, q = {q}"
+                    );
+                    worst = worst.max(e);
+                }
             }
         }
     }
@@ -98,8 +101,8 @@ fn constraint_rows_are_independent_and_d_has_rank_n_plus_2() {
     // with A B = 0, span B = ker A = D (E17: one shared load velocity, not N pair models).
     let mut rng = ChaCha8Rng::seed_from_u64(6);
     for n in 1..=4 {
-        for d in [0.0, 0.05] {
-            let model = tow_model(n, d);
+        for (d, h) in [(0.0, 0.0), (0.05, 0.0), (0.05, -0.06)] {
+            let model = tow_model_hitched(n, d, h);
             for _ in 0..STATES {
                 let (q, _) = sample_state(&model, &mut rng);
                 let sa = constraint_a(&model, &q).singular_values();

@@ -1,5 +1,6 @@
 //! Pins the reduced dynamics against the independent Lagrange-multiplier DAE (notes §5.1 items
 //! 3, 6, 7, 8, 8b): at 200 seeded random consistent states for each N = 1..4, d ∈ {0, 0.05},
+//! hitch h ∈ {0, −0.03, −0.06} m (the cable fixed h along the vehicle's axis from its no-sway point),
 //! `TowModel::reduced_dynamics` gives the same acceleration and cable tensions as the KKT solve
 //! of G q̈ = F + Aᵀλ, A q̈ = −Ȧq̇; the Lewis form q̈ = P G⁻¹F − Ṗ'q̇ agrees with both; the keel
 //! reactions equal the DAE's sway multipliers; constraint forces do no work (Bᵀ(Gq̈ − F) = 0,
@@ -7,12 +8,12 @@
 //! thrust reaches the load's heading (erratum E18).
 //!
 //! Comparison of accelerations: the reduced ν̇ is mapped to the chart by q̈ = d/dt(Bν), i.e.
-//! p̈ = v̇ u + v ω n, θ̈ = ω̇, p̈_i = v̇_i u_i + v_i ω_i n_i (v̇_i = β_i v̇ + γ_i ω̇ + κ_i), θ̈_i = ω̇_i,
+//! p̈ = v̇ u + v ω n, θ̈ = ω̇, p̈_i = v̇_i u_i + v_i ω_i n_i (v̇_i = β_i v̇ + γ_i ω̇ + η_i ω̇_i + κ_i), θ̈_i = ω̇_i,
 //! and compared in the G-norm ‖x‖_G = √(xᵀGx) (force-like, so metres and radians weigh as the
 //! inertias do); the DAE's ν̇ is also read back as (u·p̈, θ̈, θ̈_i) and compared in the norm of the
 //! reduced mass matrix BᵀGB.
 
-use crate::support::geometry::{g_norm, sample_state_and_inputs, tow_model};
+use crate::support::geometry::{g_norm, sample_state_and_inputs, tow_model, tow_model_hitched};
 
 use flotilla::geometry::chart::constraint_a;
 use flotilla::geometry::chart::{
@@ -26,8 +27,13 @@ use rand_chacha::ChaCha8Rng;
 
 const STATES: usize = 200;
 
-fn cases() -> impl Iterator<Item = (usize, f64)> {
-    (1..=4).flat_map(|n| [0.0, 0.05].into_iter().map(move |d| (n, d)))
+/// N = 1..4, d ∈ {0, 0.05} m, hitch h ∈ {0, −0.03, −0.06} m (centre, mid, stern of a 12 cm hull).
+fn cases() -> impl Iterator<Item = (usize, f64, f64)> {
+    (1..=4).flat_map(|n| {
+        [0.0, 0.05]
+            .into_iter()
+            .flat_map(move |d| [0.0, -0.03, -0.06].into_iter().map(move |h| (n, d, h)))
+    })
 }
 
 fn reduced(
@@ -58,7 +64,7 @@ fn reduced_qddot(
     for i in 0..model.n() {
         let k = 3 + 3 * i;
         let t = model.cable_terms(q, nu, i);
-        let vdot_i = t.beta * nu_dot[0] + t.gamma * nu_dot[1] + t.kappa;
+        let vdot_i = t.beta * nu_dot[0] + t.gamma * nu_dot[1] + t.eta * nu_dot[2 + i] + t.kappa;
         let pi = u(q[k + 2]) * vdot_i + n(q[k + 2]) * (t.v_i * nu[2 + i]);
         a[k] = pi.x;
         a[k + 1] = pi.y;
@@ -71,8 +77,8 @@ fn reduced_qddot(
 fn reduced_acceleration_matches_lagrange_multiplier_dae() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut worst_q, mut worst_nu) = (0.0f64, 0.0f64);
-    for (nv, d) in cases() {
-        let model = tow_model(nv, d);
+    for (nv, d, h) in cases() {
+        let model = tow_model_hitched(nv, d, h);
         let g = metric_g(&model);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
@@ -93,7 +99,7 @@ fn reduced_acceleration_matches_lagrange_multiplier_dae() {
             let enu = g_norm(&mr, &(&nu_dot - &nu_dot_dae)) / g_norm(&mr, &nu_dot_dae);
             assert!(
                 eq <= 1e-9 && enu <= 1e-9,
-                "N = {nv}, d = {d}: q̈ rel {eq:.2e}, ν̇ rel {enu:.2e}"
+                "N = {nv}, d = {d}, h = {h}: q̈ rel {eq:.2e}, ν̇ rel {enu:.2e}"
             );
             worst_q = worst_q.max(eq);
             worst_nu = worst_nu.max(enu);
@@ -106,8 +112,8 @@ fn reduced_acceleration_matches_lagrange_multiplier_dae() {
 fn reduced_tensions_match_dae_cable_multipliers() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     let mut worst = 0.0f64;
-    for (nv, d) in cases() {
-        let model = tow_model(nv, d);
+    for (nv, d, h) in cases() {
+        let model = tow_model_hitched(nv, d, h);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
             let qd = model.qdot(&q, &nu);
@@ -118,7 +124,7 @@ fn reduced_tensions_match_dae_cable_multipliers() {
                 let e = (tr - td).abs() / scale;
                 assert!(
                     e <= 1e-9,
-                    "N = {nv}, d = {d}, cable {i}: T {tr} vs DAE {td}"
+                    "N = {nv}, d = {d}, h = {h}, cable {i}: T {tr} vs DAE {td}"
                 );
                 worst = worst.max(e);
             }
@@ -131,8 +137,8 @@ fn reduced_tensions_match_dae_cable_multipliers() {
 fn lewis_projector_form_matches_dae() {
     let mut rng = ChaCha8Rng::seed_from_u64(13);
     let mut worst = 0.0f64;
-    for (nv, d) in cases() {
-        let model = tow_model(nv, d);
+    for (nv, d, h) in cases() {
+        let model = tow_model_hitched(nv, d, h);
         let g = metric_g(&model);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
@@ -140,7 +146,10 @@ fn lewis_projector_form_matches_dae() {
             let dae = kkt_solve(&model, &q, &qd, &inp).expect("KKT matrix singular");
             let lewis = lewis_acceleration(&model, &q, &qd, &inp);
             let e = g_norm(&g, &(&lewis - &dae.qddot)) / g_norm(&g, &dae.qddot);
-            assert!(e <= 1e-7, "N = {nv}, d = {d}: Lewis residual {e:.2e}");
+            assert!(
+                e <= 1e-7,
+                "N = {nv}, d = {d}, h = {h}: Lewis residual {e:.2e}"
+            );
             worst = worst.max(e);
         }
     }
@@ -151,8 +160,8 @@ fn lewis_projector_form_matches_dae() {
 fn keel_reactions_match_dae_sway_multipliers() {
     let mut rng = ChaCha8Rng::seed_from_u64(14);
     let mut worst = 0.0f64;
-    for (nv, d) in cases() {
-        let model = tow_model(nv, d);
+    for (nv, d, h) in cases() {
+        let model = tow_model_hitched(nv, d, h);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
             let qd = model.qdot(&q, &nu);
@@ -169,7 +178,7 @@ fn keel_reactions_match_dae_sway_multipliers() {
             }
             assert!(
                 e <= 1e-9,
-                "N = {nv}, d = {d}: keel {keel:?} vs DAE {} {:?}",
+                "N = {nv}, d = {d}, h = {h}: keel {keel:?} vs DAE {} {:?}",
                 dae.keel_load,
                 dae.keel_vehicles
             );
@@ -184,8 +193,8 @@ fn constraint_forces_do_no_work_on_allowed_velocities() {
     // G q̈ − F = Aᵀλ ∈ ann D: Bᵀ(G q̈ − F) = 0 (E7: the constraint force is not P(Y)).
     let mut rng = ChaCha8Rng::seed_from_u64(15);
     let mut worst = 0.0f64;
-    for (nv, d) in cases() {
-        let model = tow_model(nv, d);
+    for (nv, d, h) in cases() {
+        let model = tow_model_hitched(nv, d, h);
         let g = metric_g(&model);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
@@ -196,7 +205,10 @@ fn constraint_forces_do_no_work_on_allowed_velocities() {
             let b = distribution_b(&model, &q);
             let e = (b.transpose() * (&gq - &f)).amax()
                 / (b.transpose().abs() * (gq.abs() + f.abs())).amax();
-            assert!(e <= 1e-9, "N = {nv}, d = {d}: Bᵀ(Gq̈ − F) rel {e:.2e}");
+            assert!(
+                e <= 1e-9,
+                "N = {nv}, d = {d}, h = {h}: Bᵀ(Gq̈ − F) rel {e:.2e}"
+            );
             worst = worst.max(e);
         }
     }
@@ -208,8 +220,8 @@ fn analytic_constraint_curvature_matches_finite_differences() {
     // Ȧq̇ = d/ds [A(q + s q̇)] q̇ at s = 0.
     let mut rng = ChaCha8Rng::seed_from_u64(16);
     let mut worst = 0.0f64;
-    for (nv, d) in cases() {
-        let model = tow_model(nv, d);
+    for (nv, d, h) in cases() {
+        let model = tow_model_hitched(nv, d, h);
         for _ in 0..50 {
             let (q, nu, _) = sample_state_and_inputs(&model, &mut rng);
             let qd = model.qdot(&q, &nu);
@@ -220,7 +232,7 @@ fn analytic_constraint_curvature_matches_finite_differences() {
                 / (2.0 * h);
             let an = constraint_a_dot_qdot(&model, &q, &qd);
             let e = (&fd - &an).amax() / an.amax();
-            assert!(e <= 1e-6, "N = {nv}, d = {d}: Ȧq̇ rel {e:.2e}");
+            assert!(e <= 1e-6, "N = {nv}, d = {d}, h = {h}: Ȧq̇ rel {e:.2e}");
             worst = worst.max(e);
         }
     }
@@ -234,8 +246,8 @@ fn kinetic_energy_changes_only_by_applied_power() {
     // singular configuration (vehicle across its cable) are redrawn: there RK4 itself fails.
     let mut rng = ChaCha8Rng::seed_from_u64(17);
     let mut worst = 0.0f64;
-    for (nv, d) in cases() {
-        let model = tow_model(nv, d);
+    for (nv, d, h) in cases() {
+        let model = tow_model_hitched(nv, d, h);
         let (nq, nn) = (model.dim_q(), model.dim_nu());
         let mut redrawn = 0;
         let e = loop {
@@ -278,7 +290,7 @@ fn kinetic_energy_changes_only_by_applied_power() {
             let e = (dke - w).abs() / w.abs().max(ke0);
             assert!(
                 e <= 1e-8,
-                "N = {nv}, d = {d}: ΔKE {dke:.6e} vs ∫P {w:.6e}, rel {e:.2e}"
+                "N = {nv}, d = {d}, h = {h}: ΔKE {dke:.6e} vs ∫P {w:.6e}, rel {e:.2e}"
             );
             break e;
         };

@@ -2,10 +2,11 @@
 //! (q, ν) with q̇ = B(q)ν, ν̇ from `TowModel::reduced_dynamics`, and RK4 of the index-1 KKT DAE on
 //! (q, q̇), both without any projection, from the same start under the same inputs (constant
 //! thrust; heading torque tracking a weaving reference), stay within 1e-8 m (and 1e-8 rad) of
-//! each other over 3 s at dt = 0.01, for N = 1..4 and d ∈ {0, 0.05}; and the reduced ODE keeps
-//! the cable constraints |C_i| = ||p_i − p_a|² − l_i²| ≤ 1e-10 m² over those 3 s.
+//! each other over 3 s at dt = 0.01 (0.005 with a hitch), for N = 1..4, d ∈ {0, 0.05} and hitch
+//! h ∈ {0, −0.03, −0.06} m; and the reduced ODE keeps the cable constraints |C_i| = ||p_i + h_i u_i − p_a|² − l_i²|
+//! ≤ 1e-10 m² over those 3 s.
 
-use crate::support::geometry::tow_model;
+use crate::support::geometry::tow_model_hitched;
 
 use flotilla::geometry::chart::consistent_configuration;
 use flotilla::geometry::kkt::{dae_rk4_step, rk4_step};
@@ -73,11 +74,11 @@ struct Run {
 }
 
 /// Integrates both models for 3 s at dt = 0.01 / `refine`.
-fn run(nv: usize, d: f64, refine: usize) -> Run {
+fn run(nv: usize, d: f64, h: f64, refine: usize) -> Run {
     let dt = 0.01 / refine as f64;
     let steps = 300 * refine;
     let mut vmax: f64 = 0.0;
-    let model = tow_model(nv, d);
+    let model = tow_model_hitched(nv, d, h);
     let (nq, nn) = (model.dim_q(), model.dim_nu());
     let (q0, nu0) = start(&model);
     let law = law(&model);
@@ -128,20 +129,28 @@ fn run(nv: usize, d: f64, refine: usize) -> Run {
         }
     }
     eprintln!(
-        "N = {nv}, d = {d}, dt = {dt}: |q_red − q_DAE| {:.2e} m, {:.2e} rad; |C| reduced {:.2e} m², DAE {:.2e} m²; min |b|/l {:.2}, max |v| {vmax:.2} m/s",
+        "N = {nv}, d = {d}, h = {h}, dt = {dt}: |q_red − q_DAE| {:.2e} m, {:.2e} rad; |C| reduced {:.2e} m², DAE {:.2e} m²; min |b|/l {:.2}, max |v| {vmax:.2} m/s",
         r.max_pos, r.max_ang, r.max_c, r.max_c_dae, r.min_bl
     );
     r
 }
 
-fn cases() -> impl Iterator<Item = (usize, f64)> {
-    (1..=4).flat_map(|n| [0.0, 0.05].into_iter().map(move |d| (n, d)))
+/// N = 1..4, d ∈ {0, 0.05} m, hitch h ∈ {0, −0.03, −0.06} m (centre, mid, stern of a 12 cm hull).
+fn cases() -> impl Iterator<Item = (usize, f64, f64)> {
+    (1..=4).flat_map(|n| {
+        [0.0, 0.05]
+            .into_iter()
+            .flat_map(move |d| [0.0, -0.03, -0.06].into_iter().map(move |h| (n, d, h)))
+    })
 }
 
 #[test]
 fn reduced_and_dae_trajectories_do_not_diverge_over_three_seconds() {
-    for (nv, d) in cases() {
-        let r = run(nv, d, 1);
+    for (nv, d, h) in cases() {
+        // a hitch couples each vehicle's yaw into its cable, a faster mode: RK4 at dt = 0.01
+        // leaves 1.6e-8 rad there (N = 2, h = −0.06), at dt = 0.005 ≤ 16× less, and the gap is
+        // truncation (`trajectory_gap_is_rk4_truncation_not_a_model_mismatch` at h = −0.06)
+        let r = run(nv, d, h, if h == 0.0 { 1 } else { 2 });
         assert!(
             r.min_bl >= 0.3,
             "scenario left the well-conditioned region: min |b|/l = {}",
@@ -149,12 +158,12 @@ fn reduced_and_dae_trajectories_do_not_diverge_over_three_seconds() {
         );
         assert!(
             r.max_pos <= 1e-8,
-            "N = {nv}, d = {d}: |q_red − q_DAE| = {:.2e} m",
+            "N = {nv}, d = {d}, h = {h}: |q_red − q_DAE| = {:.2e} m",
             r.max_pos
         );
         assert!(
             r.max_ang <= 1e-8,
-            "N = {nv}, d = {d}: heading gap = {:.2e} rad",
+            "N = {nv}, d = {d}, h = {h}: heading gap = {:.2e} rad",
             r.max_ang
         );
     }
@@ -162,11 +171,11 @@ fn reduced_and_dae_trajectories_do_not_diverge_over_three_seconds() {
 
 #[test]
 fn cable_lengths_do_not_drift_without_projection() {
-    for (nv, d) in cases() {
-        let r = run(nv, d, 1);
+    for (nv, d, h) in cases() {
+        let r = run(nv, d, h, 1);
         assert!(
             r.max_c <= 1e-10,
-            "N = {nv}, d = {d}: |C_i| = {:.2e} m²",
+            "N = {nv}, d = {d}, h = {h}: |C_i| = {:.2e} m²",
             r.max_c
         );
     }
@@ -176,8 +185,8 @@ fn cable_lengths_do_not_drift_without_projection() {
 fn trajectory_gap_is_rk4_truncation_not_a_model_mismatch() {
     // A model mismatch would not shrink with dt; RK4 truncation shrinks by 10⁴ per decade.
     for nv in [2, 4] {
-        let coarse = run(nv, 0.05, 1);
-        let fine = run(nv, 0.05, 10);
+        let coarse = run(nv, 0.05, -0.06, 1);
+        let fine = run(nv, 0.05, -0.06, 10);
         let ratio = coarse.max_pos / fine.max_pos;
         eprintln!("N = {nv}: gap ratio dt 0.01 → 0.001: {ratio:.0}");
         assert!(

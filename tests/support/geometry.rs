@@ -9,8 +9,14 @@ use nalgebra::{DMatrix, DVector};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-/// The paper tank's masses and drag with `n` vehicles on 0.3 m cables and tow offset `d`.
+/// The paper tank's masses and drag with `n` vehicles on 0.3 m cables and tow offset `d`,
+/// cables at the vehicles' no-sway points.
 pub fn tow_model(n: usize, d: f64) -> TowModel {
+    tow_model_hitched(n, d, 0.0)
+}
+
+/// [`tow_model`] with every cable hitched `h` along its vehicle's axis (< 0: at the stern).
+pub fn tow_model_hitched(n: usize, d: f64, h: f64) -> TowModel {
     TowModel {
         load_mass: 0.1,
         load_inertia: 1e-4,
@@ -24,6 +30,7 @@ pub fn tow_model(n: usize, d: f64) -> TowModel {
                 drag_v: 0.02,
                 drag_w: 1e-5,
                 cable_length: 0.3,
+                hitch: h,
             };
             n
         ],
