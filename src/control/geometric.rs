@@ -7,9 +7,13 @@
 //! 2. The inverse problem (§3.4): the net cable force the load needs,
 //!    F_c = (M a + c_v v) u + ((J α + c_ω ω)/d) n, distributed over the cables
 //!    (`allocation`), then each vehicle's surge force from the constrained dynamics,
-//!    f_i = m_i(β_i a + γ_i α + κ_i) + c_{v,i} v_i + T_i b_i/l_i.
+//!    f_i = m_i(β_i a + γ_i α + η_i ω̇_i + κ_i) + c_{v,i} v_i + T_i b_i/l_i.
 //! 3. Vehicle torque by a linear heading controller towards either the paper's heading (parallel
-//!    to the reference tangent) or the cable-angle law that holds the formation (§4.3).
+//!    to the reference tangent) or the cable-angle law that holds the formation (§4.3), plus the
+//!    planned tension's moment about the hull centre, T_i h_i e_i/l_i.
+//!
+//! With `hitch = "model"` the cable sits at the plant description's hitch h_i on the vehicle's
+//! axis (docs/model.md, "The hitch"); `hitch = "paper"` (default) is the published law (h = 0).
 //!
 //! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle
 //! nearly perpendicular to its cable), `flag_b_singular` (< 0.1: its thrust no longer acts on the
@@ -37,6 +41,19 @@ pub enum HeadingLaw {
     CableAngle,
 }
 
+/// Where the law puts each cable on its vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Hitch {
+    /// At the hitch the plant description states (`vehicle_attach`, on the vehicle's axis), with
+    /// no-sway at the hull centre: the cable's yaw moment is fed forward in the torque and the
+    /// hitch's sway from the yaw rate in the surge force (docs/model.md, "The hitch").
+    Model,
+    /// The paper's: the cable at the vehicle's no-sway point (the measured pose is moved to the
+    /// hitch, whose sway the law then ignores, and the heading loop fights the cable's moment).
+    Paper,
+}
+
 /// Parameters of `geometric` (`[controller.params.geometric]`); defaults from the notes §4.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -49,6 +66,9 @@ pub struct Params {
     pub k4: f64,
     pub k5: f64,
     pub heading_law: HeadingLaw,
+    /// Where the law puts the cables on the vehicles (default `paper`; `model` is experimental:
+    /// docs/controllers.md).
+    pub hitch: Hitch,
     /// Heading loop natural frequency (rad/s) and damping ratio.
     pub heading_omega_n: f64,
     pub heading_zeta: f64,
@@ -76,6 +96,7 @@ impl Default for Params {
             k4: 3.0,
             k5: 3.0,
             heading_law: HeadingLaw::CableAngle,
+            hitch: Hitch::Paper,
             heading_omega_n: 4.0,
             heading_zeta: 1.0,
             k_phi: 0.3,
@@ -382,14 +403,6 @@ impl Geometric {
             let t = self.terms[i];
             let ratio = t.b / t.len;
             b_small |= ratio.abs() < B_SMALL;
-            let force = if ratio.abs() < B_SINGULAR {
-                b_singular = true;
-                veh.drag_v * vehicles[i].velocity.dot(&u(vehicles[i].heading))
-            } else {
-                veh.mass * (t.beta * a + t.gamma * alpha + t.kappa)
-                    + veh.drag_v * t.v_i
-                    + self.tensions[i] * ratio
-            };
             // 3. heading law (notes §4.3)
             let (th_d, thd_d, thdd_d) = match p.heading_law {
                 HeadingLaw::Paper => (r.heading, r.turn_rate, r.turn_accel),
@@ -411,6 +424,19 @@ impl Geometric {
                 &vehicles[i],
                 (th_d, thd_d, thdd_d),
             );
+            // the yaw acceleration the heading loop asks for; with a hitch the vehicle's surge
+            // depends on it (η_i ω̇_i) and the planned tension's moment −T_i h_i e_i/l_i acts on
+            // the yaw, fed forward (both vanish at h = 0: the paper's law)
+            let wdot = (torque - veh.drag_w * vehicles[i].yaw_rate) / veh.inertia;
+            let force = if ratio.abs() < B_SINGULAR {
+                b_singular = true;
+                veh.drag_v * vehicles[i].velocity.dot(&u(vehicles[i].heading))
+            } else {
+                veh.mass * (t.beta * a + t.gamma * alpha + t.eta * wdot + t.kappa)
+                    + veh.drag_v * t.v_i
+                    + self.tensions[i] * ratio
+            };
+            let torque = torque + self.tensions[i] * veh.hitch * t.e / t.len;
             out[i] = super::Wrench { force, torque };
         }
         Ok(LawReport {
@@ -451,6 +477,14 @@ impl Controller for Geometric {
                 "geometric needs the tow point on the load's axis (tow_point = [d, 0])".into(),
             ));
         }
+        if self.p.hitch == Hitch::Model && plant.vehicles.iter().any(|v| v.vehicle_attach.y != 0.0)
+        {
+            return Err(ControlError(
+                "geometric with hitch = \"model\" needs every hitch on its vehicle's axis \
+                 (vehicle_attach = [h, 0]); hitch = \"paper\" takes any"
+                    .into(),
+            ));
+        }
         if plant.vehicles.iter().any(|v| v.load_attach != tow) {
             return Err(ControlError(
                 "geometric needs every cable at the one tow point of the paper's model".into(),
@@ -472,13 +506,22 @@ impl Controller for Geometric {
                     drag_v: v.body.drag.xu,
                     drag_w: v.body.drag.nr,
                     cable_length: v.cable_length,
-                    // the paper's law: the cable at the vehicle's no-sway point (the measured
-                    // pose is moved to the hitch, whose sway the law then ignores)
-                    hitch: 0.0,
+                    hitch: match self.p.hitch {
+                        Hitch::Model => v.vehicle_attach.x,
+                        Hitch::Paper => 0.0,
+                    },
                 })
                 .collect(),
         });
-        self.attach = plant.vehicles.iter().map(|v| v.vehicle_attach).collect();
+        // the offset from the measured hull centre to the model's vehicle point
+        self.attach = plant
+            .vehicles
+            .iter()
+            .map(|v| match self.p.hitch {
+                Hitch::Model => Vector2::zeros(),
+                Hitch::Paper => v.vehicle_attach,
+            })
+            .collect();
         self.q = DVector::zeros(3 + 3 * nv);
         self.nu = DVector::zeros(2 + nv);
         self.rho = vec![Vector2::zeros(); nv];

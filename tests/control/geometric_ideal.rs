@@ -6,7 +6,7 @@
 
 use crate::support;
 
-use flotilla::control::geometric::{Geometric, Params};
+use flotilla::control::geometric::{Geometric, Hitch, Params};
 use flotilla::control::{BodyMeasurement, Controller, PlantInfo, Wrench};
 use flotilla::geometry::{u, TowModel};
 use flotilla::ideal::IdealPlant;
@@ -16,6 +16,11 @@ use nalgebra::DVector;
 
 /// The paper tank with the cables at the vehicles' centres (the ideal model's vehicle point).
 fn world(n: usize) -> World {
+    world_hitched(n, 0.0)
+}
+
+/// [`world`] with every cable hitched `h` along its vehicle's axis (−0.06 m: the stern).
+fn world_hitched(n: usize, h: f64) -> World {
     let mut w = support::paper();
     w.vehicles.truncate(1);
     let proto = w.vehicles[0].clone();
@@ -23,7 +28,7 @@ fn world(n: usize) -> World {
     let angles: Vec<f64> = flotilla::control::default_cable_angles(n).collect();
     for a in angles {
         let mut v = proto.clone();
-        v.cable.vehicle_attach = [0.0, 0.0];
+        v.cable.vehicle_attach = [h, 0.0];
         v.start = VehicleStart::Cable {
             angle: a,
             heading: a,
@@ -110,11 +115,16 @@ struct Trace {
 
 /// RK4 of the reduced model with the law evaluated at every stage.
 fn continuous(w: &World, t_end: f64, dt: f64) -> Trace {
+    continuous_with(w, t_end, dt, Params::default())
+}
+
+/// [`continuous`] with the law's parameters.
+fn continuous_with(w: &World, t_end: f64, dt: f64, p: Params) -> Trace {
     let plant = IdealPlant::new(&support::model(w)).expect("ideal");
     let (q0, nu0) = plant.coordinates();
     let (mut q, mut nu) = (q0.clone(), nu0.clone());
     let m = plant.model().clone();
-    let mut c = controller(w, Params::default());
+    let mut c = controller(w, p);
     let nv = m.n();
     let mut inputs = vec![(0.0, 0.0); nv];
     let mut cmd = vec![Wrench::default(); nv];
@@ -286,5 +296,32 @@ fn outside_the_envelope_infeasibility_is_flagged_not_hidden() {
         tr.infeasible > 100,
         "infeasible allocations flagged: {}",
         tr.infeasible
+    );
+}
+
+#[test]
+fn hitch_aware_law_converges_for_two_stern_hitched_vehicles_from_5_cm_and_15_degrees() {
+    // measured (h = −0.06 m, N = 2): error after 15 s 1.6e-4 m, plant tensions ≥ 1.0e-3 N (the
+    // paper's law: ≥ 1.5e-4 N). Not yet for N = 3 (3.4e-2 m, a cable pushes: −2.6e-4 N; the
+    // paper's law 2.1e-2 m, −7.4e-3 N) nor on the Rapier paper tank: `hitch = "model"` is not
+    // the default (docs/controllers.md)
+    let w = world_hitched(2, -0.06);
+    let p = Params {
+        hitch: Hitch::Model,
+        ..Params::default()
+    };
+    let tr = continuous_with(&w, 28.0, 0.01, p);
+    let late =
+        tr.t.iter()
+            .zip(&tr.err)
+            .filter(|(t, _)| **t >= 15.0)
+            .map(|(_, e)| *e)
+            .fold(0.0, f64::max);
+    assert!(late <= 1e-3, "error after 15 s {late:.3e} m");
+    assert_eq!(tr.infeasible, 0);
+    assert!(
+        tr.min_plant_tension > 5e-4,
+        "plant tension {:.3e}",
+        tr.min_plant_tension
     );
 }
