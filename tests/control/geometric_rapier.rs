@@ -137,3 +137,43 @@ fn near_ideal_rapier_world_matches_the_ideal_plant_to_a_millimetre() {
     assert!(ideal.tracking_rms_settled_m <= 1e-4);
     assert!(gap <= 1e-3, "gap {gap:.3e} m");
 }
+
+#[test]
+fn hitch_aware_law_keeps_stern_hitched_cables_taut_on_a_stiff_keel() {
+    // the near-ideal Rapier world (linear drag, stiff keel, no lag) with the cables moved to the
+    // sterns: hitch = "model" settles to 1e-4 m with no slack event, the paper's law to 7e-4 m
+    // with 6 slack events (measured). With the paper tank's finite sway or quadratic drag the
+    // hitch-aware law loses the load (docs/controllers.md), so it is not the default.
+    let mut w = load_world(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/worlds/paper_tank_near_ideal.toml"
+        )
+        .as_ref(),
+        &[],
+    )
+    .expect("bundled world");
+    for v in &mut w.vehicles {
+        v.cable.vehicle_attach = [-0.06, 0.0];
+    }
+    let mut events = vec![];
+    for hitch in ["model", "paper"] {
+        let mut w = w.clone();
+        w.controller
+            .params
+            .entry("geometric".to_string())
+            .or_default()
+            .insert("hitch".into(), toml::Value::String(hitch.into()));
+        let (m, _) = run(&w, false);
+        if hitch == "model" {
+            assert!(
+                m.tracking_rms_settled_m <= 1e-3,
+                "settled rms {} m",
+                m.tracking_rms_settled_m
+            );
+        }
+        events.push(m.slack_events);
+    }
+    assert_eq!(events[0], 0, "hitch-aware law: {} slack events", events[0]);
+    assert!(events[1] > 0, "the paper's law kept its cables taut");
+}
