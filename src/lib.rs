@@ -23,7 +23,8 @@
 //! 7. `report`: figures, replay, MCAP
 //! 8. `runner`: the loop, episodes and observers
 //! 9. `rundir`, `compare`, `bench`: one run directory, many runs, step rates
-//! 10. `sweep`: grids of runs (builds on `compare`'s metric columns)
+//! 10. `sweep`: grids of runs and scenario suites with their scorecards (builds on `compare`'s
+//!     metric columns)
 //! 11. `cli`: one file per command
 
 pub mod actuation;

@@ -3,7 +3,7 @@
 //! 3 a run that ended other than `completed`, 1 an output could not be written.
 //!
 //! [`main_with`] is the whole command line over any controller registry: a user's binary that
-//! registers its own controllers gets `check`, `run`, `compare` and `sweep` for them.
+//! registers its own controllers gets `check`, `run`, `compare`, `sweep` and `suite` for them.
 
 mod bench;
 mod compare;
@@ -53,7 +53,10 @@ enum Cmd {
     Compare(compare::Args),
     /// Run a parameter sweep (grid and Monte Carlo) from a spec file; resumable, shardable.
     Sweep(sweep::SweepArgs),
-    /// Join the output directories of a sharded sweep into one.
+    /// Run a scenario suite (families of scenarios × controllers × seeds) and write its
+    /// scorecard; resumable, shardable.
+    Suite(sweep::SweepArgs),
+    /// Join the output directories of a sharded sweep or suite into one.
     Merge(sweep::MergeArgs),
     /// Measure step rates: full loop against bare Rapier per N, the split of a step, and
     /// Monte-Carlo throughput.
@@ -186,6 +189,7 @@ where
         Cmd::Plot(a) => report::plot(a),
         Cmd::Compare(a) => compare::compare(registry, a),
         Cmd::Sweep(a) => sweep::sweep(registry, a),
+        Cmd::Suite(a) => sweep::suite(registry, a),
         Cmd::Merge(a) => sweep::merge(registry, a),
         Cmd::Bench(a) => bench::bench(registry, a),
         Cmd::Check(a) => inspect::check(registry, a),

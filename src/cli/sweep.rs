@@ -1,4 +1,4 @@
-//! `flotilla sweep` and `flotilla merge`.
+//! `flotilla sweep`, `flotilla suite` and `flotilla merge`.
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +8,7 @@ use crate::sweep::{Outcome, Shard};
 
 #[derive(clap::Args)]
 pub struct SweepArgs {
-    /// Sweep spec (TOML; format in README and `flotilla::sweep`).
+    /// Sweep spec, or for `suite` the suite file (TOML; formats in README and `flotilla::sweep`).
     spec: PathBuf,
     /// Worker threads (default: all cores).
     #[arg(long)]
@@ -16,7 +16,7 @@ pub struct SweepArgs {
     /// Run only the run indices i with i % N == K (0-based K), e.g. --shard 0/4.
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
-    /// Output directory (default: runs/<spec name>-sweep/); rerun on it to resume.
+    /// Output directory (default: runs/<file stem>-sweep/ or -suite/); rerun on it to resume.
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -49,6 +49,22 @@ fn check_jobs(jobs: Option<usize>) -> Result<(), CliError> {
 }
 
 pub fn sweep(reg: &Registry, a: SweepArgs) -> Result<(), CliError> {
+    start(reg, a, "sweep", crate::sweep::sweep)
+}
+
+pub fn suite(reg: &Registry, a: SweepArgs) -> Result<(), CliError> {
+    start(reg, a, "suite", crate::sweep::suite)
+}
+
+type Execute = fn(
+    &Path,
+    &Registry,
+    Option<usize>,
+    Option<Shard>,
+    &Path,
+) -> Result<Outcome, crate::sweep::SweepError>;
+
+fn start(reg: &Registry, a: SweepArgs, what: &str, execute: Execute) -> Result<(), CliError> {
     let shard = a
         .shard
         .as_deref()
@@ -58,9 +74,9 @@ pub fn sweep(reg: &Registry, a: SweepArgs) -> Result<(), CliError> {
     check_jobs(a.jobs)?;
     let out = a.out.unwrap_or_else(|| {
         let stem = a.spec.file_stem().unwrap_or_default().to_string_lossy();
-        PathBuf::from("runs").join(format!("{stem}-sweep"))
+        PathBuf::from("runs").join(format!("{stem}-{what}"))
     });
-    let o = crate::sweep::sweep(&a.spec, reg, a.jobs, shard, &out)?;
+    let o = execute(&a.spec, reg, a.jobs, shard, &out)?;
     print_outcome(&o, &out);
     Ok(())
 }
@@ -79,8 +95,9 @@ pub fn merge(reg: &Registry, a: MergeArgs) -> Result<(), CliError> {
 
 fn print_outcome(o: &Outcome, out: &Path) {
     out!(
-        "{} runs in the sweep, {} in this shard: {} already done, {} executed",
+        "{} runs in the {}, {} in this shard: {} already done, {} executed",
         o.total,
+        if o.suite { "suite" } else { "sweep" },
         o.in_shard,
         o.skipped,
         o.executed

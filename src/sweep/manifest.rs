@@ -1,12 +1,12 @@
-//! The `sweep.json` manifest: what spec (and hash) and shard wrote a sweep directory, its run
-//! counts, and for a merge the directories merged. Written with its keys in alphabetical order;
+//! The `sweep.json` (or a suite's `suite.json`) manifest: what spec (and hash) and shard wrote
+//! a sweep directory, its run counts, and for a merge the directories merged. Written with its keys in alphabetical order;
 //! read back to check a resume or a merge.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::spec::{Plan, Spec};
+use super::spec::{Plan, Source};
 use super::{io_err, Shard, SweepError};
 
 /// The contents of `sweep.json`.
@@ -15,7 +15,7 @@ pub(crate) struct Manifest {
     pub(crate) spec_file: String,
     /// The hash of the spec with the base world's text.
     pub(crate) spec_hash: String,
-    pub(crate) spec: Spec,
+    pub(crate) spec: Source,
     pub(crate) name: String,
     pub(crate) cells: u64,
     pub(crate) runs_total: u64,
@@ -45,7 +45,7 @@ impl Manifest {
         Manifest {
             spec_file: plan.spec_file.display().to_string(),
             spec_hash: hash.to_string(),
-            spec: plan.spec.clone(),
+            spec: plan.source.clone(),
             name: plan.name.clone(),
             cells: plan.cells,
             runs_total: total,
@@ -67,12 +67,24 @@ impl Manifest {
             .map_err(io_err("cannot write", path))
     }
 
-    /// The manifest in `dir`, if it has a `sweep.json`.
-    pub(crate) fn read(dir: &Path) -> Result<Option<Manifest>, SweepError> {
-        let p = dir.join("sweep.json");
-        if !p.exists() {
-            return Ok(None);
+    /// The manifest's file name: `suite.json` for a suite, else `sweep.json`.
+    pub(crate) fn file_name(plan: &Plan) -> &'static str {
+        if plan.is_suite() {
+            "suite.json"
+        } else {
+            "sweep.json"
         }
+    }
+
+    /// The manifest in `dir`, if it has a `sweep.json` or a `suite.json`.
+    pub(crate) fn read(dir: &Path) -> Result<Option<Manifest>, SweepError> {
+        let Some(p) = ["sweep.json", "suite.json"]
+            .iter()
+            .map(|f| dir.join(f))
+            .find(|p| p.exists())
+        else {
+            return Ok(None);
+        };
         let text = std::fs::read_to_string(&p).map_err(io_err("cannot read", &p))?;
         serde_json::from_str(&text)
             .map(Some)

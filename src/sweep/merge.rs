@@ -20,7 +20,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
     for (d, dir) in dirs.iter().enumerate() {
         let m = Manifest::read(dir)?.ok_or_else(|| {
             bad(format!(
-                "{}: no sweep.json (not a sweep output?)",
+                "{}: no sweep.json or suite.json (not a sweep or suite output?)",
                 dir.display()
             ))
         })?;
@@ -61,7 +61,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
     let Some((m0, header, _)) = first else {
         return Err(bad("merge: no directories given".into()));
     };
-    let plan = Plan::from_spec(m0.spec.clone(), Path::new(&m0.spec_file), reg)?;
+    let plan = Plan::from_source(m0.spec.clone(), Path::new(&m0.spec_file), reg)?;
     let total = plan.total_runs().expect("checked");
     let missing: Vec<u64> = (0..total).filter(|i| !rows.contains_key(i)).collect();
     if !missing.is_empty() {
@@ -89,7 +89,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
     let mut files = finish(&plan, &header, &rows, out)?;
     let mut man = Manifest::new(&plan, &m0.spec_hash, None, (total, total, 0, 0), true);
     man.merged_from = Some(dirs.iter().map(|d| d.display().to_string()).collect());
-    let mpath = out.join("sweep.json");
+    let mpath = out.join(Manifest::file_name(&plan));
     man.write(&mpath)?;
     files.push(mpath);
     Ok(Outcome {
@@ -99,6 +99,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
         executed: 0,
         overall: overall(&plan, &header, &rows),
         files,
+        suite: plan.is_suite(),
     })
 }
 

@@ -1,5 +1,6 @@
-//! `flotilla sweep` and `flotilla merge`: Monte-Carlo and grid parameter sweeps over a base
-//! world, in parallel, resumable, shardable across machines.
+//! `flotilla sweep`, `flotilla suite` and `flotilla merge`: Monte-Carlo and grid parameter
+//! sweeps over a base world, and scenario suites (families of such grids, each over its own
+//! base world), in parallel, resumable, shardable across machines.
 //!
 //! # The spec file (TOML, strict: unknown keys and non-finite numbers are errors)
 //!
@@ -32,6 +33,35 @@
 //! template = "{kind=\"uniform\",velocity=[{},0.0]}"   # every `{}` becomes the value
 //! uniform = { low = 0.0, high = 0.02 } # or normal = { mean, std }, log_uniform = { low, high }
 //! ```
+//!
+//! A parameter with `key = "team.size"` (whole `values`) sets the team size N: the base
+//! world's first vehicle replicated at [`crate::control::default_cable_angles`]`(N)` (cable
+//! length unchanged), before every other override. A key `vehicles.*.rest` sets `rest` on every
+//! vehicle (of the team, or of the base world).
+//!
+//! # Suites (`flotilla suite SUITE.toml`)
+//!
+//! A suite file has the sweep's `name`, `controllers`, `seeds`, `seed`, `draws` and `[success]`,
+//! and instead of `world`, `set` and `[[param]]` a list of families, each with its own:
+//!
+//! ```toml
+//! [[family]]
+//! name = "circle"                      # letters, digits, `_`, `-`; unique
+//! world = "../worlds/paper_tank.toml"  # relative to the suite file
+//! set = ["reference={kind=\"circle\",center=[0.0,0.0],radius=0.8,speed=0.06}"]
+//! [[family.param]]                     # the sweep's [[param]] syntax
+//! name = "vehicles"
+//! key = "team.size"
+//! values = [2, 3, 4]
+//! ```
+//!
+//! A family's scenarios are its cells; cells are numbered across the families in file order,
+//! and runs, seeds and draws derive from that global numbering exactly as in a sweep (a sweep
+//! is the one-family case, with the same run numbers, seeds and bytes as before suites). Every
+//! scenario must also keep its reference inside the tank less the team's reach (cable + hull)
+//! over the run. A suite writes `results.csv` (with a `family` column after `cell`),
+//! `scorecard.md`, `scorecard.svg` and `suite.json` instead of summary.md, the heatmaps and
+//! sweep.json.
 //!
 //! Grid parameters (`values`, `linspace`) form a Cartesian product, the *cells* (the last
 //! parameter varies fastest). Random parameters (`uniform`, `normal`, `log_uniform`) take
@@ -66,13 +96,17 @@
 //!
 //! # Modules
 //!
-//! This module loads and checks the worlds (`prepare`) and runs the sweep; [`spec`] parses the
-//! spec and enumerates the runs; `results` holds the results.csv I/O and the resume check,
-//! `manifest` the typed `sweep.json`, `summary` summary.md and the heatmaps, `merge` the merge.
+//! This module loads and checks the worlds (`prepare`) and runs the sweep or suite; [`spec`]
+//! parses both files and enumerates the runs; `scenario` expands the team size and `vehicles.*`
+//! keys and checks that a suite's reference fits the tank; `results` holds the results.csv I/O
+//! and the resume check, `manifest` the typed `sweep.json` / `suite.json`, `summary` summary.md
+//! and the heatmaps, `scorecard` a suite's scorecard, `merge` the merge.
 
 mod manifest;
 mod merge;
 mod results;
+mod scenario;
+mod scorecard;
 pub mod spec;
 mod summary;
 
@@ -184,6 +218,8 @@ pub struct Outcome {
     /// Per controller: (name, runs, successes).
     pub overall: Vec<(String, u64, u64)>,
     pub files: Vec<PathBuf>,
+    /// Whether it was a suite (else a sweep).
+    pub suite: bool,
 }
 
 /// Columns of `Metrics` that are wall-clock and so not reproducible.
@@ -210,95 +246,161 @@ fn metric_columns(m: &Metrics) -> Vec<(String, String)> {
     out
 }
 
-/// The checked sweep: the plan, the base world's text, every (cell, draw) world and values.
+/// The checked sweep or suite: the plan, every (cell, draw) world and its parameter columns.
 struct Prepared {
     plan: Plan,
     hash: String,
     worlds: Vec<Model>,
-    values: Vec<Vec<toml::Value>>,
+    /// Per world, the parameter columns' CSV text (empty where its family has no such column).
+    values: Vec<Vec<String>>,
     header: Vec<String>,
 }
 
+/// A world problem for the sweep's message: located in the world file when it is, otherwise
+/// (a `--set` override, often the long team override) just its field and rule.
 fn world_problems(e: &WorldError) -> String {
-    e.problems.iter().map(|p| format!("\n  {p}")).collect()
+    e.problems
+        .iter()
+        .map(|p| {
+            if p.line == 0 {
+                format!("\n  {}: {}", p.field, p.rule)
+            } else {
+                format!("\n  {p}")
+            }
+        })
+        .collect()
 }
 
-/// `vehicles[0].start.slack` → `vehicles.0.start.slack`, to match `--set` keys.
-fn dotted(field: &str) -> String {
-    field.replace('[', ".").replace(']', "")
+/// The columns before the parameters: a suite's rows also name their family.
+fn fixed_columns(plan: &Plan) -> Vec<String> {
+    let mut c = vec!["run", "cell", "draw", "controller", "seed"];
+    if plan.is_suite() {
+        c.insert(2, "family");
+    }
+    c.into_iter().map(String::from).collect()
 }
 
-fn prepare(spec_path: &Path, reg: &Registry) -> Result<Prepared, SweepError> {
-    let plan = Plan::load(spec_path, reg)?;
-    let file = spec_path.display();
-    let world_path = plan.world_path();
-    let world_text = std::fs::read_to_string(&world_path).map_err(|e| {
-        SweepError::Bad(format!(
-            "{file}: world: cannot read {}: {e}",
-            world_path.display()
-        ))
-    })?;
-    Model::load(&world_path, &plan.spec.set, reg).map_err(|e| {
-        SweepError::Bad(format!(
-            "{file}: the base world with `set` is invalid:{}",
-            world_problems(&e)
-        ))
-    })?;
-    let draws = plan.spec.draws;
+/// Checks every (cell, draw) world of `plan` (and for a suite that its reference stays in the
+/// tank) before any run, and makes the results.csv header.
+fn prepare(plan: Plan, reg: &Registry) -> Result<Prepared, SweepError> {
+    let mut columns: Vec<String> = Vec::new();
+    for f in &plan.families {
+        for p in &f.params {
+            if !columns.contains(&p.name) {
+                columns.push(p.name.clone());
+            }
+        }
+    }
+    let mut texts = Vec::new();
     let mut worlds = Vec::new();
     let mut values = Vec::new();
-    for cell in 0..plan.cells {
-        for draw in 0..draws {
-            let v = plan.values(cell, draw);
-            let w = Model::load(&world_path, &plan.overrides(cell, draw), reg).map_err(|e| {
-                // name the parameters whose keys the problems point at (all when none does)
-                let blamed: Vec<usize> = (0..plan.params.len())
-                    .filter(|&i| {
-                        e.problems.iter().any(|p| {
-                            let f = dotted(&p.field);
-                            plan.params[i]
-                                .keys
-                                .iter()
-                                .any(|k| f.starts_with(k.as_str()))
-                        })
-                    })
-                    .collect();
-                let blamed = if blamed.is_empty() {
-                    (0..plan.params.len()).collect()
-                } else {
-                    blamed
-                };
-                let names: Vec<String> = blamed
-                    .iter()
-                    .map(|&i| {
-                        format!(
-                            "parameter `{}` = {}",
-                            plan.params[i].name,
-                            spec::toml_text(&v[i])
-                        )
-                    })
-                    .collect();
+    for fam in &plan.families {
+        let label = if plan.is_suite() {
+            format!("family `{}`: ", fam.name)
+        } else {
+            String::new()
+        };
+        let world_path = plan.world_path(fam);
+        let world_text = std::fs::read_to_string(&world_path).map_err(|e| {
+            SweepError::Bad(format!(
+                "{}: {label}world: cannot read {}: {e}",
+                fam.at,
+                world_path.display()
+            ))
+        })?;
+        let expand = |o: &[String]| {
+            scenario::expand(o, &world_text)
+                .map_err(|e| SweepError::Bad(format!("{}: {label}{e}", fam.at)))
+        };
+        if !fam.params.iter().any(spec::Param::is_team) {
+            Model::load(&world_path, &expand(&fam.set)?, reg).map_err(|e| {
                 SweepError::Bad(format!(
-                    "{file}: {} (cell {cell}, draw {draw}) makes an invalid world:{}",
-                    names.join(", "),
+                    "{}: {label}the base world with `set` is invalid:{}",
+                    fam.at,
                     world_problems(&e)
                 ))
             })?;
-            worlds.push(w);
-            values.push(v);
         }
+        for cell in fam.first_cell..fam.first_cell + fam.cells {
+            for draw in 0..plan.draws {
+                let v = plan.values(cell, draw);
+                let bad = |problems: Vec<(String, String)>, why: String| {
+                    // name the parameters whose keys the problems point at (all when none does)
+                    let blamed: Vec<usize> = (0..fam.params.len())
+                        .filter(|&i| {
+                            problems.iter().any(|(f, _)| {
+                                fam.params[i].keys.iter().any(|k| scenario::blames(f, k))
+                            })
+                        })
+                        .collect();
+                    let blamed = if blamed.is_empty() {
+                        (0..fam.params.len()).collect()
+                    } else {
+                        blamed
+                    };
+                    let at = match blamed.as_slice() {
+                        [i] => &fam.params[*i].at,
+                        _ => &fam.at,
+                    };
+                    let names: Vec<String> = blamed
+                        .iter()
+                        .map(|&i| {
+                            format!(
+                                "parameter `{}` = {}",
+                                fam.params[i].name,
+                                spec::toml_text(&v[i])
+                            )
+                        })
+                        .collect();
+                    let what = if names.is_empty() {
+                        "the family's only scenario".to_string()
+                    } else {
+                        names.join(", ")
+                    };
+                    SweepError::Bad(format!(
+                        "{at}: {label}{what} (cell {cell}, draw {draw}) {why}"
+                    ))
+                };
+                let w = Model::load(&world_path, &expand(&plan.overrides(cell, draw))?, reg)
+                    .map_err(|e| {
+                        let fields = e
+                            .problems
+                            .iter()
+                            .map(|p| (p.field.clone(), p.rule.clone()))
+                            .collect();
+                        bad(
+                            fields,
+                            format!("makes an invalid world:{}", world_problems(&e)),
+                        )
+                    })?;
+                if plan.is_suite() {
+                    if let Some(why) = scenario::leaves_tank(w.world()) {
+                        return Err(bad(
+                            vec![("reference".into(), why.clone())],
+                            format!("cannot fit: {why}"),
+                        ));
+                    }
+                }
+                let mut row = vec![String::new(); columns.len()];
+                for (p, x) in fam.params.iter().zip(&v) {
+                    let c = columns.iter().position(|c| *c == p.name).expect("a column");
+                    row[c] = spec::csv_text(x);
+                }
+                worlds.push(w);
+                values.push(row);
+            }
+        }
+        texts.push(world_text);
     }
+    let file = plan.spec_file.display();
     // the header: the metric columns of the world with the most cables
     let widest = worlds
         .iter()
         .max_by_key(|w| w.vehicle_count())
         .expect("at least one cell");
     let template = stand_in(widest, "the header's template").finish(0.0);
-    let mut header: Vec<String> = ["run", "cell", "draw", "controller", "seed"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    header.extend(plan.params.iter().map(|p| p.name.clone()));
+    let mut header = fixed_columns(&plan);
+    header.extend(columns);
     header.push("success".into());
     for (k, _) in metric_columns(&template) {
         if header.contains(&k) {
@@ -309,7 +411,7 @@ fn prepare(spec_path: &Path, reg: &Registry) -> Result<Prepared, SweepError> {
         header.push(k);
     }
     Ok(Prepared {
-        hash: plan.hash(&world_text),
+        hash: plan.hash(&texts),
         plan,
         worlds,
         values,
@@ -325,7 +427,41 @@ pub fn sweep(
     shard: Option<Shard>,
     out: &Path,
 ) -> Result<Outcome, SweepError> {
-    let p = prepare(spec_path, reg)?;
+    execute(Plan::load(spec_path, reg)?, reg, jobs, shard, out)
+}
+
+/// Runs (or resumes) a suite into `out`: the same machinery as a sweep, over its families.
+pub fn suite(
+    suite_path: &Path,
+    reg: &Registry,
+    jobs: Option<usize>,
+    shard: Option<Shard>,
+    out: &Path,
+) -> Result<Outcome, SweepError> {
+    execute(Plan::load_suite(suite_path, reg)?, reg, jobs, shard, out)
+}
+
+/// The progress bar (hidden off a terminal): runs done, elapsed and the estimate of the rest.
+fn progress(len: u64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let style = indicatif::ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} runs, {elapsed_precise} elapsed, {eta_precise} left",
+    )
+    .expect("a valid template");
+    indicatif::ProgressBar::new(len).with_style(style)
+}
+
+fn execute(
+    plan: Plan,
+    reg: &Registry,
+    jobs: Option<usize>,
+    shard: Option<Shard>,
+    out: &Path,
+) -> Result<Outcome, SweepError> {
+    let p = prepare(plan, reg)?;
     let plan = &p.plan;
     let total = plan.total_runs().expect("checked");
     let mine = |i: &u64| shard.is_none_or(|s| i % s.n == s.k);
@@ -340,7 +476,7 @@ pub fn sweep(
     let todo: Vec<u64> = (0..total)
         .filter(|i| mine(i) && !done.contains_key(i))
         .collect();
-    let mpath = out.join("sweep.json");
+    let mpath = out.join(Manifest::file_name(plan));
     Manifest::new(plan, &p.hash, shard, (total, in_shard, skipped, 0), false).write(&mpath)?;
     // start from the kept rows (drops a partial last line), then append as runs end
     write_rows(&results, &p.header, &done)?;
@@ -350,14 +486,7 @@ pub fn sweep(
         .map_err(io_err("cannot open", &results))?;
     let writer = Mutex::new(file);
 
-    let bar = {
-        use std::io::IsTerminal;
-        if std::io::stderr().is_terminal() {
-            indicatif::ProgressBar::new(todo.len() as u64)
-        } else {
-            indicatif::ProgressBar::hidden()
-        }
-    };
+    let bar = progress(todo.len() as u64);
     let run_one = |i: &u64| -> Result<(), SweepError> {
         let line = run_row(&p, reg, *i);
         let mut f = writer.lock().unwrap_or_else(|e| e.into_inner());
@@ -396,6 +525,7 @@ pub fn sweep(
         executed: todo.len() as u64,
         overall: overall(plan, &p.header, &rows),
         files,
+        suite: plan.is_suite(),
     })
 }
 
@@ -403,9 +533,9 @@ pub fn sweep(
 fn run_row(p: &Prepared, reg: &Registry, i: u64) -> Vec<u8> {
     let plan = &p.plan;
     let id = plan.run(i);
-    let k = (id.cell * plan.spec.draws + id.draw) as usize;
+    let k = (id.cell * plan.draws + id.draw) as usize;
     let model = &p.worlds[k];
-    let name = &plan.spec.controllers[id.controller];
+    let name = &plan.controllers[id.controller];
     let episode = Episode {
         seed: plan.world_seed(i),
         controller: name.clone(),
@@ -416,15 +546,13 @@ fn run_row(p: &Prepared, reg: &Registry, i: u64) -> Vec<u8> {
         .unwrap_or_else(|e| stand_in(model, e))
         .run(None::<std::io::Sink>)
         .expect("no log, no i/o");
-    let mut cells = vec![
-        i.to_string(),
-        id.cell.to_string(),
-        id.draw.to_string(),
-        name.clone(),
-        episode.seed.to_string(),
-    ];
-    cells.extend(p.values[k].iter().map(spec::csv_text));
-    cells.push(plan.spec.success.judge(&m).to_string());
+    let mut cells = vec![i.to_string(), id.cell.to_string()];
+    if plan.is_suite() {
+        cells.push(plan.family_of(id.cell).0.name.clone());
+    }
+    cells.extend([id.draw.to_string(), name.clone(), episode.seed.to_string()]);
+    cells.extend(p.values[k].iter().cloned());
+    cells.push(plan.success.judge(&m).to_string());
     let metrics = metric_columns(&m);
     let first_metric = cells.len();
     for h in &p.header[first_metric..] {
@@ -439,7 +567,8 @@ fn run_row(p: &Prepared, reg: &Registry, i: u64) -> Vec<u8> {
     results::line(&cells)
 }
 
-/// Writes the sorted results.csv, summary.md and the heatmaps of `rows` into `out`.
+/// Writes the sorted results.csv and, for a sweep, summary.md and the heatmaps, for a suite
+/// scorecard.md and scorecard.svg, of `rows` into `out`.
 pub(crate) fn finish(
     plan: &Plan,
     header: &[String],
@@ -448,6 +577,11 @@ pub(crate) fn finish(
 ) -> Result<Vec<PathBuf>, SweepError> {
     let csv = out.join("results.csv");
     write_rows(&csv, header, rows)?;
+    if plan.is_suite() {
+        let mut files = vec![csv];
+        files.extend(scorecard::write(plan, header, rows, out)?);
+        return Ok(files);
+    }
     let table = Table::new(header, rows);
     let md = out.join("summary.md");
     std::fs::write(&md, summary(plan, &table)).map_err(io_err("cannot write", &md))?;

@@ -27,9 +27,15 @@ const KEY_METRICS: [(&str, &str); 5] = [
 
 impl Table {
     pub(crate) fn new(header: &[String], rows: &BTreeMap<u64, Row>) -> Table {
+        let names: Vec<&str> = KEY_METRICS.iter().map(|(k, _)| *k).collect();
+        Table::with(header, rows, &names)
+    }
+
+    /// The table of `metrics` (numeric columns) instead of the key metrics.
+    pub(crate) fn with(header: &[String], rows: &BTreeMap<u64, Row>, metrics: &[&str]) -> Table {
         let col = |n: &str| header.iter().position(|h| h == n);
         let (c_ctrl, c_cell, c_ok) = (col("controller"), col("cell"), col("success"));
-        let metric_cols: Vec<Option<usize>> = KEY_METRICS.iter().map(|(k, _)| col(k)).collect();
+        let metric_cols: Vec<Option<usize>> = metrics.iter().map(|k| col(k)).collect();
         let rows = rows
             .values()
             .map(|f| {
@@ -47,7 +53,7 @@ impl Table {
             .collect();
         Table {
             rows,
-            names: KEY_METRICS.iter().map(|(k, _)| k.to_string()).collect(),
+            names: metrics.iter().map(|k| k.to_string()).collect(),
         }
     }
 
@@ -62,10 +68,19 @@ impl Table {
     }
 
     /// (runs, successes, per key metric the finite values) of a controller (and cell).
-    fn stats(&self, controller: &str, cell: Option<u64>) -> (u64, u64, Vec<Vec<f64>>) {
+    pub(crate) fn stats(&self, controller: &str, cell: Option<u64>) -> (u64, u64, Vec<Vec<f64>>) {
+        self.stats_in(controller, |c| cell.is_none_or(|k| k == c))
+    }
+
+    /// [`Table::stats`] over the cells `keep` accepts.
+    pub(crate) fn stats_in(
+        &self,
+        controller: &str,
+        keep: impl Fn(u64) -> bool,
+    ) -> (u64, u64, Vec<Vec<f64>>) {
         let mut v = vec![Vec::new(); self.names.len()];
         let (mut n, mut ok) = (0, 0);
-        for r in self.select(controller, cell) {
+        for r in self.select(controller, None).filter(|r| keep(r.1)) {
             n += 1;
             ok += r.2 as u64;
             for (k, x) in r.3.iter().enumerate() {
@@ -87,7 +102,7 @@ fn p90(mut v: Vec<f64>) -> f64 {
     v[((0.9 * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1]
 }
 
-fn sci(x: f64) -> String {
+pub(crate) fn sci(x: f64) -> String {
     if x.is_finite() {
         format!("{x:.3e}")
     } else {
@@ -95,7 +110,7 @@ fn sci(x: f64) -> String {
     }
 }
 
-fn rate(ok: u64, n: u64) -> f64 {
+pub(crate) fn rate(ok: u64, n: u64) -> f64 {
     if n == 0 {
         f64::NAN
     } else {
@@ -103,7 +118,7 @@ fn rate(ok: u64, n: u64) -> f64 {
     }
 }
 
-fn percent(r: f64) -> String {
+pub(crate) fn percent(r: f64) -> String {
     if r.is_finite() {
         format!("{:.0} %", 100.0 * r)
     } else {
@@ -113,18 +128,18 @@ fn percent(r: f64) -> String {
 
 /// summary.md: per controller a table of its cells and an overall line.
 pub(crate) fn summary(plan: &Plan, t: &Table) -> String {
-    let s = &plan.spec;
+    let fam = &plan.families[0];
     let mut md = format!(
         "# sweep `{}`: {} runs ({} cell(s) × {} draw(s) × {} seed(s) × {} controller(s))\n\nsuccess: {}\n",
         plan.name,
         plan.total_runs().unwrap_or(0),
         plan.cells,
-        s.draws,
-        s.seeds,
-        s.controllers.len(),
-        s.success.describe()
+        plan.draws,
+        plan.seeds,
+        plan.controllers.len(),
+        plan.success.describe()
     );
-    let random: Vec<&str> = plan
+    let random: Vec<&str> = fam
         .params
         .iter()
         .filter(|p| !matches!(p.axis, spec::Axis::Grid(_)))
@@ -137,12 +152,12 @@ pub(crate) fn summary(plan: &Plan, t: &Table) -> String {
             random.join(", ")
         );
     }
-    let grid_names: Vec<&str> = plan
+    let grid_names: Vec<&str> = fam
         .grid
         .iter()
-        .map(|&i| plan.params[i].name.as_str())
+        .map(|&i| fam.params[i].name.as_str())
         .collect();
-    for c in &s.controllers {
+    for c in &plan.controllers {
         let _ = write!(md, "\n## {c}\n\n| cell |");
         for n in &grid_names {
             let _ = write!(md, " {n} |");
@@ -167,12 +182,12 @@ pub(crate) fn summary(plan: &Plan, t: &Table) -> String {
             md.push('\n');
         };
         for cell in 0..plan.cells {
-            let pos = plan.cell_position(cell);
-            let cols = plan
+            let pos = fam.cell_position(cell);
+            let cols = fam
                 .grid
                 .iter()
                 .zip(&pos)
-                .map(|(&i, &k)| spec::csv_text(&plan.grid_values(i)[k]))
+                .map(|(&i, &k)| spec::csv_text(&fam.grid_values(i)[k]))
                 .collect();
             line(&mut md, cell.to_string(), cols, Some(cell));
         }
@@ -193,8 +208,7 @@ pub(crate) fn overall(
     rows: &BTreeMap<u64, Row>,
 ) -> Vec<(String, u64, u64)> {
     let t = Table::new(header, rows);
-    plan.spec
-        .controllers
+    plan.controllers
         .iter()
         .map(|c| {
             let (n, ok, _) = t.stats(c, None);
@@ -206,16 +220,17 @@ pub(crate) fn overall(
 /// With exactly two grid parameters: heatmap_success_rate.svg and the median heatmaps.
 pub(crate) fn heatmaps(plan: &Plan, t: &Table, out: &Path) -> Result<Vec<PathBuf>, SweepError> {
     use crate::report::heatmap::{render, Grid2, Panel, Scale};
-    if plan.grid.len() != 2 {
+    let fam = &plan.families[0];
+    if fam.grid.len() != 2 {
         return Ok(Vec::new());
     }
     let labels =
-        |i: usize| -> Vec<String> { plan.grid_values(i).iter().map(spec::csv_text).collect() };
+        |i: usize| -> Vec<String> { fam.grid_values(i).iter().map(spec::csv_text).collect() };
     let grid = Grid2 {
-        x_name: plan.params[plan.grid[0]].name.clone(),
-        x_labels: labels(plan.grid[0]),
-        y_name: plan.params[plan.grid[1]].name.clone(),
-        y_labels: labels(plan.grid[1]),
+        x_name: fam.params[fam.grid[0]].name.clone(),
+        x_labels: labels(fam.grid[0]),
+        y_name: fam.params[fam.grid[1]].name.clone(),
+        y_labels: labels(fam.grid[1]),
     };
     let mut files = Vec::new();
     let metrics: [(&str, &str, Option<usize>); 3] = [
@@ -225,7 +240,6 @@ pub(crate) fn heatmaps(plan: &Plan, t: &Table, out: &Path) -> Result<Vec<PathBuf
     ];
     for (file_key, title, metric) in metrics {
         let panels: Vec<Panel> = plan
-            .spec
             .controllers
             .iter()
             .map(|c| Panel {

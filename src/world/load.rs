@@ -514,6 +514,12 @@ fn path_at(spans: &[(String, Range<usize>)], pos: usize) -> Option<String> {
         .map(|(p, _)| p.clone())
 }
 
+/// The span in `item` (a parsed document) of a dotted path (`family[1].param[0]`), or of its
+/// nearest ancestor present (the sweep and suite files locate their rules with it).
+pub(crate) fn span_in(item: &Item, path: &str) -> Option<Range<usize>> {
+    span_of(&walk(item), path)
+}
+
 /// The span of a path, or of its nearest ancestor present in the file.
 fn span_of(spans: &[(String, Range<usize>)], path: &str) -> Option<Range<usize>> {
     let mut p = path.to_string();

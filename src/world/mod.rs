@@ -25,7 +25,7 @@ pub use events::{
 };
 pub use hull::{hull_aabb, hull_distance, hull_radius, hulls_overlap};
 pub use load::{apply_override, load_str, load_world, Problem, Source, WorldError};
-pub(crate) use load::{line_col, non_finite};
+pub(crate) use load::{line_col, non_finite, span_in};
 pub use model::{
     BodyInfo, ControllerCatalog, Hitch, MassProps, Model, NoControllers, PlantInfo, VehicleInfo,
 };

@@ -1,5 +1,5 @@
 //! The harnesses and outputs: compare and the user-controller example, sweeps and their
-//! specs, bench and its scene, the Fig. 2 panels, the replay page, MCAP, and the exit code of a stopped run.
+//! specs, scenario suites and their scorecards, bench and its scene, the Fig. 2 panels, the replay page, MCAP, and the exit code of a stopped run.
 //!
 //! One test binary of several modules (a binary per file cost a link each); each module
 //! opens with the contract it pins. Shared helpers are in `tests/support` and `tests/common`.
@@ -17,5 +17,6 @@ mod replay;
 mod report_fig2;
 mod run_dirs;
 mod run_stopped;
+mod suite;
 mod sweep;
 mod sweep_spec;

@@ -110,7 +110,13 @@ fn linspace_hits_both_ends() {
          [[param]]\nname = \"b\"\nkey = \"load.inertia\"\nlinspace = { start = 1e-4, stop = 7e-4, num = 1 }\n\
          [[param]]\nname = \"c\"\nkey = \"vehicles.0.mass\"\nlinspace = { start = 0.01, stop = 0.07, num = 7 }\n",
     );
-    let vals = |i| p.grid_values(i).iter().map(float).collect::<Vec<_>>();
+    let vals = |i| {
+        p.families[0]
+            .grid_values(i)
+            .iter()
+            .map(float)
+            .collect::<Vec<_>>()
+    };
     assert_eq!(vals(0), [0.1, 0.2, 0.30000000000000004f64.min(0.3)]);
     assert_eq!(vals(0)[2], 0.3);
     assert_eq!(vals(1), [1e-4]);
@@ -118,7 +124,7 @@ fn linspace_hits_both_ends() {
     assert_eq!((c[0], c[6], c.len()), (0.01, 0.07, 7));
     assert_eq!(p.cells, 3 * 7);
     // the last grid parameter varies fastest
-    assert_eq!(p.cell_position(8), [1, 0, 1]);
+    assert_eq!(p.families[0].cell_position(8), [1, 0, 1]);
 }
 
 #[test]
@@ -143,7 +149,7 @@ fn one_parameter_sets_several_keys_and_fills_a_template() {
         ]
     );
     let m = flotilla::world::Model::load(
-        &p.world_path(),
+        &p.world_path(&p.families[0]),
         &o,
         &flotilla::control::registry::Registry::builtin(),
     )

@@ -1,0 +1,218 @@
+//! `flotilla suite` on a tiny suite (two families, one with a team-size axis, 3 s runs, two
+//! controllers, two seeds): it writes results.csv, scorecard.md, scorecard.svg and suite.json;
+//! the scorecard's counts per controller, family and scenario are those of results.csv; a rerun
+//! resumes with nothing to do; shards 0/2 and 1/2 merged equal the unsharded suite; the
+//! team-size axis gives N vehicles (N cables in the results); and the standard suite parses,
+//! has at least 48 scenarios over every registered controller and 3 seeds, and every one of its
+//! scenarios passes the checks before any run.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use crate::common::flotilla;
+use flotilla::control::registry::Registry;
+use flotilla::sweep::Plan;
+
+const STANDARD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/standard.toml");
+
+fn dir(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("suite")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(d.parent().unwrap()).unwrap();
+    d
+}
+
+/// The tiny suite: `team` (N = 2, 3 × stern/centre hitch: 4 scenarios) and `circle` (1).
+/// Written per test (`tag`), so that tests running at once never read a half-written file.
+fn tiny(tag: &str) -> PathBuf {
+    let text = format!(
+        "name = \"tiny\"\ncontrollers = [\"geometric\", \"formation_pd\"]\nseeds = 2\nseed = 5\n\
+         [success]\nsettled_rms_max = 0.07\nslack_fraction_settled_max = 0.05\n\
+         [[family]]\nname = \"team\"\nworld = \"{w}\"\n\
+         set = [\"simulation.duration=3.0\", \"simulation.settle_time=1.0\"]\n\
+         [[family.param]]\nname = \"vehicles\"\nkey = \"team.size\"\nvalues = [2, 3]\n\
+         [[family.param]]\nname = \"hitch\"\nkey = \"vehicles.*.cable.vehicle_attach\"\n\
+         template = \"[{{}}, 0.0]\"\nvalues = [-0.06, 0.0]\n\
+         [[family]]\nname = \"circle\"\nworld = \"{w}\"\n\
+         set = [\"simulation.duration=3.0\", \"simulation.settle_time=1.0\", \
+         \"reference={{kind=\\\"circle\\\",center=[0.0,0.0],radius=0.8,speed=0.06}}\"]\n",
+        w = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml")
+    );
+    let p = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("tiny_{tag}.suite.toml"));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const SCENARIOS: usize = 5;
+const RUNS: usize = SCENARIOS * 2 * 2;
+
+fn suite(spec: &Path, out: &Path, extra: &[&str]) -> String {
+    let mut args = vec![
+        "suite",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let (code, stdout, stderr) = flotilla(&args);
+    assert_eq!(code, 0, "suite {extra:?}\n{stdout}\n{stderr}");
+    stdout
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// results.csv as maps of column → value.
+fn rows(out: &Path) -> Vec<BTreeMap<String, String>> {
+    let text = read(&out.join("results.csv"));
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    r.records()
+        .map(|x| {
+            header
+                .iter()
+                .cloned()
+                .zip(x.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn a_tiny_suite_writes_a_scorecard_that_agrees_with_its_results() {
+    let spec = tiny("scorecard");
+    let out = dir("tiny");
+    let stdout = suite(&spec, &out, &[]);
+    assert!(
+        stdout.contains(&format!("{RUNS} runs in the suite")),
+        "{stdout}"
+    );
+    for f in ["results.csv", "scorecard.md", "scorecard.svg", "suite.json"] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+    let rows = rows(&out);
+    assert_eq!(rows.len(), RUNS);
+    // both outcomes occur, so the counts below are not all zeros (measured: geometric 6 of 10,
+    // formation_pd 4 of 10)
+    let ok = rows.iter().filter(|r| r["success"] == "true").count();
+    assert!(0 < ok && ok < RUNS, "{ok} of {RUNS} succeeded");
+    let md = read(&out.join("scorecard.md"));
+    // per controller: runs and successes as counted from results.csv
+    for c in ["geometric", "formation_pd"] {
+        let mine: Vec<_> = rows.iter().filter(|r| r["controller"] == c).collect();
+        let ok = mine.iter().filter(|r| r["success"] == "true").count();
+        let line = format!("| {c} | {} | {ok} |", mine.len());
+        assert!(md.contains(&line), "`{line}` missing from:\n{md}");
+        // per family
+        for (fam, n) in [("team", 4), ("circle", 1)] {
+            let f: Vec<_> = mine.iter().filter(|r| r["family"] == fam).collect();
+            assert_eq!(f.len(), n * 2, "{fam}");
+            let ok = f.iter().filter(|r| r["success"] == "true").count();
+            assert!(
+                md.lines()
+                    .find(|l| l.starts_with(&format!("| {fam} | {n} |")))
+                    .is_some_and(|l| l.contains(&format!(" {ok} / {} |", f.len()))),
+                "{fam}/{c}: {ok} / {} missing from:\n{md}",
+                f.len()
+            );
+        }
+    }
+    // a row per scenario in the scorecard, a cell per scenario and controller in the SVG
+    assert!(md.contains("| 3 | team: vehicles=3 hitch=0.0 |"), "{md}");
+    assert!(md.contains("| 4 | circle:  |"), "{md}");
+    let svg = read(&out.join("scorecard.svg"));
+    assert_eq!(svg.matches("<rect").count(), 1 + SCENARIOS * 2);
+    let m: serde_json::Value = serde_json::from_str(&read(&out.join("suite.json"))).unwrap();
+    assert_eq!(
+        (m["runs_total"].as_u64(), m["cells"].as_u64()),
+        (Some(RUNS as u64), Some(5))
+    );
+    assert_eq!(m["complete"], true);
+
+    // a rerun has nothing to do and changes nothing
+    let csv = read(&out.join("results.csv"));
+    let again = suite(&spec, &out, &["--jobs", "1"]);
+    assert!(
+        again.contains(&format!("{RUNS} already done, 0 executed")),
+        "{again}"
+    );
+    assert_eq!(read(&out.join("results.csv")), csv);
+    assert_eq!(read(&out.join("scorecard.md")), md);
+}
+
+#[test]
+fn merged_suite_shards_equal_the_unsharded_suite() {
+    let spec = tiny("shards");
+    let full = dir("shard_full");
+    suite(&spec, &full, &["--jobs", "2"]);
+    let root = dir("shards");
+    let (s0, s1) = (root.join("s0"), root.join("s1"));
+    suite(&spec, &s0, &["--shard", "0/2"]);
+    suite(&spec, &s1, &["--shard", "1/2"]);
+    let merged = root.join("merged");
+    let (code, stdout, stderr) = flotilla(&[
+        "merge",
+        s0.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.contains("runs in the suite"), "{stdout}");
+    for f in ["results.csv", "scorecard.md", "scorecard.svg"] {
+        assert_eq!(read(&merged.join(f)), read(&full.join(f)), "{f}");
+    }
+    assert!(merged.join("suite.json").exists());
+}
+
+#[test]
+fn the_team_size_axis_gives_n_vehicles() {
+    let spec = tiny("team");
+    let out = dir("team");
+    suite(&spec, &out, &["--shard", "0/1"]);
+    for r in rows(&out).iter().filter(|r| r["family"] == "team") {
+        let n: usize = r["vehicles"].parse().unwrap();
+        // cable k has metrics exactly when vehicle k exists (the header holds 3 cables)
+        for k in 0..3 {
+            let v = &r[&format!("c{k}_peak_tension_n")];
+            assert_eq!(!v.is_empty(), k < n, "N = {n}, cable {k}: `{v}`");
+        }
+    }
+    // the family without the axis keeps the base world's two vehicles
+    for r in rows(&out).iter().filter(|r| r["family"] == "circle") {
+        assert!(!r["c1_peak_tension_n"].is_empty() && r["c2_peak_tension_n"].is_empty());
+    }
+}
+
+#[test]
+fn the_standard_suite_has_at_least_48_valid_scenarios() {
+    let reg = Registry::builtin();
+    let plan = Plan::load_suite(Path::new(STANDARD), &reg).unwrap_or_else(|e| panic!("{e}"));
+    // 84 scenarios when written (40 reference × N × hitch, 6 circle sizes, 38 perturbed)
+    assert!(plan.cells >= 48, "{} scenarios", plan.cells);
+    assert!(plan.seeds >= 3);
+    let names: Vec<String> = reg.names().split(", ").map(String::from).collect();
+    assert_eq!(
+        plan.controllers.len(),
+        names.len(),
+        "every registered controller"
+    );
+    assert_eq!(plan.success.settled_rms_max, 0.02);
+    assert_eq!(plan.success.slack_fraction_settled_max, Some(0.05));
+    // every scenario is a valid world whose reference fits the tank: checked before the one
+    // run of this shard
+    let out = dir("standard_one");
+    let total = plan.total_runs().unwrap();
+    let stdout = suite(
+        Path::new(STANDARD),
+        &out,
+        &["--shard", &format!("0/{total}")],
+    );
+    assert!(
+        stdout.contains(&format!("{total} runs in the suite, 1 in this shard")),
+        "{stdout}"
+    );
+}
