@@ -1,8 +1,9 @@
 //! Bad input: suite files are strict like worlds. An unknown key, a suite without families, an
-//! empty axis, an unknown controller, a bad team size, a `*` that is not a vehicle index, a
-//! scenario whose vehicles start outside the tank, a reference that leaves the tank, and more
-//! runs than the sweep limit are each exit 2 naming `file.toml:LINE:` and the rule, before any
-//! run (no results.csv), never a panic.
+//! empty axis, an unknown controller, a bad team size, a `*` that is not a vehicle index, two
+//! families of one name, a family world that cannot be read, a scenario whose vehicles start
+//! outside the tank, a reference that leaves the tank, and more runs than the sweep limit are
+//! each exit 2 naming `file.toml:LINE:` and the rule, before any run (no results.csv), never a
+//! panic.
 use std::path::PathBuf;
 
 use crate::common::{flotilla, line_of};
@@ -172,5 +173,29 @@ fn too_many_runs() {
         &t,
         line_of(&t, "seeds"),
         &["2000000 runs", "more than the limit"],
+    );
+}
+
+#[test]
+fn two_families_with_one_name() {
+    let t = format!("{HEAD}{}{}", family(""), family(""));
+    let second = t.match_indices("name = \"a\"").nth(1).unwrap().0;
+    let line = t[..second].matches('\n').count() + 1;
+    assert_suite_rejected(
+        "suite_duplicate_family",
+        &t,
+        line,
+        &["family[1] (`a`)", "already named `a`"],
+    );
+}
+
+#[test]
+fn family_world_that_cannot_be_read() {
+    let t = format!("{HEAD}{}", family("")).replace("paper_tank.toml", "no_such_world.toml");
+    assert_suite_rejected(
+        "suite_missing_world",
+        &t,
+        line_of(&t, "[[family]]"),
+        &["family `a`", "cannot read", "no_such_world.toml"],
     );
 }
