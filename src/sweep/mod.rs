@@ -105,7 +105,7 @@
 mod manifest;
 mod merge;
 mod results;
-mod scenario;
+pub mod scenario;
 mod scorecard;
 pub mod spec;
 mod summary;

@@ -10,7 +10,7 @@ use crate::world::{hull_radius, World};
 use super::spec::TEAM_KEY;
 
 /// `overrides` with the team size and `vehicles.*` keys expanded against the base world's text.
-pub(crate) fn expand(overrides: &[String], world_text: &str) -> Result<Vec<String>, String> {
+pub fn expand(overrides: &[String], world_text: &str) -> Result<Vec<String>, String> {
     let world: toml::Table = toml::from_str(world_text)
         .map_err(|e| format!("the base world does not parse: {}", e.message()))?;
     let vehicles = world
@@ -58,7 +58,7 @@ fn team(first: Option<&toml::Value>, n: usize) -> Result<String, String> {
 
 /// Whether a field of a world problem (`vehicles[3].cable`) lies under a parameter's key
 /// (`vehicles.*.cable.vehicle_attach`, `team.size`), to name the parameters a problem blames.
-pub(crate) fn blames(field: &str, key: &str) -> bool {
+pub fn blames(field: &str, key: &str) -> bool {
     let f = field.replace('[', ".").replace(']', "");
     if key == TEAM_KEY {
         return f.starts_with("vehicles");
@@ -70,7 +70,7 @@ pub(crate) fn blames(field: &str, key: &str) -> bool {
 /// Why a suite scenario's reference leaves the tank, if it does: the path's box over the run
 /// must stay inside the tank less the team's reach (the longest cable plus its vehicle's hull
 /// radius), so that no vehicle is pushed into a wall by the reference itself.
-pub(crate) fn leaves_tank(w: &World) -> Option<String> {
+pub fn leaves_tank(w: &World) -> Option<String> {
     let reach = w
         .vehicles
         .iter()

@@ -38,7 +38,7 @@ fn markdown(plan: &Plan, t: &Table) -> String {
     let mut md = format!(
         "# suite `{}`: {} scenarios in {} families × {} draw(s) × {} seed(s) × {} controllers = {} runs\n\n\
          success: {}\n\n## Per controller\n\n\
-         | controller | runs | successes | success rate | settled RMS median (m) | settled RMS worst (m) | settled slack median | snaps | effort median (N s) |\n\
+         | controller | runs | successes | success rate | settled RMS median (m) | settled RMS worst (m) | settled slack median | snap events (sum) | effort median (N s) |\n\
          |---|---|---|---|---|---|---|---|---|\n",
         plan.name,
         plan.cells,

@@ -926,7 +926,8 @@ fn family(fpath: &str, f: &FamilySpec, at: &Locate) -> Result<Family, Rule> {
         cells,
         first_cell: 0,
         path: fpath.to_string(),
-        at: at.at(fpath),
+        // a sweep's world errors point at its `world`, a suite's at the `[[family]]`
+        at: at.at(if fpath.is_empty() { "world" } else { fpath }),
     })
 }
 

@@ -2,7 +2,8 @@
 //! controllers, two seeds): it writes results.csv, scorecard.md, scorecard.svg and suite.json;
 //! the scorecard's counts per controller, family and scenario are those of results.csv; a rerun
 //! resumes with nothing to do; shards 0/2 and 1/2 merged equal the unsharded suite; the
-//! team-size axis gives N vehicles (N cables in the results); and the standard suite parses,
+//! team-size axis gives N vehicles on the default fan, cable length unchanged (N cables in
+//! the results), and `vehicles.*` keys set every vehicle; and the standard suite parses,
 //! has at least 48 scenarios over every registered controller and 3 seeds, and every one of its
 //! scenarios passes the checks before any run.
 
@@ -10,8 +11,14 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::common::flotilla;
+use flotilla::control::default_cable_angles;
 use flotilla::control::registry::Registry;
+use flotilla::sweep::scenario::{blames, expand};
+use flotilla::sweep::spec::TEAM_KEY;
 use flotilla::sweep::Plan;
+use flotilla::world::{load_world, VehicleStart};
+
+const PAPER: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
 
 const STANDARD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/standard.toml");
 
@@ -215,4 +222,45 @@ fn the_standard_suite_has_at_least_48_valid_scenarios() {
         stdout.contains(&format!("{total} runs in the suite, 1 in this shard")),
         "{stdout}"
     );
+}
+
+#[test]
+fn a_team_of_four_on_the_default_fan_all_hitched_at_the_centre() {
+    let text = std::fs::read_to_string(PAPER).unwrap();
+    let o = expand(
+        &[
+            "team.size=4".into(),
+            "vehicles.*.cable.vehicle_attach=[0.0, 0.0]".into(),
+            "vehicles.0.start.slack=0.1".into(),
+        ],
+        &text,
+    )
+    .unwrap();
+    assert_eq!(o.len(), 1 + 4 + 1, "{o:?}");
+    let w = load_world(std::path::Path::new(PAPER), &o).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(w.vehicles.len(), 4);
+    for (i, (v, a)) in w.vehicles.iter().zip(default_cable_angles(4)).enumerate() {
+        assert_eq!(v.cable.length, 0.30, "cable length unchanged");
+        assert_eq!(v.cable.vehicle_attach, [0.0, 0.0]);
+        assert_eq!(v.mass, 0.045);
+        let slack = if i == 0 { 0.1 } else { 0.0 };
+        assert_eq!(
+            v.start,
+            VehicleStart::Cable {
+                angle: a,
+                heading: a,
+                slack
+            }
+        );
+    }
+}
+
+#[test]
+fn a_star_key_follows_the_base_world_without_a_team() {
+    let text = std::fs::read_to_string(PAPER).unwrap();
+    let o = expand(&["vehicles.*.mass=0.05".into()], &text).unwrap();
+    assert_eq!(o, ["vehicles.0.mass=0.05", "vehicles.1.mass=0.05"]);
+    assert!(blames("vehicles[3].cable.length", "vehicles.*.cable"));
+    assert!(!blames("vehicles[3].start", "vehicles.*.cable"));
+    assert!(blames("vehicles[1].start", TEAM_KEY));
 }
