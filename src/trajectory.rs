@@ -73,6 +73,78 @@ pub enum ReferenceSpec {
         /// Time for one full figure-eight (s).
         period: f64,
     },
+    /// Closed cubic spline through `waypoints` (periodic, C²: position, velocity and acceleration
+    /// continuous, jerk constant on each segment), traversed once every `period` seconds with the
+    /// waypoints equally spaced in time (the speed varies along the loop), forever.
+    Spline {
+        /// The points the path passes through, in order [[x, y], ...] (m); 3 to 256, consecutive
+        /// ones distinct; the loop closes from the last back to the first.
+        #[serde(deserialize_with = "exact_points")]
+        #[schemars(with = "Vec<[f64; 2]>")]
+        waypoints: Vec<[f64; 2]>,
+        /// Time for one loop (s).
+        period: f64,
+    },
+}
+
+/// Most waypoints of a spline (sampling costs O(n)).
+pub const MAX_WAYPOINTS: usize = 256;
+
+/// The spline's knot accelerations: with h the time per segment, M_j solves the periodic system
+/// M_{j−1} + 4 M_j + M_{j+1} = 6 (P_{j+1} − 2 P_j + P_{j−1}) / h², whose inverse is known in
+/// closed form (the circulant of [1 4 1]: c_k = ((−r)^k + (−r)^{n−k}) / (2√3 (1 − (−r)^n)),
+/// r = 2 − √3), so no system is solved and nothing is allocated: O(n) per knot.
+fn spline_knot_acc(points: &[[f64; 2]], h: f64, j: usize) -> Vector2<f64> {
+    let n = points.len();
+    let rho = -(2.0 - 3f64.sqrt());
+    let a = 1.0 / (2.0 * 3f64.sqrt() * (1.0 - rho.powi(n as i32)));
+    let p = |i: usize| Vector2::from(points[i % n]);
+    let mut m = Vector2::zeros();
+    for i in 0..n {
+        let b = (p(i + 1) - 2.0 * p(i) + p(i + n - 1)) * (6.0 / (h * h));
+        let k = (j + n - i) % n;
+        m += b * (a * (rho.powi(k as i32) + rho.powi((n - k) as i32)));
+    }
+    m
+}
+
+/// Segment index and time within it of a spline at t.
+fn spline_segment(n: usize, period: f64, t: f64) -> (usize, f64, f64) {
+    let h = period / n as f64;
+    let tl = t.rem_euclid(period);
+    let k = ((tl / h).floor() as usize).min(n - 1);
+    (k, tl - k as f64 * h, h)
+}
+
+/// Position and its three derivatives of a spline on segment k at time τ into it.
+fn spline_eval(points: &[[f64; 2]], h: f64, k: usize, tau: f64) -> [Vector2<f64>; 4] {
+    let n = points.len();
+    let (p0, p1) = (Vector2::from(points[k]), Vector2::from(points[(k + 1) % n]));
+    let (m0, m1) = (
+        spline_knot_acc(points, h, k),
+        spline_knot_acc(points, h, (k + 1) % n),
+    );
+    let (s, u) = (h - tau, tau);
+    let (c0, c1) = (p0 / h - m0 * (h / 6.0), p1 / h - m1 * (h / 6.0));
+    [
+        m0 * (s * s * s / (6.0 * h)) + m1 * (u * u * u / (6.0 * h)) + c0 * s + c1 * u,
+        -m0 * (s * s / (2.0 * h)) + m1 * (u * u / (2.0 * h)) - c0 + c1,
+        m0 * (s / h) + m1 * (u / h),
+        (m1 - m0) / h,
+    ]
+}
+
+/// [`exact`] for a list of points.
+fn exact_points<'de, D>(d: D) -> Result<Vec<[f64; 2]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    #[derive(Deserialize)]
+    struct Point(#[serde(deserialize_with = "exact")] [f64; 2]);
+    Ok(Vec::<Point>::deserialize(d)?
+        .into_iter()
+        .map(|p| p.0)
+        .collect())
 }
 
 /// The reference at one instant: position and its first three time derivatives, plus the
@@ -265,6 +337,14 @@ impl ReferenceSpec {
                     Vector2::new(-aw3 * c1, -4.0 * aw3 * c2),
                 )
             }
+            ReferenceSpec::Spline {
+                ref waypoints,
+                period,
+            } => {
+                let (k, tau, h) = spline_segment(waypoints.len(), period, t);
+                let [p, v, a, j] = spline_eval(waypoints, h, k, tau);
+                ReferenceSample::from_derivatives(t, p, v, a, j)
+            }
         }
     }
 
@@ -287,7 +367,8 @@ impl ReferenceSpec {
     ///
     /// Rules: every number finite; paper_tan: speed_x > 0, x_end > x_start, k != 0, and
     /// |k x| < π/2 on [x_start, x_end] (tan must not blow up); line: speed > 0; circle:
-    /// radius > 0, speed > 0; lemniscate: half_width > 0, period > 0.
+    /// radius > 0, speed > 0; lemniscate: half_width > 0, period > 0; spline: period > 0, 3 to
+    /// [`MAX_WAYPOINTS`] waypoints, consecutive ones distinct, the speed > 0 along the loop.
     pub fn validate(&self) -> Vec<(String, String)> {
         let mut out = Vec::new();
         let o = &mut out;
@@ -364,17 +445,61 @@ impl ReferenceSpec {
                 positive(o, "half_width", half_width);
                 positive(o, "period", period);
             }
+            ReferenceSpec::Spline {
+                ref waypoints,
+                period,
+            } => {
+                finite(o, "period", period);
+                positive(o, "period", period);
+                let n = waypoints.len();
+                if !(3..=MAX_WAYPOINTS).contains(&n) {
+                    o.push((
+                        "waypoints".into(),
+                        format!("needs 3 to {MAX_WAYPOINTS} points (got {n})"),
+                    ));
+                }
+                for (i, w) in waypoints.iter().enumerate() {
+                    finite(o, &format!("waypoints[{i}][0]"), w[0]);
+                    finite(o, &format!("waypoints[{i}][1]"), w[1]);
+                }
+                for i in 0..n {
+                    if n > 1 && waypoints[i] == waypoints[(i + 1) % n] {
+                        o.push((
+                            format!("waypoints[{}]", (i + 1) % n),
+                            format!("repeats waypoints[{i}]: consecutive points must differ"),
+                        ));
+                    }
+                }
+                if o.is_empty() {
+                    // the heading needs a moving reference: check the speed along the loop
+                    let h = period / n as f64;
+                    let slowest = (0..n)
+                        .flat_map(|k| (0..32).map(move |q| (k, h * q as f64 / 32.0)))
+                        .map(|(k, tau)| (spline_eval(waypoints, h, k, tau)[1].norm(), k))
+                        .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
+                    if slowest.0 < 1e-6 {
+                        o.push((
+                            "waypoints".into(),
+                            format!(
+                                "the spline stops on the segment from waypoints[{}] (speed {:.1e} m/s): its heading is undefined there",
+                                slowest.1, slowest.0
+                            ),
+                        ));
+                    }
+                }
+            }
         }
         out
     }
 
-    /// Short name of the kind ("paper_tan", "line", "circle", "lemniscate").
+    /// Short name of the kind ("paper_tan", "line", "circle", "lemniscate", "spline").
     pub fn kind_name(&self) -> &'static str {
         match self {
             ReferenceSpec::PaperTan { .. } => "paper_tan",
             ReferenceSpec::Line { .. } => "line",
             ReferenceSpec::Circle { .. } => "circle",
             ReferenceSpec::Lemniscate { .. } => "lemniscate",
+            ReferenceSpec::Spline { .. } => "spline",
         }
     }
 
@@ -429,8 +554,74 @@ impl ReferenceSpec {
                     center[1] + ay * ymx,
                 ]
             }
+            ReferenceSpec::Spline {
+                ref waypoints,
+                period,
+            } => spline_bounds(waypoints, period, t0, t1),
         }
     }
+}
+
+/// Exact box of a spline over [t0, t1]: per segment, the end points and the zeros of the
+/// velocity (each coordinate is a cubic in τ, its derivative a quadratic).
+fn spline_bounds(points: &[[f64; 2]], period: f64, t0: f64, t1: f64) -> [f64; 4] {
+    let n = points.len();
+    if n == 0 || period.is_nan() || period <= 0.0 {
+        return [f64::NAN; 4];
+    }
+    let h = period / n as f64;
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    let mut add = |p: Vector2<f64>| {
+        b = [b[0].min(p.x), b[1].min(p.y), b[2].max(p.x), b[3].max(p.y)];
+    };
+    // a whole loop (or more) covers every segment fully
+    let (t0, t1) = if t1 - t0 >= period {
+        (0.0, period)
+    } else {
+        (t0, t1)
+    };
+    let first = (t0 / h).floor() as i64;
+    let last = (t1 / h).ceil() as i64;
+    for seg in first..last.max(first + 1) {
+        let (s0, s1) = ((seg as f64 * h).max(t0), ((seg + 1) as f64 * h).min(t1));
+        if s1 < s0 {
+            continue;
+        }
+        let k = seg.rem_euclid(n as i64) as usize;
+        let (lo, hi) = (s0 - seg as f64 * h, s1 - seg as f64 * h);
+        let at = |tau: f64| spline_eval(points, h, k, tau);
+        add(at(lo)[0]);
+        add(at(hi)[0]);
+        // velocity = A τ² + B τ + C per coordinate, from its values at 0, h/2, h
+        let (v0, vm, v1) = (at(0.0)[1], at(h / 2.0)[1], at(h)[1]);
+        for c in 0..2 {
+            let (f0, fm, f1) = (v0[c], vm[c], v1[c]);
+            let qa = 2.0 * (f0 - 2.0 * fm + f1) / (h * h);
+            let qb = (4.0 * fm - 3.0 * f0 - f1) / h;
+            let roots = if qa.abs() < 1e-300 {
+                [-f0 / qb, f64::NAN]
+            } else {
+                let disc = qb * qb - 4.0 * qa * f0;
+                if disc < 0.0 {
+                    [f64::NAN; 2]
+                } else {
+                    let sq = disc.sqrt();
+                    [(-qb + sq) / (2.0 * qa), (-qb - sq) / (2.0 * qa)]
+                }
+            };
+            for r in roots {
+                if r.is_finite() && r > lo && r < hi {
+                    add(at(r)[0]);
+                }
+            }
+        }
+    }
+    b
 }
 
 /// Reads a fixed-size array of exactly `N` numbers. serde's array impl stops after `N`

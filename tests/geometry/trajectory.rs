@@ -567,7 +567,7 @@ fn bounds_examples() {
 fn json_schema_lists_every_kind() {
     let schema = schemars::schema_for!(ReferenceSpec);
     let text = schema.as_value().to_string();
-    for kind in ["paper_tan", "line", "circle", "lemniscate"] {
+    for kind in ["paper_tan", "line", "circle", "lemniscate", "spline"] {
         assert!(text.contains(kind), "{kind} missing from {text}");
     }
 }
@@ -793,6 +793,7 @@ fn toml_every_kind_round_trips() {
             half_width: 1.0,
             period: 30.0,
         },
+        spline(),
     ] {
         let w = Wrapper { reference };
         let text = toml::to_string(&w).expect("serialises");
@@ -864,4 +865,161 @@ fn toml_missing_field_is_rejected() {
         "[reference]\nkind = \"circle\"\nradius = 1.0\nspeed = 0.1\n"
     )
     .is_err());
+}
+
+// ---------------------------------------------------------------- spline
+
+/// A closed loop through six points of a 2 m × 1.2 m tank area, 60 s per loop.
+fn spline() -> ReferenceSpec {
+    ReferenceSpec::Spline {
+        waypoints: vec![
+            [-0.8, -0.4],
+            [0.0, -0.6],
+            [0.8, -0.3],
+            [0.7, 0.4],
+            [0.0, 0.2],
+            [-0.7, 0.5],
+        ],
+        period: 60.0,
+    }
+}
+
+#[test]
+fn spline_passes_through_its_waypoints_and_closes() {
+    let s = spline();
+    let ReferenceSpec::Spline { waypoints, period } = s.clone() else {
+        unreachable!()
+    };
+    let h = period / waypoints.len() as f64;
+    for (k, w) in waypoints.iter().enumerate() {
+        let p = s.sample(k as f64 * h).position;
+        assert_abs_diff_eq!(p.x, w[0], epsilon = 1e-12);
+        assert_abs_diff_eq!(p.y, w[1], epsilon = 1e-12);
+    }
+    for t in [0.0, 3.3, 17.0, 59.9] {
+        let (a, b) = (s.sample(t), s.sample(t + period));
+        assert_abs_diff_eq!((a.position - b.position).norm(), 0.0, epsilon = 1e-12);
+        assert_abs_diff_eq!(
+            (a.acceleration - b.acceleration).norm(),
+            0.0,
+            epsilon = 1e-12
+        );
+    }
+}
+
+#[test]
+fn spline_is_c2_at_its_knots_with_a_constant_jerk_between() {
+    let s = spline();
+    let h = 10.0;
+    let e = 1e-7;
+    for k in 0..7 {
+        let t = k as f64 * h;
+        // either side of the knot, less the motion over 2e (a jump would be O(1))
+        let (l, r) = (s.sample(t - e), s.sample(t + e));
+        let dp = r.position - l.position - (l.velocity + r.velocity) * e;
+        let dv = r.velocity - l.velocity - (l.acceleration + r.acceleration) * e;
+        let da = r.acceleration - l.acceleration - (l.jerk + r.jerk) * e;
+        assert!(dp.norm() < 1e-12, "position jumps at knot {k}: {dp:?}");
+        assert!(dv.norm() < 1e-12, "velocity jumps at knot {k}: {dv:?}");
+        assert!(da.norm() < 1e-12, "acceleration jumps at knot {k}: {da:?}");
+        // jerk is constant on a segment
+        let (a, b) = (s.sample(t + 0.1 * h), s.sample(t + 0.9 * h));
+        assert_abs_diff_eq!((a.jerk - b.jerk).norm(), 0.0, epsilon = 1e-15);
+    }
+}
+
+#[test]
+fn spline_derivatives_match_finite_differences() {
+    let s = spline();
+    for k in 0..6 {
+        for frac in [0.13, 0.5, 0.77] {
+            let t = (k as f64 + frac) * 10.0;
+            check_derivatives(&s, t).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+}
+
+#[test]
+fn spline_bounds_contain_the_path_and_are_reached() {
+    let s = spline();
+    for t_end in [7.0, 23.5, 60.0, 150.0] {
+        let b = s.bounds(t_end);
+        let mut seen = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for q in 0..=20000 {
+            let p = s.sample(t_end * q as f64 / 20000.0).position;
+            seen = [
+                seen[0].min(p.x),
+                seen[1].min(p.y),
+                seen[2].max(p.x),
+                seen[3].max(p.y),
+            ];
+        }
+        for c in 0..4 {
+            let outside = if c < 2 {
+                b[c] - seen[c]
+            } else {
+                seen[c] - b[c]
+            };
+            assert!(
+                outside <= 1e-12,
+                "t_end {t_end}: path outside the box {b:?} ({seen:?})"
+            );
+            assert!(
+                (b[c] - seen[c]).abs() < 1e-6,
+                "t_end {t_end}: box {b:?} not reached ({seen:?})"
+            );
+        }
+    }
+}
+
+#[test]
+fn spline_rules_name_the_field() {
+    let sp = |w: Vec<[f64; 2]>, period: f64| ReferenceSpec::Spline {
+        waypoints: w,
+        period,
+    };
+    flags(
+        sp(vec![[0.0, 0.0], [1.0, 0.0]], 10.0),
+        "waypoints",
+        "needs 3 to 256 points (got 2)",
+    );
+    flags(
+        sp(vec![[0.0, 0.0]; 300], 10.0),
+        "waypoints",
+        "needs 3 to 256 points (got 300)",
+    );
+    flags(
+        sp(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]], 10.0),
+        "waypoints[2]",
+        "repeats waypoints[1]",
+    );
+    flags(
+        sp(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], 0.0),
+        "period",
+        "must be > 0",
+    );
+    flags(
+        sp(vec![[0.0, 0.0], [f64::NAN, 0.0], [0.0, 1.0]], 10.0),
+        "waypoints[1][0]",
+        "finite",
+    );
+    // back and forth along a line: the loop stops where it turns round
+    flags(
+        sp(vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [1.0, 0.0]], 10.0),
+        "waypoints",
+        "the spline stops",
+    );
+    assert!(spline().validate().is_empty(), "{:?}", spline().validate());
+}
+
+#[test]
+fn spline_waypoint_with_three_numbers_is_rejected() {
+    let text = "[reference]\nkind = \"spline\"\nwaypoints = [[0.0, 0.0], [1.0, 0.0, 5.0], [0.0, 1.0]]\nperiod = 10.0\n";
+    let err = toml::from_str::<Wrapper>(text).unwrap_err().to_string();
+    assert!(err.contains("invalid length 3"), "{err}");
 }

@@ -198,7 +198,7 @@ fn the_team_size_axis_gives_n_vehicles() {
 fn the_standard_suite_has_at_least_48_valid_scenarios() {
     let reg = Registry::builtin();
     let plan = Plan::load_suite(Path::new(STANDARD), &reg).unwrap_or_else(|e| panic!("{e}"));
-    // 84 scenarios when written (40 reference × N × hitch, 6 circle sizes, 38 perturbed)
+    // 94 scenarios (50 reference × N × hitch, 6 circle sizes, 38 perturbed)
     assert!(plan.cells >= 48, "{} scenarios", plan.cells);
     assert!(plan.seeds >= 3);
     let names: Vec<String> = reg.names().split(", ").map(String::from).collect();
