@@ -2,7 +2,9 @@
 //! the load tracks to ≤ 1e-9 m with the law evaluated at every RK4 stage and ≤ 1e-5 m with a
 //! 100 Hz zero-order hold; from 5 cm lateral and 15° off at rest (N = 2 and N = 3) the error is
 //! ≤ 1e-3 m after 15 s, the Lyapunov value never increases, every planned tension is in the box
-//! and no allocation is infeasible; outside the envelope the infeasibility is flagged.
+//! and no allocation is infeasible; outside the envelope the infeasibility is flagged. With the
+//! cables at the sterns (h = −0.06 m) the hitch-aware law (`hitch = "model"`) tracks an
+//! on-reference start to ≤ 1e-8 m for N = 2..4 and converges from 5 cm / 15° for N = 2.
 
 use crate::support;
 
@@ -324,4 +326,39 @@ fn hitch_aware_law_converges_for_two_stern_hitched_vehicles_from_5_cm_and_15_deg
         "plant tension {:.3e}",
         tr.min_plant_tension
     );
+}
+
+#[test]
+fn hitch_aware_law_tracks_an_on_reference_start_to_1e_8_with_stern_hitches() {
+    // measured (h = −0.06 m): 1.4e-12 m at N = 2, 3, 4, the planned tensions the plant's; the
+    // paper's law, which ignores the hitch, drifts to 8.5e-4 / 9.6e-4 / 9.7e-4 m
+    for n in [2, 3, 4] {
+        let mut w = world_hitched(n, -0.06);
+        on_reference(&mut w);
+        let run = |hitch| {
+            let tr = continuous_with(
+                &w,
+                28.0,
+                0.01,
+                Params {
+                    hitch,
+                    ..Params::default()
+                },
+            );
+            (tr.err.iter().copied().fold(0.0, f64::max), tr)
+        };
+        let (worst, tr) = run(Hitch::Model);
+        assert!(worst <= 1e-8, "N = {n}: max error {worst:.3e} m");
+        assert_eq!(tr.infeasible, 0);
+        assert!(
+            tr.min_plant_tension >= 2e-4,
+            "N = {n}: plant tension {:.3e}",
+            tr.min_plant_tension
+        );
+        let (paper, _) = run(Hitch::Paper);
+        assert!(
+            paper >= 1e-4,
+            "N = {n}: the paper's law tracked to {paper:.3e} m"
+        );
+    }
 }
