@@ -190,15 +190,14 @@ pub fn measure(
     controller: &str,
     registry: &Registry,
 ) -> Result<BenchResult, String> {
-    let mut w = star_spec(base, n)?;
-    let dt = w.simulation.dt;
+    let dt = base.simulation.dt;
     let warm = (2.0 / dt) as usize;
     let batch = steps.div_ceil(BATCHES);
     let steps = batch * BATCHES;
-    w.simulation.duration = (warm + 2 * steps + 10) as f64 * dt;
-    let reach = w.vehicles.first().map_or(0.0, |v| v.cable.length + 0.5);
-    let duration = w.simulation.duration;
-    fit_tank(&mut w, duration, reach);
+    // the run's length first: the star fits its tank and line to it
+    let mut timed = base.clone();
+    timed.simulation.duration = (warm + 2 * steps + 10) as f64 * dt;
+    let mut w = star_spec(&timed, n)?;
     w.controller.kind = controller.to_string();
     let model = Model::compile(&w, registry)
         .map_err(|e| format!("the star of {n} is not a valid world: {e:?}"))?;

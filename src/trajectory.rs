@@ -116,22 +116,40 @@ fn spline_segment(n: usize, period: f64, t: f64) -> (usize, f64, f64) {
     (k, tl - k as f64 * h, h)
 }
 
-/// Position and its three derivatives of a spline on segment k at time τ into it.
-fn spline_eval(points: &[[f64; 2]], h: f64, k: usize, tau: f64) -> [Vector2<f64>; 4] {
-    let n = points.len();
-    let (p0, p1) = (Vector2::from(points[k]), Vector2::from(points[(k + 1) % n]));
-    let (m0, m1) = (
-        spline_knot_acc(points, h, k),
-        spline_knot_acc(points, h, (k + 1) % n),
-    );
-    let (s, u) = (h - tau, tau);
-    let (c0, c1) = (p0 / h - m0 * (h / 6.0), p1 / h - m1 * (h / 6.0));
-    [
-        m0 * (s * s * s / (6.0 * h)) + m1 * (u * u * u / (6.0 * h)) + c0 * s + c1 * u,
-        -m0 * (s * s / (2.0 * h)) + m1 * (u * u / (2.0 * h)) - c0 + c1,
-        m0 * (s / h) + m1 * (u / h),
-        (m1 - m0) / h,
-    ]
+/// One segment of a spline: its end points and knot accelerations (computed once; sampling the
+/// segment is then O(1)).
+struct SplineSegment {
+    p0: Vector2<f64>,
+    p1: Vector2<f64>,
+    m0: Vector2<f64>,
+    m1: Vector2<f64>,
+    h: f64,
+}
+
+impl SplineSegment {
+    fn new(points: &[[f64; 2]], h: f64, k: usize) -> Self {
+        let n = points.len();
+        SplineSegment {
+            p0: Vector2::from(points[k]),
+            p1: Vector2::from(points[(k + 1) % n]),
+            m0: spline_knot_acc(points, h, k),
+            m1: spline_knot_acc(points, h, (k + 1) % n),
+            h,
+        }
+    }
+
+    /// Position and its three derivatives at time τ into the segment.
+    fn eval(&self, tau: f64) -> [Vector2<f64>; 4] {
+        let SplineSegment { p0, p1, m0, m1, h } = *self;
+        let (s, u) = (h - tau, tau);
+        let (c0, c1) = (p0 / h - m0 * (h / 6.0), p1 / h - m1 * (h / 6.0));
+        [
+            m0 * (s * s * s / (6.0 * h)) + m1 * (u * u * u / (6.0 * h)) + c0 * s + c1 * u,
+            -m0 * (s * s / (2.0 * h)) + m1 * (u * u / (2.0 * h)) - c0 + c1,
+            m0 * (s / h) + m1 * (u / h),
+            (m1 - m0) / h,
+        ]
+    }
 }
 
 /// [`exact`] for a list of points.
@@ -342,7 +360,7 @@ impl ReferenceSpec {
                 period,
             } => {
                 let (k, tau, h) = spline_segment(waypoints.len(), period, t);
-                let [p, v, a, j] = spline_eval(waypoints, h, k, tau);
+                let [p, v, a, j] = SplineSegment::new(waypoints, h, k).eval(tau);
                 ReferenceSample::from_derivatives(t, p, v, a, j)
             }
         }
@@ -474,8 +492,10 @@ impl ReferenceSpec {
                     // the heading needs a moving reference: check the speed along the loop
                     let h = period / n as f64;
                     let slowest = (0..n)
-                        .flat_map(|k| (0..32).map(move |q| (k, h * q as f64 / 32.0)))
-                        .map(|(k, tau)| (spline_eval(waypoints, h, k, tau)[1].norm(), k))
+                        .flat_map(|k| {
+                            let seg = SplineSegment::new(waypoints, h, k);
+                            (0..32).map(move |q| (seg.eval(h * q as f64 / 32.0)[1].norm(), k))
+                        })
                         .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
                     if slowest.0 < 1e-6 {
                         o.push((
@@ -594,7 +614,8 @@ fn spline_bounds(points: &[[f64; 2]], period: f64, t0: f64, t1: f64) -> [f64; 4]
         }
         let k = seg.rem_euclid(n as i64) as usize;
         let (lo, hi) = (s0 - seg as f64 * h, s1 - seg as f64 * h);
-        let at = |tau: f64| spline_eval(points, h, k, tau);
+        let seg = SplineSegment::new(points, h, k);
+        let at = |tau: f64| seg.eval(tau);
         add(at(lo)[0]);
         add(at(hi)[0]);
         // velocity = A τ² + B τ + C per coordinate, from its values at 0, h/2, h

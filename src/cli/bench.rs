@@ -36,8 +36,8 @@ const MC_EPISODE: [&str; 2] = ["simulation.duration=5.0", "simulation.settle_tim
 const MAX_VEHICLES: usize = 1024;
 /// Timed steps per N (default 20 000).
 const MAX_STEPS: usize = 1_000_000;
-/// Vehicle-steps per N: the applied wrenches are recorded (16 bytes each, 160 MB) so the bare
-/// scene replays the same forces.
+/// Vehicle-steps per N: they bound the time of an N (full loop, profiled run and bare replay;
+/// one batch of applied wrenches is recorded for the replay).
 const MAX_VEHICLE_STEPS: usize = 10_000_000;
 /// Monte-Carlo episodes (5 s each, run twice: on one thread and on all).
 const MAX_MC_RUNS: usize = 10_000;

@@ -195,17 +195,22 @@ impl TowModel {
         tensions: &mut [f64],
     ) {
         let (v, w) = (nu[0], nu[1]);
+        // vehicle i: its cable terms, φ_i = f_i − c_{v,i} v_i − m_i κ_i, and its ω_i row
+        // (J_i + m_i η_i²) ω̇_i + m_i η_i (β_i v̇ + γ_i ω̇) = R_i, R_i = τ_i − c_{ω,i} ω_i + η_i φ_i
+        let vehicle = |i: usize| {
+            let veh = &self.vehicles[i];
+            let t = self.cable_terms(q, nu, i);
+            let phi = inputs[i].0 - veh.drag_v * t.v_i - veh.mass * t.kappa;
+            let jj = veh.inertia + veh.mass * t.eta * t.eta;
+            let ri = inputs[i].1 - veh.drag_w * nu[2 + i] + t.eta * phi;
+            (t, phi, jj, ri)
+        };
         let mut m = Matrix2::new(self.load_mass, 0.0, 0.0, self.load_inertia);
         let mut rhs = Vector2::new(-self.load_drag_v * v, -self.load_drag_w * w);
         for (i, veh) in self.vehicles.iter().enumerate() {
-            let t = self.cable_terms(q, nu, i);
-            let wi = nu[2 + i];
-            let phi = inputs[i].0 - veh.drag_v * t.v_i - veh.mass * t.kappa;
-            // row ω_i: (J_i + m η²) ω̇_i + m η (β v̇ + γ ω̇) = τ_i − c_ω ω_i + η φ; eliminate ω̇_i
-            let jj = veh.inertia + veh.mass * t.eta * t.eta;
-            let ri = inputs[i].1 - veh.drag_w * wi + t.eta * phi;
-            // m(1 − m η²/jj) = m J_i/jj: the vehicle's mass as the load feels it through a
-            // hitch that lets it yaw
+            let (t, phi, jj, ri) = vehicle(i);
+            // eliminating ω̇_i: m(1 − m η²/jj) = m J_i/jj is the vehicle's mass as the load
+            // feels it through a hitch that lets it yaw
             let me = veh.mass * veh.inertia / jj;
             let s = veh.mass * t.eta / jj;
             m[(0, 0)] += me * t.beta * t.beta;
@@ -222,11 +227,7 @@ impl TowModel {
         nu_dot[0] = acc[0];
         nu_dot[1] = acc[1];
         for (i, veh) in self.vehicles.iter().enumerate() {
-            let t = self.cable_terms(q, nu, i);
-            let wi = nu[2 + i];
-            let phi = inputs[i].0 - veh.drag_v * t.v_i - veh.mass * t.kappa;
-            let jj = veh.inertia + veh.mass * t.eta * t.eta;
-            let ri = inputs[i].1 - veh.drag_w * wi + t.eta * phi;
+            let (t, _, jj, ri) = vehicle(i);
             let lin = t.beta * acc[0] + t.gamma * acc[1];
             nu_dot[2 + i] = (ri - veh.mass * t.eta * lin) / jj;
             let vdot_i = lin + t.eta * nu_dot[2 + i] + t.kappa;

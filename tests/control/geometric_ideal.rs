@@ -115,6 +115,18 @@ struct Trace {
     infeasible: usize,
 }
 
+impl Trace {
+    /// The largest tracking error at t ≥ `t0`.
+    fn worst_after(&self, t0: f64) -> f64 {
+        self.t
+            .iter()
+            .zip(&self.err)
+            .filter(|(t, _)| **t >= t0)
+            .map(|(_, e)| *e)
+            .fold(0.0, f64::max)
+    }
+}
+
 /// RK4 of the reduced model with the law evaluated at every stage.
 fn continuous(w: &World, t_end: f64, dt: f64) -> Trace {
     continuous_with(w, t_end, dt, Params::default())
@@ -207,7 +219,7 @@ fn on_reference_start_tracks_to_1e_9_with_continuous_law() {
         let mut w = world(n);
         on_reference(&mut w);
         let tr = continuous(&w, 28.0, 0.01);
-        let worst = tr.err.iter().copied().fold(0.0, f64::max);
+        let worst = tr.worst_after(0.0);
         assert!(worst <= 1e-9, "N = {n}: max error {worst:.3e} m");
         assert_eq!(tr.infeasible, 0);
         assert!(
@@ -248,12 +260,7 @@ fn converges_from_5_cm_and_15_degrees_at_rest() {
     for n in [2, 3] {
         let w = world(n); // the paper tank's start: 5 cm lateral, 15° off, at rest
         let tr = continuous(&w, 28.0, 0.01);
-        let late =
-            tr.t.iter()
-                .zip(&tr.err)
-                .filter(|(t, _)| **t >= 15.0)
-                .map(|(_, e)| *e)
-                .fold(0.0, f64::max);
+        let late = tr.worst_after(15.0);
         assert!(late <= 1e-3, "N = {n}: error after 15 s {late:.3e} m");
         for k in 1..tr.lyapunov.len() {
             assert!(
@@ -313,12 +320,7 @@ fn hitch_aware_law_converges_for_two_stern_hitched_vehicles_from_5_cm_and_15_deg
         ..Params::default()
     };
     let tr = continuous_with(&w, 28.0, 0.01, p);
-    let late =
-        tr.t.iter()
-            .zip(&tr.err)
-            .filter(|(t, _)| **t >= 15.0)
-            .map(|(_, e)| *e)
-            .fold(0.0, f64::max);
+    let late = tr.worst_after(15.0);
     assert!(late <= 1e-3, "error after 15 s {late:.3e} m");
     assert_eq!(tr.infeasible, 0);
     assert!(
@@ -345,7 +347,7 @@ fn hitch_aware_law_tracks_an_on_reference_start_to_1e_8_with_stern_hitches() {
                     ..Params::default()
                 },
             );
-            (tr.err.iter().copied().fold(0.0, f64::max), tr)
+            (tr.worst_after(0.0), tr)
         };
         let (worst, tr) = run(Hitch::Model);
         assert!(worst <= 1e-8, "N = {n}: max error {worst:.3e} m");
