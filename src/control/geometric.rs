@@ -12,8 +12,13 @@
 //!    to the reference tangent) or the cable-angle law that holds the formation (§4.3), plus the
 //!    planned tension's moment about the hull centre, T_i h_i e_i/l_i.
 //!
-//! With `hitch = "model"` the cable sits at the plant description's hitch h_i on the vehicle's
-//! axis (docs/model.md, "The hitch"); `hitch = "paper"` (default) is the published law (h = 0).
+//! Beyond the paper (each a parameter; `Params::paper()` / the registered `geometric_paper` is
+//! the published law, as corrected): `hitch = "model"` puts the cable at the plant description's
+//! hitch h_i on the vehicle's axis (docs/model.md, "The hitch"; the paper's h = 0), `drag =
+//! "full"` feeds forward the described quadratic surge and yaw drag too (the paper's is
+//! linear), `tension_gain` closes a loop on the measured cable tension around the feedforward
+//! surge force, and `tension_aware` plans an infeasible demand for the load accelerations the
+//! allocated tensions give.
 //!
 //! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle
 //! nearly perpendicular to its cable), `flag_b_singular` (< 0.1: its thrust no longer acts on the
@@ -54,7 +59,17 @@ pub enum Hitch {
     Paper,
 }
 
-/// Parameters of `geometric` (`[controller.params.geometric]`); defaults from the notes §4.
+/// Which drag the law's feedforward uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DragModel {
+    /// The plant description's: linear and quadratic, in surge and yaw.
+    Full,
+    /// The paper's: linear only.
+    Linear,
+}
+
+/// Parameters of `geometric` (`[controller.params.geometric]`); gains from the notes §4.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
@@ -66,9 +81,16 @@ pub struct Params {
     pub k4: f64,
     pub k5: f64,
     pub heading_law: HeadingLaw,
-    /// Where the law puts the cables on the vehicles (default `paper`; `model` is experimental:
-    /// docs/controllers.md).
+    /// Where the law puts the cables on the vehicles (default `model`; `paper`: the published law).
     pub hitch: Hitch,
+    /// The drag the feedforward uses (default `full`; `linear`: the published law).
+    pub drag: DragModel,
+    /// Gain k_T of the loop on the measured tension: the surge force gains
+    /// k_T (T_i^plan − T_i^meas) l_i/|b_i| (dimensionless; 0: pure feedforward, the published law).
+    pub tension_gain: f64,
+    /// On an infeasible demand, compute the vehicles' forces for the load accelerations the
+    /// allocated tensions give (default true), not for the unreachable demand (the published law).
+    pub tension_aware: bool,
     /// Heading loop natural frequency (rad/s) and damping ratio.
     pub heading_omega_n: f64,
     pub heading_zeta: f64,
@@ -96,7 +118,10 @@ impl Default for Params {
             k4: 3.0,
             k5: 3.0,
             heading_law: HeadingLaw::CableAngle,
-            hitch: Hitch::Paper,
+            hitch: Hitch::Model,
+            drag: DragModel::Full,
+            tension_gain: 0.5,
+            tension_aware: true,
             heading_omega_n: 4.0,
             heading_zeta: 1.0,
             k_phi: 0.3,
@@ -107,6 +132,37 @@ impl Default for Params {
             t_max: 0.05,
         }
     }
+}
+
+impl Params {
+    /// The published law, as corrected in docs/model.md: the cable at the no-sway point,
+    /// linear drag, pure feedforward, the demand planned even when infeasible.
+    pub fn paper() -> Self {
+        Params {
+            hitch: Hitch::Paper,
+            drag: DragModel::Linear,
+            tension_gain: 0.0,
+            tension_aware: false,
+            ..Params::default()
+        }
+    }
+}
+
+/// Reads `geometric_paper`'s table: the published law's values ([`Params::paper`]) where the
+/// table is silent.
+pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
+    use toml::Value;
+    let mut t = t.clone();
+    let published = [
+        ("hitch", Value::String("paper".into())),
+        ("drag", Value::String("linear".into())),
+        ("tension_gain", Value::Float(0.0)),
+        ("tension_aware", Value::Boolean(false)),
+    ];
+    for (k, v) in published {
+        t.entry(k).or_insert(v);
+    }
+    super::params(&t)
 }
 
 /// Cable-angle regulation (model notes §4.3): the vehicle heading that makes its cable angle φ_i
@@ -189,6 +245,8 @@ pub struct Geometric {
     pub(crate) reference_offset: (Vector2<f64>, f64),
     rho_active: Vec<Vector2<f64>>,
     t_active: Vec<f64>,
+    /// The cables' measured tensions of this tick (empty when the law is evaluated directly).
+    measured: Vec<f64>,
 }
 
 /// What one evaluation of the law produced (also logged as diagnostics).
@@ -240,6 +298,12 @@ impl Geometric {
             ("v_min", p.v_min),
             ("t_max", p.t_max),
         ])?;
+        if !p.tension_gain.is_finite() || p.tension_gain < 0.0 {
+            return Err(format!(
+                "tension_gain must be a finite number ≥ 0 (got {})",
+                p.tension_gain
+            ));
+        }
         if !p.k_phi.is_finite() || p.k_phi < 0.0 {
             return Err(format!(
                 "k_phi must be a finite number ≥ 0 (got {})",
@@ -260,6 +324,7 @@ impl Geometric {
                 return Err("cable_angles must be finite".into());
             }
         }
+        let consistent = p.tension_aware;
         Ok(Geometric {
             p,
             model: None,
@@ -274,10 +339,11 @@ impl Geometric {
             tensions: Vec::new(),
             names: Vec::new(),
             active: Vec::new(),
-            consistent: false,
+            consistent,
             reference_offset: (Vector2::zeros(), 0.0),
             rho_active: Vec::new(),
             t_active: Vec::new(),
+            measured: Vec::new(),
         })
     }
 
@@ -344,11 +410,11 @@ impl Geometric {
         // 2. inverse problem (notes §3.4)
         let dd = model.tow_offset;
         let no_yaw_authority = dd.abs() < 1e-3;
-        let fu = model.load_mass * a + model.load_drag_v * v;
+        let fu = model.load_mass * a + model.load_surge_drag(v);
         let fn_ = if no_yaw_authority {
             0.0
         } else {
-            (model.load_inertia * alpha + model.load_drag_w * w) / dd
+            (model.load_inertia * alpha + model.load_yaw_drag(w)) / dd
         };
         let fc = fu * uu + fn_ * nn;
         let (mut b_small, mut b_singular) = (false, false);
@@ -388,11 +454,11 @@ impl Geometric {
             for (t, r) in self.tensions.iter().zip(&self.rho) {
                 fa += *t * r;
             }
-            let a_got = (fa.dot(&uu) - model.load_drag_v * v) / model.load_mass;
+            let a_got = (fa.dot(&uu) - model.load_surge_drag(v)) / model.load_mass;
             let alpha_got = if no_yaw_authority {
                 alpha
             } else {
-                (fa.dot(&nn) * dd - model.load_drag_w * w) / model.load_inertia
+                (fa.dot(&nn) * dd - model.load_yaw_drag(w)) / model.load_inertia
             };
             (a_got, alpha_got)
         } else {
@@ -416,9 +482,10 @@ impl Geometric {
                     (h, hd, 0.0)
                 }
             };
+            let wi = vehicles[i].yaw_rate;
             let torque = heading_torque(
                 veh.inertia,
-                veh.drag_w,
+                veh.drag_w + veh.drag_ww * wi.abs(),
                 p.heading_omega_n,
                 p.heading_zeta,
                 &vehicles[i],
@@ -427,15 +494,22 @@ impl Geometric {
             // the yaw acceleration the heading loop asks for; with a hitch the vehicle's surge
             // depends on it (η_i ω̇_i) and the planned tension's moment −T_i h_i e_i/l_i acts on
             // the yaw, fed forward (both vanish at h = 0: the paper's law)
-            let wdot = (torque - veh.drag_w * vehicles[i].yaw_rate) / veh.inertia;
+            let wdot = (torque - veh.yaw_drag(wi)) / veh.inertia;
             let force = if ratio.abs() < B_SINGULAR {
                 b_singular = true;
-                veh.drag_v * vehicles[i].velocity.dot(&u(vehicles[i].heading))
+                veh.surge_drag(vehicles[i].velocity.dot(&u(vehicles[i].heading)))
             } else {
                 veh.mass * (t.beta * a + t.gamma * alpha + t.eta * wdot + t.kappa)
-                    + veh.drag_v * t.v_i
+                    + veh.surge_drag(t.v_i)
                     + self.tensions[i] * ratio
             };
+            let fb = match self.measured.get(i) {
+                Some(tm) if p.tension_gain > 0.0 && tm.is_finite() => {
+                    p.tension_gain * (self.tensions[i] - tm) / ratio.abs().max(B_SINGULAR)
+                }
+                _ => 0.0,
+            };
+            let force = force + fb;
             let torque = torque + self.tensions[i] * veh.hitch * t.e / t.len;
             out[i] = super::Wrench { force, torque };
         }
@@ -491,11 +565,17 @@ impl Controller for Geometric {
             ));
         }
         self.phi_star = formation_angles(&self.p.cable_angles, nv)?;
+        let quad = match self.p.drag {
+            DragModel::Full => 1.0,
+            DragModel::Linear => 0.0,
+        };
         self.model = Some(TowModel {
             load_mass: plant.load.mass,
             load_inertia: plant.load.inertia,
             load_drag_v: plant.load.drag.xu,
             load_drag_w: plant.load.drag.nr,
+            load_drag_vv: quad * plant.load.drag.xuu,
+            load_drag_ww: quad * plant.load.drag.nrr,
             tow_offset: tow.x,
             vehicles: plant
                 .vehicles
@@ -505,6 +585,8 @@ impl Controller for Geometric {
                     inertia: v.body.inertia,
                     drag_v: v.body.drag.xu,
                     drag_w: v.body.drag.nr,
+                    drag_vv: quad * v.body.drag.xuu,
+                    drag_ww: quad * v.body.drag.nrr,
                     cable_length: v.cable_length,
                     hitch: match self.p.hitch {
                         Hitch::Model => v.vehicle_attach.x,
@@ -530,6 +612,7 @@ impl Controller for Geometric {
         self.active = vec![true; nv];
         self.rho_active = Vec::with_capacity(nv);
         self.t_active = Vec::with_capacity(nv);
+        self.measured = Vec::with_capacity(nv);
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
@@ -543,6 +626,15 @@ impl Controller for Geometric {
         diag: &mut Diagnostics,
     ) -> Result<(), ControlError> {
         self.held.update(obs);
+        self.measured.clear();
+        if obs.cables.len() == self.tensions.len() {
+            // a slack cable's zero says nothing the feedforward can correct: no loop on it
+            self.measured.extend(
+                obs.cables
+                    .iter()
+                    .map(|c| if c.taut { c.tension } else { f64::NAN }),
+            );
+        }
         let mut meas = std::mem::take(&mut self.meas);
         let rep = match self.held.complete(&mut meas) {
             Some(load) => self.law(&load, &meas, &obs.reference, &mut cmd.vehicles),

@@ -22,8 +22,13 @@ pub struct Entry {
 const BUILTIN: &[Entry] = &[
     Entry {
         name: "geometric",
-        summary: "the reference paper's geometric controller, corrected (backstepping + tension allocation)",
+        summary: "the reference paper's geometric controller, corrected and extended (hitch, full drag, tension loop)",
         build: |t| Ok(Box::new(geometric::Geometric::new(params(t)?)?)),
+    },
+    Entry {
+        name: "geometric_paper",
+        summary: "the reference paper's law as published (corrected): cable at the no-sway point, linear drag, feedforward only",
+        build: |t| Ok(Box::new(geometric::Geometric::new(geometric::paper_params(t)?)?)),
     },
     Entry {
         name: "geometric_recovery",

@@ -131,7 +131,8 @@ pub fn complement_p_rate(model: &TowModel, q: &DVector<f64>, qdot: &DVector<f64>
 
 /// The applied force covector F (erratum E7: no 1/mass factors). Vehicle i contributes
 /// (f_i − c_{v,i} v_i)(cosθ_i dx_i + sinθ_i dy_i) + (τ_i − c_{ω,i} θ̇_i) dθ_i; the passive load
-/// (E18) only its drag, −c_v v (cosθ dx + sinθ dy) − c_ω θ̇ dθ. The surge speeds are taken from
+/// (E18) only its drag, −c_v v (cosθ dx + sinθ dy) − c_ω θ̇ dθ (each drag c x plus, beyond the
+/// paper, a quadratic c₂ |x| x). The surge speeds are taken from
 /// q̇ (v = u·ṗ, v_i = u_i·ṗ_i); drag acts on surge and yaw only (sway is taken by the keel).
 pub fn force_covector(
     model: &TowModel,
@@ -142,18 +143,18 @@ pub fn force_covector(
     let mut f = DVector::zeros(model.dim_q());
     let uu = u(q[2]);
     let v = uu.dot(&Vector2::new(qdot[0], qdot[1]));
-    let fl = -model.load_drag_v * v;
+    let fl = -model.load_surge_drag(v);
     f[0] = fl * uu.x;
     f[1] = fl * uu.y;
-    f[2] = -model.load_drag_w * qdot[2];
+    f[2] = -model.load_yaw_drag(qdot[2]);
     for (i, veh) in model.vehicles.iter().enumerate() {
         let k = 3 + 3 * i;
         let ui = u(q[k + 2]);
         let vi = ui.dot(&Vector2::new(qdot[k], qdot[k + 1]));
-        let fi = inputs[i].0 - veh.drag_v * vi;
+        let fi = inputs[i].0 - veh.surge_drag(vi);
         f[k] = fi * ui.x;
         f[k + 1] = fi * ui.y;
-        f[k + 2] = inputs[i].1 - veh.drag_w * qdot[k + 2];
+        f[k + 2] = inputs[i].1 - veh.yaw_drag(qdot[k + 2]);
     }
     f
 }

@@ -14,7 +14,7 @@ pub mod kkt;
 
 use nalgebra::{DVector, Matrix2, Vector2};
 
-/// Inertia and linear drag of one vehicle, and its cable length.
+/// Inertia and drag of one vehicle, and its cable length.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleModel {
     /// m_i (kg)
@@ -25,6 +25,10 @@ pub struct VehicleModel {
     pub drag_v: f64,
     /// c_{ω,i}: linear yaw drag (N m s)
     pub drag_w: f64,
+    /// c_{vv,i}: quadratic surge drag (N s²/m²; 0 in the paper's model)
+    pub drag_vv: f64,
+    /// c_{ωω,i}: quadratic yaw drag (N m s²; 0 in the paper's model)
+    pub drag_ww: f64,
     /// l_i (m)
     pub cable_length: f64,
     /// h_i: the cable's hitch along the vehicle's axis from its no-sway point (m; < 0 at the
@@ -43,9 +47,25 @@ pub struct TowModel {
     pub load_drag_v: f64,
     /// c_ω (N m s)
     pub load_drag_w: f64,
+    /// c_vv: quadratic surge drag (N s²/m²; 0 in the paper's model)
+    pub load_drag_vv: f64,
+    /// c_ωω: quadratic yaw drag (N m s²; 0 in the paper's model)
+    pub load_drag_ww: f64,
     /// d: attach point ahead of the load's centre (m)
     pub tow_offset: f64,
     pub vehicles: Vec<VehicleModel>,
+}
+
+impl VehicleModel {
+    /// Surge drag at surge speed `v`: c_v v + c_vv |v| v (N).
+    pub fn surge_drag(&self, v: f64) -> f64 {
+        (self.drag_v + self.drag_vv * v.abs()) * v
+    }
+
+    /// Yaw drag at yaw rate `w`: c_ω w + c_ωω |w| w (N m).
+    pub fn yaw_drag(&self, w: f64) -> f64 {
+        (self.drag_w + self.drag_ww * w.abs()) * w
+    }
 }
 
 /// Surge force f_i and yaw torque τ_i of every vehicle.
@@ -85,6 +105,16 @@ pub struct CableTerms {
 }
 
 impl TowModel {
+    /// The load's surge drag at surge speed `v`: c_v v + c_vv |v| v (N).
+    pub fn load_surge_drag(&self, v: f64) -> f64 {
+        (self.load_drag_v + self.load_drag_vv * v.abs()) * v
+    }
+
+    /// The load's yaw drag at yaw rate `w`: c_ω w + c_ωω |w| w (N m).
+    pub fn load_yaw_drag(&self, w: f64) -> f64 {
+        (self.load_drag_w + self.load_drag_ww * w.abs()) * w
+    }
+
     /// Number of vehicles N.
     pub fn n(&self) -> usize {
         self.vehicles.len()
@@ -200,13 +230,13 @@ impl TowModel {
         let vehicle = |i: usize| {
             let veh = &self.vehicles[i];
             let t = self.cable_terms(q, nu, i);
-            let phi = inputs[i].0 - veh.drag_v * t.v_i - veh.mass * t.kappa;
+            let phi = inputs[i].0 - veh.surge_drag(t.v_i) - veh.mass * t.kappa;
             let jj = veh.inertia + veh.mass * t.eta * t.eta;
-            let ri = inputs[i].1 - veh.drag_w * nu[2 + i] + t.eta * phi;
+            let ri = inputs[i].1 - veh.yaw_drag(nu[2 + i]) + t.eta * phi;
             (t, phi, jj, ri)
         };
         let mut m = Matrix2::new(self.load_mass, 0.0, 0.0, self.load_inertia);
-        let mut rhs = Vector2::new(-self.load_drag_v * v, -self.load_drag_w * w);
+        let mut rhs = Vector2::new(-self.load_surge_drag(v), -self.load_yaw_drag(w));
         for (i, veh) in self.vehicles.iter().enumerate() {
             let (t, phi, jj, ri) = vehicle(i);
             // eliminating ω̇_i: m(1 − m η²/jj) = m J_i/jj is the vehicle's mass as the load
@@ -231,7 +261,7 @@ impl TowModel {
             let lin = t.beta * acc[0] + t.gamma * acc[1];
             nu_dot[2 + i] = (ri - veh.mass * t.eta * lin) / jj;
             let vdot_i = lin + t.eta * nu_dot[2 + i] + t.kappa;
-            tensions[i] = (t.len / t.b) * (inputs[i].0 - veh.drag_v * t.v_i - veh.mass * vdot_i);
+            tensions[i] = (t.len / t.b) * (inputs[i].0 - veh.surge_drag(t.v_i) - veh.mass * vdot_i);
         }
     }
 

@@ -78,6 +78,8 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
         load_inertia: load.inertia,
         load_drag_v: w.load.drag.xu,
         load_drag_w: w.load.drag.nr,
+        load_drag_vv: w.load.drag.xuu,
+        load_drag_ww: w.load.drag.nrr,
         tow_offset: tp[0],
         vehicles: w
             .vehicles
@@ -88,6 +90,8 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
                 inertia: m.vehicle_mass(i).inertia,
                 drag_v: v.drag.xu,
                 drag_w: v.drag.nr,
+                drag_vv: v.drag.xuu,
+                drag_ww: v.drag.nrr,
                 cable_length: v.cable.length,
                 hitch: v.cable.vehicle_attach[0],
             })

@@ -2,13 +2,15 @@
 //! the load tracks to ≤ 1e-9 m with the law evaluated at every RK4 stage and ≤ 1e-5 m with a
 //! 100 Hz zero-order hold; from 5 cm lateral and 15° off at rest (N = 2 and N = 3) the error is
 //! ≤ 1e-3 m after 15 s, the Lyapunov value never increases, every planned tension is in the box
-//! and no allocation is infeasible; outside the envelope the infeasibility is flagged. With the
-//! cables at the sterns (h = −0.06 m) the hitch-aware law (`hitch = "model"`) tracks an
-//! on-reference start to ≤ 1e-8 m for N = 2..4 and converges from 5 cm / 15° for N = 2.
+//! and no allocation is infeasible; outside the envelope the infeasibility is flagged (all with
+//! the published law on the paper's model: cables at the centres, linear drag). With the cables
+//! at the sterns (h = −0.06 m) and the paper tank's drag the extended law (the default: hitch,
+//! full drag) tracks an on-reference start to ≤ 1e-8 m for N = 2..4 and converges from
+//! 5 cm / 15° to ≤ 1e-3 m for N = 2 and 4 with every cable pulling (not for N = 3).
 
 use crate::support;
 
-use flotilla::control::geometric::{Geometric, Hitch, Params};
+use flotilla::control::geometric::{Geometric, Params};
 use flotilla::control::{BodyMeasurement, Controller, PlantInfo, Wrench};
 use flotilla::geometry::{u, TowModel};
 use flotilla::ideal::IdealPlant;
@@ -16,30 +18,24 @@ use flotilla::runner::Runner;
 use flotilla::world::{LoadStart, VehicleStart, World};
 use nalgebra::DVector;
 
-/// The paper tank with the cables at the vehicles' centres (the ideal model's vehicle point).
+/// The paper's model: the paper tank with the cables at the vehicles' centres (the model's
+/// vehicle point) and linear drag only.
 fn world(n: usize) -> World {
-    world_hitched(n, 0.0)
+    let mut w = world_hitched(n, 0.0);
+    w.load.drag.xuu = 0.0;
+    w.load.drag.nrr = 0.0;
+    for v in &mut w.vehicles {
+        v.drag.xuu = 0.0;
+        v.drag.nrr = 0.0;
+    }
+    w
 }
 
-/// [`world`] with every cable hitched `h` along its vehicle's axis (−0.06 m: the stern).
+/// [`world`] with every cable hitched `h` along its vehicle's axis (−0.06 m: the stern), and
+/// the paper tank's drag.
 fn world_hitched(n: usize, h: f64) -> World {
-    let mut w = support::paper();
-    w.vehicles.truncate(1);
-    let proto = w.vehicles[0].clone();
-    w.vehicles.clear();
-    let angles: Vec<f64> = flotilla::control::default_cable_angles(n).collect();
-    for a in angles {
-        let mut v = proto.clone();
-        v.cable.vehicle_attach = [h, 0.0];
-        v.start = VehicleStart::Cable {
-            angle: a,
-            heading: a,
-            slack: 0.0,
-        };
-        w.vehicles.push(v);
-    }
+    let mut w = support::paper_team(n, h);
     w.controller.kind = "geometric".into();
-    support::assert_valid(&w);
     w
 }
 
@@ -127,9 +123,9 @@ impl Trace {
     }
 }
 
-/// RK4 of the reduced model with the law evaluated at every stage.
+/// RK4 of the reduced model with the paper's law evaluated at every stage.
 fn continuous(w: &World, t_end: f64, dt: f64) -> Trace {
-    continuous_with(w, t_end, dt, Params::default())
+    continuous_with(w, t_end, dt, Params::paper())
 }
 
 /// [`continuous`] with the law's parameters.
@@ -242,7 +238,7 @@ fn on_reference_start_tracks_to_1e_5_with_100_hz_zero_order_hold() {
         v.thrusters.lag = 0.0; // the hold is the only difference to the continuous law
     }
     let plant = Box::new(IdealPlant::new(&support::model(&w)).expect("ideal"));
-    let ctrl = Box::new(controller(&w, Params::default()));
+    let ctrl = Box::new(controller(&w, Params::paper()));
     let mut r = Runner::with_plant(&support::model(&w), plant, ctrl);
     let mut worst: f64 = 0.0;
     while r.step() {
@@ -309,47 +305,34 @@ fn outside_the_envelope_infeasibility_is_flagged_not_hidden() {
 }
 
 #[test]
-fn hitch_aware_law_converges_for_two_stern_hitched_vehicles_from_5_cm_and_15_degrees() {
-    // measured (h = −0.06 m, N = 2): error after 15 s 1.6e-4 m, plant tensions ≥ 1.0e-3 N (the
-    // paper's law: ≥ 1.5e-4 N). Not yet for N = 3 (3.4e-2 m, a cable pushes: −2.6e-4 N; the
-    // paper's law 2.1e-2 m, −7.4e-3 N) nor on the Rapier paper tank: `hitch = "model"` is not
-    // the default (docs/controllers.md)
-    let w = world_hitched(2, -0.06);
-    let p = Params {
-        hitch: Hitch::Model,
-        ..Params::default()
-    };
-    let tr = continuous_with(&w, 28.0, 0.01, p);
-    let late = tr.worst_after(15.0);
-    assert!(late <= 1e-3, "error after 15 s {late:.3e} m");
-    assert_eq!(tr.infeasible, 0);
-    assert!(
-        tr.min_plant_tension > 5e-4,
-        "plant tension {:.3e}",
-        tr.min_plant_tension
-    );
+fn hitch_aware_law_converges_from_5_cm_and_15_degrees_with_stern_hitches() {
+    // measured (h = −0.06 m, the paper tank's drag): error after 15 s 1.6e-4 m (N = 2) and
+    // 1.9e-4 m (N = 4), every cable pulling (plant tensions ≥ 1.5e-3 / 1.9e-4 N). Not for
+    // N = 3: 0.21 m (the outer vehicles swing past 90° from their cables in the first second;
+    // 3.6e-2 m planning the demand instead of the achievable accelerations), docs/controllers.md
+    for (n, floor) in [(2, 1e-3), (4, 1.5e-4)] {
+        let w = world_hitched(n, -0.06);
+        let tr = continuous_with(&w, 28.0, 0.01, Params::default());
+        let late = tr.worst_after(15.0);
+        assert!(late <= 1e-3, "N = {n}: error after 15 s {late:.3e} m");
+        assert_eq!(tr.infeasible, 0, "N = {n}");
+        assert!(
+            tr.min_plant_tension > floor,
+            "N = {n}: plant tension {:.3e}",
+            tr.min_plant_tension
+        );
+    }
 }
 
 #[test]
 fn hitch_aware_law_tracks_an_on_reference_start_to_1e_8_with_stern_hitches() {
     // measured (h = −0.06 m): 1.4e-12 m at N = 2, 3, 4, the planned tensions the plant's; the
-    // paper's law, which ignores the hitch, drifts to 8.5e-4 / 9.6e-4 / 9.7e-4 m
+    // published law, which ignores the hitch and the quadratic drag, drifts to 3.5e-3 / 3.8e-3 / 4.0e-3 m
     for n in [2, 3, 4] {
         let mut w = world_hitched(n, -0.06);
         on_reference(&mut w);
-        let run = |hitch| {
-            let tr = continuous_with(
-                &w,
-                28.0,
-                0.01,
-                Params {
-                    hitch,
-                    ..Params::default()
-                },
-            );
-            (tr.worst_after(0.0), tr)
-        };
-        let (worst, tr) = run(Hitch::Model);
+        let tr = continuous_with(&w, 28.0, 0.01, Params::default());
+        let worst = tr.worst_after(0.0);
         assert!(worst <= 1e-8, "N = {n}: max error {worst:.3e} m");
         assert_eq!(tr.infeasible, 0);
         assert!(
@@ -357,10 +340,10 @@ fn hitch_aware_law_tracks_an_on_reference_start_to_1e_8_with_stern_hitches() {
             "N = {n}: plant tension {:.3e}",
             tr.min_plant_tension
         );
-        let (paper, _) = run(Hitch::Paper);
+        let paper = continuous_with(&w, 28.0, 0.01, Params::paper()).worst_after(0.0);
         assert!(
-            paper >= 1e-4,
-            "N = {n}: the paper's law tracked to {paper:.3e} m"
+            paper >= 1e-3,
+            "N = {n}: the published law tracked to {paper:.3e} m"
         );
     }
 }

@@ -1,10 +1,15 @@
-//! The geometric controller on the paper's experiment (worlds/paper_tank.toml): on the Rapier
-//! plant the load converges to the curve (settled RMS ≤ 2 cm, settled slack ≤ 5 %), on the ideal
-//! plant with the cables at the centres (the paper's model) to ≤ 0.1 mm and with them at the
-//! sterns (the paper's law then has its cables push 2.8 % of the time) to ≤ 1 mm, and thrust and torque (read back from `log.csv` through `report::runlog`)
-//! fall after convergence as in the paper's Fig. 2. On the near-ideal Rapier world (cables at
+//! The geometric controller on the paper's experiment (worlds/paper_tank.toml), extended
+//! (`geometric`: the stern hitch, the full drag and the tension loop) and as published
+//! (`geometric_paper`): on the Rapier plant both converge to the curve, the extended law to
+//! ≤ 1.5 mm and the published one to ≤ 5 mm settled RMS, with no slack after 15 s, and their
+//! thrust and torque (read back from `log.csv` through `report::runlog`) fall after convergence
+//! as in the paper's Fig. 2. On the ideal plant with the cables at the centres each law on its own
+//! model tracks to ≤ 0.1 mm; with them at the sterns the published law has its cables push
+//! (2.8 % of the time with linear drag) and loses the load with the paper tank's quadratic drag,
+//! while the extended law keeps them taut at ≤ 0.1 mm. On the near-ideal Rapier world (cables at
 //! the vehicles' centres) the torque falls to almost nothing, and the gap to the ideal plant
-//! (the cost of the dynamics the model leaves out) stays below 1 mm.
+//! (the cost of the dynamics the model leaves out) stays below 1 mm; with the cables moved to the
+//! sterns the extended law keeps them taut where the published one slackens them.
 
 use crate::support;
 
@@ -16,7 +21,11 @@ use flotilla::runner::Runner;
 use flotilla::world::{load_world, World};
 
 fn run(w: &World, ideal: bool) -> (Metrics, RunLog) {
-    let ctrl = registry::build(&w.controller, Some("geometric")).expect("controller");
+    run_with(w, ideal, "geometric")
+}
+
+fn run_with(w: &World, ideal: bool, controller: &str) -> (Metrics, RunLog) {
+    let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
     let runner = if ideal {
         let m = support::model(w);
         Runner::with_plant(&m, Box::new(IdealPlant::new(&m).expect("ideal")), ctrl)
@@ -59,19 +68,29 @@ fn falls_after_convergence(log: &RunLog, torque_ratio: f64) {
 
 #[test]
 fn paper_tank_converges_on_the_rapier_plant() {
-    let (m, log) = run(&support::paper(), false);
-    assert!(
-        m.tracking_rms_settled_m <= 0.02,
-        "settled rms {} m",
-        m.tracking_rms_settled_m
-    );
-    assert!(
-        m.slack_fraction_settled <= 0.05,
-        "settled slack {}",
-        m.slack_fraction_settled
-    );
-    // the cables pull at the sterns, so a steady torque (~0.06 m · T · sin 30°) remains
-    falls_after_convergence(&log, 0.6);
+    // measured: settled RMS 7.8e-4 m (extended), 3.5e-3 m (published); no slack after 15 s
+    for (name, bound) in [("geometric", 1.5e-3), ("geometric_paper", 5e-3)] {
+        let (m, log) = run_with(&support::paper(), false, name);
+        assert!(
+            m.tracking_rms_settled_m <= bound,
+            "{name}: settled rms {} m",
+            m.tracking_rms_settled_m
+        );
+        assert_eq!(m.slack_fraction_settled, 0.0, "{name}");
+        // the cables pull at the sterns, so a steady torque (~0.06 m · T · sin 30°) remains
+        falls_after_convergence(&log, 0.6);
+    }
+}
+
+/// `w` with linear drag only (the paper's model of the water).
+fn linear_drag(mut w: World) -> World {
+    w.load.drag.xuu = 0.0;
+    w.load.drag.nrr = 0.0;
+    for v in &mut w.vehicles {
+        v.drag.xuu = 0.0;
+        v.drag.nrr = 0.0;
+    }
+    w
 }
 
 /// The paper tank with its cables at the vehicles' centres: the paper's model, exactly.
@@ -85,23 +104,32 @@ fn paper_centred() -> World {
 
 #[test]
 fn paper_tank_converges_on_the_ideal_plant() {
-    let (m, _) = run(&paper_centred(), true);
-    // measured 4.7e-5 m
-    assert!(
-        m.tracking_rms_settled_m <= 1e-4,
-        "settled rms {} m",
-        m.tracking_rms_settled_m
-    );
-    assert_eq!(m.slack_fraction, 0.0);
-    assert_eq!(m.controller_flags["infeasible"], 0);
+    // each law on its own model: the extended one with the paper tank's drag (measured 4.8e-5
+    // m), the published one with linear drag (4.75e-5 m; with the quadratic drag it ignores,
+    // 3.1e-3 m)
+    for (name, w) in [
+        ("geometric", paper_centred()),
+        ("geometric_paper", linear_drag(paper_centred())),
+    ] {
+        let (m, _) = run_with(&w, true, name);
+        assert!(
+            m.tracking_rms_settled_m <= 1e-4,
+            "{name}: settled rms {} m",
+            m.tracking_rms_settled_m
+        );
+        assert_eq!(m.slack_fraction, 0.0, "{name}");
+        assert_eq!(m.controller_flags["infeasible"], 0, "{name}");
+    }
 }
 
 #[test]
 fn stern_hitch_on_the_ideal_plant_makes_the_papers_law_push_on_its_cables() {
     // the ideal plant has no-sway at the hull centres and the cables at the sterns (h = −0.06
-    // m); the paper's law, which puts the cable at the no-sway point, still converges but asks
-    // the cables to push 2.8 % of the time (6 slack events; settled RMS 6e-4 m, measured)
-    let (m, _) = run(&support::paper(), true);
+    // m); the published law, which puts the cable at the no-sway point, still converges with
+    // linear drag but asks the cables to push 2.8 % of the time (6 slack events; settled RMS
+    // 5.9e-4 m, measured), and with the paper tank's quadratic drag loses the load (0.52 m,
+    // 15 % slack); the extended law there: 5.6e-5 m, never a push
+    let (m, _) = run_with(&linear_drag(support::paper()), true, "geometric_paper");
     assert!(
         m.tracking_rms_settled_m <= 1e-3,
         "settled rms {} m",
@@ -112,6 +140,19 @@ fn stern_hitch_on_the_ideal_plant_makes_the_papers_law_push_on_its_cables() {
         "slack {}",
         m.slack_fraction
     );
+    let (m, _) = run_with(&support::paper(), true, "geometric_paper");
+    assert!(
+        m.tracking_rms_settled_m >= 0.1,
+        "the published law held the load: {} m",
+        m.tracking_rms_settled_m
+    );
+    let (m, _) = run(&support::paper(), true);
+    assert!(
+        m.tracking_rms_settled_m <= 1e-4,
+        "extended: settled rms {} m",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(m.slack_fraction, 0.0);
 }
 
 #[test]
@@ -141,9 +182,8 @@ fn near_ideal_rapier_world_matches_the_ideal_plant_to_a_millimetre() {
 #[test]
 fn hitch_aware_law_keeps_stern_hitched_cables_taut_on_a_stiff_keel() {
     // the near-ideal Rapier world (linear drag, stiff keel, no lag) with the cables moved to the
-    // sterns: hitch = "model" settles to 1e-4 m with no slack event, the paper's law to 7e-4 m
-    // with 6 slack events (measured). With the paper tank's finite sway or quadratic drag the
-    // hitch-aware law loses the load (docs/controllers.md), so it is not the default.
+    // sterns: the extended law settles to 6.0e-5 m with no slack event, the published one to
+    // 6.6e-4 m with 6 slack events (measured)
     let mut w = load_world(
         concat!(
             env!("CARGO_MANIFEST_DIR"),
@@ -156,24 +196,17 @@ fn hitch_aware_law_keeps_stern_hitched_cables_taut_on_a_stiff_keel() {
     for v in &mut w.vehicles {
         v.cable.vehicle_attach = [-0.06, 0.0];
     }
-    let mut events = vec![];
-    for hitch in ["model", "paper"] {
-        let mut w = w.clone();
-        w.controller
-            .params
-            .entry("geometric".to_string())
-            .or_default()
-            .insert("hitch".into(), toml::Value::String(hitch.into()));
-        let (m, _) = run(&w, false);
-        if hitch == "model" {
-            assert!(
-                m.tracking_rms_settled_m <= 1e-3,
-                "settled rms {} m",
-                m.tracking_rms_settled_m
-            );
-        }
-        events.push(m.slack_events);
-    }
-    assert_eq!(events[0], 0, "hitch-aware law: {} slack events", events[0]);
-    assert!(events[1] > 0, "the paper's law kept its cables taut");
+    let (m, _) = run(&w, false);
+    assert!(
+        m.tracking_rms_settled_m <= 1e-4,
+        "settled rms {} m",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(
+        m.slack_events, 0,
+        "extended law: {} slack events",
+        m.slack_events
+    );
+    let (m, _) = run_with(&w, false, "geometric_paper");
+    assert!(m.slack_events > 0, "the published law kept its cables taut");
 }

@@ -1,7 +1,8 @@
 //! Slack, measured (issue 6): from `worlds/slack_start.toml` (both cables 30 % slack at t = 0)
 //! the per-cable figures count the slack episodes, their longest duration and the snaps with
-//! their impulse; the plain geometric controller, which assumes taut cables, loses the load there
-//! (the paper's own caveat), while formation_pd, which never relies on cable tension, tracks.
+//! their impulse; the published geometric law (`geometric_paper`), which assumes taut cables,
+//! loses the load there (the paper's own caveat), while formation_pd, which never relies on cable
+//! tension, tracks; the extended `geometric` tracks too, after snapping its cables taut hard.
 
 use crate::support;
 
@@ -51,12 +52,27 @@ fn slack_start_is_measured_per_cable() {
 }
 
 #[test]
-fn plain_geometric_controller_loses_the_load_from_a_slack_start() {
-    let m = run("geometric");
+fn published_geometric_law_loses_the_load_from_a_slack_start() {
+    // measured: 56 % slack, 0.39 m settled
+    let m = run("geometric_paper");
     assert!(m.slack_fraction > 0.3, "slack {}", m.slack_fraction);
     assert!(
         m.tracking_rms_settled_m > 0.1,
         "settled {} m",
         m.tracking_rms_settled_m
     );
+}
+
+#[test]
+fn extended_geometric_law_snaps_taut_and_tracks_from_a_slack_start() {
+    // measured: 7.9e-4 m settled, no slack after 15 s, but a 1.54 N peak tension as the cables
+    // come taut (geometric_recovery: 0.23 N)
+    let m = run("geometric");
+    assert!(
+        m.tracking_rms_settled_m < 2e-3,
+        "settled {} m",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(m.slack_fraction_settled, 0.0);
+    assert!(m.peak_tension_n > 1.0, "peak {} N", m.peak_tension_n);
 }

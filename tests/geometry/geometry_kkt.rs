@@ -1,6 +1,7 @@
 //! Pins the reduced dynamics against the independent Lagrange-multiplier DAE (notes §5.1 items
 //! 3, 6, 7, 8, 8b): at 200 seeded random consistent states for each N = 1..4, d ∈ {0, 0.05},
-//! hitch h ∈ {0, −0.03, −0.06} m (the cable fixed h along the vehicle's axis from its no-sway point),
+//! hitch h ∈ {0, −0.03, −0.06} m (the cable fixed h along the vehicle's axis from its no-sway point;
+//! the h = −0.03 m cases with quadratic drag besides the linear),
 //! `TowModel::reduced_dynamics` gives the same acceleration and cable tensions as the KKT solve
 //! of G q̈ = F + Aᵀλ, A q̈ = −Ȧq̇; the Lewis form q̈ = P G⁻¹F − Ṗ'q̇ agrees with both; the keel
 //! reactions equal the DAE's sway multipliers; constraint forces do no work (Bᵀ(Gq̈ − F) = 0,
@@ -34,6 +35,21 @@ fn cases() -> impl Iterator<Item = (usize, f64, f64)> {
             .into_iter()
             .flat_map(move |d| [0.0, -0.03, -0.06].into_iter().map(move |h| (n, d, h)))
     })
+}
+
+/// The case's model: the mid-hull hitch cases (h = −0.03 m) also carry the paper tank's
+/// quadratic surge and yaw drag, so every oracle sees both drag laws.
+fn case_model(nv: usize, d: f64, h: f64) -> TowModel {
+    let mut m = tow_model_hitched(nv, d, h);
+    if h == -0.03 {
+        m.load_drag_vv = 0.1;
+        m.load_drag_ww = 5e-5;
+        for v in &mut m.vehicles {
+            v.drag_vv = 0.1;
+            v.drag_ww = 1e-4;
+        }
+    }
+    m
 }
 
 fn reduced(
@@ -78,7 +94,7 @@ fn reduced_acceleration_matches_lagrange_multiplier_dae() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut worst_q, mut worst_nu) = (0.0f64, 0.0f64);
     for (nv, d, h) in cases() {
-        let model = tow_model_hitched(nv, d, h);
+        let model = case_model(nv, d, h);
         let g = metric_g(&model);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
@@ -113,7 +129,7 @@ fn reduced_tensions_match_dae_cable_multipliers() {
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     let mut worst = 0.0f64;
     for (nv, d, h) in cases() {
-        let model = tow_model_hitched(nv, d, h);
+        let model = case_model(nv, d, h);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
             let qd = model.qdot(&q, &nu);
@@ -138,7 +154,7 @@ fn lewis_projector_form_matches_dae() {
     let mut rng = ChaCha8Rng::seed_from_u64(13);
     let mut worst = 0.0f64;
     for (nv, d, h) in cases() {
-        let model = tow_model_hitched(nv, d, h);
+        let model = case_model(nv, d, h);
         let g = metric_g(&model);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
@@ -161,7 +177,7 @@ fn keel_reactions_match_dae_sway_multipliers() {
     let mut rng = ChaCha8Rng::seed_from_u64(14);
     let mut worst = 0.0f64;
     for (nv, d, h) in cases() {
-        let model = tow_model_hitched(nv, d, h);
+        let model = case_model(nv, d, h);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
             let qd = model.qdot(&q, &nu);
@@ -194,7 +210,7 @@ fn constraint_forces_do_no_work_on_allowed_velocities() {
     let mut rng = ChaCha8Rng::seed_from_u64(15);
     let mut worst = 0.0f64;
     for (nv, d, h) in cases() {
-        let model = tow_model_hitched(nv, d, h);
+        let model = case_model(nv, d, h);
         let g = metric_g(&model);
         for _ in 0..STATES {
             let (q, nu, inp) = sample_state_and_inputs(&model, &mut rng);
@@ -221,7 +237,7 @@ fn analytic_constraint_curvature_matches_finite_differences() {
     let mut rng = ChaCha8Rng::seed_from_u64(16);
     let mut worst = 0.0f64;
     for (nv, d, h) in cases() {
-        let model = tow_model_hitched(nv, d, h);
+        let model = case_model(nv, d, h);
         for _ in 0..50 {
             let (q, nu, _) = sample_state_and_inputs(&model, &mut rng);
             let qd = model.qdot(&q, &nu);
@@ -247,7 +263,7 @@ fn kinetic_energy_changes_only_by_applied_power() {
     let mut rng = ChaCha8Rng::seed_from_u64(17);
     let mut worst = 0.0f64;
     for (nv, d, h) in cases() {
-        let model = tow_model_hitched(nv, d, h);
+        let model = case_model(nv, d, h);
         let (nq, nn) = (model.dim_q(), model.dim_nu());
         let mut redrawn = 0;
         let e = loop {

@@ -22,6 +22,8 @@ pub fn tow_model_hitched(n: usize, d: f64, h: f64) -> TowModel {
         load_inertia: 1e-4,
         load_drag_v: 0.03,
         load_drag_w: 2e-5,
+        load_drag_vv: 0.0,
+        load_drag_ww: 0.0,
         tow_offset: d,
         vehicles: vec![
             VehicleModel {
@@ -29,6 +31,8 @@ pub fn tow_model_hitched(n: usize, d: f64, h: f64) -> TowModel {
                 inertia: 5.4e-5,
                 drag_v: 0.02,
                 drag_w: 1e-5,
+                drag_vv: 0.0,
+                drag_ww: 0.0,
                 cable_length: 0.3,
                 hitch: h,
             };

@@ -17,6 +17,27 @@ pub fn paper() -> World {
     .expect("bundled world")
 }
 
+/// The paper tank with `n` copies of its first vehicle on one fan at the controllers' default
+/// cable angles, each heading along its cable and hitched `h` along its axis (−0.06 m: the
+/// stern, as in the paper tank).
+pub fn paper_team(n: usize, h: f64) -> World {
+    let mut w = paper();
+    let proto = w.vehicles[0].clone();
+    w.vehicles.clear();
+    for a in flotilla::control::default_cable_angles(n) {
+        let mut v = proto.clone();
+        v.cable.vehicle_attach = [h, 0.0];
+        v.start = VehicleStart::Cable {
+            angle: a,
+            heading: a,
+            slack: 0.0,
+        };
+        w.vehicles.push(v);
+    }
+    assert_valid(&w);
+    w
+}
+
 /// One vehicle straight ahead of the load on a taut cable, in open water (no walls).
 pub fn single_tow() -> World {
     let mut w = paper();
