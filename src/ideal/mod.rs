@@ -1,5 +1,6 @@
 //! The ideal plant: exactly the geometric model (taut inextensible cables meeting at one tow
-//! point, each hitched on its vehicle's axis, perfect no-sway at the hull centres, linear drag), the reduced ODE of the model
+//! point, each hitched on its vehicle's axis, perfect no-sway at the hull centres, the world's
+//! surge and yaw drag, linear and quadratic), the reduced ODE of the model
 //! notes §3.3 integrated by RK4 at the world's dt with the inputs held over the step. A cable
 //! whose multiplier (tension) goes negative is reported slack: the bilateral model no longer
 //! holds there, and the run says so instead of carrying on silently.
