@@ -194,7 +194,7 @@ pub struct ReferenceSample {
 impl ReferenceSample {
     /// Builds a sample from the position derivatives, deriving the unicycle quantities.
     /// At zero speed (only reachable with an invalid spec) the rates are zero, not NaN.
-    fn from_derivatives(
+    pub fn from_derivatives(
         t: f64,
         position: Vector2<f64>,
         velocity: Vector2<f64>,

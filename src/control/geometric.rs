@@ -29,6 +29,7 @@ use nalgebra::{DVector, Vector2};
 use serde::Deserialize;
 
 use super::allocation::{distribute, AllocStatus};
+use super::current::CurrentObserver;
 use super::HeldMeasurements;
 use super::{
     after_reset, check_positive, formation_angles, wrap_angle, BodyMeasurement, Command,
@@ -69,6 +70,17 @@ pub enum DragModel {
     Linear,
 }
 
+/// What the law assumes of the water's motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CurrentModel {
+    /// Still water (the paper's).
+    None,
+    /// A uniform current, estimated online ([`CurrentObserver`]); the law runs in the frame
+    /// moving with the estimated water.
+    Estimate,
+}
+
 /// Parameters of `geometric` (`[controller.params.geometric]`); gains from the notes §4.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -91,6 +103,13 @@ pub struct Params {
     /// On an infeasible demand, compute the vehicles' forces for the load accelerations the
     /// allocated tensions give (default true), not for the unreachable demand (the published law).
     pub tension_aware: bool,
+    /// Bound on the backstepping's yaw-rate correction |ω_c − ω_r| (rad/s, smooth: tanh); 0
+    /// leaves it unbounded (the published law).
+    pub turn_max: f64,
+    /// The water's motion the law assumes (default `estimate`; `none`: the published law).
+    pub current: CurrentModel,
+    /// Time constant of the current estimate's low-pass (s).
+    pub current_time: f64,
     /// Heading loop natural frequency (rad/s) and damping ratio.
     pub heading_omega_n: f64,
     pub heading_zeta: f64,
@@ -122,6 +141,9 @@ impl Default for Params {
             drag: DragModel::Full,
             tension_gain: 0.5,
             tension_aware: true,
+            turn_max: 0.1,
+            current: CurrentModel::Estimate,
+            current_time: 1.0,
             heading_omega_n: 4.0,
             heading_zeta: 1.0,
             k_phi: 0.3,
@@ -143,6 +165,8 @@ impl Params {
             drag: DragModel::Linear,
             tension_gain: 0.0,
             tension_aware: false,
+            current: CurrentModel::None,
+            turn_max: 0.0,
             ..Params::default()
         }
     }
@@ -158,6 +182,8 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
         ("drag", Value::String("linear".into())),
         ("tension_gain", Value::Float(0.0)),
         ("tension_aware", Value::Boolean(false)),
+        ("current", Value::String("none".into())),
+        ("turn_max", Value::Float(0.0)),
     ];
     for (k, v) in published {
         t.entry(k).or_insert(v);
@@ -247,6 +273,8 @@ pub struct Geometric {
     t_active: Vec<f64>,
     /// The cables' measured tensions of this tick (empty when the law is evaluated directly).
     measured: Vec<f64>,
+    /// The current estimate, with `current = "estimate"` (set at reset).
+    observer: Option<CurrentObserver>,
 }
 
 /// What one evaluation of the law produced (also logged as diagnostics).
@@ -297,7 +325,14 @@ impl Geometric {
             ("eps_max", p.eps_max),
             ("v_min", p.v_min),
             ("t_max", p.t_max),
+            ("current_time", p.current_time),
         ])?;
+        if !p.turn_max.is_finite() || p.turn_max < 0.0 {
+            return Err(format!(
+                "turn_max must be a finite number ≥ 0 (got {})",
+                p.turn_max
+            ));
+        }
         if !p.tension_gain.is_finite() || p.tension_gain < 0.0 {
             return Err(format!(
                 "tension_gain must be a finite number ≥ 0 (got {})",
@@ -344,6 +379,7 @@ impl Geometric {
             rho_active: Vec::new(),
             t_active: Vec::new(),
             measured: Vec::new(),
+            observer: None,
         })
     }
 
@@ -394,11 +430,22 @@ impl Geometric {
         let e2d = -w * e1 + vr * se;
         let e3d = wr - w;
         let vc = vr * ce + p.k1 * e1;
-        let wc = wr + p.k2 * vr * e2 + p.k3 * vr * se;
+        let uw = p.k2 * vr * e2 + p.k3 * vr * se;
+        let uwd =
+            p.k2 * (r.speed_rate * e2 + vr * e2d) + p.k3 * (r.speed_rate * se + vr * ce * e3d);
+        // the yaw-rate correction, smoothly bounded by turn_max: a formation on cables as long
+        // as the paper tank's cannot follow the load through the turn the unbounded law asks
+        // of it from a 15° start (docs/controllers.md)
+        let (wc, wcd) = if p.turn_max > 0.0 {
+            let sat = (uw / p.turn_max).tanh();
+            (
+                wr + p.turn_max * sat,
+                r.turn_accel + (1.0 - sat * sat) * uwd,
+            )
+        } else {
+            (wr + uw, r.turn_accel + uwd)
+        };
         let vcd = r.speed_rate * ce - vr * se * e3d + p.k1 * e1d;
-        let wcd = r.turn_accel
-            + p.k2 * (r.speed_rate * e2 + vr * e2d)
-            + p.k3 * (r.speed_rate * se + vr * ce * e3d);
         let (z1, z2) = (v - vc, w - wc);
         let a = vcd + p.lambda1 * e1 - p.k4 * z1;
         let alpha = wcd + p.lambda2 * se - p.k5 * z2;
@@ -613,6 +660,10 @@ impl Controller for Geometric {
         self.rho_active = Vec::with_capacity(nv);
         self.t_active = Vec::with_capacity(nv);
         self.measured = Vec::with_capacity(nv);
+        self.observer = match self.p.current {
+            CurrentModel::Estimate => Some(CurrentObserver::new(plant, self.p.current_time)),
+            CurrentModel::None => None,
+        };
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
@@ -637,7 +688,27 @@ impl Controller for Geometric {
         }
         let mut meas = std::mem::take(&mut self.meas);
         let rep = match self.held.complete(&mut meas) {
-            Some(load) => self.law(&load, &meas, &obs.reference, &mut cmd.vehicles),
+            Some(mut load) => match self.observer.as_mut() {
+                // the law runs in the frame moving with the estimated water: velocities and
+                // the reference's velocity through it (positions and errors are the same)
+                Some(ob) => {
+                    let c = ob.update(&load, &meas, &obs.cables, &obs.last_applied);
+                    load.velocity -= c;
+                    for m in meas.iter_mut() {
+                        m.velocity -= c;
+                    }
+                    let r = &obs.reference;
+                    let rw = ReferenceSample::from_derivatives(
+                        r.t,
+                        r.position,
+                        r.velocity - c,
+                        r.acceleration,
+                        r.jerk,
+                    );
+                    self.law(&load, &meas, &rw, &mut cmd.vehicles)
+                }
+                None => self.law(&load, &meas, &obs.reference, &mut cmd.vehicles),
+            },
             None => {
                 cmd.idle(); // nothing measured yet: hold still
                 Ok(LawReport::IDLE)
@@ -659,6 +730,11 @@ impl Controller for Geometric {
         diag.set("flag_b_small", rep.b_small as u8 as f64);
         diag.set("flag_b_singular", rep.b_singular as u8 as f64);
         diag.set("flag_no_yaw_authority", rep.no_yaw_authority as u8 as f64);
+        if let Some(ob) = &self.observer {
+            let c = ob.estimate();
+            diag.set("current_x", c.x);
+            diag.set("current_y", c.y);
+        }
         Ok(())
     }
 }

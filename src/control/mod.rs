@@ -5,6 +5,7 @@
 //! the request next to what was applied.
 
 pub mod allocation;
+pub mod current;
 pub mod formation_pd;
 pub mod geometric;
 pub mod geometric_recovery;

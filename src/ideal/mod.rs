@@ -3,7 +3,9 @@
 //! surge and yaw drag, linear and quadratic), the reduced ODE of the model
 //! notes §3.3 integrated by RK4 at the world's dt with the inputs held over the step. A cable
 //! whose multiplier (tension) goes negative is reported slack: the bilateral model no longer
-//! holds there, and the run says so instead of carrying on silently.
+//! holds there, and the run says so instead of carrying on silently. A uniform constant current
+//! is exact (the model in the frame moving with the water); the world's initial velocities are
+//! then through the water.
 
 use nalgebra::{DVector, Vector2};
 use thiserror::Error;
@@ -34,9 +36,12 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
             "its cables cannot break (a cable_break fault)".into(),
         ));
     }
-    if w.water.current != crate::world::Current::None {
+    if !matches!(
+        w.water.current,
+        crate::world::Current::None | crate::world::Current::Uniform { .. }
+    ) {
         return Err(IdealError(
-            "its drag acts on the velocity over ground: a water current (water.current) would be ignored".into(),
+            "its water moves as one body: only a uniform, constant current (water.current kind = \"uniform\") is exact in it".into(),
         ));
     }
     if let Some(i) = w
@@ -100,9 +105,13 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
     })
 }
 
-/// The reduced-ODE plant.
+/// The reduced-ODE plant. With a uniform constant current it integrates the model in the frame
+/// moving with the water (drag and keel act on the velocity through the water, so the physics
+/// there is the still-water model exactly) and publishes positions and velocities over ground.
 pub struct IdealPlant {
     model: TowModel,
+    /// The uniform current (m/s); zero in still water.
+    current: Vector2<f64>,
     q: DVector<f64>,
     nu: DVector<f64>,
     dt: f64,
@@ -155,7 +164,12 @@ impl IdealPlant {
         }
         let dq = model.dim_q();
         let dn = model.dim_nu();
+        let current = match w.water.current {
+            crate::world::Current::Uniform { velocity } => Vector2::from(velocity),
+            _ => Vector2::zeros(),
+        };
         let mut p = IdealPlant {
+            current,
             dt: w.simulation.dt,
             state: PlantState {
                 vehicles: vec![BodyState::default(); n],
@@ -193,10 +207,12 @@ impl IdealPlant {
         let m = &self.model;
         let (q, nu) = (&self.q, &self.nu);
         let th = q[2];
+        // the water frame's origin is the ground's at t = 0
+        let (drift, c) = (self.current * self.state.t, self.current);
         self.state.load = BodyState {
-            position: Vector2::new(q[0], q[1]),
+            position: Vector2::new(q[0], q[1]) + drift,
             heading: th,
-            velocity: nu[0] * crate::geometry::u(th),
+            velocity: nu[0] * crate::geometry::u(th) + c,
             yaw_rate: nu[1],
         };
         m.reduced_dynamics(q, nu, &self.inputs, &mut self.nu_tmp, &mut self.tensions);
@@ -204,9 +220,9 @@ impl IdealPlant {
             let t = m.cable_terms(q, nu, i);
             let (pi, thi) = TowModel::vehicle_pose(q, i);
             self.state.vehicles[i] = BodyState {
-                position: pi,
+                position: pi + drift,
                 heading: thi,
-                velocity: t.v_i * crate::geometry::u(thi),
+                velocity: t.v_i * crate::geometry::u(thi) + c,
                 yaw_rate: nu[2 + i],
             };
             let tension = self.tensions[i];

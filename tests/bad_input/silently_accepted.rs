@@ -2,7 +2,7 @@
 //! arrays with extra elements (`tank.size = [3, 3, 3]` was read as `[3, 3]`), a `--set` whose
 //! value holds a newline (everything after it was dropped), a world name that is no safe
 //! directory name (it becomes `runs/<name>-…`: `../..`, `/abs`, NUL escaped or broke it), and
-//! a world the ideal plant would misrepresent (a current, elastic cables: it ignored them), and
+//! a world the ideal plant would misrepresent (a varying current, elastic cables: it ignored them), and
 //! a world without vehicles (`vehicles = []` ran to `completed`, "tracking" a load at rest).
 
 use crate::common::*;
@@ -63,13 +63,13 @@ fn a_world_name_that_is_no_safe_directory_name_is_rejected() {
 }
 
 #[test]
-fn the_ideal_plant_refuses_a_current_elastic_cables_and_a_lateral_hitch_it_would_ignore() {
+fn the_ideal_plant_refuses_a_varying_current_elastic_cables_and_a_lateral_hitch_it_would_ignore() {
     let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
     let out = concat!(env!("CARGO_TARGET_TMPDIR"), "/ideal_refuses");
     for (set, needle) in [
         (
-            "water.current={kind=\"uniform\",velocity=[0.01,0.0]}",
-            "water current",
+            "water.current={kind=\"gauss_markov\",mean=[0.01,0.0],sigma=0.005,tau=10.0}",
+            "only a uniform, constant current",
         ),
         (
             "vehicles.1.cable.model={kind=\"elastic\",stiffness=50.0,damping=0.1}",

@@ -5,8 +5,9 @@
 //! and no allocation is infeasible; outside the envelope the infeasibility is flagged (all with
 //! the published law on the paper's model: cables at the centres, linear drag). With the cables
 //! at the sterns (h = −0.06 m) and the paper tank's drag the extended law (the default: hitch,
-//! full drag) tracks an on-reference start to ≤ 1e-8 m for N = 2..4 and converges from
-//! 5 cm / 15° to ≤ 1e-3 m for N = 2 and 4 with every cable pulling (not for N = 3).
+//! full drag, bounded turn) tracks an on-reference start to ≤ 1e-8 m for N = 2..4 and converges
+//! from 5 cm / 15° to ≤ 1e-3 m for N = 2..4 with every cable pulling (N = 3 fails without the
+//! bounded turn).
 
 use crate::support;
 
@@ -306,11 +307,11 @@ fn outside_the_envelope_infeasibility_is_flagged_not_hidden() {
 
 #[test]
 fn hitch_aware_law_converges_from_5_cm_and_15_degrees_with_stern_hitches() {
-    // measured (h = −0.06 m, the paper tank's drag): error after 15 s 1.6e-4 m (N = 2) and
-    // 1.9e-4 m (N = 4), every cable pulling (plant tensions ≥ 1.5e-3 / 1.9e-4 N). Not for
-    // N = 3: 0.21 m (the outer vehicles swing past 90° from their cables in the first second;
-    // 3.6e-2 m planning the demand instead of the achievable accelerations), docs/controllers.md
-    for (n, floor) in [(2, 1e-3), (4, 1.5e-4)] {
+    // measured (h = −0.06 m, the paper tank's drag): error after 15 s 6.1e-4 m for N = 2, 3, 4,
+    // every cable pulling (plant tensions ≥ 1.6e-3 / 7.2e-4 / 3.7e-4 N), no allocation
+    // infeasible. Without the bounded turn (turn_max = 0) N = 3 ends 0.21 m off: the outer
+    // vehicles swing past 90° from their cables in the first second (docs/controllers.md)
+    for (n, floor) in [(2, 1.5e-3), (3, 7e-4), (4, 3.5e-4)] {
         let w = world_hitched(n, -0.06);
         let tr = continuous_with(&w, 28.0, 0.01, Params::default());
         let late = tr.worst_after(15.0);
@@ -322,6 +323,17 @@ fn hitch_aware_law_converges_from_5_cm_and_15_degrees_with_stern_hitches() {
             tr.min_plant_tension
         );
     }
+    let w = world_hitched(3, -0.06);
+    let unbounded = continuous_with(
+        &w,
+        28.0,
+        0.01,
+        Params {
+            turn_max: 0.0,
+            ..Params::default()
+        },
+    );
+    assert!(unbounded.worst_after(15.0) > 0.1);
 }
 
 #[test]

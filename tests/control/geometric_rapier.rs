@@ -68,8 +68,8 @@ fn falls_after_convergence(log: &RunLog, torque_ratio: f64) {
 
 #[test]
 fn paper_tank_converges_on_the_rapier_plant() {
-    // measured: settled RMS 7.8e-4 m (extended), 3.5e-3 m (published); no slack after 15 s
-    for (name, bound) in [("geometric", 1.5e-3), ("geometric_paper", 5e-3)] {
+    // measured: settled RMS 6.2e-4 m (extended), 3.5e-3 m (published); no slack after 15 s
+    for (name, bound) in [("geometric", 1e-3), ("geometric_paper", 5e-3)] {
         let (m, log) = run_with(&support::paper(), false, name);
         assert!(
             m.tracking_rms_settled_m <= bound,
@@ -104,16 +104,17 @@ fn paper_centred() -> World {
 
 #[test]
 fn paper_tank_converges_on_the_ideal_plant() {
-    // each law on its own model: the extended one with the paper tank's drag (measured 4.8e-5
-    // m), the published one with linear drag (4.75e-5 m; with the quadratic drag it ignores,
+    // each law on its own model: the extended one with the paper tank's drag (measured 1.8e-4
+    // m: its bounded turn, turn_max, slows the recovery from the 15° start; unbounded 4.8e-5 m),
+    // the published one with linear drag (4.75e-5 m; with the quadratic drag it ignores,
     // 3.1e-3 m)
-    for (name, w) in [
-        ("geometric", paper_centred()),
-        ("geometric_paper", linear_drag(paper_centred())),
+    for (name, w, bound) in [
+        ("geometric", paper_centred(), 2.5e-4),
+        ("geometric_paper", linear_drag(paper_centred()), 1e-4),
     ] {
         let (m, _) = run_with(&w, true, name);
         assert!(
-            m.tracking_rms_settled_m <= 1e-4,
+            m.tracking_rms_settled_m <= bound,
             "{name}: settled rms {} m",
             m.tracking_rms_settled_m
         );
@@ -128,7 +129,7 @@ fn stern_hitch_on_the_ideal_plant_makes_the_papers_law_push_on_its_cables() {
     // m); the published law, which puts the cable at the no-sway point, still converges with
     // linear drag but asks the cables to push 2.8 % of the time (6 slack events; settled RMS
     // 5.9e-4 m, measured), and with the paper tank's quadratic drag loses the load (0.52 m,
-    // 15 % slack); the extended law there: 5.6e-5 m, never a push
+    // 15 % slack); the extended law there: 1.9e-4 m, never a push
     let (m, _) = run_with(&linear_drag(support::paper()), true, "geometric_paper");
     assert!(
         m.tracking_rms_settled_m <= 1e-3,
@@ -148,7 +149,7 @@ fn stern_hitch_on_the_ideal_plant_makes_the_papers_law_push_on_its_cables() {
     );
     let (m, _) = run(&support::paper(), true);
     assert!(
-        m.tracking_rms_settled_m <= 1e-4,
+        m.tracking_rms_settled_m <= 2.5e-4,
         "extended: settled rms {} m",
         m.tracking_rms_settled_m
     );
@@ -175,14 +176,15 @@ fn near_ideal_rapier_world_matches_the_ideal_plant_to_a_millimetre() {
         "near-ideal world: settled rms rapier {:.3e} m, ideal {:.3e} m, gap {gap:.3e} m",
         rapier.tracking_rms_settled_m, ideal.tracking_rms_settled_m
     );
-    assert!(ideal.tracking_rms_settled_m <= 1e-4);
+    // measured: 1.6e-4 m on Rapier, 1.7e-4 m on the ideal plant
+    assert!(ideal.tracking_rms_settled_m <= 2.5e-4);
     assert!(gap <= 1e-3, "gap {gap:.3e} m");
 }
 
 #[test]
 fn hitch_aware_law_keeps_stern_hitched_cables_taut_on_a_stiff_keel() {
     // the near-ideal Rapier world (linear drag, stiff keel, no lag) with the cables moved to the
-    // sterns: the extended law settles to 6.0e-5 m with no slack event, the published one to
+    // sterns: the extended law settles to 1.6e-4 m with no slack event, the published one to
     // 6.6e-4 m with 6 slack events (measured)
     let mut w = load_world(
         concat!(
@@ -198,7 +200,7 @@ fn hitch_aware_law_keeps_stern_hitched_cables_taut_on_a_stiff_keel() {
     }
     let (m, _) = run(&w, false);
     assert!(
-        m.tracking_rms_settled_m <= 1e-4,
+        m.tracking_rms_settled_m <= 2.5e-4,
         "settled rms {} m",
         m.tracking_rms_settled_m
     );

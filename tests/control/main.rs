@@ -12,6 +12,7 @@ mod support;
 
 mod controller_contract;
 mod controller_failure;
+mod current_rejection;
 mod determinism;
 mod geometric_ideal;
 mod geometric_rapier;

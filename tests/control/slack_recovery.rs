@@ -4,8 +4,8 @@
 //! load drifts toward a vehicle (`worlds/load_drift.toml` with the gust made 1.5× stronger) the
 //! plain law's formation folds and it loses the load, while the recovery regroups on the virtual
 //! structure and tracks again. With cables that stay taut and a formation that holds it never
-//! intervenes and runs exactly like `geometric`; with three vehicles on the paper tank's start
-//! offset, where the plain law loses the load, it regroups for a while and settles within 1 cm.
+//! intervenes and runs exactly like `geometric`, also with three vehicles on the paper tank's
+//! start offset, where the published law's formation folds.
 
 use crate::support;
 
@@ -33,8 +33,8 @@ fn max_snap(m: &Metrics) -> f64 {
 
 #[test]
 fn recovery_tracks_from_a_slack_start_where_the_plain_law_loses_the_load() {
-    // measured: published 0.39 m, recovery 7.1e-3 m with one snap per cable of ≤ 3.0e-4 N s; the
-    // extended plain law, whose tension loop stays off while a cable reads slack, 7.9e-4 m
+    // measured: published 0.39 m, recovery 8.4e-3 m with one snap per cable of ≤ 3.0e-4 N s; the
+    // extended plain law, whose tension loop stays off while a cable reads slack, 6.1e-4 m
     let plain = run("slack_start", "geometric_paper", &[]);
     let rec = run("slack_start", "geometric_recovery", &[]);
     assert!(
@@ -76,7 +76,7 @@ fn recovery_tracks_from_a_larger_slack_in_a_current() {
         "vehicles.1.start.slack=0.45".to_string(),
         "water.current={kind=\"uniform\",velocity=[0.01,0.0]}".to_string(),
     ];
-    // measured: published 0.57 m, recovery 2.0e-2 m (the extended plain law 2.4e-2 m)
+    // measured: published 0.57 m, recovery 1.2e-2 m (the extended plain law 6.4e-4 m)
     let plain = run("slack_start", "geometric_paper", &set);
     let rec = run("slack_start", "geometric_recovery", &set);
     assert!(
@@ -111,10 +111,10 @@ fn recovery_is_inert_while_cables_stay_taut() {
 }
 
 #[test]
-fn three_vehicle_paper_tank_start_regroups_and_settles() {
-    // measured: the 15° start swings vehicle 0's cable past 70° in the first second; the plain
-    // law settles 0.14 m off (9 % slack), the recovery regroups from 1.0 to 10.3 s (583 ticks)
-    // and settles to 7.8e-3 m with no slack
+fn three_vehicle_paper_tank_start_needs_no_regroup() {
+    // measured: with three vehicles the 15° start swings the published law's outer cable past
+    // 70° (5.1e-2 m settled, 15 % slack); the extended law's bounded turn keeps the formation
+    // (5.6e-4 m, no slack), so the recovery never intervenes and runs exactly like it
     let w = support::paper_team(3, -0.06);
     let go = |name| {
         let ctrl = registry::build(&w.controller, Some(name)).expect("controller");
@@ -124,20 +124,24 @@ fn three_vehicle_paper_tank_start_regroups_and_settles() {
         assert_eq!(m.termination.as_str(), "completed", "{name}");
         m
     };
-    let (plain, rec) = (go("geometric"), go("geometric_recovery"));
+    let (paper, plain, rec) = (
+        go("geometric_paper"),
+        go("geometric"),
+        go("geometric_recovery"),
+    );
     assert!(
-        plain.tracking_rms_settled_m > 0.1,
+        paper.tracking_rms_settled_m > 0.02,
+        "published {}",
+        paper.tracking_rms_settled_m
+    );
+    assert!(
+        plain.tracking_rms_settled_m < 1e-3,
         "plain {}",
         plain.tracking_rms_settled_m
     );
-    let ticks = rec.controller_flags.get("recovering").copied().unwrap_or(0);
-    assert!(ticks > 0 && ticks < 700, "regrouping ticks {ticks}");
-    assert!(
-        rec.tracking_rms_settled_m < 0.01,
-        "{}",
-        rec.tracking_rms_settled_m
-    );
-    assert_eq!(rec.slack_fraction_settled, 0.0);
+    assert_eq!(plain.slack_fraction, 0.0);
+    assert_eq!(rec.controller_flags.get("recovering").copied(), Some(0));
+    assert_eq!(rec.tracking_rms_settled_m, plain.tracking_rms_settled_m);
 }
 
 /// `worlds/load_drift.toml` with its gust scaled by `k`.
@@ -151,9 +155,8 @@ fn drift(k: f64) -> Vec<String> {
 
 #[test]
 fn load_drifting_onto_a_vehicle_folds_the_plain_formation_but_not_the_recovery() {
-    // measured at 1.5×: plain 0.51 m, recovery 8.4e-3 m. Not pinned at 2×, where both end a few
-    // cm off: plain 2.4 cm, recovery 5.3 cm (4 % settled slack; the published law's recovery
-    // 2.3 cm), README's gust table
+    // measured at 1.5×: plain 0.28 m, recovery 1.8e-2 m. Not pinned at 2×, where the recovery
+    // ends 2.8 cm off with 6 % settled slack (the plain law 0.22 m; README's gust table)
     let k = 1.5;
     let plain = run("load_drift", "geometric", &drift(k));
     let rec = run("load_drift", "geometric_recovery", &drift(k));

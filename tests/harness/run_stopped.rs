@@ -21,8 +21,8 @@ fn speed_exceeded_run_exits_3_with_its_outputs() {
     let (code, stdout, err, out) = slow_bound("run", &[]);
     assert_eq!(code, 3, "{stdout}\n{err}");
     assert!(stdout.contains("speed_exceeded after"), "{stdout}");
-    // measured: the load passes 0.1 m/s at 0.59 s
-    assert!(stdout.contains("ended by: the load at t = 0.5"), "{stdout}");
+    // measured: the load passes 0.1 m/s at 0.70 s
+    assert!(stdout.contains("ended by: the load at t = 0.7"), "{stdout}");
     let m: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
     assert_eq!(m["termination"], "speed_exceeded");

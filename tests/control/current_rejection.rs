@@ -1,0 +1,106 @@
+//! Rejecting a uniform current (issue 14, item 1): the extended `geometric` estimates the current
+//! from its measurements (`control::current`) and runs its law in the frame moving with the
+//! estimated water. On the paper tank with a 2 cm/s current from each of four directions the
+//! estimate is within 0.3 mm/s of the truth after 15 s on both plants, the load settles to
+//! ≤ 2 mm (Rapier) with no slack, where the published law ends 5–87 cm off; on the ideal plant,
+//! where the current is exact (the model in the water's frame), the estimate is within
+//! 0.1 mm/s; in still water it stays within 0.2 mm/s of zero.
+
+use crate::support;
+
+use flotilla::control::registry;
+use flotilla::ideal::IdealPlant;
+use flotilla::metrics::Metrics;
+use flotilla::report::runlog::RunLog;
+use flotilla::runner::Runner;
+use flotilla::world::World;
+
+const DIRECTIONS: [[f64; 2]; 4] = [[0.02, 0.0], [-0.02, 0.0], [0.0, 0.02], [0.0, -0.02]];
+
+fn in_current(c: [f64; 2]) -> World {
+    let mut w = support::paper();
+    w.water.current = flotilla::world::Current::Uniform { velocity: c };
+    support::assert_valid(&w);
+    w
+}
+
+/// Runs `controller` on `w` and returns its metrics and the largest error of the current
+/// estimate after 15 s (m/s; NaN when the controller does not estimate it).
+fn run(w: &World, ideal: bool, controller: &str, truth: [f64; 2]) -> (Metrics, f64) {
+    let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
+    let runner = if ideal {
+        let m = support::model(w);
+        Runner::with_plant(&m, Box::new(IdealPlant::new(&m).expect("ideal")), ctrl)
+    } else {
+        support::runner(w, ctrl)
+    };
+    let mut log = Vec::new();
+    let m = runner.run(Some(&mut log)).expect("run");
+    assert_eq!(m.termination.as_str(), "completed", "{m:?}");
+    let log = RunLog::from_reader(&log[..], "log.csv".as_ref()).expect("the log reads back");
+    let series = |name: &str| {
+        log.diagnostics
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.clone())
+    };
+    let err = match (series("current_x"), series("current_y")) {
+        (Some(x), Some(y)) => log
+            .t
+            .iter()
+            .zip(x.iter().zip(&y))
+            .filter(|(t, _)| **t >= 15.0)
+            .map(|(_, (x, y))| (x - truth[0]).hypot(y - truth[1]))
+            .fold(0.0, f64::max),
+        _ => f64::NAN,
+    };
+    (m, err)
+}
+
+#[test]
+fn a_two_cm_per_second_current_from_any_side_is_estimated_and_rejected_on_the_rapier_plant() {
+    // measured: settled RMS 0.68 / 0.62 / 1.42 / 0.47 mm, estimate error ≤ 0.19 mm/s after 15 s;
+    // the published law: 5.4 / 87 / 7.0 / 83 cm
+    for c in DIRECTIONS {
+        let w = in_current(c);
+        let (m, err) = run(&w, false, "geometric", c);
+        assert!(
+            m.tracking_rms_settled_m <= 2e-3,
+            "{c:?}: settled rms {} m",
+            m.tracking_rms_settled_m
+        );
+        assert_eq!(m.slack_fraction_settled, 0.0, "{c:?}");
+        assert!(err <= 3e-4, "{c:?}: current estimate off by {err:.2e} m/s");
+        let (paper, _) = run(&w, false, "geometric_paper", c);
+        assert!(
+            paper.tracking_rms_settled_m > 0.02,
+            "{c:?}: the published law held to {} m",
+            paper.tracking_rms_settled_m
+        );
+    }
+}
+
+#[test]
+fn the_ideal_plant_in_a_current_is_exact_and_the_estimate_converges() {
+    // measured: estimate error ≤ 0.04 mm/s after 15 s; settled RMS 0.27 / 0.05 / 1.63 / 0.02 mm
+    // (the cross current from +y converges slowest: the bounded turn limits how fast the load
+    // can turn into it)
+    for (c, bound) in DIRECTIONS.into_iter().zip([5e-4, 2e-4, 2e-3, 1e-4]) {
+        let (m, err) = run(&in_current(c), true, "geometric", c);
+        assert!(
+            m.tracking_rms_settled_m <= bound,
+            "{c:?}: settled rms {} m",
+            m.tracking_rms_settled_m
+        );
+        assert!(err <= 1e-4, "{c:?}: current estimate off by {err:.2e} m/s");
+    }
+}
+
+#[test]
+fn still_water_reads_as_still_water() {
+    // measured: the estimate stays within 0.11 mm/s of zero after 15 s on Rapier
+    let w = support::paper();
+    let (m, err) = run(&w, false, "geometric", [0.0, 0.0]);
+    assert!(err <= 2e-4, "still water read as {err:.2e} m/s");
+    assert!(m.tracking_rms_settled_m <= 1e-3);
+}
