@@ -692,7 +692,7 @@ impl Controller for Geometric {
                 // the law runs in the frame moving with the estimated water: velocities and
                 // the reference's velocity through it (positions and errors are the same)
                 Some(ob) => {
-                    let c = ob.update(&load, &meas, &obs.cables, &obs.last_applied);
+                    let c = ob.update(&load, &meas, &obs.cables);
                     load.velocity -= c;
                     for m in meas.iter_mut() {
                         m.velocity -= c;
