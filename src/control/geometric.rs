@@ -116,6 +116,9 @@ pub struct Params {
     /// Cable-angle convergence rate (1/s) and the clip on the vehicle–cable angle (rad).
     pub k_phi: f64,
     pub eps_max: f64,
+    /// How far the formation turns into the reference's turns ([`formation_turn`]; 0: fixed,
+    /// the published law).
+    pub formation_turn: f64,
     /// Below this attach-point speed along the cable (m/s) the cable law holds the vehicle
     /// parallel to the load.
     pub v_min: f64,
@@ -148,6 +151,7 @@ impl Default for Params {
             heading_zeta: 1.0,
             k_phi: 0.3,
             eps_max: 70f64.to_radians(),
+            formation_turn: 0.7,
             v_min: 0.02,
             cable_angles: None,
             t_min: 2e-4,
@@ -167,6 +171,7 @@ impl Params {
             tension_aware: false,
             current: CurrentModel::None,
             turn_max: 0.0,
+            formation_turn: 0.0,
             ..Params::default()
         }
     }
@@ -184,6 +189,7 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
         ("tension_aware", Value::Boolean(false)),
         ("current", Value::String("none".into())),
         ("turn_max", Value::Float(0.0)),
+        ("formation_turn", Value::Float(0.0)),
     ];
     for (k, v) in published {
         t.entry(k).or_insert(v);
@@ -212,10 +218,23 @@ impl CableAngleLaw {
         d: f64,
         phi_star: f64,
     ) -> (f64, f64) {
+        self.heading_moving(r, th, v, w, d, (phi_star, 0.0))
+    }
+
+    /// [`CableAngleLaw::heading`] towards a nominal angle that moves: (φ_i*, φ̇_i*).
+    pub fn heading_moving(
+        &self,
+        r: Vector2<f64>,
+        th: f64,
+        v: f64,
+        w: f64,
+        d: f64,
+        (phi_star, phi_star_rate): (f64, f64),
+    ) -> (f64, f64) {
         let len = r.norm();
         let psi = r.y.atan2(r.x);
         let phi = wrap_angle(psi - th);
-        let psid_d = w - self.k_phi * wrap_angle(phi - phi_star);
+        let psid_d = w + phi_star_rate - self.k_phi * wrap_angle(phi - phi_star);
         let along = v * phi.cos() + d * w * phi.sin();
         let eps = if along < self.v_min {
             -phi // too slow to steer by the cable: stay parallel to the load
@@ -225,6 +244,27 @@ impl CableAngleLaw {
                 .clamp(-self.eps_max, self.eps_max)
         };
         (psi + eps, psid_d)
+    }
+}
+
+/// How far the formation turns into the reference's turn, and how fast: g·asin(l κ/2) for a
+/// cable of length `len` on a path of curvature κ (signed, + to the left), the angle at the tow
+/// point between the tangent and the chord to the point one cable length ahead on the path,
+/// scaled by `g` (0: the fixed formation). In a turn tighter than the cables are long the outer
+/// vehicle of a fixed fan would need an angle to its cable past the clip; turned inwards the fan
+/// follows the path.
+pub fn formation_turn(g: f64, len: f64, r: &ReferenceSample) -> (f64, f64) {
+    if g == 0.0 || r.speed <= 1e-6 {
+        return (0.0, 0.0);
+    }
+    let kappa = r.turn_rate / r.speed;
+    let kappa_d = (r.turn_accel * r.speed - r.turn_rate * r.speed_rate) / (r.speed * r.speed);
+    let x = 0.5 * len * kappa;
+    const X_MAX: f64 = 0.9;
+    if x.abs() >= X_MAX {
+        (g * X_MAX.copysign(x).asin(), 0.0)
+    } else {
+        (g * x.asin(), g * 0.5 * len * kappa_d / (1.0 - x * x).sqrt())
     }
 }
 
@@ -327,6 +367,12 @@ impl Geometric {
             ("t_max", p.t_max),
             ("current_time", p.current_time),
         ])?;
+        if !p.formation_turn.is_finite() || !(0.0..=1.0).contains(&p.formation_turn) {
+            return Err(format!(
+                "formation_turn must be in [0, 1] (got {})",
+                p.formation_turn
+            ));
+        }
         if !p.turn_max.is_finite() || p.turn_max < 0.0 {
             return Err(format!(
                 "turn_max must be a finite number ≥ 0 (got {})",
@@ -525,7 +571,9 @@ impl Geometric {
                         eps_max: p.eps_max,
                         v_min: p.v_min,
                     };
-                    let (h, hd) = law.heading(t.r, th, v, w, dd, self.phi_star[i]);
+                    let (delta, delta_d) = formation_turn(p.formation_turn, t.len, r);
+                    let (h, hd) =
+                        law.heading_moving(t.r, th, v, w, dd, (self.phi_star[i] + delta, delta_d));
                     (h, hd, 0.0)
                 }
             };
@@ -574,9 +622,10 @@ impl Geometric {
         })
     }
 
-    /// The nominal cable angles φ_i* in the load frame (rad), set at reset.
-    pub(crate) fn phi_star(&self) -> &[f64] {
-        &self.phi_star
+    /// Vehicle `i`'s nominal cable angle in the load frame (rad) for a cable `len` long on the
+    /// reference `r`: φ_i*, turned into the reference's turn by `formation_turn`.
+    pub(crate) fn nominal_angle(&self, i: usize, len: f64, r: &ReferenceSample) -> f64 {
+        self.phi_star[i] + formation_turn(self.p.formation_turn, len, r).0
     }
 
     /// Planned tensions of the last evaluation (N).

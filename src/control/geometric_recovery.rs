@@ -275,7 +275,10 @@ impl Controller for GeometricRecovery {
             // slack as a fraction of the cable length, from the measured poses
             self.slack[i] = 1.0 - self.cable[i].norm() / v.length;
             let psi = self.cable[i].y.atan2(self.cable[i].x);
-            let err = wrap_angle(psi - load.heading - self.law.phi_star()[i]);
+            let nominal = self
+                .law
+                .nominal_angle(i, self.cable[i].norm(), &obs.reference);
+            let err = wrap_angle(psi - load.heading - nominal);
             if obs.cables.get(i).is_some_and(|c| c.broken) {
                 self.modes[i] = Mode::Broken;
             }

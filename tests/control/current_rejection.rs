@@ -59,7 +59,7 @@ fn run(w: &World, ideal: bool, controller: &str, truth: [f64; 2]) -> (Metrics, f
 
 #[test]
 fn a_two_cm_per_second_current_from_any_side_is_estimated_and_rejected_on_the_rapier_plant() {
-    // measured: settled RMS 0.24 / 0.17 / 1.53 / 0.15 mm, estimate error ≤ 0.75 mm/s after 15 s;
+    // measured: settled RMS 0.26 / 0.18 / 1.55 / 0.15 mm, estimate error ≤ 0.75 mm/s after 15 s;
     // the published law: 5.4 / 87 / 7.0 / 83 cm
     for c in DIRECTIONS {
         let w = in_current(c);
@@ -82,7 +82,7 @@ fn a_two_cm_per_second_current_from_any_side_is_estimated_and_rejected_on_the_ra
 
 #[test]
 fn the_ideal_plant_in_a_current_is_exact_and_the_estimate_converges() {
-    // measured: estimate error ≤ 0.04 mm/s after 15 s; settled RMS 0.32 / 0.04 / 1.74 / 0.02 mm
+    // measured: estimate error ≤ 0.03 mm/s after 15 s; settled RMS 0.33 / 0.05 / 1.76 / 0.02 mm
     // (the cross current from +y converges slowest: the bounded turn limits how fast the load
     // can turn into it)
     for (c, bound) in DIRECTIONS.into_iter().zip([5e-4, 2e-4, 2e-3, 1e-4]) {

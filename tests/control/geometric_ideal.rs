@@ -308,7 +308,7 @@ fn outside_the_envelope_infeasibility_is_flagged_not_hidden() {
 #[test]
 fn hitch_aware_law_converges_from_5_cm_and_15_degrees_with_stern_hitches() {
     // measured (h = −0.06 m, the paper tank's drag): error after 15 s 6.1e-4 m for N = 2, 3, 4,
-    // every cable pulling (plant tensions ≥ 1.6e-3 / 7.2e-4 / 3.7e-4 N), no allocation
+    // every cable pulling (plant tensions ≥ 1.5e-3 / 7.4e-4 / 3.9e-4 N), no allocation
     // infeasible. Without the bounded turn (turn_max = 0) N = 3 ends 0.21 m off: the outer
     // vehicles swing past 90° from their cables in the first second (docs/controllers.md)
     for (n, floor) in [(2, 1.5e-3), (3, 7e-4), (4, 3.5e-4)] {

@@ -68,8 +68,8 @@ fn falls_after_convergence(log: &RunLog, torque_ratio: f64) {
 
 #[test]
 fn paper_tank_converges_on_the_rapier_plant() {
-    // measured: settled RMS 6.2e-4 m (extended), 3.5e-3 m (published); no slack after 15 s
-    for (name, bound) in [("geometric", 1e-3), ("geometric_paper", 5e-3)] {
+    // measured: settled RMS 2.3e-4 m (extended), 3.5e-3 m (published); no slack after 15 s
+    for (name, bound) in [("geometric", 5e-4), ("geometric_paper", 5e-3)] {
         let (m, log) = run_with(&support::paper(), false, name);
         assert!(
             m.tracking_rms_settled_m <= bound,
@@ -129,7 +129,7 @@ fn stern_hitch_on_the_ideal_plant_makes_the_papers_law_push_on_its_cables() {
     // m); the published law, which puts the cable at the no-sway point, still converges with
     // linear drag but asks the cables to push 2.8 % of the time (6 slack events; settled RMS
     // 5.9e-4 m, measured), and with the paper tank's quadratic drag loses the load (0.52 m,
-    // 15 % slack); the extended law there: 1.9e-4 m, never a push
+    // 15 % slack); the extended law there: 2.0e-4 m, never a push
     let (m, _) = run_with(&linear_drag(support::paper()), true, "geometric_paper");
     assert!(
         m.tracking_rms_settled_m <= 1e-3,
@@ -176,7 +176,7 @@ fn near_ideal_rapier_world_matches_the_ideal_plant_to_a_millimetre() {
         "near-ideal world: settled rms rapier {:.3e} m, ideal {:.3e} m, gap {gap:.3e} m",
         rapier.tracking_rms_settled_m, ideal.tracking_rms_settled_m
     );
-    // measured: 1.6e-4 m on Rapier, 1.7e-4 m on the ideal plant
+    // measured: 1.7e-4 m on Rapier and on the ideal plant
     assert!(ideal.tracking_rms_settled_m <= 2.5e-4);
     assert!(gap <= 1e-3, "gap {gap:.3e} m");
 }
@@ -184,7 +184,7 @@ fn near_ideal_rapier_world_matches_the_ideal_plant_to_a_millimetre() {
 #[test]
 fn hitch_aware_law_keeps_stern_hitched_cables_taut_on_a_stiff_keel() {
     // the near-ideal Rapier world (linear drag, stiff keel, no lag) with the cables moved to the
-    // sterns: the extended law settles to 1.6e-4 m with no slack event, the published one to
+    // sterns: the extended law settles to 1.7e-4 m with no slack event, the published one to
     // 6.6e-4 m with 6 slack events (measured)
     let mut w = load_world(
         concat!(

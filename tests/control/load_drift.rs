@@ -46,7 +46,7 @@ fn the_gust_slackens_the_cable_toward_which_it_drives_the_load() {
 
 #[test]
 fn the_extended_law_keeps_the_cable_taut_through_the_gust() {
-    // measured: no slack step, settled RMS 8.4e-4 m (the published law: 5.8e-3 m, 1.7 s slack)
+    // measured: no slack step, settled RMS 1.0e-3 m (the published law: 5.8e-3 m, 1.7 s slack)
     let w = load_world(
         concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/load_drift.toml").as_ref(),
         &[],

@@ -33,8 +33,8 @@ fn max_snap(m: &Metrics) -> f64 {
 
 #[test]
 fn recovery_tracks_from_a_slack_start_where_the_plain_law_loses_the_load() {
-    // measured: published 0.39 m, recovery 8.4e-3 m with one snap per cable of ≤ 3.0e-4 N s; the
-    // extended plain law, whose tension loop stays off while a cable reads slack, 6.1e-4 m
+    // measured: published 0.39 m, recovery 7.9e-3 m with one snap per cable of ≤ 3.0e-4 N s; the
+    // extended plain law, whose tension loop stays off while a cable reads slack, 3.9e-4 m
     let plain = run("slack_start", "geometric_paper", &[]);
     let rec = run("slack_start", "geometric_recovery", &[]);
     assert!(
@@ -76,7 +76,7 @@ fn recovery_tracks_from_a_larger_slack_in_a_current() {
         "vehicles.1.start.slack=0.45".to_string(),
         "water.current={kind=\"uniform\",velocity=[0.01,0.0]}".to_string(),
     ];
-    // measured: published 0.57 m, recovery 1.2e-2 m (the extended plain law 6.4e-4 m)
+    // measured: published 0.57 m, recovery 1.1e-2 m (the extended plain law 6.6e-4 m)
     let plain = run("slack_start", "geometric_paper", &set);
     let rec = run("slack_start", "geometric_recovery", &set);
     assert!(
@@ -114,7 +114,7 @@ fn recovery_is_inert_while_cables_stay_taut() {
 fn three_vehicle_paper_tank_start_needs_no_regroup() {
     // measured: with three vehicles the 15° start swings the published law's outer cable past
     // 70° (5.1e-2 m settled, 15 % slack); the extended law's bounded turn keeps the formation
-    // (5.6e-4 m, no slack), so the recovery never intervenes and runs exactly like it
+    // (2.5e-4 m, no slack), so the recovery never intervenes and runs exactly like it
     let w = support::paper_team(3, -0.06);
     let go = |name| {
         let ctrl = registry::build(&w.controller, Some(name)).expect("controller");
@@ -155,7 +155,7 @@ fn drift(k: f64) -> Vec<String> {
 
 #[test]
 fn load_drifting_onto_a_vehicle_folds_the_plain_formation_but_not_the_recovery() {
-    // measured at 1.5×: plain 0.34 m (60 % settled slack), recovery 4.6e-2 m with 3 % settled
+    // measured at 1.5×: plain 0.46 m (19 % settled slack), recovery 4.4e-2 m with 2 % settled
     // slack. Worse than on the published law (1.2e-2 m): the gust is an unmodelled force on the
     // load, which the current estimate reads as a current until it fades (README's gust table)
     let k = 1.5;

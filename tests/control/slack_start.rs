@@ -65,7 +65,7 @@ fn published_geometric_law_loses_the_load_from_a_slack_start() {
 
 #[test]
 fn extended_geometric_law_snaps_taut_and_tracks_from_a_slack_start() {
-    // measured: 6.1e-4 m settled, no slack after 15 s, but a 1.53 N peak tension as the cables
+    // measured: 3.9e-4 m settled, no slack after 15 s, but a 1.53 N peak tension as the cables
     // come taut (geometric_recovery: 0.23 N)
     let m = run("geometric");
     assert!(
