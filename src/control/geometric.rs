@@ -13,12 +13,14 @@
 //!    planned tension's moment about the hull centre, T_i h_i e_i/l_i.
 //!
 //! Beyond the paper (each a parameter; `Params::paper()` / the registered `geometric_paper` is
-//! the published law, as corrected): `hitch = "model"` puts the cable at the plant description's
-//! hitch h_i on the vehicle's axis (docs/model.md, "The hitch"; the paper's h = 0), `drag =
-//! "full"` feeds forward the described quadratic surge and yaw drag too (the paper's is
-//! linear), `tension_gain` closes a loop on the measured cable tension around the feedforward
-//! surge force, and `tension_aware` plans an infeasible demand for the load accelerations the
-//! allocated tensions give.
+//! the published law, as corrected; docs/controllers.md, "The extended law"): `hitch = "model"`
+//! puts the cable at the plant description's hitch h_i on the vehicle's axis (docs/model.md,
+//! "The hitch"; the paper's h = 0), `drag = "full"` feeds forward the described quadratic surge
+//! and yaw drag too, `tension_gain` closes a loop on the measured tension of taut cables around
+//! the feedforward surge force, `tension_aware` plans an infeasible demand for the load
+//! accelerations the allocated tensions give, `turn_max` bounds the backstepping's yaw-rate
+//! correction, `formation_turn` turns the formation into the reference's turns, and
+//! `current = "estimate"` runs the law in the frame of the estimated water (`super::current`).
 //!
 //! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle
 //! nearly perpendicular to its cable), `flag_b_singular` (< 0.1: its thrust no longer acts on the
@@ -208,21 +210,9 @@ pub struct CableAngleLaw {
 }
 
 impl CableAngleLaw {
-    /// Desired heading θ_i^d and its rate, for the cable vector `r` (attach point → vehicle).
+    /// Desired heading θ_i^d and its rate, for the cable vector `r` (attach point → vehicle),
+    /// towards the nominal angle φ_i* moving at φ̇_i* (0 for a fixed formation).
     pub fn heading(
-        &self,
-        r: Vector2<f64>,
-        th: f64,
-        v: f64,
-        w: f64,
-        d: f64,
-        phi_star: f64,
-    ) -> (f64, f64) {
-        self.heading_moving(r, th, v, w, d, (phi_star, 0.0))
-    }
-
-    /// [`CableAngleLaw::heading`] towards a nominal angle that moves: (φ_i*, φ̇_i*).
-    pub fn heading_moving(
         &self,
         r: Vector2<f64>,
         th: f64,
@@ -573,7 +563,7 @@ impl Geometric {
                     };
                     let (delta, delta_d) = formation_turn(p.formation_turn, t.len, r);
                     let (h, hd) =
-                        law.heading_moving(t.r, th, v, w, dd, (self.phi_star[i] + delta, delta_d));
+                        law.heading(t.r, th, v, w, dd, (self.phi_star[i] + delta, delta_d));
                     (h, hd, 0.0)
                 }
             };
