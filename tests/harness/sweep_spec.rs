@@ -254,3 +254,18 @@ fn bad_specs_exit_2_with_a_clear_message() {
         &["draws", "no parameter is random"],
     );
 }
+
+#[test]
+fn the_shipped_sweeps_load() {
+    // every bundled sweep parses against the registry (its controllers, keys and values); the
+    // currents sweep is the issue-14 grid: 25 current cells, every bundled tension controller
+    let reg = flotilla::control::registry::Registry::builtin();
+    for name in ["smoke", "slack_robustness", "currents"] {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("sweeps/{name}.toml"));
+        let plan = Plan::load(&path, &reg).unwrap_or_else(|e| panic!("{name}: {e}"));
+        if name == "currents" {
+            assert_eq!(plan.cells, 25);
+            assert!(plan.controllers.iter().any(|c| c == "geometric_paper"));
+        }
+    }
+}
