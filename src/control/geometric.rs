@@ -34,8 +34,8 @@ use super::allocation::{distribute, AllocStatus};
 use super::current::CurrentObserver;
 use super::HeldMeasurements;
 use super::{
-    after_reset, check_positive, formation_angles, wrap_angle, BodyMeasurement, Command,
-    ControlError, Controller, Diagnostics, Observation, PlantInfo, ReferenceSample,
+    after_reset, check_non_negative, check_positive, formation_angles, wrap_angle, BodyMeasurement,
+    Command, ControlError, Controller, Diagnostics, Observation, PlantInfo, ReferenceSample,
 };
 use crate::geometry::{n, u, CableTerms, TowModel, VehicleModel};
 
@@ -363,24 +363,11 @@ impl Geometric {
                 p.formation_turn
             ));
         }
-        if !p.turn_max.is_finite() || p.turn_max < 0.0 {
-            return Err(format!(
-                "turn_max must be a finite number ≥ 0 (got {})",
-                p.turn_max
-            ));
-        }
-        if !p.tension_gain.is_finite() || p.tension_gain < 0.0 {
-            return Err(format!(
-                "tension_gain must be a finite number ≥ 0 (got {})",
-                p.tension_gain
-            ));
-        }
-        if !p.k_phi.is_finite() || p.k_phi < 0.0 {
-            return Err(format!(
-                "k_phi must be a finite number ≥ 0 (got {})",
-                p.k_phi
-            ));
-        }
+        check_non_negative(&[
+            ("turn_max", p.turn_max),
+            ("tension_gain", p.tension_gain),
+            ("k_phi", p.k_phi),
+        ])?;
         if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
             return Err(format!(
                 "t_min must be in [0, t_max = {}] (got {})",

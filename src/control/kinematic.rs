@@ -12,8 +12,8 @@ use serde::Deserialize;
 use super::geometric::{heading_torque, CableAngleLaw};
 use super::HeldMeasurements;
 use super::{
-    after_reset, check_positive, formation_angles, wrap_angle, Command, ControlError, Controller,
-    Diagnostics, Observation, PlantInfo,
+    after_reset, check_non_negative, check_positive, formation_angles, wrap_angle, Command,
+    ControlError, Controller, Diagnostics, Observation, PlantInfo,
 };
 use crate::geometry::{n, u};
 
@@ -75,11 +75,7 @@ impl Kinematic {
             ("eps_max", p.eps_max),
             ("v_min", p.v_min),
         ])?;
-        for (k, v) in [("speed_ki", p.speed_ki), ("k_phi", p.k_phi)] {
-            if !v.is_finite() || v < 0.0 {
-                return Err(format!("{k} must be a finite number ≥ 0 (got {v})"));
-            }
-        }
+        check_non_negative(&[("speed_ki", p.speed_ki), ("k_phi", p.k_phi)])?;
         Ok(Kinematic {
             p,
             plant: None,

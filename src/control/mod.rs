@@ -250,6 +250,16 @@ pub(crate) fn check_positive(params: &[(&str, f64)]) -> Result<(), String> {
     Ok(())
 }
 
+/// Checks that every named parameter is a finite number ≥ 0.
+pub(crate) fn check_non_negative(params: &[(&str, f64)]) -> Result<(), String> {
+    for (k, v) in params {
+        if !v.is_finite() || *v < 0.0 {
+            return Err(format!("{k} must be a finite number ≥ 0 (got {v})"));
+        }
+    }
+    Ok(())
+}
+
 /// The nominal cable angles of a formation of `n`: the given ones (one per vehicle), or the
 /// symmetric defaults.
 pub(crate) fn formation_angles(

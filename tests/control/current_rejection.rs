@@ -8,11 +8,7 @@
 
 use crate::support;
 
-use flotilla::control::registry;
-use flotilla::ideal::IdealPlant;
 use flotilla::metrics::Metrics;
-use flotilla::report::runlog::RunLog;
-use flotilla::runner::Runner;
 use flotilla::world::World;
 
 const DIRECTIONS: [[f64; 2]; 4] = [[0.02, 0.0], [-0.02, 0.0], [0.0, 0.02], [0.0, -0.02]];
@@ -27,17 +23,7 @@ fn in_current(c: [f64; 2]) -> World {
 /// Runs `controller` on `w` and returns its metrics and the largest error of the current
 /// estimate after 15 s (m/s; NaN when the controller does not estimate it).
 fn run(w: &World, ideal: bool, controller: &str, truth: [f64; 2]) -> (Metrics, f64) {
-    let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
-    let runner = if ideal {
-        let m = support::model(w);
-        Runner::with_plant(&m, Box::new(IdealPlant::new(&m).expect("ideal")), ctrl)
-    } else {
-        support::runner(w, ctrl)
-    };
-    let mut log = Vec::new();
-    let m = runner.run(Some(&mut log)).expect("run");
-    assert_eq!(m.termination.as_str(), "completed", "{m:?}");
-    let log = RunLog::from_reader(&log[..], "log.csv".as_ref()).expect("the log reads back");
+    let (m, log) = support::run_logged(w, ideal, controller);
     let series = |name: &str| {
         log.diagnostics
             .iter()

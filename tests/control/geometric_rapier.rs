@@ -13,11 +13,8 @@
 
 use crate::support;
 
-use flotilla::control::registry;
-use flotilla::ideal::IdealPlant;
 use flotilla::metrics::Metrics;
 use flotilla::report::runlog::RunLog;
-use flotilla::runner::Runner;
 use flotilla::world::{load_world, World};
 
 fn run(w: &World, ideal: bool) -> (Metrics, RunLog) {
@@ -25,18 +22,20 @@ fn run(w: &World, ideal: bool) -> (Metrics, RunLog) {
 }
 
 fn run_with(w: &World, ideal: bool, controller: &str) -> (Metrics, RunLog) {
-    let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
-    let runner = if ideal {
-        let m = support::model(w);
-        Runner::with_plant(&m, Box::new(IdealPlant::new(&m).expect("ideal")), ctrl)
-    } else {
-        support::runner(w, ctrl)
-    };
-    let mut log = Vec::new();
-    let m = runner.run(Some(&mut log)).expect("run");
-    assert_eq!(m.termination.as_str(), "completed", "{m:?}");
-    let log = RunLog::from_reader(&log[..], "log.csv".as_ref()).expect("the log reads back");
-    (m, log)
+    support::run_logged(w, ideal, controller)
+}
+
+/// The bundled near-ideal world (cables at the centres, linear drag, stiff keels, no lag).
+fn near_ideal() -> World {
+    load_world(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/worlds/paper_tank_near_ideal.toml"
+        )
+        .as_ref(),
+        &[],
+    )
+    .expect("bundled world")
 }
 
 /// Largest |value| of a series over rows with t in [t0, t1).
@@ -158,15 +157,7 @@ fn stern_hitch_on_the_ideal_plant_makes_the_papers_law_push_on_its_cables() {
 
 #[test]
 fn near_ideal_rapier_world_matches_the_ideal_plant_to_a_millimetre() {
-    let w = load_world(
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/worlds/paper_tank_near_ideal.toml"
-        )
-        .as_ref(),
-        &[],
-    )
-    .expect("bundled world");
+    let w = near_ideal();
     let (rapier, log) = run(&w, false);
     // with the cables at the centres, the torque falls to almost nothing (the paper's Fig. 2)
     falls_after_convergence(&log, 0.2);
@@ -186,15 +177,7 @@ fn hitch_aware_law_keeps_stern_hitched_cables_taut_on_a_stiff_keel() {
     // the near-ideal Rapier world (linear drag, stiff keel, no lag) with the cables moved to the
     // sterns: the extended law settles to 1.7e-4 m with no slack event, the published one to
     // 6.6e-4 m with 6 slack events (measured)
-    let mut w = load_world(
-        concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/worlds/paper_tank_near_ideal.toml"
-        )
-        .as_ref(),
-        &[],
-    )
-    .expect("bundled world");
+    let mut w = near_ideal();
     for v in &mut w.vehicles {
         v.cable.vehicle_attach = [-0.06, 0.0];
     }

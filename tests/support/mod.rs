@@ -38,6 +38,29 @@ pub fn paper_team(n: usize, h: f64) -> World {
     w
 }
 
+/// Runs `controller` on `w` (the ideal plant or Rapier) to completion and reads its log back.
+pub fn run_logged(
+    w: &World,
+    ideal: bool,
+    controller: &str,
+) -> (flotilla::metrics::Metrics, flotilla::report::runlog::RunLog) {
+    let ctrl =
+        flotilla::control::registry::build(&w.controller, Some(controller)).expect("controller");
+    let runner = if ideal {
+        let m = model(w);
+        let plant = flotilla::ideal::IdealPlant::new(&m).expect("ideal");
+        Runner::with_plant(&m, Box::new(plant), ctrl)
+    } else {
+        runner(w, ctrl)
+    };
+    let mut log = Vec::new();
+    let m = runner.run(Some(&mut log)).expect("run");
+    assert_eq!(m.termination.as_str(), "completed", "{m:?}");
+    let log = flotilla::report::runlog::RunLog::from_reader(&log[..], "log.csv".as_ref())
+        .expect("the log reads back");
+    (m, log)
+}
+
 /// One vehicle straight ahead of the load on a taut cable, in open water (no walls).
 pub fn single_tow() -> World {
     let mut w = paper();
