@@ -32,6 +32,7 @@ use serde::Deserialize;
 
 use super::allocation::{distribute, AllocStatus};
 use super::current::CurrentObserver;
+use super::tow_model;
 use super::HeldMeasurements;
 use super::{
     after_reset, check_non_negative, check_positive, formation_angles, wrap_angle, BodyMeasurement,
@@ -642,32 +643,7 @@ impl Controller for Geometric {
             DragModel::Full => 1.0,
             DragModel::Linear => 0.0,
         };
-        self.model = Some(TowModel {
-            load_mass: plant.load.mass,
-            load_inertia: plant.load.inertia,
-            load_drag_v: plant.load.drag.xu,
-            load_drag_w: plant.load.drag.nr,
-            load_drag_vv: quad * plant.load.drag.xuu,
-            load_drag_ww: quad * plant.load.drag.nrr,
-            tow_offset: tow.x,
-            vehicles: plant
-                .vehicles
-                .iter()
-                .map(|v| VehicleModel {
-                    mass: v.body.mass,
-                    inertia: v.body.inertia,
-                    drag_v: v.body.drag.xu,
-                    drag_w: v.body.drag.nr,
-                    drag_vv: quad * v.body.drag.xuu,
-                    drag_ww: quad * v.body.drag.nrr,
-                    cable_length: v.cable_length,
-                    hitch: match self.p.hitch {
-                        Hitch::Model => v.vehicle_attach.x,
-                        Hitch::Paper => 0.0,
-                    },
-                })
-                .collect(),
-        });
+        self.model = Some(tow_model(plant, quad, self.p.hitch == Hitch::Model));
         // the offset from the measured hull centre to the model's vehicle point
         self.attach = plant
             .vehicles

@@ -10,6 +10,7 @@ pub mod formation_pd;
 pub mod geometric;
 pub mod geometric_recovery;
 pub mod kinematic;
+pub mod mpc;
 pub mod open_loop;
 pub mod registry;
 pub mod tension_allocation;
@@ -273,6 +274,37 @@ pub(crate) fn formation_angles(
             a.len()
         ))),
         None => Ok(default_cable_angles(n).collect()),
+    }
+}
+
+/// The reduced model (`crate::geometry`) of what the controller believes: the plant
+/// description's masses and drag (its quadratic drag scaled by `quad`: 1 described, 0 the
+/// paper's linear model), the tow point d of the first cable, and each cable at its vehicle's
+/// hitch on the axis (`hitch`) or at the no-sway point (the paper's).
+pub(crate) fn tow_model(plant: &PlantInfo, quad: f64, hitch: bool) -> crate::geometry::TowModel {
+    use crate::geometry::{TowModel, VehicleModel};
+    TowModel {
+        load_mass: plant.load.mass,
+        load_inertia: plant.load.inertia,
+        load_drag_v: plant.load.drag.xu,
+        load_drag_w: plant.load.drag.nr,
+        load_drag_vv: quad * plant.load.drag.xuu,
+        load_drag_ww: quad * plant.load.drag.nrr,
+        tow_offset: plant.vehicles.first().map_or(0.0, |v| v.load_attach.x),
+        vehicles: plant
+            .vehicles
+            .iter()
+            .map(|v| VehicleModel {
+                mass: v.body.mass,
+                inertia: v.body.inertia,
+                drag_v: v.body.drag.xu,
+                drag_w: v.body.drag.nr,
+                drag_vv: quad * v.body.drag.xuu,
+                drag_ww: quad * v.body.drag.nrr,
+                cable_length: v.cable_length,
+                hitch: if hitch { v.vehicle_attach.x } else { 0.0 },
+            })
+            .collect(),
     }
 }
 

@@ -3,8 +3,8 @@
 //! are chosen the same way.
 
 use super::{
-    formation_pd, geometric, geometric_recovery, kinematic, open_loop, params, tension_allocation,
-    Controller,
+    formation_pd, geometric, geometric_recovery, kinematic, mpc, open_loop, params,
+    tension_allocation, Controller,
 };
 use crate::world::{ControllerCatalog, ControllerSpec};
 
@@ -44,6 +44,11 @@ const BUILTIN: &[Entry] = &[
         name: "tension_allocation",
         summary: "PD on the load, QP tension distribution, vehicles hold their cable directions",
         build: |t| Ok(Box::new(tension_allocation::TensionAllocation::new(params(t)?)?)),
+    },
+    Entry {
+        name: "mpc",
+        summary: "linear time-varying MPC on the reduced towing model: hard thruster and tension limits (clarabel QP)",
+        build: |t| Ok(Box::new(mpc::Mpc::new(params(t)?)?)),
     },
     Entry {
         name: "formation_pd",

@@ -6,6 +6,7 @@
 use nalgebra::Vector2;
 
 use super::{ControllerSpec, Drag, Pose2, Thrusters, World, WorldError};
+use crate::trajectory::ReferenceSpec;
 
 /// What knows the controllers a world may name: checks the `[controller]` section (the
 /// controller registry implements it; the world layer does not know the controllers).
@@ -76,6 +77,9 @@ pub struct PlantInfo {
     pub control_period: f64,
     /// Inner tank size [x, y] (m), centred on the origin.
     pub tank_size: [f64; 2],
+    /// The reference the load is to follow, for preview: `Observation::reference` is its sample
+    /// at the tick, a predictive controller samples it ahead.
+    pub reference: ReferenceSpec,
 }
 
 impl PlantInfo {
@@ -122,6 +126,7 @@ impl PlantInfo {
                 .collect(),
             control_period: 1.0 / w.simulation.control_rate,
             tank_size: w.tank.size,
+            reference: w.reference.clone(),
         }
     }
 }

@@ -18,6 +18,7 @@ mod geometric_ideal;
 mod geometric_rapier;
 mod late_diagnostics;
 mod load_drift;
+mod mpc;
 mod run_paper_tank;
 mod slack_recovery;
 mod slack_start;

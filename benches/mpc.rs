@@ -1,0 +1,127 @@
+//! The `mpc` controller's cost per control tick (issue 14, item 2): criterion times one
+//! `update` (linearise, condense, solve the QP) inside a closed loop on the paper tank with its
+//! two vehicles and with a team of four (`mpc_tick/N`); then a whole closed-loop run of each
+//! prints the median, 99th percentile and worst wall time of a tick's `update`, the figure the
+//! 60 Hz control rate's 16.7 ms budget is judged by (the target is ≤ 1 ms at N = 2).
+//! Run: `cargo bench --bench mpc`.
+
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, BenchmarkId, Criterion};
+use flotilla::control::registry::{self, Registry};
+use flotilla::control::{Command, ControlError, Controller, Diagnostics, Observation, PlantInfo};
+use flotilla::runner::{PlantKind, Runner};
+use flotilla::world::{load_world, Model, VehicleStart, World};
+
+/// The paper tank with `n` copies of its first vehicle at the default cable angles.
+fn team(n: usize) -> World {
+    let mut w = load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
+        &[],
+    )
+    .expect("bundled world");
+    let proto = w.vehicles[0].clone();
+    w.vehicles.clear();
+    for a in flotilla::control::default_cable_angles(n) {
+        let mut v = proto.clone();
+        v.start = VehicleStart::Cable {
+            angle: a,
+            heading: a,
+            slack: 0.0,
+        };
+        w.vehicles.push(v);
+    }
+    w
+}
+
+/// Wraps the MPC and records the wall time of each `update`.
+struct Timed {
+    inner: Box<dyn Controller>,
+    times: Arc<Mutex<Vec<Duration>>>,
+}
+
+impl Controller for Timed {
+    fn reset(&mut self, plant: &PlantInfo, seed: u64) -> Result<(), ControlError> {
+        self.inner.reset(plant, seed)
+    }
+    fn update(
+        &mut self,
+        obs: &Observation,
+        cmd: &mut Command,
+        diag: &mut Diagnostics,
+    ) -> Result<(), ControlError> {
+        let t0 = Instant::now();
+        let r = self.inner.update(obs, cmd, diag);
+        let dt = t0.elapsed();
+        self.times.lock().expect("times").push(dt);
+        r
+    }
+}
+
+fn mpc(w: &World) -> Box<dyn Controller> {
+    registry::build(&w.controller, Some("mpc")).expect("mpc")
+}
+
+/// One control tick's `update`, the plant stepped between ticks as in a run.
+fn mpc_tick(c: &mut Criterion) {
+    let mut g = c.benchmark_group("mpc_tick");
+    for n in [2usize, 4] {
+        let mut w = team(n);
+        w.simulation.duration = 1e4; // never ends inside the benchmark (the reference continues)
+        let model = Model::compile(&w, &Registry::builtin()).expect("team world");
+        let mut r = Runner::new(&model, PlantKind::Rapier, mpc(&w)).expect("runner");
+        let per_tick = (w.simulation.dt * w.simulation.control_rate)
+            .recip()
+            .round() as usize;
+        for _ in 0..5 * 60 * per_tick {
+            r.step(); // 5 s: past the start's transient
+        }
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| {
+                for _ in 0..per_tick {
+                    r.step();
+                }
+            })
+        });
+    }
+    g.finish();
+}
+
+/// Median, 99th percentile and worst `update` over a whole run of the paper tank's team of n.
+fn worst_ticks() {
+    println!("mpc per-tick update wall time over a whole run (Rapier plant, 60 Hz):");
+    for n in [2usize, 4] {
+        let w = team(n);
+        let model = Model::compile(&w, &Registry::builtin()).expect("team world");
+        let times = Arc::new(Mutex::new(Vec::with_capacity(4096)));
+        let timed = Timed {
+            inner: mpc(&w),
+            times: times.clone(),
+        };
+        let mut r = Runner::new(&model, PlantKind::Rapier, Box::new(timed)).expect("runner");
+        while r.step() {}
+        let mut times = times.lock().expect("times").clone();
+        times.sort();
+        let q = |f: f64| times[((times.len() - 1) as f64 * f) as usize].as_secs_f64() * 1e3;
+        println!(
+            "  N = {n}: {} ticks, median {:.3} ms, p99 {:.3} ms, worst {:.3} ms",
+            times.len(),
+            q(0.5),
+            q(0.99),
+            q(1.0)
+        );
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3));
+    targets = mpc_tick
+}
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    worst_ticks();
+}

@@ -1,0 +1,151 @@
+//! `mpc` (issue 14, item 2): the linear time-varying MPC plans within hard input limits. On the
+//! paper tank every request it sends is inside each thruster's box, so no tick saturates, and it
+//! tracks to millimetres on both plants; its planned tensions stay in [T_min, T_max] whenever the
+//! hard QP solved; a tension box no plan can meet is a flagged soft QP, never a failed run; bad
+//! parameters and plants it cannot describe are clear errors.
+
+use crate::support;
+
+use flotilla::control::registry;
+use flotilla::world::World;
+
+fn series<'a>(log: &'a flotilla::report::runlog::RunLog, name: &str) -> &'a [f64] {
+    &log.diagnostics
+        .iter()
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("no diagnostic {name}"))
+        .1
+}
+
+/// The largest excess of a request over its thruster box (N; ≤ 0 when every request fits).
+fn box_excess(w: &World, log: &flotilla::report::runlog::RunLog) -> f64 {
+    let mut worst = f64::NEG_INFINITY;
+    for (v, spec) in log.vehicles.iter().zip(&w.vehicles) {
+        let t = spec.thrusters;
+        for (f, tau) in v.f_req.iter().zip(&v.tau_req) {
+            for side in [-1.0, 1.0] {
+                let thrust = 0.5 * f + side * tau / t.separation;
+                worst = worst.max(thrust - t.max).max(t.min - thrust);
+            }
+        }
+    }
+    worst
+}
+
+fn with_params(w: &mut World, params: &str) {
+    let t: toml::Table = toml::from_str(params).expect("params");
+    w.controller.params.insert("mpc".into(), t);
+}
+
+#[test]
+fn mpc_tracks_the_paper_tank_without_a_saturated_tick() {
+    let w = support::paper();
+    let (m, log) = support::run_logged(&w, false, "mpc");
+    // measured: settled RMS 3.7 mm, no slack, no saturated tick, every request inside its box,
+    // every tick's QP solved with its hard limits
+    assert_eq!(m.saturation_fraction, 0.0, "{m:?}");
+    let excess = box_excess(&w, &log);
+    assert!(excess <= 0.0, "a request {excess:.2e} N outside its box");
+    assert!(
+        m.tracking_rms_settled_m <= 4e-3,
+        "settled rms {} m",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(m.slack_fraction_settled, 0.0, "{m:?}");
+    for flag in ["qp_failed", "qp_soft"] {
+        let n = m.controller_flags.get(flag).copied().unwrap_or(0);
+        assert_eq!(n, 0, "{n} ticks flagged {flag}");
+    }
+}
+
+#[test]
+fn mpc_tracks_the_paper_tank_on_the_ideal_plant() {
+    let w = support::paper();
+    let (m, log) = support::run_logged(&w, true, "mpc");
+    // measured: settled RMS 3.5 mm, no slack, no saturated tick
+    assert_eq!(m.saturation_fraction, 0.0);
+    assert!(box_excess(&w, &log) <= 0.0);
+    assert!(
+        m.tracking_rms_settled_m <= 4e-3,
+        "settled rms {} m",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(m.slack_fraction_settled, 0.0);
+}
+
+#[test]
+fn planned_tensions_stay_in_their_box_when_the_hard_qp_solved() {
+    let w = support::paper();
+    let (_, log) = support::run_logged(&w, true, "mpc");
+    let status = series(&log, "qp_status");
+    let (t_min, t_max) = (1e-3, 0.05); // the defaults
+    let mut checked = 0;
+    for i in 0..w.vehicles.len() {
+        let plan = series(&log, &format!("T{i}_plan"));
+        for (s, t) in status.iter().zip(plan) {
+            if *s == 0.0 {
+                // the QP's tolerance is 1e-6 of t_max
+                assert!(
+                    *t >= t_min - 1e-6 && *t <= t_max + 1e-6,
+                    "cable {i}: planned {t} N"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 1000, "{checked} planned tensions checked");
+}
+
+#[test]
+fn a_tension_box_no_plan_can_meet_is_a_flagged_soft_qp() {
+    // both cables held at exactly 4 mN: the load's heading loop needs them to differ
+    let mut w = support::paper();
+    w.simulation.duration = 10.0;
+    w.simulation.settle_time = 5.0;
+    with_params(&mut w, "t_min = 0.004\nt_max = 0.004");
+    let ctrl = registry::build(&w.controller, Some("mpc")).expect("builds");
+    let m = support::runner(&w, ctrl)
+        .run(None::<&mut Vec<u8>>)
+        .expect("run");
+    assert_eq!(m.termination.as_str(), "completed", "{m:?}");
+    // measured: 13 logged soft ticks, 15 fallbacks; the run completes (the load lost: 0.54 m)
+    let soft = m.controller_flags.get("qp_soft").copied().unwrap_or(0);
+    assert!(soft > 0, "{m:?}");
+    assert_eq!(m.saturation_fraction, 0.0);
+}
+
+#[test]
+fn bad_mpc_parameters_are_clear_errors() {
+    let w = support::paper();
+    for (params, needle) in [
+        ("horizon = 1", "horizon must be in 2..=40"),
+        ("horizon = 41", "horizon must be in 2..=40"),
+        ("step = 0.0", "step"),
+        ("step = 2.0", "step must be ≤ 1 s"),
+        ("step = nan", "step"),
+        ("r_rate = 0.0\nr_effort = 0.0", "r_rate + r_effort"),
+        ("t_min = 0.1\nt_max = 0.05", "t_min must be in [0, t_max"),
+        ("max_iter = 0", "max_iter"),
+        ("q_position = -1.0", "q_position"),
+        ("formation_turn = 2.0", "formation_turn"),
+        ("horizon_steps = 3", "unknown field"),
+    ] {
+        let mut w = w.clone();
+        with_params(&mut w, params);
+        let err = match registry::build(&w.controller, Some("mpc")) {
+            Ok(_) => panic!("{params}: accepted"),
+            Err(e) => e,
+        };
+        assert!(err.contains(needle), "{params}: {err}");
+    }
+}
+
+#[test]
+fn mpc_refuses_a_plant_it_cannot_describe() {
+    let mut w = support::paper();
+    w.vehicles[0].cable.vehicle_attach = [-0.06, 0.01];
+    let mut ctrl = registry::build(&w.controller, Some("mpc")).expect("builds");
+    let info = flotilla::control::PlantInfo::from_world(&w);
+    let err = ctrl.reset(&info, 1).expect_err("a lateral hitch");
+    assert!(err.0.contains("vehicle_attach = [h, 0]"), "{err}");
+}
