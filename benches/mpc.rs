@@ -14,7 +14,9 @@ use flotilla::control::{Command, ControlError, Controller, Diagnostics, Observat
 use flotilla::runner::{PlantKind, Runner};
 use flotilla::world::{load_world, Model, VehicleStart, World};
 
-/// The paper tank with `n` copies of its first vehicle at the default cable angles.
+/// The paper tank with `n` copies of its first vehicle at the default cable angles; beyond two
+/// the cables at the hull centres (`mpc` loses the tan curve's four-vehicle tow from the sterns:
+/// the standard suite).
 fn team(n: usize) -> World {
     let mut w = load_world(
         concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
@@ -25,6 +27,9 @@ fn team(n: usize) -> World {
     w.vehicles.clear();
     for a in flotilla::control::default_cable_angles(n) {
         let mut v = proto.clone();
+        if n > 2 {
+            v.cable.vehicle_attach = [0.0, 0.0];
+        }
         v.start = VehicleStart::Cable {
             angle: a,
             heading: a,
@@ -63,25 +68,41 @@ fn mpc(w: &World) -> Box<dyn Controller> {
     registry::build(&w.controller, Some("mpc")).expect("mpc")
 }
 
-/// One control tick's `update`, the plant stepped between ticks as in a run.
+/// A runner on the team of `n`, 5 s into its run (past the start's transient).
+fn warmed(n: usize) -> (Runner, usize) {
+    let w = team(n);
+    let model = Model::compile(&w, &Registry::builtin()).expect("team world");
+    let mut r = Runner::new(&model, PlantKind::Rapier, mpc(&w)).expect("runner");
+    let per_tick = (w.simulation.dt * w.simulation.control_rate)
+        .recip()
+        .round() as usize;
+    for _ in 0..5 * 60 * per_tick {
+        r.step();
+    }
+    (r, per_tick)
+}
+
+/// One control period (the MPC's update and the plant's steps until the next tick), timed
+/// tick by tick; a run that reaches its end is replaced by a fresh one, untimed.
 fn mpc_tick(c: &mut Criterion) {
     let mut g = c.benchmark_group("mpc_tick");
     for n in [2usize, 4] {
-        let mut w = team(n);
-        w.simulation.duration = 1e4; // never ends inside the benchmark (the reference continues)
-        let model = Model::compile(&w, &Registry::builtin()).expect("team world");
-        let mut r = Runner::new(&model, PlantKind::Rapier, mpc(&w)).expect("runner");
-        let per_tick = (w.simulation.dt * w.simulation.control_rate)
-            .recip()
-            .round() as usize;
-        for _ in 0..5 * 60 * per_tick {
-            r.step(); // 5 s: past the start's transient
-        }
+        let (mut r, per_tick) = warmed(n);
         g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
-            b.iter(|| {
-                for _ in 0..per_tick {
-                    r.step();
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let t0 = Instant::now();
+                    let mut going = true;
+                    for _ in 0..per_tick {
+                        going &= r.step();
+                    }
+                    total += t0.elapsed();
+                    if !going {
+                        r = warmed(n).0;
+                    }
                 }
+                total
             })
         });
     }
