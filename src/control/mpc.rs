@@ -77,11 +77,6 @@ pub struct Params {
     pub q_align: f64,
     /// Weight on each vehicle's yaw rate from the reference's ((s/rad)²).
     pub q_vehicle_yaw_rate: f64,
-    /// Natural frequency (rad/s; 0: none, the default) and damping of a heading loop that holds
-    /// each vehicle along its cable, inside the prediction and in the command (the plan adds
-    /// to its torque). Measured worse on the paper tank (docs/controllers.md).
-    pub heading_omega_n: f64,
-    pub heading_zeta: f64,
     /// Factor on the state weights at the last step.
     pub terminal: f64,
     /// Weight on each step's change of the inputs, in units of each vehicle's capacity.
@@ -127,8 +122,6 @@ impl Default for Params {
             q_formation: 10.0,
             q_align: 1.0,
             q_vehicle_yaw_rate: 0.1,
-            heading_omega_n: 0.0,
-            heading_zeta: 1.0,
             terminal: 5.0,
             r_rate: 100.0,
             r_effort: 0.01,
@@ -182,14 +175,10 @@ struct Predictor {
     k: [Vec<f64>; 4],
     tmp: Vec<f64>,
     t_stage: Vec<f64>,
-    fb_stage: Vec<f64>,
-    /// Heading-loop gains (1/s², 1/s).
-    kp: f64,
-    kd: f64,
 }
 
 impl Predictor {
-    fn new(model: TowModel, kp: f64, kd: f64) -> Self {
+    fn new(model: TowModel) -> Self {
         let n = model.n();
         let ns = 5 + 3 * n;
         Predictor {
@@ -200,9 +189,6 @@ impl Predictor {
             k: std::array::from_fn(|_| vec![0.0; ns]),
             tmp: vec![0.0; ns],
             t_stage: vec![0.0; n],
-            fb_stage: vec![0.0; n],
-            kp,
-            kd,
             model,
             n,
         }
@@ -212,9 +198,8 @@ impl Predictor {
         5 + 3 * self.n
     }
 
-    /// ṡ and the tensions at s under the planned wrenches w = (f_1, τ_1, …) plus the heading
-    /// loop's torques (written to `fb`).
-    fn deriv(&mut self, s: &[f64], w: &[f64], ds: &mut [f64], tension: &mut [f64], fb: &mut [f64]) {
+    /// ṡ and the tensions at s under the wrenches w = (f_1, τ_1, …).
+    fn deriv(&mut self, s: &[f64], w: &[f64], ds: &mut [f64], tension: &mut [f64]) {
         let nv = self.n;
         let m = &self.model;
         let th = s[2];
@@ -242,13 +227,9 @@ impl Predictor {
             // ṙ_i = v_i u_i + h_i ω_i n_i − v u − d ω n, turning the cable at n(ψ_i)·ṙ_i / l_i
             let rdot =
                 t.v_i * u(thi) + veh.hitch * wi * n(thi) - v * u(th) - m.tow_offset * om * n(th);
-            let psid = n(s[3 + i]).dot(&rdot) / veh.cable_length;
-            ds[3 + i] = psid;
+            ds[3 + i] = n(s[3 + i]).dot(&rdot) / veh.cable_length;
             ds[3 + nv + i] = wi;
-            // the optional heading loop that holds the vehicle along its cable (0 gains: none)
-            let eps = wrap_angle(thi - s[3 + i]);
-            fb[i] = -veh.inertia * (self.kp * eps + self.kd * (wi - psid));
-            self.inputs[i] = (w[2 * i], w[2 * i + 1] + fb[i]);
+            self.inputs[i] = (w[2 * i], w[2 * i + 1]);
         }
         m.reduced_dynamics(&self.q, &self.nu, &self.inputs, &mut self.nu_dot, tension);
         ds[0] = v * th.cos();
@@ -261,41 +242,37 @@ impl Predictor {
         ds[4 + 2 * nv] = self.nu_dot[1];
     }
 
-    /// One RK4 step of `h` from s under the held wrenches w; the tensions at the step's start.
-    fn step(
-        &mut self,
-        s: &[f64],
-        w: &[f64],
-        h: f64,
-        out: &mut [f64],
-        tension: &mut [f64],
-        fb: &mut [f64],
-    ) {
+    /// One RK4 step of `h` from s under the held wrenches w; the tensions at the step's start
+    /// (its rate there is left in `start_rate`).
+    fn step(&mut self, s: &[f64], w: &[f64], h: f64, out: &mut [f64], tension: &mut [f64]) {
         let ns = self.ns();
         let mut k = std::mem::take(&mut self.k);
         let mut tmp = std::mem::take(&mut self.tmp);
         let mut ts = std::mem::take(&mut self.t_stage);
-        let mut fs = std::mem::take(&mut self.fb_stage);
-        self.deriv(s, w, &mut k[0], tension, fb);
+        self.deriv(s, w, &mut k[0], tension);
         for j in 0..ns {
             tmp[j] = s[j] + 0.5 * h * k[0][j];
         }
-        self.deriv(&tmp, w, &mut k[1], &mut ts, &mut fs);
+        self.deriv(&tmp, w, &mut k[1], &mut ts);
         for j in 0..ns {
             tmp[j] = s[j] + 0.5 * h * k[1][j];
         }
-        self.deriv(&tmp, w, &mut k[2], &mut ts, &mut fs);
+        self.deriv(&tmp, w, &mut k[2], &mut ts);
         for j in 0..ns {
             tmp[j] = s[j] + h * k[2][j];
         }
-        self.deriv(&tmp, w, &mut k[3], &mut ts, &mut fs);
+        self.deriv(&tmp, w, &mut k[3], &mut ts);
         for j in 0..ns {
             out[j] = s[j] + h / 6.0 * (k[0][j] + 2.0 * k[1][j] + 2.0 * k[2][j] + k[3][j]);
         }
         self.k = k;
         self.tmp = tmp;
         self.t_stage = ts;
-        self.fb_stage = fs;
+    }
+
+    /// ṡ at the start of the last `step`.
+    fn start_rate(&self) -> &[f64] {
+        &self.k[0]
     }
 }
 
@@ -467,6 +444,8 @@ struct Work {
     /// Steps per input block of the QP.
     hold: usize,
     veh: Vec<VehicleConst>,
+    /// Scale of each plan input (f_1, τ_1, …): its vehicle's surge or torque capacity.
+    scale: Vec<f64>,
     phi_star: Vec<f64>,
     spec: ReferenceSpec,
     /// Plan: set points per step (f_1, τ_1, …), H × 2N, and the time of its first step.
@@ -507,9 +486,6 @@ struct Work {
     w_nom: Vec<f64>,
     w_pert: Vec<f64>,
     t_pert: Vec<f64>,
-    /// The heading loop's torque at each step's start, H × N, and scratch.
-    fbar: Vec<f64>,
-    fb_pert: Vec<f64>,
     /// Continuous Jacobians of a step's start and the RK4 polynomial's scratch.
     ac: DMatrix<f64>,
     bc: DMatrix<f64>,
@@ -551,10 +527,8 @@ impl Mpc {
             ("t_max", p.t_max),
             ("soft_penalty", p.soft_penalty),
             ("current_time", p.current_time),
-            ("heading_zeta", p.heading_zeta),
         ])?;
         check_non_negative(&[
-            ("heading_omega_n", p.heading_omega_n),
             ("q_heading", p.q_heading),
             ("q_speed", p.q_speed),
             ("q_yaw_rate", p.q_yaw_rate),
@@ -741,11 +715,8 @@ impl Work {
         names.shrink_to_fit();
         Ok(Work {
             hold: p.hold,
-            pred: Predictor::new(
-                model,
-                p.heading_omega_n * p.heading_omega_n,
-                2.0 * p.heading_zeta * p.heading_omega_n,
-            ),
+            pred: Predictor::new(model),
+            scale: veh.iter().flat_map(|v| [v.f_scale, v.tau_scale]).collect(),
             veh,
             phi_star,
             spec: plant.reference.clone(),
@@ -782,8 +753,6 @@ impl Work {
             w_pert: vec![0.0; m],
             applied: vec![0.0; m],
             t_pert: vec![0.0; nv],
-            fbar: vec![0.0; hz * nv],
-            fb_pert: vec![0.0; nv],
             ac: DMatrix::zeros(ns, ns),
             bc: DMatrix::zeros(ns, m),
             poly: DMatrix::zeros(ns, ns),
@@ -827,6 +796,16 @@ impl Work {
         }
     }
 
+    /// Moves the nominal plan by the QP's solution z: ū_k += S z_b(k).
+    fn step_plan(&mut self, z: &[f64]) {
+        let m = self.scale.len();
+        for (k, u) in self.ubar.chunks_mut(m).enumerate() {
+            for (c, u) in u.iter_mut().enumerate() {
+                *u += self.scale[c] * z[(k / self.hold) * m + c];
+            }
+        }
+    }
+
     /// Nominal inputs for this tick: the previous plan shifted to `t` (held past its end).
     fn shift_plan(&mut self, t: f64, step: f64, hz: usize) {
         let m = 2 * self.pred.n;
@@ -864,16 +843,14 @@ impl Work {
                 next[ns + c] = f + vc.alpha * (uu - f);
             }
             let tb = &mut self.tbar[k * nv..(k + 1) * nv];
-            let fbk = &mut self.fbar[k * nv..(k + 1) * nv];
             self.pred
-                .step(&x[..ns], &self.w_nom, step, &mut next[..ns], tb, fbk);
+                .step(&x[..ns], &self.w_nom, step, &mut next[..ns], tb);
             // the step's Jacobians: the continuous ones at its start by forward differences,
             // then the RK4 polynomial of the frozen linearisation (M = δ A_c):
             // A = I + M Q, B = δ Q B_c, Q = I + M/2 (I + M/3 (I + M/4)) (one model evaluation per
             // column instead of one RK4 step). The model is invariant under translation: the
             // columns of x and y are zero, and so is their effect on the tensions.
-            self.pred
-                .deriv(&x[..ns], &self.w_nom, &mut self.ds_nom, tb, fbk);
+            self.ds_nom.copy_from_slice(self.pred.start_rate());
             self.ac.fill(0.0);
             for i in 0..nv {
                 self.ts[k][(i, 0)] = 0.0;
@@ -888,7 +865,6 @@ impl Work {
                     &self.w_nom,
                     &mut self.ds_pert,
                     &mut self.t_pert,
-                    &mut self.fb_pert,
                 );
                 for r in 0..ns {
                     self.ac[(r, j)] = (self.ds_pert[r] - self.ds_nom[r]) / e;
@@ -898,17 +874,11 @@ impl Work {
                 }
             }
             for c in 0..m {
-                let vc = self.veh[c / 2];
-                let e = 1e-6 * if c % 2 == 0 { vc.f_scale } else { vc.tau_scale };
+                let e = 1e-6 * self.scale[c];
                 self.w_pert.copy_from_slice(&self.w_nom);
                 self.w_pert[c] += e;
-                self.pred.deriv(
-                    &x[..ns],
-                    &self.w_pert,
-                    &mut self.ds_pert,
-                    &mut self.t_pert,
-                    &mut self.fb_pert,
-                );
+                self.pred
+                    .deriv(&x[..ns], &self.w_pert, &mut self.ds_pert, &mut self.t_pert);
                 for r in 0..ns {
                     self.bc[(r, c)] = (self.ds_pert[r] - self.ds_nom[r]) / e;
                 }
@@ -957,7 +927,7 @@ impl Work {
                 .copy_from(&self.as_[k]);
             for c in 0..m {
                 let vc = self.veh[c / 2];
-                let sc = if c % 2 == 0 { vc.f_scale } else { vc.tau_scale };
+                let sc = self.scale[c];
                 for r in 0..ns {
                     let b = self.bw[k][(r, c)];
                     self.a_full[(r, ns + c)] = b * (1.0 - vc.beta);
@@ -1016,8 +986,7 @@ impl Work {
         let blk = |k: usize| k / self.hold;
         for k in 0..hz {
             for c in 0..m {
-                let vc = self.veh[c / 2];
-                let sc = if c % 2 == 0 { vc.f_scale } else { vc.tau_scale };
+                let sc = self.scale[c];
                 let (j, ju) = (blk(k) * m + c, k * m + c);
                 let prev = if k == 0 {
                     self.last_cmd[c]
@@ -1047,10 +1016,8 @@ impl Work {
             for i in 0..nv {
                 let vc = self.veh[i];
                 let cap = 0.5 * vc.f_scale;
-                // the heading loop's torque enters at its nominal value (exact at the first step,
-                // the one sent)
                 let f = self.ubar[k * m + 2 * i];
-                let tq = self.ubar[k * m + 2 * i + 1] + self.fbar[k * nv + i];
+                let tq = self.ubar[k * m + 2 * i + 1];
                 let col = blk(k) * m + 2 * i;
                 for (s, sign) in [(0usize, -1.0), (1, 1.0)] {
                     let tbar = 0.5 * f + sign * tq / vc.sep;
@@ -1083,13 +1050,7 @@ impl Work {
                     }
                     if c >= blk(k) * m {
                         let cc = c - blk(k) * m;
-                        let vc = self.veh[cc / 2];
-                        let sc = if cc % 2 == 0 {
-                            vc.f_scale
-                        } else {
-                            vc.tau_scale
-                        };
-                        v += self.tw[k][(i, cc)] * vc.beta * sc;
+                        v += self.tw[k][(i, cc)] * self.veh[cc / 2].beta * self.scale[cc];
                     }
                     let row = nbox + 4 * (k * nv + i);
                     self.amat[(row, c)] = v / p.t_max;
@@ -1264,13 +1225,9 @@ impl Controller for Mpc {
                             break;
                         }
                     }
-                    for k in 0..hz {
-                        for c in 0..m {
-                            let vc = w.veh[c / 2];
-                            let sc = if c % 2 == 0 { vc.f_scale } else { vc.tau_scale };
-                            w.ubar[k * m + c] += sc * w.z[(k / w.hold) * m + c];
-                        }
-                    }
+                    let z = std::mem::take(&mut w.z);
+                    w.step_plan(&z);
+                    w.z = z;
                 }
                 w.applied = applied_now;
                 let failed = matches!(outcome, QpOutcome::Fallback | QpOutcome::Singular);
@@ -1289,7 +1246,7 @@ impl Controller for Mpc {
                 w.plan_t = obs.t;
                 for i in 0..nv {
                     let vc = w.veh[i];
-                    let (f, tq) = (w.plan[2 * i], w.plan[2 * i + 1] + w.fbar[i]);
+                    let (f, tq) = (w.plan[2 * i], w.plan[2 * i + 1]);
                     let l = (0.5 * f - tq / vc.sep).clamp(vc.lo, vc.hi);
                     let r = (0.5 * f + tq / vc.sep).clamp(vc.lo, vc.hi);
                     let (f, tq) = (l + r, 0.5 * (r - l) * vc.sep);
@@ -1395,13 +1352,7 @@ mod tests {
             w.g.iter()
                 .map(|g| g * DVector::from_column_slice(&z))
                 .collect();
-        for k in 0..hz {
-            for c in 0..m {
-                let vc = w.veh[c / 2];
-                let sc = if c % 2 == 0 { vc.f_scale } else { vc.tau_scale };
-                w.ubar[k * m + c] += sc * z[(k / w.hold) * m + c];
-            }
-        }
+        w.step_plan(&z);
         assert!(w.linearise(p.step, hz, &applied));
         let mut worst: f64 = 0.0;
         let mut size: f64 = 0.0;
