@@ -11,7 +11,7 @@ use crate::trajectory::ReferenceSample;
 use crate::world::{hull_distance, hull_radius, Hull, Model, Pose2};
 
 /// How a run ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
     Completed,

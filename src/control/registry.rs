@@ -7,16 +7,45 @@ use super::{
     tension_allocation, Controller,
 };
 use crate::world::{ControllerCatalog, ControllerSpec};
+use std::sync::Arc;
 
 /// Builds a controller from its parameter table (empty table = defaults).
 pub type Build = fn(&toml::Table) -> Result<Box<dyn Controller>, String>;
 
-/// One registered controller.
+/// A constructor that captures state (a Python class, a closure over a model file, ...).
+pub type BuildFn = dyn Fn(&toml::Table) -> Result<Box<dyn Controller>, String> + Send + Sync;
+
+/// One controller written in Rust, registered by a plain constructor.
 #[derive(Clone, Copy)]
 pub struct Entry {
     pub name: &'static str,
     pub summary: &'static str,
     pub build: Build,
+}
+
+/// A controller as the registry holds it: its name, summary and constructor.
+#[derive(Clone)]
+pub struct Registered {
+    pub name: String,
+    pub summary: String,
+    build: Arc<BuildFn>,
+}
+
+impl Registered {
+    /// A new controller from its parameter table.
+    pub fn build(&self, params: &toml::Table) -> Result<Box<dyn Controller>, String> {
+        (self.build)(params)
+    }
+}
+
+impl From<Entry> for Registered {
+    fn from(e: Entry) -> Self {
+        Registered {
+            name: e.name.into(),
+            summary: e.summary.into(),
+            build: Arc::new(e.build),
+        }
+    }
 }
 
 const BUILTIN: &[Entry] = &[
@@ -65,41 +94,58 @@ const BUILTIN: &[Entry] = &[
 /// A set of named controllers: the bundled ones, plus any a user registers.
 #[derive(Clone)]
 pub struct Registry {
-    entries: Vec<Entry>,
+    entries: Vec<Registered>,
 }
 
 impl Registry {
     /// The bundled controllers.
     pub fn builtin() -> Self {
         Registry {
-            entries: BUILTIN.to_vec(),
+            entries: BUILTIN.iter().map(|e| Registered::from(*e)).collect(),
         }
     }
 
     /// Adds a controller; its name must be new.
     pub fn register(&mut self, e: Entry) -> Result<(), String> {
-        if self.find(e.name).is_some() {
+        self.register_fn(e.name, e.summary, e.build)
+    }
+
+    /// Adds a controller whose constructor captures state (the Python bindings register
+    /// Python classes this way); its name must be new and not empty.
+    pub fn register_fn(
+        &mut self,
+        name: &str,
+        summary: &str,
+        build: impl Fn(&toml::Table) -> Result<Box<dyn Controller>, String> + Send + Sync + 'static,
+    ) -> Result<(), String> {
+        if name.is_empty() || name.contains(|c: char| c.is_whitespace() || c == ',') {
             return Err(format!(
-                "a controller named `{}` is already registered",
-                e.name
+                "controller name `{name}` must be non-empty, without spaces or commas"
             ));
         }
-        self.entries.push(e);
+        if self.find(name).is_some() {
+            return Err(format!("a controller named `{name}` is already registered"));
+        }
+        self.entries.push(Registered {
+            name: name.into(),
+            summary: summary.into(),
+            build: Arc::new(build),
+        });
         Ok(())
     }
 
-    pub fn entries(&self) -> &[Entry] {
+    pub fn entries(&self) -> &[Registered] {
         &self.entries
     }
 
-    pub fn find(&self, name: &str) -> Option<&Entry> {
+    pub fn find(&self, name: &str) -> Option<&Registered> {
         self.entries.iter().find(|e| e.name == name)
     }
 
     pub fn names(&self) -> String {
         self.entries
             .iter()
-            .map(|e| e.name)
+            .map(|e| e.name.as_str())
             .collect::<Vec<_>>()
             .join(", ")
     }
@@ -115,7 +161,8 @@ impl Registry {
             .find(name)
             .ok_or_else(|| format!("unknown controller `{name}` (known: {})", self.names()))?;
         let empty = toml::Table::new();
-        (e.build)(spec.params.get(name).unwrap_or(&empty)).map_err(|m| format!("{name}: {m}"))
+        e.build(spec.params.get(name).unwrap_or(&empty))
+            .map_err(|m| format!("{name}: {m}"))
     }
 }
 
@@ -144,7 +191,7 @@ impl ControllerCatalog for Registry {
                     ),
                 )),
                 Some(e) => {
-                    if let Err(m) = (e.build)(table) {
+                    if let Err(m) = e.build(table) {
                         out.push((format!("controller.params.{name}"), m));
                     }
                 }

@@ -260,6 +260,8 @@ pub struct Runner {
     /// Set from outside (a signal handler) to stop the run early as `interrupted`.
     interrupt: Option<Arc<AtomicBool>>,
     next_fault: usize,
+    /// [`Runner::advance_to_tick`] stopped at a tick that awaits its command.
+    tick_pending: bool,
 }
 
 impl Runner {
@@ -306,6 +308,7 @@ impl Runner {
             external: vec![Vector2::zeros(); n + 1],
             faults,
             next_fault: 0,
+            tick_pending: false,
             logged_diagnostics: None,
             interrupt: None,
             obs: Observation {
@@ -356,7 +359,9 @@ impl Runner {
         self.termination.is_some() || self.step >= self.model.steps()
     }
 
-    fn control_tick(&mut self) {
+    /// The tick's observation: cable readings, the reference, the last applied command and
+    /// the sensors' deliveries.
+    fn observe(&mut self) {
         let s = self.plant.state();
         let t = self.step as f64 * self.model.dt();
         self.obs.t = t;
@@ -371,6 +376,11 @@ impl Runner {
         }
         self.obs.last_applied.copy_from_slice(&self.applied);
         self.sensing.deliver(self.step, s, &mut self.obs);
+    }
+
+    /// The controller's update on the tick's observation.
+    fn control_tick(&mut self) {
+        let t = self.obs.t;
         // a panicking controller ends its own run, never the process (compare and sweep go on)
         let (ctrl, obs, req, diag) = (
             &mut self.controller,
@@ -453,6 +463,28 @@ impl Runner {
     /// First half of a step: fire due faults, hand the gusts to the plant, sample the sensors,
     /// call the controller when due, advance the thrusters. Returns false when the run is over.
     fn prepare(&mut self) -> bool {
+        if !self.pre_step() {
+            return false;
+        }
+        let t0 = self.profile.is_some().then(Instant::now);
+        self.sensing.on_step(self.step, self.plant.state());
+        if self.step.is_multiple_of(self.control_every) {
+            self.observe();
+            self.control_tick();
+            if self.termination.is_some() {
+                return false;
+            }
+            self.metrics.on_diagnostics(&self.diagnostics);
+        }
+        self.actuate();
+        if let (Some(p), Some(t0)) = (self.profile.as_mut(), t0) {
+            p.controller += t0.elapsed();
+        }
+        true
+    }
+
+    /// The start of every step: stop when done or interrupted, fire faults, set the gusts.
+    fn pre_step(&mut self) -> bool {
         if self.is_done() {
             return false;
         }
@@ -475,25 +507,113 @@ impl Runner {
             self.metrics
                 .set_gusts(self.gusts.count(), self.gusts.impulse());
         }
-        let t0 = self.profile.is_some().then(Instant::now);
-        self.sensing.on_step(self.step, self.plant.state());
-        if self.step.is_multiple_of(self.control_every) {
-            self.control_tick();
-            if self.termination.is_some() {
-                return false;
-            }
-            self.metrics.on_diagnostics(&self.diagnostics);
-        }
+        true
+    }
+
+    /// The thrusters follow the request over this step.
+    fn actuate(&mut self) {
         self.actuators.step(
             &self.requested.vehicles,
             &self.plant.state().vehicles,
             &mut self.applied,
             &mut self.saturated,
         );
-        if let (Some(p), Some(t0)) = (self.profile.as_mut(), t0) {
-            p.controller += t0.elapsed();
+    }
+
+    /// Externally driven stepping (a Gymnasium environment, a Python agent): runs the physics
+    /// up to the next control tick and stops there with its observation delivered
+    /// ([`Runner::observation`]), so that the caller can choose the tick's command and hand it
+    /// to [`Runner::apply_tick`]. Between ticks the last command is held, as for a
+    /// controller. The runner's own controller is not called. Returns false when the run is
+    /// over (see [`Runner::termination`]).
+    pub fn advance_to_tick(&mut self) -> bool {
+        loop {
+            if self.tick_pending {
+                return true;
+            }
+            if !self.pre_step() {
+                return false;
+            }
+            self.sensing.on_step(self.step, self.plant.state());
+            if self.step.is_multiple_of(self.control_every) {
+                self.observe();
+                self.tick_pending = true;
+                return true;
+            }
+            self.actuate();
+            if !self.advance() {
+                return false;
+            }
         }
-        true
+    }
+
+    /// The command of the tick [`Runner::advance_to_tick`] stopped at: requested from the
+    /// thrusters (saturation and lag downstream, as always), then that step is simulated. A
+    /// non-finite command or one of the wrong length ends the run as `controller_failed`.
+    /// Returns false when the run is over.
+    pub fn apply_tick(&mut self, command: &[Wrench]) -> bool {
+        if !self.advance_to_tick() {
+            return false;
+        }
+        self.tick_pending = false;
+        let t = self.step as f64 * self.model.dt();
+        if command.len() != self.requested.vehicles.len() {
+            self.termination = Some((
+                Termination::ControllerFailed,
+                format!(
+                    "a command for {} vehicles at t = {t} s; the world has {}",
+                    command.len(),
+                    self.requested.vehicles.len()
+                ),
+            ));
+            return false;
+        }
+        if let Some(i) = command
+            .iter()
+            .position(|w| !w.force.is_finite() || !w.torque.is_finite())
+        {
+            self.termination = Some((
+                Termination::ControllerFailed,
+                format!(
+                    "non-finite command for vehicle {i} at t = {t} s: {:?}",
+                    command[i]
+                ),
+            ));
+            return false;
+        }
+        self.requested.vehicles.copy_from_slice(command);
+        self.metrics.on_diagnostics(&self.diagnostics);
+        self.actuate();
+        self.advance()
+    }
+
+    /// The observation of the latest control tick (what a controller was, or is about to be,
+    /// shown).
+    pub fn observation(&self) -> &Observation {
+        &self.obs
+    }
+
+    /// The model this runner simulates.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Steps simulated so far.
+    pub fn steps_done(&self) -> usize {
+        self.step
+    }
+
+    /// Why the run ended, once it has ended other than by reaching its duration.
+    pub fn termination(&self) -> Option<(Termination, &str)> {
+        self.termination.as_ref().map(|(t, d)| (*t, d.as_str()))
+    }
+
+    /// Ends the run now with `termination` (the caller's verdict: a Python controller that
+    /// raised, say); the metrics say so.
+    pub fn terminate(&mut self, termination: Termination, detail: String) {
+        if self.termination.is_none() {
+            self.termination = Some((termination, detail));
+        }
     }
 
     /// Starts timing the loop's parts (benchmarks); `timings` reads them.

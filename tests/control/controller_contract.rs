@@ -25,7 +25,7 @@ fn world() -> World {
 
 fn controllers(w: &World) -> Vec<(&'static str, Box<dyn Controller>)> {
     let reg = Registry::builtin();
-    reg.entries()
+    flotilla::control::registry::entries()
         .iter()
         .map(|e| {
             (

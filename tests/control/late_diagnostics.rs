@@ -41,7 +41,7 @@ fn logged(
 fn bundled_controllers_log_all_their_diagnostics_under_sensor_latency() {
     let w = latency_world();
     let reg = Registry::builtin();
-    for e in reg.entries() {
+    for e in flotilla::control::registry::entries() {
         let ctrl = reg.build(&w.controller, Some(e.name)).expect("controller");
         let (header, rows, m) = logged(&w, ctrl);
         assert!(rows.len() > 50, "{}", e.name);

@@ -188,7 +188,7 @@ fn recovery_parameters_are_checked() {
         let table: toml::Table = t.parse().expect("toml");
         registry::Registry::builtin()
             .find("geometric_recovery")
-            .map(|e| (e.build)(&table).err())
+            .map(|e| e.build(&table).err())
             .expect("registered")
     };
     assert!(build("slack_exit = 0.05\nslack_enter = 0.02")

@@ -12,6 +12,7 @@ mod support;
 mod bench_cli;
 mod bench_scene;
 mod compare_and_example;
+mod external_stepping;
 mod mcap_export;
 mod replay;
 mod report_fig2;
