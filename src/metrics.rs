@@ -192,6 +192,17 @@ pub struct MetricsAccumulator {
     faults: Vec<FaultEvent>,
 }
 
+/// Running event counts of a run (see [`MetricsAccumulator::counts`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LiveCounts {
+    /// Contact onsets (hull–hull and hull–wall).
+    pub collisions: u64,
+    /// Slack cables coming taut.
+    pub snaps: u64,
+    /// Vehicle steps with a saturated request.
+    pub saturated_steps: u64,
+}
+
 #[derive(Debug, Clone, Default)]
 struct CableAcc {
     steps: u64,
@@ -206,6 +217,15 @@ struct CableAcc {
 }
 
 impl MetricsAccumulator {
+    /// Counts so far, for a caller that steps the run itself (a reward, a live display).
+    pub fn counts(&self) -> LiveCounts {
+        LiveCounts {
+            collisions: self.collisions,
+            snaps: self.snap_events,
+            saturated_steps: self.saturated_steps,
+        }
+    }
+
     /// The accumulator of a run of `model` starting from `initial` (each cable's condition at
     /// t = 0).
     pub fn new(model: &Model, initial: &PlantState) -> Self {

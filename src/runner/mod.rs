@@ -598,6 +598,11 @@ impl Runner {
         &self.model
     }
 
+    /// Collisions, snaps and saturated steps so far.
+    pub fn counts(&self) -> crate::metrics::LiveCounts {
+        self.metrics.counts()
+    }
+
     /// Steps simulated so far.
     pub fn steps_done(&self) -> usize {
         self.step

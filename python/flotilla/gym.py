@@ -1,0 +1,167 @@
+"""Gymnasium environments over flotilla's runner: one step is one control tick.
+
+``TowEnv(world, set=None, plant="rapier", duration=None, reward_weights=None,
+terminate_on_collision=True)`` and ``TowVectorEnv(world, num_envs, ...)`` (K copies stepped
+inside Rust across threads, numpy in and out, no per-environment Python loop).
+
+Action, shape (N, 2), in [-1, 1]: the set point of each vehicle's left and right thruster,
+mapped affinely onto that thruster's [min, max] from the world file (-1 -> min, 1 -> max;
+values outside are clipped). The pair becomes the vehicle's command (surge force
+f = T_left + T_right, yaw torque = (T_right - T_left) * separation / 2), held over the
+control period; the thrusters' lag, deadband and reverse efficiency act downstream, as for
+every controller. A non-finite action ends the episode as ``controller_failed``.
+
+Observation, float64, length 10 + 13 N, from the *measured* state (sensor noise, latency and
+dropout as the world sets them; the last delivered measurement is held through a dropout),
+world frame, SI units:
+
+====================  =====  ====================================================
+index                 count  content
+====================  =====  ====================================================
+0..3                  3      load position minus reference position (m), load heading
+                             minus reference heading (rad, wrapped)
+3..6                  3      load velocity vx, vy (m/s), yaw rate (rad/s)
+6..9                  3      reference velocity vx, vy (m/s), reference turn rate (rad/s)
+9 + 7 i ..            7 N    vehicle i: position minus load position (m), cos and sin of
+                             heading, vx, vy (m/s), yaw rate (rad/s)
+9 + 7 N + 3 i ..      3 N    cable i: length / nominal length, tension (N), taut (0/1)
+9 + 10 N + 2 i ..     2 N    command applied to vehicle i over the last period: surge force
+                             (N), yaw torque (N m)
+9 + 12 N ..           N + 1  1 when the load's (then each vehicle's) measurement was
+                             delivered at this tick, 0 when held or never measured
+====================  =====  ====================================================
+
+Reward per step (ground truth, at the new tick):
+``-(100 e^2 + 0.01 u + 1 s + 1 k + 10 c)`` with e the load's distance from its reference
+(m), u the mean over thrusters of (set point / largest |limit|)^2, s the fraction of cables
+slack, k the number of snaps (a slack cable coming taut) and c the number of contact onsets
+(hull-hull, hull-wall) during the step. ``reward_weights={"tracking", "effort", "slack",
+"snap", "collision"}`` replaces any of the five weights.
+
+Termination: the run ended other than by its duration (``diverged``, a monitor's
+``left_tank``, ``rope_overstretched`` or ``speed_exceeded``, ``controller_failed``), a cable
+broke (the load is lost to that vehicle), or a collision (unless
+``terminate_on_collision=False``). Truncation: the world's duration (or ``duration``) is
+reached. ``info`` carries ``t``, ``tracking_error`` and, once terminated, ``termination`` and
+``termination_detail``.
+
+Reproducibility: ``reset(seed=s)`` runs the world with seed ``s`` (its sensor noise, gusts
+and random currents), bit for bit; ``reset()`` without a seed uses the world's own seed on the
+first call and then the next integer. The vector environment resets env k with ``s + k`` and
+autoresets it at the step after its episode ended (gymnasium's next-step mode) with
+``s + k + K e`` for its e-th episode since the reset.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Optional, Sequence
+
+import numpy as np
+
+try:
+    import gymnasium as gym
+    from gymnasium import spaces
+    from gymnasium.vector.utils import batch_space
+except ImportError as e:  # pragma: no cover - a clear message instead of an AttributeError
+    raise ImportError("flotilla.gym needs gymnasium: pip install gymnasium") from e
+
+from . import _flotilla, load_world
+from ._flotilla import World
+
+__all__ = ["TowEnv", "TowVectorEnv"]
+
+
+def _world(world, set):
+    if isinstance(world, World):
+        if set:
+            raise ValueError("set= applies to a world path, not to a loaded World")
+        return world
+    return load_world(world, set=set)
+
+
+def _spaces(n: int):
+    obs = spaces.Box(-np.inf, np.inf, shape=(10 + 13 * n,), dtype=np.float64)
+    act = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=np.float64)
+    return obs, act
+
+
+class TowEnv(gym.Env):
+    """One world as a ``gymnasium.Env`` (see the module docs for spaces, reward, termination)."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(
+        self,
+        world: Any = "paper_tank",
+        set: Optional[Sequence[str]] = None,
+        plant: str = "rapier",
+        duration: Optional[float] = None,
+        reward_weights: Optional[Dict[str, float]] = None,
+        terminate_on_collision: bool = True,
+    ):
+        self.world = _world(world, set)
+        self._env = _flotilla.Env(self.world, plant, duration, reward_weights, terminate_on_collision)
+        self.observation_space, self.action_space = _spaces(self._env.vehicles)
+        self._next_seed = self.world.seed
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self._next_seed = int(seed)
+        obs = self._env.reset(self._next_seed)
+        self._next_seed += 1
+        return obs, {"t": self._env.t, "seed": self._env.seed}
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float64).reshape(self.action_space.shape)
+        obs, reward, terminated, truncated, error = self._env.step(a)
+        info = {"t": self._env.t, "tracking_error": error}
+        if terminated:
+            term, detail = self._env.termination()
+            info["termination"] = term or "terminated"
+            info["termination_detail"] = detail
+        return obs, reward, terminated, truncated, info
+
+    def metrics(self) -> Dict[str, Any]:
+        """The metrics of the current episode so far (the keys of ``metrics.json``)."""
+        return self._env.metrics()
+
+
+class TowVectorEnv(gym.vector.VectorEnv):
+    """K copies of one world stepped in Rust across threads (gymnasium's vector API,
+    next-step autoreset)."""
+
+    metadata = {"autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP}
+
+    def __init__(
+        self,
+        world: Any = "paper_tank",
+        num_envs: int = 16,
+        set: Optional[Sequence[str]] = None,
+        plant: str = "rapier",
+        duration: Optional[float] = None,
+        reward_weights: Optional[Dict[str, float]] = None,
+        terminate_on_collision: bool = True,
+    ):
+        self.world = _world(world, set)
+        self._env = _flotilla.VecEnv(
+            self.world, int(num_envs), plant, duration, reward_weights, terminate_on_collision
+        )
+        self.num_envs = self._env.num_envs
+        self.single_observation_space, self.single_action_space = _spaces(self._env.vehicles)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._next_seed = self.world.seed
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self._next_seed = int(seed)
+        obs = self._env.reset(self._next_seed)
+        self._next_seed += self.num_envs
+        return obs, {}
+
+    def step(self, actions):
+        a = np.asarray(actions, dtype=np.float64).reshape(self.action_space.shape)
+        obs, rewards, terminated, truncated, errors = self._env.step(a)
+        return obs, rewards, terminated, truncated, {"tracking_error": errors}

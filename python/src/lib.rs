@@ -1,0 +1,652 @@
+//! `flotilla._flotilla`: the Python bindings' compiled core (PyO3). It owns the boundary
+//! between Python and the library: worlds compiled once into a [`World`] (bad input raises
+//! `flotilla.WorldError` with the CLI's file/line/field/rule lines), runs, comparisons, sweeps
+//! and suites with the Python-registered controllers beside the bundled ones, Python
+//! controllers inside the Rust runner ([`controller`]), and the stepping environments under
+//! `flotilla.gym` ([`env`]). No Rust panic crosses into Python: every entry point catches one
+//! and raises `flotilla.FlotillaError`; the GIL is released while Rust runs.
+
+mod controller;
+mod env;
+
+use std::collections::BTreeMap;
+use std::panic::AssertUnwindSafe;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use flotilla::control::registry::Registry;
+use flotilla::metrics::Metrics;
+use flotilla::rundir::{write_run, Provenance, RunOptions};
+use flotilla::runner::{Episode, LogObserver, PlantKind};
+use flotilla::world::Model;
+use numpy::PyArray1;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+create_exception!(
+    flotilla,
+    WorldError,
+    PyValueError,
+    "Bad input: a world file, an override, a spec or an argument breaks a rule. The message \
+     has one line per problem (file, line, field, rule), as the command line prints them; \
+     `problems` holds them as dicts."
+);
+create_exception!(
+    flotilla,
+    FlotillaError,
+    PyRuntimeError,
+    "A failure that is not bad input: an output that could not be written, or an internal \
+     error (a caught Rust panic)."
+);
+
+/// Runs `f`, turning a Rust panic into `FlotillaError` (a panic must never reach Python).
+pub(crate) fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match std::panic::catch_unwind(AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(FlotillaError::new_err(format!(
+                "internal error (please report): {msg}"
+            )))
+        }
+    }
+}
+
+/// `flotilla.WorldError` from the library's world error: one line per problem.
+fn world_error(py: Python<'_>, e: &flotilla::world::WorldError) -> PyErr {
+    let lines: Vec<String> = e.problems.iter().map(|p| p.to_string()).collect();
+    let err = WorldError::new_err(lines.join("\n"));
+    let problems = PyList::empty(py);
+    for p in &e.problems {
+        let d = PyDict::new(py);
+        let _ = d.set_item("file", &p.file);
+        let _ = d.set_item("line", p.line);
+        let _ = d.set_item("col", p.col);
+        let _ = d.set_item("field", &p.field);
+        let _ = d.set_item("rule", &p.rule);
+        let _ = problems.append(d);
+    }
+    let _ = err.value(py).setattr("problems", problems);
+    err
+}
+
+fn bad(msg: impl Into<String>) -> PyErr {
+    WorldError::new_err(msg.into())
+}
+
+/// Controllers registered from Python: name → (summary, factory).
+type PyRegistered = BTreeMap<String, (String, Arc<Py<PyAny>>)>;
+
+static PY_CONTROLLERS: Mutex<PyRegistered> = Mutex::new(BTreeMap::new());
+
+/// The bundled controllers and every one registered from Python.
+pub(crate) fn registry() -> Registry {
+    let mut reg = Registry::builtin();
+    let py_ctrls = PY_CONTROLLERS.lock().unwrap_or_else(|e| e.into_inner());
+    for (name, (summary, factory)) in py_ctrls.iter() {
+        let factory = factory.clone();
+        let label = name.clone();
+        // a name taken by a bundled controller was refused at registration
+        let _ = reg.register_fn(name, summary, move |params| {
+            controller::build_from_factory(&factory, &label, params)
+        });
+    }
+    reg
+}
+
+/// The registry with, in addition, a controller *instance* passed to `run`/`compare` under a
+/// name of its own.
+fn registry_with_instance(instance: Option<(&str, Arc<Py<PyAny>>)>) -> PyResult<Registry> {
+    let mut reg = registry();
+    if let Some((name, obj)) = instance {
+        let label = name.to_string();
+        reg.register_fn(name, "a Python controller instance", move |_| {
+            Ok(Box::new(controller::PyController::new(
+                obj.clone(),
+                label.clone(),
+            )))
+        })
+        .map_err(bad)?;
+    }
+    Ok(reg)
+}
+
+/// A world file compiled once into an immutable model (MuJoCo's model): `load_world`'s result.
+#[pyclass(module = "flotilla", frozen)]
+pub struct World {
+    pub(crate) model: Model,
+    pub(crate) path: PathBuf,
+    pub(crate) overrides: Vec<String>,
+}
+
+#[pymethods]
+impl World {
+    /// Path of the world file.
+    #[getter]
+    fn path(&self) -> String {
+        self.path.display().to_string()
+    }
+    /// The `--set` overrides applied.
+    #[getter]
+    fn overrides(&self) -> Vec<String> {
+        self.overrides.clone()
+    }
+    /// Number of vehicles.
+    #[getter]
+    fn vehicles(&self) -> usize {
+        self.model.vehicle_count()
+    }
+    /// Physics step (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.model.dt()
+    }
+    /// Time between two control ticks (s).
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.model.plant_info().control_period
+    }
+    /// Run length (s).
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.model.world().simulation.duration
+    }
+    /// The world's seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.model.world().simulation.seed
+    }
+    /// The world's controller (`[controller] kind`).
+    #[getter]
+    fn controller(&self) -> String {
+        self.model.world().controller.kind.clone()
+    }
+    /// What a controller is told about the plant (masses, drag, thrusters, cables), as at
+    /// `reset`.
+    fn plant_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        controller::plant_info(py, self.model.plant_info())
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "World('{}', vehicles={}, dt={}, duration={})",
+            self.path.display(),
+            self.model.vehicle_count(),
+            self.model.dt(),
+            self.duration()
+        )
+    }
+}
+
+/// Reads and compiles a world file with `--set`-style overrides (`"load.mass=0.3"`), against
+/// the bundled and the Python-registered controllers. Raises `WorldError` on bad input.
+#[pyfunction]
+#[pyo3(signature = (path, set = None))]
+fn load_world(py: Python<'_>, path: PathBuf, set: Option<Vec<String>>) -> PyResult<World> {
+    guard(|| {
+        let overrides = set.unwrap_or_default();
+        let reg = registry();
+        let model = Model::load(&path, &overrides, &reg).map_err(|e| world_error(py, &e))?;
+        Ok(World {
+            model,
+            path,
+            overrides,
+        })
+    })
+}
+
+/// The metrics as a Python dict (through their JSON form, the same as `metrics.json`).
+fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyAny>> {
+    json_to_py(py, &serde_json::to_string(m).map_err(internal)?)
+}
+
+fn json_to_py<'py>(py: Python<'py>, json: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (json,))
+}
+
+fn internal(e: impl std::fmt::Display) -> PyErr {
+    FlotillaError::new_err(e.to_string())
+}
+
+/// A controller argument: a registered name, or a Python object with `reset` and `update`
+/// (run under the name `python:<its class>`).
+fn controller_arg(
+    py: Python<'_>,
+    world: &World,
+    controller: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(String, Option<Arc<Py<PyAny>>>)> {
+    match controller {
+        None => Ok((world.model.world().controller.kind.clone(), None)),
+        Some(c) => {
+            if let Ok(name) = c.extract::<String>() {
+                return Ok((name, None));
+            }
+            controller::check_controller_object(c)?;
+            let class: String = c.get_type().name()?.extract()?;
+            let _ = py;
+            Ok((
+                format!("python:{class}"),
+                Some(Arc::new(c.clone().unbind())),
+            ))
+        }
+    }
+}
+
+/// Runs one episode of `world` and returns its metrics as a dict (the keys of
+/// `metrics.json`). `controller`: a registered name (default: the world's) or a Python
+/// controller object; `plant`: "rapier" or "ideal"; `seed` and `duration` default to the
+/// world's. With `out`, the run directory is written as `flotilla run --out` writes it
+/// (`log.csv`, `metrics.json`, `manifest.json`; `plots`, `replay`, `mcap` add theirs) and its
+/// path is under `"run_dir"`. A run that ends other than `completed` still returns its metrics
+/// (`termination`, `termination_detail`): it is not an exception.
+#[pyfunction]
+#[pyo3(signature = (world, controller = None, plant = "rapier", seed = None, duration = None, out = None, log = true, plots = false, replay = false, mcap = false))]
+#[allow(clippy::too_many_arguments)]
+fn run<'py>(
+    py: Python<'py>,
+    world: &World,
+    controller: Option<&Bound<'py, PyAny>>,
+    plant: &str,
+    seed: Option<u64>,
+    duration: Option<f64>,
+    out: Option<PathBuf>,
+    log: bool,
+    plots: bool,
+    replay: bool,
+    mcap: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let (name, instance) = controller_arg(py, world, controller)?;
+        let reg = registry_with_instance(instance.as_ref().map(|o| (name.as_str(), o.clone())))?;
+        let plant: PlantKind = plant.parse().map_err(bad)?;
+        let w = world.model.world();
+        let episode = Episode {
+            seed: seed.unwrap_or(w.simulation.seed),
+            controller: name,
+            duration: duration.unwrap_or(w.simulation.duration),
+            plant,
+        };
+        if !episode.duration.is_finite() || episode.duration <= 0.0 {
+            return Err(bad(format!(
+                "duration must be a finite number > 0 (got {})",
+                episode.duration
+            )));
+        }
+        let model = &world.model;
+        match out {
+            Some(dir) => {
+                let options = RunOptions {
+                    log: log || plots || replay || mcap,
+                    plots,
+                    replay,
+                    mcap,
+                    interrupt: None,
+                };
+                let provenance = Provenance {
+                    world_file: world.path.display().to_string(),
+                    overrides: world.overrides.clone(),
+                };
+                let rec = py
+                    .detach(|| write_run(model, &episode, &reg, &dir, &options, &provenance))
+                    .map_err(|e| match &e {
+                        flotilla::rundir::RunError::Setup(flotilla::runner::SetupError::World(
+                            we,
+                        )) => world_error(py, we),
+                        _ if e.is_bad_input() => bad(e.to_string()),
+                        _ => internal(e),
+                    })?;
+                let d = metrics_dict(py, &rec.metrics)?;
+                d.set_item("run_dir", rec.dir.display().to_string())?;
+                Ok(d)
+            }
+            None => {
+                let m = py
+                    .detach(|| {
+                        let runner = episode.runner(model, &reg)?;
+                        Ok::<_, flotilla::runner::SetupError>(
+                            runner
+                                .run(None::<std::io::Sink>)
+                                .expect("no output to fail"),
+                        )
+                    })
+                    .map_err(|e| match &e {
+                        flotilla::runner::SetupError::World(we) => world_error(py, we),
+                        _ => bad(e.to_string()),
+                    })?;
+                metrics_dict(py, &m)
+            }
+        }
+    })
+}
+
+/// Every named controller (default: all registered) on `world` over `seeds` seeds (1, 2, …;
+/// or the given list), in parallel: a list of dicts, one per run, with `controller`, `seed`
+/// and the metrics. With `out`, `compare.csv`, `summary.md` and the figures are written there
+/// as `flotilla compare --out` writes them.
+#[pyfunction]
+#[pyo3(signature = (world, controllers = None, seeds = None, out = None))]
+fn compare<'py>(
+    py: Python<'py>,
+    world: &World,
+    controllers: Option<Vec<Bound<'py, PyAny>>>,
+    seeds: Option<&Bound<'py, PyAny>>,
+    out: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let mut reg = registry();
+        let names: Vec<String> = match controllers {
+            None => reg.entries().iter().map(|e| e.name.clone()).collect(),
+            Some(list) => {
+                let mut names = Vec::new();
+                for c in &list {
+                    let (name, instance) = controller_arg(py, world, Some(c))?;
+                    if let Some(obj) = instance {
+                        let label = name.clone();
+                        // an instance is shared by its seeds' runs: they run one at a time
+                        reg.register_fn(&name, "a Python controller instance", move |_| {
+                            Ok(Box::new(controller::PyController::new(
+                                obj.clone(),
+                                label.clone(),
+                            )))
+                        })
+                        .map_err(bad)?;
+                    }
+                    names.push(name);
+                }
+                names
+            }
+        };
+        if names.is_empty() {
+            return Err(bad("controllers: the list is empty"));
+        }
+        let seeds: Vec<u64> = match seeds {
+            None => vec![1],
+            Some(s) => {
+                if let Ok(n) = s.extract::<u64>() {
+                    if n == 0 || n > 100_000 {
+                        return Err(bad(format!("seeds must be in 1..=100000 (got {n})")));
+                    }
+                    (1..=n).collect()
+                } else {
+                    s.extract::<Vec<u64>>()?
+                }
+            }
+        };
+        if seeds.is_empty() {
+            return Err(bad("seeds: the list is empty"));
+        }
+        let model = &world.model;
+        let runs = py.detach(|| flotilla::compare::run_all(model, &reg, &names, &seeds));
+        if let Some(dir) = &out {
+            py.detach(|| flotilla::compare::write_outputs(model.world(), &runs, &names, dir))
+                .map_err(internal)?;
+        }
+        let list = PyList::empty(py);
+        for r in &runs {
+            let d = metrics_dict(py, &r.metrics)?;
+            d.set_item("controller", &r.controller)?;
+            d.set_item("seed", r.seed)?;
+            list.append(d)?;
+        }
+        Ok(list.into_any())
+    })
+}
+
+fn shard_arg(shard: Option<&str>) -> PyResult<Option<flotilla::sweep::Shard>> {
+    shard.map(|s| s.parse().map_err(bad)).transpose()
+}
+
+fn outcome_dict<'py>(
+    py: Python<'py>,
+    out: &Path,
+    o: &flotilla::sweep::Outcome,
+) -> PyResult<Bound<'py, PyAny>> {
+    let d = PyDict::new(py);
+    d.set_item("out", out.display().to_string())?;
+    d.set_item("total", o.total)?;
+    d.set_item("in_shard", o.in_shard)?;
+    d.set_item("skipped", o.skipped)?;
+    d.set_item("executed", o.executed)?;
+    let overall = PyDict::new(py);
+    for (name, runs, ok) in &o.overall {
+        let c = PyDict::new(py);
+        c.set_item("runs", runs)?;
+        c.set_item("successes", ok)?;
+        overall.set_item(name, c)?;
+    }
+    d.set_item("controllers", overall)?;
+    let files: Vec<String> = o.files.iter().map(|f| f.display().to_string()).collect();
+    d.set_item("files", files)?;
+    Ok(d.into_any())
+}
+
+fn sweep_error(e: flotilla::sweep::SweepError) -> PyErr {
+    match e {
+        flotilla::sweep::SweepError::Bad(m) => bad(m),
+        flotilla::sweep::SweepError::Io(m) => FlotillaError::new_err(m),
+    }
+}
+
+/// Runs (or resumes) a sweep spec into `out`, as `flotilla sweep SPEC --out OUT` does; Python
+/// controllers registered by name may be named in it. Returns a dict with the output paths.
+#[pyfunction]
+#[pyo3(signature = (spec, out, jobs = None, shard = None))]
+fn sweep<'py>(
+    py: Python<'py>,
+    spec: PathBuf,
+    out: PathBuf,
+    jobs: Option<usize>,
+    shard: Option<&str>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let shard = shard_arg(shard)?;
+        let reg = registry();
+        let o = py
+            .detach(|| flotilla::sweep::sweep(&spec, &reg, jobs, shard, &out))
+            .map_err(sweep_error)?;
+        outcome_dict(py, &out, &o)
+    })
+}
+
+/// Runs (or resumes) a scenario suite into `out`, as `flotilla suite SUITE --out OUT` does.
+#[pyfunction]
+#[pyo3(signature = (suite, out, jobs = None, shard = None))]
+fn suite<'py>(
+    py: Python<'py>,
+    suite: PathBuf,
+    out: PathBuf,
+    jobs: Option<usize>,
+    shard: Option<&str>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let shard = shard_arg(shard)?;
+        let reg = registry();
+        let o = py
+            .detach(|| flotilla::sweep::suite(&suite, &reg, jobs, shard, &out))
+            .map_err(sweep_error)?;
+        outcome_dict(py, &out, &o)
+    })
+}
+
+/// Registers a Python controller class (or any factory) by name, so world files, `run`,
+/// `compare`, `sweep` and `suite` can name it. Each run calls `factory(**params)` with the
+/// world's `[controller.params.<name>]` table, then `reset(plant_info, seed)` and
+/// `update(obs)` on the object it returns.
+#[pyfunction]
+#[pyo3(signature = (name, factory, summary = ""))]
+fn register_controller(name: &str, factory: Bound<'_, PyAny>, summary: &str) -> PyResult<()> {
+    guard(|| {
+        if !factory.is_callable() {
+            return Err(bad(format!(
+                "register_controller(`{name}`): the factory must be callable (a class)"
+            )));
+        }
+        // the name must be new, also among the bundled ones
+        let mut probe = registry();
+        probe
+            .register_fn(name, summary, |_| Err(String::new()))
+            .map_err(bad)?;
+        PY_CONTROLLERS
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(
+                name.to_string(),
+                (summary.to_string(), Arc::new(factory.unbind())),
+            );
+        Ok(())
+    })
+}
+
+/// Removes a controller registered from Python (no error when it is not registered).
+#[pyfunction]
+fn unregister_controller(name: &str) {
+    PY_CONTROLLERS
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .remove(name);
+}
+
+/// Registered controllers: a list of (name, summary), bundled first.
+#[pyfunction]
+fn controllers() -> Vec<(String, String)> {
+    registry()
+        .entries()
+        .iter()
+        .map(|e| (e.name.clone(), e.summary.clone()))
+        .collect()
+}
+
+/// Reads a run's `log.csv` (a run directory or the file) into a dict of column name → 1-D
+/// float64 numpy array.
+#[pyfunction]
+fn read_log<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    guard(|| {
+        let file = if path.is_dir() {
+            path.join("log.csv")
+        } else {
+            path.clone()
+        };
+        let (names, cols) = py
+            .detach(|| read_columns(csv::Reader::from_path(&file).map_err(|e| e.to_string())?))
+            .map_err(|e| bad(format!("{}: {e}", file.display())))?;
+        columns_dict(py, &names, cols)
+    })
+}
+
+/// A log column: numbers, or the words of a state column (`c0_state`: taut, slack, broken).
+enum Column {
+    Numbers(Vec<f64>),
+    Words(Vec<String>),
+}
+
+/// The columns of a log CSV: numeric ones as floats, the others as strings.
+fn read_columns<R: std::io::Read>(
+    mut r: csv::Reader<R>,
+) -> Result<(Vec<String>, Vec<Column>), String> {
+    let names: Vec<String> = r
+        .headers()
+        .map_err(|e| e.to_string())?
+        .iter()
+        .map(String::from)
+        .collect();
+    let mut raw = vec![Vec::new(); names.len()];
+    for rec in r.records() {
+        let rec = rec.map_err(|e| e.to_string())?;
+        for (c, v) in raw.iter_mut().zip(rec.iter()) {
+            c.push(v.to_string());
+        }
+    }
+    let cols = raw
+        .into_iter()
+        .map(|c| {
+            let nums: Result<Vec<f64>, _> = c.iter().map(|v| v.parse::<f64>()).collect();
+            match nums {
+                Ok(n) => Column::Numbers(n),
+                Err(_) => Column::Words(c),
+            }
+        })
+        .collect();
+    Ok((names, cols))
+}
+
+/// The columns as a dict of numpy arrays (float64, or str for the state columns).
+fn columns_dict<'py>(
+    py: Python<'py>,
+    names: &[String],
+    cols: Vec<Column>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let np = py.import("numpy")?;
+    let d = PyDict::new(py);
+    for (n, c) in names.iter().zip(cols) {
+        match c {
+            Column::Numbers(v) => d.set_item(n, PyArray1::from_vec(py, v))?,
+            Column::Words(v) => d.set_item(n, np.call_method1("array", (v,))?)?,
+        }
+    }
+    Ok(d)
+}
+
+/// `run` without a directory, keeping the log in memory: (metrics dict, log dict of column →
+/// numpy array, the columns of `log.csv`).
+#[pyfunction]
+#[pyo3(signature = (world, controller = None, seed = None))]
+fn run_log<'py>(
+    py: Python<'py>,
+    world: &World,
+    controller: Option<&Bound<'py, PyAny>>,
+    seed: Option<u64>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyDict>)> {
+    guard(|| {
+        let (name, instance) = controller_arg(py, world, controller)?;
+        let reg = registry_with_instance(instance.as_ref().map(|o| (name.as_str(), o.clone())))?;
+        let episode = Episode {
+            seed: seed.unwrap_or(world.model.world().simulation.seed),
+            controller: name,
+            ..Episode::of(&world.model)
+        };
+        let model = &world.model;
+        let (m, bytes) = py
+            .detach(|| {
+                let runner = episode.runner(model, &reg)?;
+                let mut buf = Vec::new();
+                let m = runner
+                    .run_observed(&mut [&mut LogObserver::new(&mut buf)])
+                    .expect("memory");
+                Ok::<_, flotilla::runner::SetupError>((m, buf))
+            })
+            .map_err(|e| match &e {
+                flotilla::runner::SetupError::World(we) => world_error(py, we),
+                _ => bad(e.to_string()),
+            })?;
+        let (names, cols) =
+            read_columns(csv::Reader::from_reader(bytes.as_slice())).map_err(internal)?;
+        Ok((metrics_dict(py, &m)?, columns_dict(py, &names, cols)?))
+    })
+}
+
+#[pymodule]
+fn _flotilla(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("WorldError", py.get_type::<WorldError>())?;
+    m.add("FlotillaError", py.get_type::<FlotillaError>())?;
+    m.add_class::<World>()?;
+    m.add_class::<controller::Observation>()?;
+    m.add_class::<env::Env>()?;
+    m.add_class::<env::VecEnv>()?;
+    m.add_function(wrap_pyfunction!(load_world, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(run_log, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(suite, m)?)?;
+    m.add_function(wrap_pyfunction!(register_controller, m)?)?;
+    m.add_function(wrap_pyfunction!(unregister_controller, m)?)?;
+    m.add_function(wrap_pyfunction!(controllers, m)?)?;
+    m.add_function(wrap_pyfunction!(read_log, m)?)?;
+    Ok(())
+}

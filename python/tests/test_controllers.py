@@ -1,0 +1,168 @@
+"""Python controllers in the Rust runner: the same observation and failure rules as a Rust
+controller. A Python port of `formation_pd` reproduces the bundled one on the paper tank; an
+exception, a wrong shape or a non-finite command ends only that run as `controller_failed`
+(with the traceback); a registered class is named like a bundled controller."""
+
+import math
+
+import numpy as np
+import pytest
+
+import flotilla
+from pd_controller import FormationPd
+
+KEYS = [
+    "tracking_rms_settled_m",
+    "tracking_rms_m",
+    "tracking_max_m",
+    "heading_rms_rad",
+    "peak_tension_n",
+    "mean_tension_n",
+    "thrust_effort_ns",
+    "slack_fraction",
+]
+
+
+def test_the_python_pd_reproduces_formation_pd_on_the_paper_tank(paper_path):
+    w = flotilla.load_world(paper_path)
+    ours = flotilla.run(w, FormationPd())
+    theirs = flotilla.run(w, "formation_pd")
+    assert ours["termination"] == theirs["termination"] == "completed"
+    for k in KEYS:
+        # measured: identical to the last bit (relative difference 0.0)
+        assert ours[k] == pytest.approx(theirs[k], rel=1e-9, abs=1e-15), k
+
+
+class Zero:
+    def reset(self, plant, seed):
+        self.n = len(plant.vehicles)
+        self.seen = []
+
+    def update(self, obs):
+        self.seen.append(obs.t)
+        return np.zeros((self.n, 2))
+
+
+def test_the_controller_sees_the_observation_at_the_control_rate(short_world):
+    c = Zero()
+    m = flotilla.run(short_world, c)
+    assert m["termination"] == "completed"
+    assert len(c.seen) == 180  # 3 s at 60 Hz
+    assert c.seen[1] == pytest.approx(1 / 60)
+
+
+class Inspect(Zero):
+    def update(self, obs):
+        if obs.t == 0.0:
+            self.first = obs
+            self.load = obs.load
+            self.vehicles = obs.vehicles
+            self.cables = obs.cables
+            self.ref = obs.reference
+            self.applied = obs.last_applied
+        return super().update(obs)
+
+
+def test_the_observation_carries_measurements_cables_reference_and_last_command(short_world):
+    c = Inspect()
+    flotilla.run(short_world, c)
+    assert c.load.shape == (7,) and all(v.shape == (7,) for v in c.vehicles)
+    assert c.cables.shape == (2, 4) and c.applied.shape == (2, 2)
+    assert c.ref.position.shape == (2,) and c.ref.speed > 0
+    assert np.all(np.isfinite(c.load))
+
+
+def test_dropouts_arrive_as_none(paper_path):
+    w = flotilla.load_world(paper_path, set=["simulation.duration=2.0", "simulation.settle_time=0.0", "sensors.dropout=0.5"])
+    c = Inspect()
+
+    nones = []
+
+    class Count(Zero):
+        def update(self, obs):
+            nones.append(obs.load is None)
+            return super().update(obs)
+
+    flotilla.run(w, Count())
+    assert 0.3 < np.mean(nones) < 0.7
+
+
+class Raises(Zero):
+    def update(self, obs):
+        if obs.t > 0.5:
+            raise ValueError("deliberate failure in a test controller")
+        return super().update(obs)
+
+
+class WrongShape(Zero):
+    def update(self, obs):
+        return np.zeros(3)
+
+
+class NonFinite(Zero):
+    def update(self, obs):
+        return np.full((self.n, 2), math.nan)
+
+
+def test_an_exception_ends_the_run_with_the_traceback(short_world):
+    m = flotilla.run(short_world, Raises())
+    assert m["termination"] == "controller_failed"
+    d = m["termination_detail"]
+    assert "Traceback" in d and "deliberate failure" in d and "test_controllers.py" in d
+
+
+@pytest.mark.parametrize("ctrl, why", [(WrongShape(), "shape"), (NonFinite(), "non-finite")])
+def test_a_wrong_shape_or_a_non_finite_command_ends_the_run(short_world, ctrl, why):
+    m = flotilla.run(short_world, ctrl)
+    assert m["termination"] == "controller_failed"
+    assert why in m["termination_detail"]
+
+
+def test_a_failing_python_controller_ends_only_its_own_run_in_compare(short_world):
+    runs = flotilla.compare(short_world, [Raises(), "formation_pd", Zero()])
+    by = {r["controller"]: r["termination"] for r in runs}
+    assert by == {
+        "python:Raises": "controller_failed",
+        "formation_pd": "completed",
+        "python:Zero": "completed",
+    }
+
+
+class Gain(Zero):
+    def __init__(self, force=0.01):
+        self.force = force
+
+    def update(self, obs):
+        super().update(obs)
+        out = np.zeros((self.n, 2))
+        out[:, 0] = self.force
+        return out
+
+
+def test_a_registered_class_is_named_by_world_files_and_compare(paper_path, tmp_path):
+    flotilla.register_controller("py_gain", Gain, "constant forward thrust")
+    try:
+        assert ("py_gain", "constant forward thrust") in flotilla.controllers()
+        w = flotilla.load_world(
+            paper_path,
+            set=[
+                "simulation.duration=2.0", "simulation.settle_time=0.0",
+                'controller.kind="py_gain"',
+                "controller.params.py_gain={force=0.02}",
+            ],
+        )
+        m = flotilla.run(w)
+        assert m["termination"] == "completed" and m["thrust_effort_ns"] > 0
+        runs = flotilla.compare(w, ["py_gain", "open_loop"], seeds=2)
+        assert len(runs) == 4 and all(r["termination"] == "completed" for r in runs)
+        with pytest.raises(flotilla.WorldError, match="already registered"):
+            flotilla.register_controller("geometric", Gain)
+        with pytest.raises(flotilla.WorldError, match="unexpected keyword|py_gain"):
+            flotilla.load_world(
+                paper_path,
+                set=['controller.kind="py_gain"', "controller.params.py_gain={nope=1}"],
+            )
+    finally:
+        flotilla.unregister_controller("py_gain")
+    with pytest.raises(flotilla.WorldError, match="unknown controller"):
+        flotilla.load_world(paper_path, set=['controller.kind="py_gain"'])

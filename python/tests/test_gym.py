@@ -1,0 +1,117 @@
+"""The Gymnasium environments: `TowEnv` passes gymnasium's `check_env`, resets
+reproducibly bit for bit, and terminates/truncates as documented; `TowVectorEnv` steps K
+worlds in Rust with next-step autoreset and gives the same trajectories as K single envs."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from flotilla.gym import TowEnv, TowVectorEnv
+
+
+def test_check_env_passes():
+    env = TowEnv("paper_tank", set=["simulation.duration=2.0", "simulation.settle_time=0.0"])
+    check_env(env, skip_render_check=True)
+
+
+def test_spaces_are_as_documented():
+    env = TowEnv("paper_tank")
+    assert env.observation_space.shape == (10 + 13 * 2,)
+    assert env.action_space.shape == (2, 2)
+    obs, info = env.reset(seed=3)
+    assert obs.shape == env.observation_space.shape and info["seed"] == 3
+    # reset at t = 0: the load starts at its reference's start offset; flags all delivered
+    assert obs[-3:].tolist() == [1.0, 1.0, 1.0]
+
+
+def rollout(env, seed, steps=120):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    rng = np.random.default_rng(0)
+    for _ in range(steps):
+        obs, r, term, trunc, info = env.step(rng.uniform(-1, 1, size=(2, 2)))
+        out.append(np.append(obs, r))
+        if term or trunc:
+            break
+    return np.concatenate(out)
+
+
+def test_reset_with_the_same_seed_is_bit_identical():
+    env = TowEnv("paper_tank", set=["sensors.position_noise=0.002"])
+    a, b = rollout(env, 7), rollout(env, 7)
+    assert np.array_equal(a, b)
+    c = rollout(env, 8)
+    assert not np.array_equal(a, c), "the seed drives the sensor noise"
+
+
+def test_the_duration_truncates_and_a_monitor_terminates():
+    env = TowEnv("paper_tank", set=["simulation.duration=0.5", "simulation.settle_time=0.0"])
+    env.reset(seed=1)
+    steps, trunc = 0, False
+    while not trunc:
+        _, _, term, trunc, info = env.step(np.zeros((2, 2)))
+        assert not term
+        steps += 1
+    assert steps == 30  # 0.5 s at 60 Hz
+    # full thrust forward breaks a tightened speed monitor: a named termination
+    env = TowEnv("paper_tank", set=["monitors.max_speed=0.08"])
+    env.reset(seed=1)
+    for _ in range(1710):
+        _, r, term, trunc, info = env.step(np.ones((2, 2)))
+        if term or trunc:
+            break
+    assert term and info["termination"] == "speed_exceeded"
+    assert r < 0
+
+
+def test_a_non_finite_action_terminates_as_controller_failed():
+    env = TowEnv("paper_tank")
+    env.reset(seed=1)
+    _, _, term, _, info = env.step(np.full((2, 2), np.nan))
+    assert term and info["termination"] == "controller_failed"
+
+
+def test_the_vector_env_matches_single_envs_and_autoresets():
+    k = 3
+    venv = TowVectorEnv("paper_tank", num_envs=k, set=["simulation.duration=0.25", "simulation.settle_time=0.0"])
+    obs, _ = venv.reset(seed=10)
+    assert obs.shape == (k, 36)
+    singles = [TowEnv("paper_tank", set=["simulation.duration=0.25", "simulation.settle_time=0.0"]) for _ in range(k)]
+    sobs = [e.reset(seed=10 + i)[0] for i, e in enumerate(singles)]
+    np.testing.assert_array_equal(obs, np.stack(sobs))
+    rng = np.random.default_rng(1)
+    for step in range(15):
+        a = rng.uniform(-1, 1, size=(k, 2, 2))
+        obs, rew, term, trunc, _ = venv.step(a)
+        for i, e in enumerate(singles):
+            o, r, t, tr, _ = e.step(a[i])
+            np.testing.assert_array_equal(obs[i], o)
+            assert rew[i] == r and term[i] == t and trunc[i] == tr
+    assert trunc.all(), "0.25 s = 15 ticks"
+    obs, rew, term, trunc, _ = venv.step(np.zeros((k, 2, 2)))
+    assert not trunc.any() and (rew == 0).all(), "next-step autoreset"
+    fresh = TowEnv("paper_tank", set=["simulation.duration=0.25", "simulation.settle_time=0.0"]).reset(seed=10 + 1 + k)[0]
+    np.testing.assert_array_equal(obs[1], fresh)
+
+
+def test_the_vector_env_is_a_gymnasium_vector_env():
+    venv = TowVectorEnv("paper_tank", num_envs=4)
+    assert isinstance(venv, gym.vector.VectorEnv)
+    assert venv.action_space.shape == (4, 2, 2)
+    venv.reset(seed=0)
+    obs, *_ = venv.step(venv.action_space.sample())
+    assert obs in venv.observation_space
+
+
+def test_bad_environment_arguments_are_clear_errors():
+    import flotilla
+
+    with pytest.raises(flotilla.WorldError, match="num_envs"):
+        TowVectorEnv("paper_tank", num_envs=0)
+    with pytest.raises(flotilla.WorldError, match="reward_weights"):
+        TowEnv("paper_tank", reward_weights={"tracking": -1.0})
+    with pytest.raises(flotilla.WorldError, match="shape"):
+        env = TowEnv("paper_tank")
+        env.reset(seed=0)
+        env._env.step(np.zeros((3, 2)))
