@@ -263,6 +263,8 @@ pub(crate) struct PyController {
     name: String,
     /// The observation object handed to `update`, reused every tick.
     obs: Option<Py<Observation>>,
+    /// The object has a `diagnostics` attribute (read after every `update`).
+    has_diagnostics: bool,
 }
 
 impl PyController {
@@ -271,7 +273,34 @@ impl PyController {
             obj,
             name,
             obs: None,
+            has_diagnostics: false,
         }
+    }
+}
+
+impl PyController {
+    /// Copies the object's `diagnostics` dict (name → number) into the tick's diagnostics:
+    /// `d_<name>` log columns, `flag_*` names counted in the metrics, as for a Rust controller.
+    fn diagnostics(&self, py: Python<'_>, diag: &mut Diagnostics) -> Result<(), ControlError> {
+        let fail = |what: String| ControlError(format!("{}.diagnostics: {what}", self.name));
+        let d = self
+            .obj
+            .bind(py)
+            .getattr(intern!(py, "diagnostics"))
+            .map_err(|e| fail(describe(py, &e)))?;
+        let d = d
+            .cast::<PyDict>()
+            .map_err(|_| fail("must be a dict of name -> number".into()))?;
+        for (k, v) in d.iter() {
+            let k = k
+                .extract::<pyo3::pybacked::PyBackedStr>()
+                .map_err(|_| fail("names must be strings".into()))?;
+            let v: f64 = v
+                .extract()
+                .map_err(|_| fail(format!("`{}` is not a number", &*k)))?;
+            diag.set(&k, v);
+        }
+        Ok(())
     }
 }
 
@@ -286,6 +315,12 @@ impl Controller for PyController {
                 .map_err(|e| {
                     ControlError(format!("{}.reset raised: {}", self.name, describe(py, &e)))
                 })?;
+            // set by the controller's own reset (or earlier) if it reports diagnostics at all
+            self.has_diagnostics = self
+                .obj
+                .bind(py)
+                .hasattr(intern!(py, "diagnostics"))
+                .unwrap_or(false);
             Ok(())
         })
     }
@@ -294,7 +329,7 @@ impl Controller for PyController {
         &mut self,
         obs: &flotilla::control::Observation,
         cmd: &mut Command,
-        _diag: &mut Diagnostics,
+        diag: &mut Diagnostics,
     ) -> Result<(), ControlError> {
         Python::attach(|py| {
             let o = match &self.obs {
@@ -339,6 +374,9 @@ impl Controller for PyController {
             for (w, row) in cmd.vehicles.iter_mut().zip(a.rows()) {
                 w.force = row[0];
                 w.torque = row[1];
+            }
+            if self.has_diagnostics {
+                self.diagnostics(py, diag)?;
             }
             Ok(())
         })

@@ -166,3 +166,48 @@ def test_a_registered_class_is_named_by_world_files_and_compare(paper_path, tmp_
         flotilla.unregister_controller("py_gain")
     with pytest.raises(flotilla.WorldError, match="unknown controller"):
         flotilla.load_world(paper_path, set=['controller.kind="py_gain"'])
+
+
+class Reporting(Zero):
+    def update(self, obs):
+        out = super().update(obs)
+        self.diagnostics = {"t_seen": obs.t, "flag_late": float(obs.t > 1.0)}
+        return out
+
+
+def test_python_diagnostics_become_log_columns_and_counted_flags(paper_path):
+    w = flotilla.load_world(paper_path, set=["simulation.duration=2.0", "simulation.settle_time=0.0"])
+    c = Reporting()
+    c.diagnostics = {}
+    m, log = flotilla.run_with_log(w, c)
+    assert not m.get("late_diagnostics"), "every name was set at the first tick"
+    # the log rate (20 Hz) divides the control rate: each row holds its own tick's value
+    # (the final row, at the end of the run, has no tick of its own)
+    np.testing.assert_allclose(log["d_t_seen"][:-1], log["t"][:-1], rtol=0, atol=1e-12)
+    assert m["controller_flags"]["late"] == 60 - 1  # ticks after t = 1 s in 2 s at 60 Hz
+
+
+def test_a_registered_python_controller_runs_in_a_sweep(tmp_path, paper_path):
+    spec = tmp_path / "spec.toml"
+    spec.write_text(
+        f"""
+world = "{paper_path}"
+set = ["simulation.duration=2.0", "simulation.settle_time=0.0"]
+controllers = ["py_sweep_gain", "open_loop"]
+seeds = 2
+seed = 3
+[success]
+settled_rms_max = 10.0
+[[param]]
+name = "force"
+key = "controller.params.py_sweep_gain.force"
+values = [0.0, 0.02]
+"""
+    )
+    flotilla.register_controller("py_sweep_gain", Gain)
+    try:
+        out = flotilla.sweep(spec, tmp_path / "out", jobs=2)
+    finally:
+        flotilla.unregister_controller("py_sweep_gain")
+    assert out["total"] == 8 and out["executed"] == 8
+    assert out["controllers"]["py_sweep_gain"] == {"runs": 4, "successes": 4}
