@@ -26,6 +26,10 @@
 //! 10. `sweep`: grids of runs and scenario suites with their scorecards (builds on `compare`'s
 //!     metric columns)
 //! 11. `cli`: one file per command
+//!
+//! The Python bindings (`python/`, a workspace member built by maturin) sit on top: worlds,
+//! runs, Python controllers through the [`control::Controller`] boundary, and Gymnasium
+//! environments over the runner's externally driven stepping ([`runner::Runner::advance_to_tick`]).
 
 pub mod actuation;
 pub mod bench;

@@ -41,6 +41,7 @@ __all__ = [
     "compare",
     "controllers",
     "load_world",
+    "merge",
     "read_log",
     "register_controller",
     "run",
@@ -166,3 +167,9 @@ def sweep(spec: PathLike, out: PathLike, jobs: Optional[int] = None, shard: Opti
 def suite(suite: PathLike, out: PathLike, jobs: Optional[int] = None, shard: Optional[str] = None):
     """Runs (or resumes) a scenario suite into ``out``, as ``flotilla suite`` does."""
     return _flotilla.suite(os.fspath(suite), os.fspath(out), jobs, shard)
+
+
+def merge(dirs: Sequence[PathLike], out: PathLike):
+    """Joins the outputs of ``sweep(..., shard="k/n")`` or ``suite(..., shard=...)`` runs into
+    what one unsharded run writes, as ``flotilla merge`` does."""
+    return _flotilla.merge([os.fspath(d) for d in dirs], os.fspath(out))

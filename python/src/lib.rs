@@ -473,6 +473,22 @@ fn suite<'py>(
     })
 }
 
+/// Joins the outputs of sharded sweeps or suites (`dirs`) into what one unsharded run writes,
+/// as `flotilla merge` does.
+#[pyfunction]
+fn merge<'py>(py: Python<'py>, dirs: Vec<PathBuf>, out: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        if dirs.is_empty() {
+            return Err(bad("merge: no directories given"));
+        }
+        let reg = registry();
+        let o = py
+            .detach(|| flotilla::sweep::merge(&dirs, &out, &reg))
+            .map_err(sweep_error)?;
+        outcome_dict(py, &out, &o)
+    })
+}
+
 /// Registers a Python controller class (or any factory) by name, so world files, `run`,
 /// `compare`, `sweep` and `suite` can name it. Each run calls `factory(**params)` with the
 /// world's `[controller.params.<name>]` table, then `reset(plant_info, seed)` and
@@ -644,6 +660,7 @@ fn _flotilla(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     m.add_function(wrap_pyfunction!(suite, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
     m.add_function(wrap_pyfunction!(register_controller, m)?)?;
     m.add_function(wrap_pyfunction!(unregister_controller, m)?)?;
     m.add_function(wrap_pyfunction!(controllers, m)?)?;

@@ -81,3 +81,15 @@ def test_sweep_runs_a_spec(tmp_path):
     assert (tmp_path / "s" / "results.csv").exists()
     again = flotilla.sweep(os.path.join(root, "sweeps", "smoke.toml"), tmp_path / "s")
     assert again["executed"] == 0 and again["skipped"] == out["total"], "resumed"
+
+
+def test_sharded_sweeps_merge_into_the_unsharded_result(tmp_path):
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    spec = os.path.join(root, "sweeps", "smoke.toml")
+    whole = flotilla.sweep(spec, tmp_path / "whole")
+    parts = [flotilla.sweep(spec, tmp_path / f"part{k}", shard=f"{k}/2") for k in range(2)]
+    assert sum(p["executed"] for p in parts) == whole["total"]
+    merged = flotilla.merge([tmp_path / "part0", tmp_path / "part1"], tmp_path / "merged")
+    assert merged["controllers"] == whole["controllers"]
+    with pytest.raises(flotilla.WorldError, match="shard"):
+        flotilla.sweep(spec, tmp_path / "bad", shard="3/2")
