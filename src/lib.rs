@@ -16,7 +16,8 @@
 //! 1. `geometry`, `trajectory`: the paper's objects and references (pure math)
 //! 2. `world`: the spec, its loader and rules, the compiled `Model` and the `PlantInfo` it gives
 //!    controllers
-//! 3. `plant` (the plant interface, `Wrench`), `water`, `hydro`, `disturbance`
+//! 3. `plant` (the plant interface, `Wrench`), `water`, `hydro`, `disturbance`, `chain` (the
+//!    lumped-mass cable's own integrator)
 //! 4. `physics` (the Rapier plant; the only module that imports rapier), `ideal`
 //! 5. `control`: the controller boundary, the registry and the controllers
 //! 6. `sensing`, `actuation`, `metrics`, `record` (the log schema), `manifest`, `outdir`
@@ -33,6 +34,7 @@
 
 pub mod actuation;
 pub mod bench;
+pub mod chain;
 pub mod cli;
 pub mod compare;
 pub mod control;

@@ -218,7 +218,7 @@ fn controller_modules_do_not_import_the_engine() {
 const LAYERS: &[&[&str]] = &[
     &["geometry", "trajectory"],
     &["world"],
-    &["plant", "water", "hydro", "disturbance"],
+    &["plant", "water", "hydro", "disturbance", "chain"],
     &["physics", "ideal"],
     &["control"],
     &[

@@ -10,6 +10,7 @@ mod support;
 
 mod actuators;
 mod added_mass;
+mod chain_physics;
 mod contacts;
 mod currents;
 mod faults;

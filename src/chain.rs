@@ -1,0 +1,325 @@
+//! The lumped-mass cable (issue 16, the core; not yet a `cable.model` of the world format):
+//! K segments between two end points that the caller moves (a vehicle's hitch, a load's tow
+//! point), K − 1 free nodes of mass μ·Δl (plus the normal added mass, lumped), joined by axial
+//! springs that carry tension only — T = EA·ε + c·ε̇ while the segment is longer than its rest
+//! length Δl = L/K, nothing when it is not — with Morison drag on each segment on its velocity
+//! relative to the water, split into a normal part ½ρ·C_dn·d·Δl·|v_n|v_n and a tangential part
+//! ½ρ·C_dt·π·d·Δl·|v_t|v_t, half to each of its nodes (MoorDyn's lumping).
+//!
+//! The nodes are integrated by the chain itself, semi-implicit Euler with `substeps` sub-steps
+//! per outer step (the axial wave is far faster than anything a rigid-body step resolves): the
+//! ends follow straight lines from their positions at the start of the step with their
+//! velocities there, and the chain hands back the mean force it put on each end over the step
+//! (what the hulls feel, held over the step like every user force), the end tensions, the
+//! largest tension and the energy bookkeeping. Stability of the explicit sub-step: the highest
+//! axial mode of the chain has ω_max = 2·sqrt(EA/(m·Δl)) = (2/Δl)·sqrt(EA/μ'), μ' = m/Δl, and
+//! semi-implicit Euler needs ω_max·h < 2; [`Chain::substeps_for`] keeps ω_max·h ≤ 1 (a factor
+//! 2 of margin), and likewise the highest mode's damping rate 4c/(m·Δl)·h ≤ 1.
+
+use nalgebra::Vector2;
+
+/// Density of water (kg/m³).
+pub const RHO_WATER: f64 = 1000.0;
+
+/// ω_max·h kept at or below this by [`Chain::substeps_for`].
+pub const STABILITY_MARGIN: f64 = 1.0;
+
+/// The physical description of one chain cable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainSpec {
+    /// Number of segments K (≥ 2).
+    pub segments: usize,
+    /// Unstretched length L (m).
+    pub length: f64,
+    /// Mass per unit length μ (kg/m).
+    pub mass_per_length: f64,
+    /// Axial stiffness EA (N).
+    pub ea: f64,
+    /// Internal (axial) damping (N s): tension c·ε̇ on the strain rate.
+    pub damping: f64,
+    /// Diameter d (m).
+    pub diameter: f64,
+    /// Normal drag coefficient.
+    pub cdn: f64,
+    /// Tangential drag coefficient.
+    pub cdt: f64,
+    /// Normal added-mass coefficient (lumped into the node mass); 0 for none.
+    pub added_mass_n: f64,
+}
+
+impl ChainSpec {
+    /// Rest length of a segment Δl (m).
+    pub fn segment_length(&self) -> f64 {
+        self.length / self.segments as f64
+    }
+
+    /// Mass of a free node: μ·Δl plus the normal added mass ρ·C_a·π d²/4·Δl.
+    pub fn node_mass(&self) -> f64 {
+        let dl = self.segment_length();
+        let area = std::f64::consts::PI * self.diameter * self.diameter / 4.0;
+        (self.mass_per_length + RHO_WATER * self.added_mass_n * area) * dl
+    }
+
+    /// The highest axial frequency of the chain, ω_max = 2·sqrt(EA/(m·Δl)) (rad/s).
+    pub fn max_frequency(&self) -> f64 {
+        2.0 * (self.ea / (self.node_mass() * self.segment_length())).sqrt()
+    }
+
+    /// Checks the values; the messages name the field and the rule.
+    pub fn check(&self) -> Result<(), String> {
+        if self.segments < 2 {
+            return Err(format!(
+                "segments must be at least 2 (got {})",
+                self.segments
+            ));
+        }
+        for (name, v) in [
+            ("length", self.length),
+            ("mass_per_length", self.mass_per_length),
+            ("ea", self.ea),
+            ("diameter", self.diameter),
+        ] {
+            if !v.is_finite() || v <= 0.0 {
+                return Err(format!("{name} must be a finite number > 0 (got {v})"));
+            }
+        }
+        for (name, v) in [
+            ("damping", self.damping),
+            ("cdn", self.cdn),
+            ("cdt", self.cdt),
+            ("added_mass_n", self.added_mass_n),
+        ] {
+            if !v.is_finite() || v < 0.0 {
+                return Err(format!("{name} must be a finite number >= 0 (got {v})"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What one outer step of the chain gives back.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ChainStep {
+    /// Mean force of the chain on end A (the vehicle) over the step (N, world frame).
+    pub force_a: Vector2<f64>,
+    /// Mean force of the chain on end B (the load) over the step (N).
+    pub force_b: Vector2<f64>,
+    /// Mean tension of the first / last segment over the step (N).
+    pub tension_a: f64,
+    pub tension_b: f64,
+    /// Largest segment tension at any sub-step (N).
+    pub max_tension: f64,
+    /// Work done on the chain by the two ends during the step (J).
+    pub work_in: f64,
+    /// Energy taken out of the chain during the step by internal damping and drag (J): a loss
+    /// in still water; a current can also feed the chain (negative drag part).
+    pub dissipated: f64,
+}
+
+/// One chain cable's nodes (both ends included) and its scratch, allocated once.
+#[derive(Debug, Clone)]
+pub struct Chain {
+    spec: ChainSpec,
+    dl: f64,
+    m: f64,
+    k: f64,
+    /// c / Δl: damping force per unit of elongation rate (N s/m).
+    c: f64,
+    substeps: usize,
+    pos: Vec<Vector2<f64>>,
+    vel: Vec<Vector2<f64>>,
+    force: Vec<Vector2<f64>>,
+    tension: Vec<f64>,
+}
+
+impl Chain {
+    /// Sub-steps per outer step `dt` that keep ω_max·h ≤ [`STABILITY_MARGIN`] and the
+    /// highest mode's damping rate 4c/(m·Δl)·h ≤ 1 (explicit damping needs it below 2).
+    pub fn substeps_for(spec: &ChainSpec, dt: f64) -> f64 {
+        let damp = 4.0 * spec.damping / (spec.node_mass() * spec.segment_length());
+        (spec.max_frequency() * dt / STABILITY_MARGIN)
+            .max(damp * dt)
+            .ceil()
+            .max(1.0)
+    }
+
+    /// A chain from end A at `a` to end B at `b`, its free nodes evenly spaced on the chord
+    /// (a chord shorter than L leaves every segment slack), at rest; `substeps` sub-steps per
+    /// outer step.
+    pub fn new(spec: ChainSpec, a: Vector2<f64>, b: Vector2<f64>, substeps: usize) -> Self {
+        let n = spec.segments;
+        let dl = spec.segment_length();
+        let pos = (0..=n)
+            .map(|j| a + (b - a) * (j as f64 / n as f64))
+            .collect();
+        Chain {
+            dl,
+            m: spec.node_mass(),
+            k: spec.ea / dl,
+            c: spec.damping / dl,
+            substeps: substeps.max(1),
+            pos,
+            vel: vec![Vector2::zeros(); n + 1],
+            force: vec![Vector2::zeros(); n + 1],
+            tension: vec![0.0; n],
+            spec,
+        }
+    }
+
+    pub fn spec(&self) -> &ChainSpec {
+        &self.spec
+    }
+
+    /// Node positions, end A first (m).
+    pub fn nodes(&self) -> &[Vector2<f64>] {
+        &self.pos
+    }
+
+    /// Node velocities (m/s).
+    pub fn velocities(&self) -> &[Vector2<f64>] {
+        &self.vel
+    }
+
+    /// Sets the free nodes' positions and velocities (tests, a restart).
+    pub fn set_state(&mut self, pos: &[Vector2<f64>], vel: &[Vector2<f64>]) {
+        self.pos.copy_from_slice(pos);
+        self.vel.copy_from_slice(vel);
+    }
+
+    /// Segment tensions after the last sub-step (N).
+    pub fn tensions(&self) -> &[f64] {
+        &self.tension
+    }
+
+    /// Distance between the ends (m).
+    pub fn chord(&self) -> f64 {
+        (self.pos[self.spec.segments] - self.pos[0]).norm()
+    }
+
+    /// Largest distance of a node from the chord (m).
+    pub fn bow(&self) -> f64 {
+        let (a, b) = (self.pos[0], self.pos[self.spec.segments]);
+        let d = b - a;
+        let len = d.norm();
+        if len < 1e-12 {
+            return self.pos.iter().map(|p| (p - a).norm()).fold(0.0, f64::max);
+        }
+        let e = d / len;
+        self.pos
+            .iter()
+            .map(|p| {
+                let r = p - a;
+                (r.x * e.y - r.y * e.x).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Kinetic energy of the free nodes (J).
+    pub fn kinetic_energy(&self) -> f64 {
+        let n = self.spec.segments;
+        self.vel[1..n]
+            .iter()
+            .map(|v| 0.5 * self.m * v.norm_squared())
+            .sum()
+    }
+
+    /// Strain energy of the stretched segments (J).
+    pub fn strain_energy(&self) -> f64 {
+        self.pos
+            .windows(2)
+            .map(|w| {
+                let s = ((w[1] - w[0]).norm() - self.dl).max(0.0);
+                0.5 * self.k * s * s
+            })
+            .sum()
+    }
+
+    /// Segment forces on the nodes at the current state; returns the power taken out by
+    /// damping and drag.
+    fn forces(&mut self, water: &dyn Fn(Vector2<f64>) -> Vector2<f64>) -> f64 {
+        let sp = &self.spec;
+        let half_rho_d = 0.5 * RHO_WATER * sp.diameter * self.dl;
+        let (cn, ct) = (
+            half_rho_d * sp.cdn,
+            half_rho_d * sp.cdt * std::f64::consts::PI,
+        );
+        self.force.fill(Vector2::zeros());
+        let mut dissipated = 0.0;
+        for j in 0..sp.segments {
+            let r = self.pos[j + 1] - self.pos[j];
+            let l = r.norm();
+            let t = if l > 1e-12 { r / l } else { Vector2::zeros() };
+            let rel_v = self.vel[j + 1] - self.vel[j];
+            let ldot = rel_v.dot(&t);
+            // tension only while longer than the rest length; damping acts only then too
+            let mut tension = 0.0;
+            if l > self.dl {
+                let elastic = self.k * (l - self.dl);
+                tension = (elastic + self.c * ldot).max(0.0);
+                // what is not stored is lost: c·l̇², or the spring's release while clamped at 0
+                dissipated += (tension - elastic) * ldot;
+            }
+            self.tension[j] = tension;
+            self.force[j] += tension * t;
+            self.force[j + 1] -= tension * t;
+            // Morison drag on the segment's mean velocity relative to the water
+            let mid = 0.5 * (self.pos[j] + self.pos[j + 1]);
+            let v_mean = 0.5 * (self.vel[j] + self.vel[j + 1]);
+            let v = v_mean - water(mid);
+            let vt = v.dot(&t) * t;
+            let vn = v - vt;
+            let f = -cn * vn.norm() * vn - ct * vt.norm() * vt;
+            // the drag's power on the chain (negative in still water; a current can feed it)
+            dissipated -= f.dot(&v_mean);
+            self.force[j] += 0.5 * f;
+            self.force[j + 1] += 0.5 * f;
+        }
+        dissipated
+    }
+
+    /// One outer step `dt`: the ends move from `a`, `b` with velocities `va`, `vb`; the
+    /// water's velocity at a point is `water(p)`. Returns the mean end forces and tensions.
+    pub fn step(
+        &mut self,
+        a: Vector2<f64>,
+        va: Vector2<f64>,
+        b: Vector2<f64>,
+        vb: Vector2<f64>,
+        dt: f64,
+        water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
+    ) -> ChainStep {
+        let n = self.spec.segments;
+        let h = dt / self.substeps as f64;
+        let mut out = ChainStep::default();
+        self.pos[0] = a;
+        self.vel[0] = va;
+        self.pos[n] = b;
+        self.vel[n] = vb;
+        let inv_m = 1.0 / self.m;
+        for s in 0..self.substeps {
+            let p_diss = self.forces(water);
+            // the ends' forces on the chain are the reactions of what the chain puts on them
+            let (fa, fb) = (self.force[0], self.force[n]);
+            out.force_a += fa;
+            out.force_b += fb;
+            out.tension_a += self.tension[0];
+            out.tension_b += self.tension[n - 1];
+            out.max_tension = self.tension.iter().copied().fold(out.max_tension, f64::max);
+            out.work_in -= (fa.dot(&va) + fb.dot(&vb)) * h;
+            out.dissipated += p_diss * h;
+            for j in 1..n {
+                self.vel[j] += h * inv_m * self.force[j];
+                self.pos[j] += h * self.vel[j];
+            }
+            let ts = (s + 1) as f64 * h;
+            self.pos[0] = a + ts * va;
+            self.pos[n] = b + ts * vb;
+        }
+        let k = self.substeps as f64;
+        out.force_a /= k;
+        out.force_b /= k;
+        out.tension_a /= k;
+        out.tension_b /= k;
+        out
+    }
+}
