@@ -13,11 +13,11 @@
 //! Layers, bottom first; each uses only layers below it (pinned by
 //! `tests/control/controller_contract.rs`, which fails on an upward `use` or an import circle):
 //!
-//! 1. `geometry`, `trajectory`: the paper's objects and references (pure math)
+//! 1. `geometry`, `trajectory`: the paper's objects and references; `chain`: the lumped-mass
+//!    cable's integrator (pure math)
 //! 2. `world`: the spec, its loader and rules, the compiled `Model` and the `PlantInfo` it gives
 //!    controllers
-//! 3. `plant` (the plant interface, `Wrench`), `water`, `hydro`, `disturbance`, `chain` (the
-//!    lumped-mass cable's own integrator)
+//! 3. `plant` (the plant interface, `Wrench`), `water`, `hydro`, `disturbance`
 //! 4. `physics` (the Rapier plant; the only module that imports rapier), `ideal`
 //! 5. `control`: the controller boundary, the registry and the controllers
 //! 6. `sensing`, `actuation`, `metrics`, `record` (the log schema), `manifest`, `outdir`

@@ -66,7 +66,25 @@ pub struct CableState {
     /// The step's mean tension came from the rope solver's impulse instead of the vehicle's
     /// momentum balance (the vehicle touched something, so the balance included a contact).
     pub from_impulse: bool,
+    /// A chain cable's further readings (`tension` is then the mean tension at the vehicle's
+    /// end, and `length` the chord); `None` for a rope or an elastic cable.
+    pub chain: Option<ChainReading>,
 }
+
+/// What a chain cable reads besides the vehicle-end tension and the chord.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ChainReading {
+    /// Mean tension at the load's end over the last step (N).
+    pub load_tension: f64,
+    /// Largest segment tension during the last step (N).
+    pub max_tension: f64,
+    /// Largest distance of the cable from its chord (m).
+    pub bow: f64,
+}
+
+/// A chain cable is slack when its chord is shorter than its length by more than this
+/// fraction of the length.
+pub const CHAIN_SLACK_TOLERANCE: f64 = 0.01;
 
 /// The true state of the whole plant.
 #[derive(Debug, Clone, PartialEq, Default)]

@@ -49,8 +49,13 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
         .iter()
         .position(|v| !matches!(v.cable.model, crate::world::CableModel::Rope))
     {
+        let kind = match w.vehicles[i].cable.model {
+            crate::world::CableModel::Chain { .. } => "a chain (mass, stretch and drag)",
+            _ => "elastic",
+        };
         return Err(IdealError(format!(
-            "its cables are inextensible: vehicles[{i}].cable is elastic, which would be ignored"
+            "its cables are massless and inextensible: vehicles[{i}].cable is {kind}, which \
+             would be ignored"
         )));
     }
     if w.load.added_mass.anisotropic || w.vehicles.iter().any(|v| v.added_mass.anisotropic) {
@@ -235,6 +240,7 @@ impl IdealPlant {
                     CableCondition::Slack
                 },
                 from_impulse: false,
+                chain: None,
             };
         }
     }

@@ -12,10 +12,12 @@
 use nalgebra::Vector2;
 use rapier2d_f64::prelude::*;
 
+use crate::chain::{Chain, ChainStep};
 use crate::hydro::{added_mass_force, drag_force, to_body};
 use crate::plant::Wrench;
 use crate::plant::{
-    BodyState, CableCondition, CableState, Plant, PlantFault, PlantState, PlantTimings,
+    BodyState, CableCondition, CableState, ChainReading, Plant, PlantFault, PlantState,
+    PlantTimings, CHAIN_SLACK_TOLERANCE,
 };
 use crate::water::CurrentField;
 use crate::world::{AddedMass, CableModel, Drag, Hull, MassProps, Model, Pose2};
@@ -110,7 +112,12 @@ fn index(c: ColliderHandle) -> usize {
 }
 
 struct Cable {
+    /// The rope joint of a rope or elastic cable (none once broken, none for a chain).
     joint: Option<ImpulseJointHandle>,
+    /// A chain cable's nodes (none once broken).
+    chain: Option<Chain>,
+    /// The chain's last step.
+    chain_step: ChainStep,
     length: f64,
     model: CableModel,
     breaking: Option<f64>,
@@ -281,22 +288,38 @@ impl RapierPlant {
             .map(|(i, (v, b))| {
                 let hitch = m.hitch(i);
                 let joint_length = match v.cable.model {
-                    CableModel::Rope => hitch.length,
+                    CableModel::Rope | CableModel::Chain { .. } => hitch.length,
                     CableModel::Elastic { backstop, .. } => backstop * hitch.length,
                 };
                 let va = Vector::new(hitch.vehicle[0], hitch.vehicle[1]);
                 let la = Vector::new(hitch.load[0], hitch.load[1]);
-                let joint = joints.insert(
-                    b.handle,
-                    load.handle,
-                    RopeJointBuilder::new(joint_length)
-                        .local_anchor1(va)
-                        .local_anchor2(la)
-                        .contacts_enabled(false),
-                    true,
-                );
+                let spec = v.cable.model.chain_spec(hitch.length);
+                // a chain carries the load itself: no joint; its nodes start on the chord
+                let chain = spec.map(|spec| {
+                    let pv = bodies[b.handle].position().transform_point(va);
+                    let pl = bodies[load.handle].position().transform_point(la);
+                    let sub = v
+                        .cable
+                        .model
+                        .chain_substeps(hitch.length, w.simulation.dt)
+                        .expect("a chain");
+                    Chain::new(spec, v2(pv), v2(pl), sub)
+                });
+                let joint = chain.is_none().then(|| {
+                    joints.insert(
+                        b.handle,
+                        load.handle,
+                        RopeJointBuilder::new(joint_length)
+                            .local_anchor1(va)
+                            .local_anchor2(la)
+                            .contacts_enabled(false),
+                        true,
+                    )
+                });
                 Cable {
-                    joint: Some(joint),
+                    joint,
+                    chain,
+                    chain_step: ChainStep::default(),
                     length: v.cable.length,
                     model: v.cable.model,
                     breaking: v.cable.breaking_load,
@@ -357,15 +380,21 @@ impl RapierPlant {
         for i in 0..n {
             let (_, _, d, _) = plant.cable_geometry(i);
             let c = &plant.cables[i];
+            let tolerance = if c.chain.is_some() {
+                CHAIN_SLACK_TOLERANCE
+            } else {
+                1e-6
+            };
             plant.state.cables[i] = CableState {
                 length: d,
                 tension: 0.0,
-                condition: if d >= c.length * (1.0 - 1e-6) {
+                condition: if d >= c.length * (1.0 - tolerance) {
                     CableCondition::Taut
                 } else {
                     CableCondition::Slack
                 },
                 from_impulse: false,
+                chain: None,
             };
         }
         plant
@@ -423,11 +452,18 @@ impl RapierPlant {
         self.touches.touching(c)
     }
 
-    /// Removes cable `i`'s rope joint (an overload or a scheduled fault); idempotent.
+    /// Removes cable `i`'s rope joint or chain (an overload or a scheduled fault); idempotent.
     fn break_joint(&mut self, i: usize) {
-        if let Some(jh) = self.cables[i].joint.take() {
+        let c = &mut self.cables[i];
+        c.chain = None;
+        if let Some(jh) = c.joint.take() {
             self.joints.remove(jh, false);
         }
+    }
+
+    /// Node positions of chain cable `i` (vehicle end first), for the replay and tests.
+    pub fn chain_nodes(&self, i: usize) -> Option<&[Vector2<f64>]> {
+        self.cables.get(i)?.chain.as_ref().map(|c| c.nodes())
     }
 
     /// Number of rigid bodies and joints (for benchmarks and reports).
@@ -511,6 +547,10 @@ impl RapierPlant {
         }
         for i in 0..self.cables.len() {
             self.spring[i] = 0.0;
+            if self.cables[i].chain.is_some() {
+                self.step_chain(i);
+                continue;
+            }
             let c = &self.cables[i];
             if c.joint.is_none() {
                 continue;
@@ -535,6 +575,23 @@ impl RapierPlant {
         }
         // the field at t was used for this step's drag; move it to t + dt
         self.water.advance(self.dt);
+    }
+
+    /// Advances chain cable `i` over the coming step from the hulls' state now, and puts its
+    /// mean end forces on the vehicle's hitch and the load's tow point (held over the step).
+    fn step_chain(&mut self, i: usize) {
+        let (pv, pl, _, _) = self.cable_geometry(i);
+        let vb = &self.bodies[self.vehicles[i].handle];
+        let lb = &self.bodies[self.load.handle];
+        let vv = v2(vb.velocity_at_point(gv(pv)));
+        let vl = v2(lb.velocity_at_point(gv(pl)));
+        let water = &self.water;
+        let c = &mut self.cables[i];
+        let chain = c.chain.as_mut().expect("a chain");
+        let s = chain.step(pv, vv, pl, vl, self.dt, &|p| water.velocity(p));
+        c.chain_step = s;
+        self.bodies[self.vehicles[i].handle].add_force_at_point(gv(s.force_a), gv(pv), false);
+        self.bodies[self.load.handle].add_force_at_point(gv(s.force_b), gv(pl), false);
     }
 
     fn engine_step(&mut self) {
@@ -592,12 +649,38 @@ impl RapierPlant {
         for i in 0..self.cables.len() {
             let (pv, pl, d) = self.cable_points(i);
             let c = &self.cables[i];
+            if let Some(chain) = &c.chain {
+                let s = c.chain_step;
+                let mut condition = if d < (1.0 - CHAIN_SLACK_TOLERANCE) * c.length {
+                    CableCondition::Slack
+                } else {
+                    CableCondition::Taut
+                };
+                let bow = chain.bow();
+                if c.breaking.is_some_and(|b| s.max_tension > b) {
+                    self.break_joint(i);
+                    condition = CableCondition::Broken;
+                }
+                self.state.cables[i] = CableState {
+                    length: d,
+                    tension: s.tension_a,
+                    condition,
+                    from_impulse: false,
+                    chain: Some(ChainReading {
+                        load_tension: s.tension_b,
+                        max_tension: s.max_tension,
+                        bow,
+                    }),
+                };
+                continue;
+            }
             let Some(jh) = c.joint else {
                 self.state.cables[i] = CableState {
                     length: d,
                     tension: 0.0,
                     condition: CableCondition::Broken,
                     from_impulse: false,
+                    chain: None,
                 };
                 continue;
             };
@@ -645,6 +728,7 @@ impl RapierPlant {
                 },
                 condition,
                 from_impulse,
+                chain: None,
             };
         }
         Ok(())

@@ -45,7 +45,7 @@ impl Monitor {
                 .map(|i| {
                     let l = model.hitch(i).length;
                     let base = match w.vehicles[i].cable.model {
-                        CableModel::Rope => l,
+                        CableModel::Rope | CableModel::Chain { .. } => l,
                         CableModel::Elastic { backstop, .. } => backstop * l,
                     };
                     (base, base * (1.0 + m.max_stretch))

@@ -400,6 +400,74 @@ pub enum CableModel {
         #[serde(default = "default_backstop")]
         backstop: f64,
     },
+    /// A lumped-mass cable in the water (`crate::chain`): `segments` segments of the line
+    /// between the hitch and the tow point, K − 1 free nodes, tension-only axial springs with
+    /// internal damping, Morison drag on the velocity relative to the current. The nodes touch
+    /// nothing (no hull, no wall).
+    Chain {
+        /// K, the number of segments (2..=1000).
+        segments: usize,
+        /// μ (kg/m).
+        mass_per_length: f64,
+        /// EA, the axial stiffness (N).
+        ea: f64,
+        /// Internal damping (N s), on the strain rate.
+        damping: f64,
+        /// Diameter (m), for the drag and the added mass.
+        diameter: f64,
+        /// Normal drag coefficient.
+        cdn: f64,
+        /// Tangential drag coefficient (on the wetted perimeter π·d).
+        cdt: f64,
+        /// Normal added-mass coefficient; 0 by default.
+        #[serde(default, skip_serializing_if = "is_zero")]
+        added_mass_n: f64,
+        /// Sub-steps of the cable per physics step; by default the fewest that keep
+        /// ω_max·dt/substeps ≤ 1 (ω_max = 2·sqrt(EA/(m·Δl)), the chain's highest axial mode).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        substeps: Option<usize>,
+    },
+}
+
+impl CableModel {
+    /// The chain's description, for a chain cable of unstretched length `length`.
+    pub fn chain_spec(&self, length: f64) -> Option<crate::chain::ChainSpec> {
+        match *self {
+            CableModel::Chain {
+                segments,
+                mass_per_length,
+                ea,
+                damping,
+                diameter,
+                cdn,
+                cdt,
+                added_mass_n,
+                ..
+            } => Some(crate::chain::ChainSpec {
+                segments,
+                length,
+                mass_per_length,
+                ea,
+                damping,
+                diameter,
+                cdn,
+                cdt,
+                added_mass_n,
+            }),
+            _ => None,
+        }
+    }
+
+    /// Sub-steps a chain cable takes per physics step `dt` (its own, or the fewest stable).
+    pub fn chain_substeps(&self, length: f64, dt: f64) -> Option<usize> {
+        let spec = self.chain_spec(length)?;
+        match *self {
+            CableModel::Chain {
+                substeps: Some(n), ..
+            } => Some(n),
+            _ => Some(crate::chain::Chain::substeps_for(&spec, dt) as usize),
+        }
+    }
 }
 
 fn default_backstop() -> f64 {

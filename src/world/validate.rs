@@ -431,6 +431,9 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
                 ));
             }
         }
+        if let Some(spec) = c.model.chain_spec(c.length) {
+            chain_rules(o, &p, &spec, &c.model, w.simulation.dt);
+        }
         if let super::VehicleStart::Cable { slack, .. } = v.start {
             if !(0.0..1.0).contains(&slack) {
                 o.push((
@@ -642,6 +645,75 @@ fn geometry(w: &World, o: &mut Vec<(String, String)>) {
                 o.push((
                     format!("{nj}.start"),
                     format!("the hulls of {ni} and {nj} overlap at t = 0"),
+                ));
+            }
+        }
+    }
+}
+
+/// Most sub-steps a chain cable may take per physics step, and most segments: sizes that drive
+/// run time, checked before any work starts.
+pub const MAX_CHAIN_SUBSTEPS: usize = 20_000;
+pub const MAX_CHAIN_SEGMENTS: usize = 1000;
+
+/// A chain cable's rules: its values, its size, and the stability of its sub-step.
+fn chain_rules(
+    o: &mut Vec<(String, String)>,
+    p: &str,
+    spec: &crate::chain::ChainSpec,
+    model: &CableModel,
+    dt: f64,
+) {
+    let f = format!("{p}.cable.model");
+    if let Err(m) = spec.check() {
+        let field = m.split_whitespace().next().unwrap_or("").to_string();
+        o.push((format!("{f}.{field}"), m));
+        return;
+    }
+    if spec.segments > MAX_CHAIN_SEGMENTS {
+        o.push((
+            format!("{f}.segments"),
+            format!(
+                "at most {MAX_CHAIN_SEGMENTS} segments (got {})",
+                spec.segments
+            ),
+        ));
+        return;
+    }
+    if !dt.is_finite() || dt <= 0.0 {
+        return; // the step's own rule reports it
+    }
+    let w = spec.max_frequency();
+    let needed = crate::chain::Chain::substeps_for(spec, dt);
+    let rule = format!(
+        "the chain's highest axial mode ω_max = 2·sqrt(EA/(m·Δl)) = {w:.4e} rad/s (m = {:.3e} kg \
+         per node, Δl = {:.4e} m) and its damping need dt/substeps ≤ {:.3e} s at dt = {dt} s: at \
+         least {needed} sub-steps",
+        spec.node_mass(),
+        spec.segment_length(),
+        dt / needed
+    );
+    match model {
+        CableModel::Chain {
+            substeps: Some(n), ..
+        } => {
+            if *n == 0 || (*n as f64) < needed {
+                o.push((format!("{f}.substeps"), format!("{n} is too few: {rule}")));
+            } else if *n > MAX_CHAIN_SUBSTEPS {
+                o.push((
+                    format!("{f}.substeps"),
+                    format!("at most {MAX_CHAIN_SUBSTEPS} sub-steps (got {n})"),
+                ));
+            }
+        }
+        _ => {
+            if needed > MAX_CHAIN_SUBSTEPS as f64 {
+                o.push((
+                    format!("{f}.ea"),
+                    format!(
+                        "too stiff for this step: {rule}, more than the {MAX_CHAIN_SUBSTEPS} \
+                         allowed (a smaller dt, fewer segments, a lower EA or a heavier line)"
+                    ),
                 ));
             }
         }

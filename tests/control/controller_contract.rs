@@ -216,9 +216,9 @@ fn controller_modules_do_not_import_the_engine() {
 /// The layers of `src/`, bottom first (the same list as `lib.rs`'s docs): a module may use only
 /// modules of lower layers.
 const LAYERS: &[&[&str]] = &[
-    &["geometry", "trajectory"],
+    &["geometry", "trajectory", "chain"],
     &["world"],
-    &["plant", "water", "hydro", "disturbance", "chain"],
+    &["plant", "water", "hydro", "disturbance"],
     &["physics", "ideal"],
     &["control"],
     &[

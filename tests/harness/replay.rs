@@ -199,6 +199,7 @@ fn synthetic() -> Track {
             },
             condition,
             from_impulse: false,
+            chain: None,
         };
         let slack = (121..=122).contains(&k);
         track.push(

@@ -11,6 +11,7 @@ mod support;
 mod actuators;
 mod added_mass;
 mod chain_physics;
+mod chain_tow;
 mod contacts;
 mod currents;
 mod faults;

@@ -1,0 +1,152 @@
+//! Chain cables in the Rapier plant: a vehicle pulling the load in line on a chain cable without
+//! drag reaches the rope's steady speed and its end tensions carry the load's drag (the chain's
+//! coupling to the hulls is force-exact in steady state); with drag, the line's own drag adds to
+//! the vehicle's end and slows the tow; the ideal plant refuses chain cables; the world rules
+//! name the chain's fields and its sub-step limit.
+
+use crate::support;
+
+use flotilla::control::Wrench;
+use flotilla::physics::RapierPlant;
+use flotilla::plant::{CableCondition, Plant};
+use flotilla::world::{CableModel, World};
+
+fn chain(cdn: f64, cdt: f64) -> CableModel {
+    CableModel::Chain {
+        segments: 10,
+        mass_per_length: 0.002,
+        ea: 100.0,
+        damping: 0.002,
+        diameter: 0.0015,
+        cdn,
+        cdt,
+        added_mass_n: 0.0,
+        substeps: None,
+    }
+}
+
+fn tow(w: &World, seconds: f64) -> flotilla::plant::PlantState {
+    let mut p = RapierPlant::new(&support::model(w));
+    let cmd = [Wrench {
+        force: 0.01,
+        torque: 0.0,
+    }];
+    for _ in 0..(seconds / w.simulation.dt) as usize {
+        p.step(&cmd).expect("step");
+    }
+    p.state().clone()
+}
+
+#[test]
+fn a_chain_without_drag_tows_like_the_rope_and_carries_the_loads_drag() {
+    let rope = support::single_tow();
+    let mut w = rope.clone();
+    w.vehicles[0].cable.model = chain(0.0, 0.0);
+    support::assert_valid(&w);
+    let (r, c) = (tow(&rope, 30.0), tow(&w, 30.0));
+    let (ur, uc) = (r.load.velocity.x, c.load.velocity.x);
+    // measured: 0.13117376903 vs 0.13117376904 m/s (5e-11 relative)
+    assert!((uc - ur).abs() < 1e-6 * ur, "chain {uc} vs rope {ur} m/s");
+    let dl = w.load.drag;
+    let load_drag = dl.xu * uc + dl.xuu * uc * uc;
+    let s = c.cables[0];
+    let reading = s.chain.expect("a chain reads its ends");
+    assert_eq!(s.condition, CableCondition::Taut);
+    for (what, t) in [
+        ("vehicle end", s.tension),
+        ("load end", reading.load_tension),
+    ] {
+        assert!(
+            (t - load_drag).abs() < 1e-3 * load_drag,
+            "{what} {t} N vs the load's drag {load_drag} N"
+        );
+    }
+    assert!(reading.bow < 1e-6, "in line: {}", reading.bow);
+}
+
+#[test]
+fn the_lines_drag_slows_the_tow_and_loads_the_vehicle_end() {
+    let mut w = support::single_tow();
+    w.vehicles[0].cable.model = chain(1.2, 0.008);
+    let rope = tow(&support::single_tow(), 30.0);
+    let c = tow(&w, 30.0);
+    assert!(c.load.velocity.x < rope.load.velocity.x);
+    let s = c.cables[0];
+    let r = s.chain.unwrap();
+    // in line the drag is tangential: π d L · ½ρ C_dt u² for the whole line, of which the
+    // end segments' outer halves go straight to the hulls (the lumping): the two end tensions
+    // differ by (K − 1)/K of it
+    let u = c.load.velocity.x;
+    let line = 0.5 * 1000.0 * 0.008 * std::f64::consts::PI * 0.0015 * 0.3 * u * u * 0.9;
+    let extra = s.tension - r.load_tension;
+    // measured: 8.6323e-5 N both (to the 5 digits printed)
+    assert!(
+        (extra - line).abs() < 1e-3 * line,
+        "vehicle end minus load end {extra:.4e} N vs the line's drag {line:.4e} N"
+    );
+}
+
+#[test]
+fn the_ideal_plant_refuses_a_chain_and_the_rules_name_its_fields() {
+    let mut w = support::paper();
+    for v in &mut w.vehicles {
+        v.cable.model = chain(1.2, 0.008);
+    }
+    support::assert_valid(&w);
+    let m = support::model(&w);
+    let e = flotilla::ideal::IdealPlant::new(&m).err().expect("refused");
+    assert!(e.to_string().contains("chain"), "{e}");
+
+    let bad = |model: CableModel, field: &str, rule: &str| {
+        let mut w = support::paper();
+        w.vehicles[1].cable.model = model;
+        let problems = flotilla::world::validate(&w);
+        assert!(
+            problems
+                .iter()
+                .any(|(f, r)| f.contains(field) && r.contains(rule)),
+            "{field}: {problems:?}"
+        );
+    };
+    let with = |f: &dyn Fn(&mut CableModel)| {
+        let mut m = chain(1.2, 0.008);
+        f(&mut m);
+        m
+    };
+    bad(
+        with(&|m| {
+            if let CableModel::Chain { segments, .. } = m {
+                *segments = 1
+            }
+        }),
+        "vehicles[1].cable.model.segments",
+        "at least 2",
+    );
+    bad(
+        with(&|m| {
+            if let CableModel::Chain { ea, .. } = m {
+                *ea = f64::INFINITY
+            }
+        }),
+        "cable.model.ea",
+        "finite",
+    );
+    bad(
+        with(&|m| {
+            if let CableModel::Chain { substeps, .. } = m {
+                *substeps = Some(3)
+            }
+        }),
+        "cable.model.substeps",
+        "ω_max",
+    );
+    bad(
+        with(&|m| {
+            if let CableModel::Chain { ea, .. } = m {
+                *ea = 1e12
+            }
+        }),
+        "cable.model.ea",
+        "too stiff",
+    );
+}
