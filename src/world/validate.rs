@@ -65,6 +65,18 @@ pub fn stiffest_time_constant(w: &World) -> (f64, String) {
                 format!("vehicles[{i}].cable elastic period τ = √(μ/k)"),
             ));
         }
+        // a chain's end forces are held over the step like a spring's: the hull on the whole
+        // line's stiffness EA/L is the same explicit oscillator
+        if let CableModel::Chain { ea, .. } = v.cable.model {
+            let mu = m * lm / (m + lm);
+            let k = ea / v.cable.length;
+            if k.is_finite() && k > 0.0 {
+                springs.push((
+                    (mu / k).sqrt(),
+                    format!("vehicles[{i}].cable chain's axial period on the hulls τ = √(μ·L/EA)"),
+                ));
+            }
+        }
     }
     for (t, what) in springs {
         consider(t, what);

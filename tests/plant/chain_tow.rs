@@ -149,4 +149,15 @@ fn the_ideal_plant_refuses_a_chain_and_the_rules_name_its_fields() {
         "cable.model.ea",
         "too stiff",
     );
+    // EA = 10 kN on 0.3 m holds the hulls explicitly at dt = 1/240 s (ω·dt ≈ 3.8): refused
+    // (measured before the rule: "completed" with a 575 N tension peak)
+    bad(
+        with(&|m| {
+            if let CableModel::Chain { ea, .. } = m {
+                *ea = 1e4
+            }
+        }),
+        "simulation.dt",
+        "chain's axial period",
+    );
 }
