@@ -70,8 +70,10 @@ def _world_path(path: PathLike) -> str:
 
 
 def load_world(path: PathLike, set: Optional[Sequence[str]] = None) -> World:
-    """Reads and compiles a world file (or a bundled world's name, e.g. ``"paper_tank"``) with
-    ``--set``-style overrides such as ``"load.mass=0.3"``."""
+    """Reads and compiles a world file with ``--set``-style overrides such as
+    ``"load.mass=0.3"``. Inside a source checkout (``maturin develop``, ``pip install -e``) a
+    bundled world's name such as ``"paper_tank"`` also works; a wheel installed with pip does
+    not ship ``worlds/``, so pass a path there."""
     if isinstance(set, str):
         set = [set]
     return _flotilla.load_world(_world_path(path), list(set) if set else None)
