@@ -1,0 +1,103 @@
+//! Convergence of the chain cable (issue 16) as the number of segments doubles and the physics
+//! step halves, on two single-vehicle tows built from `worlds/paper_tank_chain.toml` (open
+//! water, one vehicle in line ahead of the load, constant thrust, no controller):
+//!
+//! - **snap**: the cable starts 30 % slack and the vehicle pulls it taut at 0.02 N: the peak
+//!   vehicle-end tension (step mean), the largest segment tension, and the load's x after 5 s;
+//! - **cross current**: a 2 cm/s current across the tow, 0.01 N of thrust for 20 s: the bow,
+//!   both end tensions and the load's lateral drift at the end.
+//!
+//! `cargo run --release --example chain_convergence` prints both tables (markdown).
+
+use flotilla::control::registry::Registry;
+use flotilla::control::Wrench;
+use flotilla::physics::RapierPlant;
+use flotilla::plant::Plant;
+use flotilla::world::{load_world, CableModel, Current, LoadStart, Model, VehicleStart, World};
+
+fn base(k: usize, dt: f64, slack: f64, current: [f64; 2]) -> World {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank_chain.toml");
+    let mut w = load_world(path.as_ref(), &[]).expect("bundled world");
+    w.vehicles.truncate(1);
+    w.tank.walls = false;
+    w.tank.size = [40.0, 40.0];
+    w.load.start = LoadStart::World {
+        x: -15.0,
+        y: 0.0,
+        heading: 0.0,
+    };
+    let v = &mut w.vehicles[0];
+    v.start = VehicleStart::Cable {
+        angle: 0.0,
+        heading: 0.0,
+        slack,
+    };
+    if let CableModel::Chain { segments, .. } = &mut v.cable.model {
+        *segments = k;
+    }
+    w.water.current = Current::Uniform { velocity: current };
+    w.simulation.dt = dt;
+    w.simulation.control_rate = 1.0 / dt;
+    w.simulation.log_rate = 1.0 / dt;
+    w
+}
+
+/// Steps the plant for `seconds` at constant thrust `f`; returns the peaks and the final state.
+fn tow(w: &World, f: f64, seconds: f64) -> (f64, f64, flotilla::plant::PlantState) {
+    let m = Model::compile(w, &Registry::builtin()).expect("a valid world");
+    let mut p = RapierPlant::new(&m);
+    let cmd = [Wrench {
+        force: f,
+        torque: 0.0,
+    }];
+    let (mut peak, mut peak_max) = (0.0f64, 0.0f64);
+    for _ in 0..(seconds / w.simulation.dt).round() as usize {
+        p.step(&cmd).expect("step");
+        let c = p.state().cables[0];
+        peak = peak.max(c.tension);
+        peak_max = peak_max.max(c.chain.map_or(0.0, |r| r.max_tension));
+    }
+    (peak, peak_max, p.state().clone())
+}
+
+fn main() {
+    let dts = [1.0 / 240.0, 1.0 / 480.0, 1.0 / 960.0];
+    println!("snap: 30 % slack, 0.02 N thrust, 5 s\n");
+    println!("| K | dt (s) | peak vehicle-end tension (N) | peak segment tension (N) | load x after 5 s (m) |");
+    println!("|---|---|---|---|---|");
+    for k in [10, 20, 40] {
+        for dt in dts {
+            let (peak, peak_max, s) = tow(&base(k, dt, 0.3, [0.0, 0.0]), 0.02, 5.0);
+            println!(
+                "| {k} | {dt:.6} | {peak:.4} | {peak_max:.4} | {:.5} |",
+                s.load.position.x
+            );
+        }
+    }
+    for dt in dts {
+        let mut w = base(10, dt, 0.3, [0.0, 0.0]);
+        w.vehicles[0].cable.model = CableModel::Rope;
+        let (peak, _, s) = tow(&w, 0.02, 5.0);
+        println!(
+            "| rope | {dt:.6} | {peak:.4} | - | {:.5} |",
+            s.load.position.x
+        );
+    }
+    println!("\ncross current: 2 cm/s across, 0.01 N thrust, 20 s\n");
+    println!("| K | dt (s) | bow (mm) | vehicle-end tension (N) | load-end tension (N) | load drift y (m) |");
+    println!("|---|---|---|---|---|---|");
+    for k in [10, 20, 40] {
+        for dt in dts {
+            let (_, _, s) = tow(&base(k, dt, 0.0, [0.0, 0.02]), 0.01, 20.0);
+            let c = s.cables[0];
+            let r = c.chain.expect("a chain");
+            println!(
+                "| {k} | {dt:.6} | {:.3} | {:.5} | {:.5} | {:.4} |",
+                1e3 * r.bow,
+                c.tension,
+                r.load_tension,
+                s.load.position.y
+            );
+        }
+    }
+}
