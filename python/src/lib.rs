@@ -100,21 +100,49 @@ pub(crate) fn registry() -> Registry {
     reg
 }
 
-/// The registry with, in addition, a controller *instance* passed to `run`/`compare` under a
-/// name of its own.
+/// Registers a controller *instance* under `name`. With `copy`, every run gets its own
+/// `copy.deepcopy` of it (`compare` runs in parallel: a shared object would interleave its
+/// runs' state); without, the runs use the object itself (`run`: the caller may inspect it).
+fn register_instance(
+    reg: &mut Registry,
+    name: &str,
+    obj: Arc<Py<PyAny>>,
+    copy: bool,
+) -> PyResult<()> {
+    let label = name.to_string();
+    reg.register_fn(name, "a Python controller instance", move |_| {
+        let obj = if copy {
+            Python::attach(|py| {
+                let c = py
+                    .import("copy")
+                    .and_then(|m| m.call_method1("deepcopy", (obj.bind(py),)))
+                    .map_err(|e| controller::describe(py, &e))?;
+                Ok::<_, String>(Arc::new(c.unbind()))
+            })?
+        } else {
+            obj.clone()
+        };
+        Ok(Box::new(controller::PyController::new(obj, label.clone())))
+    })
+    .map_err(bad)
+}
+
+/// The registry with, in addition, a controller instance passed to `run` (see
+/// [`register_instance`]).
 fn registry_with_instance(instance: Option<(&str, Arc<Py<PyAny>>)>) -> PyResult<Registry> {
     let mut reg = registry();
     if let Some((name, obj)) = instance {
-        let label = name.to_string();
-        reg.register_fn(name, "a Python controller instance", move |_| {
-            Ok(Box::new(controller::PyController::new(
-                obj.clone(),
-                label.clone(),
-            )))
-        })
-        .map_err(bad)?;
+        register_instance(&mut reg, name, obj, false)?;
     }
     Ok(reg)
+}
+
+/// An episode that could not start, as the Python exception of its kind.
+fn setup_error(py: Python<'_>, e: &flotilla::runner::SetupError) -> PyErr {
+    match e {
+        flotilla::runner::SetupError::World(we) => world_error(py, we),
+        _ => bad(e.to_string()),
+    }
 }
 
 /// A world file compiled once into an immutable model (MuJoCo's model): `load_world`'s result.
@@ -314,10 +342,7 @@ fn run<'py>(
                                 .expect("no output to fail"),
                         )
                     })
-                    .map_err(|e| match &e {
-                        flotilla::runner::SetupError::World(we) => world_error(py, we),
-                        _ => bad(e.to_string()),
-                    })?;
+                    .map_err(|e| setup_error(py, &e))?;
                 metrics_dict(py, &m)
             }
         }
@@ -346,15 +371,7 @@ fn compare<'py>(
                 for c in &list {
                     let (name, instance) = controller_arg(py, world, Some(c))?;
                     if let Some(obj) = instance {
-                        let label = name.clone();
-                        // an instance is shared by its seeds' runs: they run one at a time
-                        reg.register_fn(&name, "a Python controller instance", move |_| {
-                            Ok(Box::new(controller::PyController::new(
-                                obj.clone(),
-                                label.clone(),
-                            )))
-                        })
-                        .map_err(bad)?;
+                        register_instance(&mut reg, &name, obj, true)?;
                     }
                     names.push(name);
                 }
@@ -432,6 +449,34 @@ fn sweep_error(e: flotilla::sweep::SweepError) -> PyErr {
     }
 }
 
+/// What `sweep` and `suite` call: a plan file run (or resumed) into a directory.
+type PlanRun = fn(
+    &Path,
+    &Registry,
+    Option<usize>,
+    Option<flotilla::sweep::Shard>,
+    &Path,
+) -> Result<flotilla::sweep::Outcome, flotilla::sweep::SweepError>;
+
+/// Runs plan file `file` into `out` with the Python-registered controllers, GIL released.
+fn run_plan<'py>(
+    py: Python<'py>,
+    run: PlanRun,
+    file: PathBuf,
+    out: PathBuf,
+    jobs: Option<usize>,
+    shard: Option<&str>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let shard = shard_arg(shard)?;
+        let reg = registry();
+        let o = py
+            .detach(|| run(&file, &reg, jobs, shard, &out))
+            .map_err(sweep_error)?;
+        outcome_dict(py, &out, &o)
+    })
+}
+
 /// Runs (or resumes) a sweep spec into `out`, as `flotilla sweep SPEC --out OUT` does; Python
 /// controllers registered by name may be named in it. Returns a dict with the output paths.
 #[pyfunction]
@@ -443,14 +488,7 @@ fn sweep<'py>(
     jobs: Option<usize>,
     shard: Option<&str>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    guard(|| {
-        let shard = shard_arg(shard)?;
-        let reg = registry();
-        let o = py
-            .detach(|| flotilla::sweep::sweep(&spec, &reg, jobs, shard, &out))
-            .map_err(sweep_error)?;
-        outcome_dict(py, &out, &o)
-    })
+    run_plan(py, flotilla::sweep::sweep, spec, out, jobs, shard)
 }
 
 /// Runs (or resumes) a scenario suite into `out`, as `flotilla suite SUITE --out OUT` does.
@@ -463,14 +501,7 @@ fn suite<'py>(
     jobs: Option<usize>,
     shard: Option<&str>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    guard(|| {
-        let shard = shard_arg(shard)?;
-        let reg = registry();
-        let o = py
-            .detach(|| flotilla::sweep::suite(&suite, &reg, jobs, shard, &out))
-            .map_err(sweep_error)?;
-        outcome_dict(py, &out, &o)
-    })
+    run_plan(py, flotilla::sweep::suite, suite, out, jobs, shard)
 }
 
 /// Joins the outputs of sharded sweeps or suites (`dirs`) into what one unsharded run writes,
@@ -635,10 +666,7 @@ fn run_log<'py>(
                     .expect("memory");
                 Ok::<_, flotilla::runner::SetupError>((m, buf))
             })
-            .map_err(|e| match &e {
-                flotilla::runner::SetupError::World(we) => world_error(py, we),
-                _ => bad(e.to_string()),
-            })?;
+            .map_err(|e| setup_error(py, &e))?;
         let (names, cols) =
             read_columns(csv::Reader::from_reader(bytes.as_slice())).map_err(internal)?;
         Ok((metrics_dict(py, &m)?, columns_dict(py, &names, cols)?))

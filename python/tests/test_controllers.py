@@ -211,3 +211,22 @@ values = [0.0, 0.02]
         flotilla.unregister_controller("py_sweep_gain")
     assert out["total"] == 8 and out["executed"] == 8
     assert out["controllers"]["py_sweep_gain"] == {"runs": 4, "successes": 4}
+
+
+class Stateful(Zero):
+    """Its command depends on how many ticks it has seen: interleaved runs would differ."""
+
+    def update(self, obs):
+        super().update(obs)
+        out = np.zeros((self.n, 2))
+        out[:, 0] = 0.01 * (len(self.seen) % 3)
+        return out
+
+
+def test_compare_copies_an_instance_so_parallel_runs_never_share_it(short_world):
+    runs = flotilla.compare(short_world, [Stateful()], seeds=[1, 1, 1, 1])
+    alone = flotilla.run(short_world, Stateful(), seed=1)
+    for r in runs:
+        assert r["termination"] == "completed"
+        for k in ["tracking_rms_m", "thrust_effort_ns", "peak_tension_n"]:
+            assert r[k] == alone[k], k

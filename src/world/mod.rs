@@ -461,12 +461,11 @@ impl CableModel {
     /// Sub-steps a chain cable takes per physics step `dt` (its own, or the fewest stable).
     pub fn chain_substeps(&self, length: f64, dt: f64) -> Option<usize> {
         let spec = self.chain_spec(length)?;
-        match *self {
-            CableModel::Chain {
-                substeps: Some(n), ..
-            } => Some(n),
-            _ => Some(crate::chain::Chain::substeps_for(&spec, dt) as usize),
-        }
+        let own = match *self {
+            CableModel::Chain { substeps, .. } => substeps,
+            _ => None,
+        };
+        Some(own.unwrap_or_else(|| crate::chain::Chain::substeps_for(&spec, dt) as usize))
     }
 }
 
