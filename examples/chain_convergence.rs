@@ -4,8 +4,11 @@
 //!
 //! - **snap**: the cable starts 30 % slack and the vehicle pulls it taut at 0.02 N: the peak
 //!   vehicle-end tension (step mean), the largest segment tension, and the load's x after 5 s;
-//! - **cross current**: a 2 cm/s current across the tow, 0.01 N of thrust for 20 s: the bow,
-//!   both end tensions and the load's lateral drift at the end.
+//! - **cross current**: `worlds/paper_tank_chain.toml` itself, two vehicles under
+//!   `formation_pd` towing the load along the tan curve in a 2 cm/s current from −y (a free tow
+//!   drifts with a uniform current and its line stays straight; a tow held on a path does not):
+//!   the largest and mean bow, the peak end and segment tensions, the settled RMS and the load's
+//!   final position.
 //!
 //! `cargo run --release --example chain_convergence` prints both tables (markdown).
 
@@ -13,6 +16,7 @@ use flotilla::control::registry::Registry;
 use flotilla::control::Wrench;
 use flotilla::physics::RapierPlant;
 use flotilla::plant::Plant;
+use flotilla::runner::Episode;
 use flotilla::world::{load_world, CableModel, Current, LoadStart, Model, VehicleStart, World};
 
 fn base(k: usize, dt: f64, slack: f64, current: [f64; 2]) -> World {
@@ -83,20 +87,39 @@ fn main() {
             s.load.position.x
         );
     }
-    println!("\ncross current: 2 cm/s across, 0.01 N thrust, 20 s\n");
-    println!("| K | dt (s) | bow (mm) | vehicle-end tension (N) | load-end tension (N) | load drift y (m) |");
-    println!("|---|---|---|---|---|---|");
+    println!("\ncross current: paper_tank_chain, formation_pd, 2 cm/s towards +y\n");
+    println!("| K | dt (s) | max bow (mm) | mean bow (mm) | peak vehicle-end tension (N) | peak segment tension (N) | settled RMS (mm) | load at the end (m) |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let registry = Registry::builtin();
     for k in [10, 20, 40] {
         for dt in dts {
-            let (_, _, s) = tow(&base(k, dt, 0.0, [0.0, 0.02]), 0.01, 20.0);
-            let c = s.cables[0];
-            let r = c.chain.expect("a chain");
+            let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank_chain.toml");
+            let mut w = load_world(path.as_ref(), &[]).expect("bundled world");
+            w.controller.kind = "formation_pd".into();
+            w.water.current = Current::Uniform {
+                velocity: [0.0, 0.02],
+            };
+            w.simulation.dt = dt;
+            for v in &mut w.vehicles {
+                if let CableModel::Chain { segments, .. } = &mut v.cable.model {
+                    *segments = k;
+                }
+            }
+            let m = Model::compile(&w, &registry).expect("a valid world");
+            let mut r = Episode::of(&m).runner(&m, &registry).expect("a runner");
+            while r.step() {}
+            let end = r.plant().state().load.position;
+            let mt = r.finish(0.0);
+            let c0 = &mt.cables[0];
             println!(
-                "| {k} | {dt:.6} | {:.3} | {:.5} | {:.5} | {:.4} |",
-                1e3 * r.bow,
-                c.tension,
-                r.load_tension,
-                s.load.position.y
+                "| {k} | {dt:.6} | {:.2} | {:.2} | {:.4} | {:.4} | {:.2} | ({:.4}, {:.4}) |",
+                1e3 * mt.max_bow_m.unwrap_or(f64::NAN),
+                1e3 * c0.mean_bow_m.unwrap_or(f64::NAN),
+                mt.peak_tension_n,
+                mt.peak_segment_tension_n.unwrap_or(f64::NAN),
+                1e3 * mt.tracking_rms_settled_m,
+                end.x,
+                end.y
             );
         }
     }

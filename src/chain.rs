@@ -1,4 +1,5 @@
-//! The lumped-mass cable (issue 16, the core; not yet a `cable.model` of the world format):
+//! The lumped-mass cable (`cable.model = { kind = "chain", ... }`; the plant couples it to the
+//! hulls in `physics`):
 //! K segments between two end points that the caller moves (a vehicle's hitch, a load's tow
 //! point), K − 1 free nodes of mass μ·Δl (plus the normal added mass, lumped), joined by axial
 //! springs that carry tension only — T = EA·ε + c·ε̇ while the segment is longer than its rest
@@ -8,8 +9,10 @@
 //!
 //! The nodes are integrated by the chain itself, semi-implicit Euler with `substeps` sub-steps
 //! per outer step (the axial wave is far faster than anything a rigid-body step resolves): the
-//! ends follow straight lines from their positions at the start of the step with their
-//! velocities there, and the chain hands back the mean force it put on each end over the step
+//! ends start from their positions and velocities at the start of the step and move either on
+//! straight lines ([`Chain::step`]) or as the bodies they hang on will ([`Chain::step_coupled`]:
+//! an estimated acceleration plus the body's mobility times the change of the chain's pull),
+//! and the chain hands back the mean force it put on each end over the step
 //! (what the hulls feel, held over the step like every user force), the end tensions, the
 //! largest tension and the energy bookkeeping. Stability of the explicit sub-step: the highest
 //! axial mode of the chain has ω_max = 2·sqrt(EA/(m·Δl)) = (2/Δl)·sqrt(EA/μ'), μ' = m/Δl, and
@@ -116,6 +119,18 @@ pub struct ChainStep {
     pub dissipated: f64,
 }
 
+/// One end of a chain as [`Chain::step_coupled`] moves it: the body's attach point now, its
+/// estimated acceleration, its mobility (acceleration per unit force at the point, 2 × 2) and
+/// the chain force on it that the acceleration estimate already includes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChainEnd {
+    pub position: Vector2<f64>,
+    pub velocity: Vector2<f64>,
+    pub acceleration: Vector2<f64>,
+    pub mobility: nalgebra::Matrix2<f64>,
+    pub force: Vector2<f64>,
+}
+
 /// One chain cable's nodes (both ends included) and its scratch, allocated once.
 #[derive(Debug, Clone)]
 pub struct Chain {
@@ -130,6 +145,9 @@ pub struct Chain {
     vel: Vec<Vector2<f64>>,
     force: Vec<Vector2<f64>>,
     tension: Vec<f64>,
+    /// The tank's inner half-extents when it has walls: a free node that reaches a wall stops
+    /// there (inelastic, frictionless), its velocity into the wall removed.
+    walls: Option<Vector2<f64>>,
 }
 
 impl Chain {
@@ -162,8 +180,16 @@ impl Chain {
             vel: vec![Vector2::zeros(); n + 1],
             force: vec![Vector2::zeros(); n + 1],
             tension: vec![0.0; n],
+            walls: None,
             spec,
         }
+    }
+
+    /// Keeps the free nodes inside the box |x| ≤ half.x, |y| ≤ half.y (a tank centred on the
+    /// origin): walls the nodes touch; nothing else (hulls, other cables) does.
+    pub fn with_walls(mut self, half: Vector2<f64>) -> Self {
+        self.walls = Some(half);
+        self
     }
 
     pub fn spec(&self) -> &ChainSpec {
@@ -198,15 +224,21 @@ impl Chain {
 
     /// Largest distance of a node from the chord (m).
     pub fn bow(&self) -> f64 {
-        let (a, b) = (self.pos[0], self.pos[self.spec.segments]);
+        self.bow_between(self.pos[0], self.pos[self.spec.segments])
+    }
+
+    /// Largest distance of a free node from the chord between `a` and `b` (m): the bow against
+    /// the hulls' attach points, which the chain's own end nodes follow to within the step's
+    /// coupling error.
+    pub fn bow_between(&self, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
         let d = b - a;
         let len = d.norm();
+        let free = &self.pos[1..self.spec.segments];
         if len < 1e-12 {
-            return self.pos.iter().map(|p| (p - a).norm()).fold(0.0, f64::max);
+            return free.iter().map(|p| (p - a).norm()).fold(0.0, f64::max);
         }
         let e = d / len;
-        self.pos
-            .iter()
+        free.iter()
             .map(|p| {
                 let r = p - a;
                 (r.x * e.y - r.y * e.x).abs()
@@ -277,8 +309,9 @@ impl Chain {
         dissipated
     }
 
-    /// One outer step `dt`: the ends move from `a`, `b` with velocities `va`, `vb`; the
-    /// water's velocity at a point is `water(p)`. Returns the mean end forces and tensions.
+    /// One outer step `dt` with prescribed ends: they move on straight lines from `a`, `b`
+    /// with velocities `va`, `vb`; the water's velocity at a point is `water(p)`. Returns the
+    /// mean end forces and tensions.
     pub fn step(
         &mut self,
         a: Vector2<f64>,
@@ -288,32 +321,71 @@ impl Chain {
         dt: f64,
         water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
     ) -> ChainStep {
+        let end = |position, velocity| ChainEnd {
+            position,
+            velocity,
+            acceleration: Vector2::zeros(),
+            mobility: nalgebra::Matrix2::zeros(),
+            force: Vector2::zeros(),
+        };
+        self.step_coupled(&[end(a, va), end(b, vb)], dt, water)
+    }
+
+    /// One outer step `dt` coupled to the bodies at its ends: each end starts at its
+    /// position and velocity, accelerates at its estimated `acceleration` (what the body did
+    /// over the last step, under last step's mean chain force `force`) plus its `mobility`
+    /// times the change of the chain's force on it since, so that within the step the end
+    /// answers the chain as the hull will (a snap decelerates the vehicle while it happens, not
+    /// one step later). The body is then stepped with the mean force this returns; the path the
+    /// chain assumed and the body's own then differ by far less than with prescribed ends, and
+    /// that mismatch is what the end segments' strain jumps by at the next step.
+    pub fn step_coupled(
+        &mut self,
+        ends: &[ChainEnd; 2],
+        dt: f64,
+        water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
+    ) -> ChainStep {
         let n = self.spec.segments;
         let h = dt / self.substeps as f64;
         let mut out = ChainStep::default();
-        self.pos[0] = a;
-        self.vel[0] = va;
-        self.pos[n] = b;
-        self.vel[n] = vb;
+        self.pos[0] = ends[0].position;
+        self.vel[0] = ends[0].velocity;
+        self.pos[n] = ends[1].position;
+        self.vel[n] = ends[1].velocity;
         let inv_m = 1.0 / self.m;
-        for s in 0..self.substeps {
+        for _ in 0..self.substeps {
             let p_diss = self.forces(water);
-            // the ends' forces on the chain are the reactions of what the chain puts on them
             let (fa, fb) = (self.force[0], self.force[n]);
             out.force_a += fa;
             out.force_b += fb;
             out.tension_a += self.tension[0];
             out.tension_b += self.tension[n - 1];
             out.max_tension = self.tension.iter().copied().fold(out.max_tension, f64::max);
-            out.work_in -= (fa.dot(&va) + fb.dot(&vb)) * h;
+            out.work_in -= (fa.dot(&self.vel[0]) + fb.dot(&self.vel[n])) * h;
             out.dissipated += p_diss * h;
             for j in 1..n {
                 self.vel[j] += h * inv_m * self.force[j];
                 self.pos[j] += h * self.vel[j];
             }
-            let ts = (s + 1) as f64 * h;
-            self.pos[0] = a + ts * va;
-            self.pos[n] = b + ts * vb;
+            if let Some(half) = self.walls {
+                for j in 1..n {
+                    for ax in 0..2 {
+                        let (p, v) = (&mut self.pos[j][ax], &mut self.vel[j][ax]);
+                        if p.abs() > half[ax] {
+                            *p = p.clamp(-half[ax], half[ax]);
+                            // only the velocity into the wall goes
+                            if *v * *p > 0.0 {
+                                *v = 0.0;
+                            }
+                        }
+                    }
+                }
+            }
+            for (j, e, f) in [(0, &ends[0], fa), (n, &ends[1], fb)] {
+                let acc = e.acceleration + e.mobility * (f - e.force);
+                self.vel[j] += h * acc;
+                self.pos[j] += h * self.vel[j];
+            }
         }
         let k = self.substeps as f64;
         out.force_a /= k;

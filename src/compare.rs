@@ -88,7 +88,7 @@ struct Trace {
 }
 
 impl Observer for Trace {
-    fn start(&mut self, _: usize, _: &[String]) -> std::io::Result<()> {
+    fn start(&mut self, _: &crate::record::LogSchema) -> std::io::Result<()> {
         Ok(())
     }
 
@@ -153,7 +153,11 @@ pub(crate) fn columns(m: &Metrics) -> Vec<(String, String)> {
                     for (i, item) in items.iter().enumerate() {
                         if let serde_json::Value::Object(fields) = item {
                             for (f, x) in fields {
-                                out.push((format!("c{i}_{f}"), x.to_string()));
+                                let text = match x {
+                                    serde_json::Value::Null => "nan".to_string(),
+                                    x => x.to_string(),
+                                };
+                                out.push((format!("c{i}_{f}"), text));
                             }
                         }
                     }

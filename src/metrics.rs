@@ -69,6 +69,15 @@ pub struct CableMetrics {
     pub peak_tension_n: f64,
     /// True once the cable has broken.
     pub broken: bool,
+    /// A chain cable's largest step-mean tension at the load's end (N); `null` for others.
+    pub peak_load_tension_n: Option<f64>,
+    /// A chain cable's largest segment tension (N); `null` for others.
+    pub peak_segment_tension_n: Option<f64>,
+    /// A chain cable's largest bow, the distance of the line from its chord (m); `null` for
+    /// others.
+    pub max_bow_m: Option<f64>,
+    /// A chain cable's mean bow over its unbroken steps (m); `null` for others.
+    pub mean_bow_m: Option<f64>,
 }
 
 /// A scheduled fault that fired.
@@ -133,6 +142,10 @@ pub struct Metrics {
     pub longest_slack_s: f64,
     /// Largest snap impulse of any cable (N s).
     pub max_snap_impulse_ns: f64,
+    /// Largest segment tension of any chain cable (N); `null` without chain cables.
+    pub peak_segment_tension_n: Option<f64>,
+    /// Largest bow of any chain cable (m); `null` without chain cables.
+    pub max_bow_m: Option<f64>,
     /// The slack and snap figures of each cable.
     pub cables: Vec<CableMetrics>,
     /// Gusts started (random and scheduled).
@@ -214,6 +227,18 @@ struct CableAcc {
     max_impulse: f64,
     peak: f64,
     broken: bool,
+    /// A chain cable's readings: (peak load-end tension, peak segment tension, max bow, Σ bow,
+    /// steps summed).
+    chain: Option<ChainAcc>,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct ChainAcc {
+    peak_load: f64,
+    peak_segment: f64,
+    max_bow: f64,
+    bow_sum: f64,
+    steps: u64,
 }
 
 impl MetricsAccumulator {
@@ -260,8 +285,11 @@ impl MetricsAccumulator {
             per_cable: initial
                 .cables
                 .iter()
-                .map(|c| CableAcc {
+                .zip(&w.vehicles)
+                .map(|(c, v)| CableAcc {
                     episodes: (c.condition == CableCondition::Slack) as u64,
+                    chain: matches!(v.cable.model, crate::world::CableModel::Chain { .. })
+                        .then(ChainAcc::default),
                     ..Default::default()
                 })
                 .collect(),
@@ -374,6 +402,13 @@ impl MetricsAccumulator {
                     self.peak_tension = self.peak_tension.max(c.tension);
                 }
             }
+            if let (Some(a), Some(r)) = (acc.chain.as_mut(), c.chain) {
+                a.peak_load = a.peak_load.max(r.load_tension);
+                a.peak_segment = a.peak_segment.max(r.max_tension);
+                a.max_bow = a.max_bow.max(r.bow);
+                a.bow_sum += r.bow;
+                a.steps += 1;
+            }
             if c.from_impulse {
                 self.from_impulse += 1;
             }
@@ -434,6 +469,7 @@ impl MetricsAccumulator {
     ) -> Metrics {
         let rms = |sq: f64, n: u64| if n > 0 { (sq / n as f64).sqrt() } else { 0.0 };
         let frac = |a: u64, b: u64| if b > 0 { a as f64 / b as f64 } else { 0.0 };
+        let frac_f = |a: f64, b: u64| if b > 0 { a / b as f64 } else { 0.0 };
         Metrics {
             tracking_rms_m: rms(self.sq, self.n),
             tracking_max_m: self.max,
@@ -469,6 +505,16 @@ impl MetricsAccumulator {
                 .iter()
                 .map(|c| c.max_impulse)
                 .fold(0.0, f64::max),
+            peak_segment_tension_n: self
+                .per_cable
+                .iter()
+                .filter_map(|c| c.chain.map(|a| a.peak_segment))
+                .reduce(f64::max),
+            max_bow_m: self
+                .per_cable
+                .iter()
+                .filter_map(|c| c.chain.map(|a| a.max_bow))
+                .reduce(f64::max),
             cables: self
                 .per_cable
                 .iter()
@@ -480,6 +526,10 @@ impl MetricsAccumulator {
                     max_snap_impulse_ns: c.max_impulse,
                     peak_tension_n: c.peak,
                     broken: c.broken,
+                    peak_load_tension_n: c.chain.map(|a| a.peak_load),
+                    peak_segment_tension_n: c.chain.map(|a| a.peak_segment),
+                    max_bow_m: c.chain.map(|a| a.max_bow),
+                    mean_bow_m: c.chain.map(|a| frac_f(a.bow_sum, a.steps)),
                 })
                 .collect(),
             gusts: self.gusts,

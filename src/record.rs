@@ -1,6 +1,7 @@
 //! The run log (`log.csv`) and its schema: one row per logged step with the reference, the load,
 //! every vehicle (pose, velocity, requested and applied wrench, saturation) and every cable
-//! (length, tension, condition), then the controller's diagnostics (`d_<name>`). A row holds the
+//! (length, tension, condition; a chain cable also its load-end tension, largest tension, bow
+//! and free nodes' positions), then the controller's diagnostics (`d_<name>`). A row holds the
 //! state at t and the command requested at the last tick and applied over [t, t + dt). Numbers
 //! are written in Rust's shortest round-trip form, so equal runs give byte-identical files.
 //!
@@ -142,6 +143,33 @@ impl CableField {
     }
 }
 
+/// A chain cable's further columns, `c<i>_<field>`, after its [`CableField`]s: the mean tension
+/// at the load's end, the largest segment tension, the bow (all of the last step), then each
+/// free node's position `c<i>_p<k>_x`, `c<i>_p<k>_y` (k = 1..K − 1 from the vehicle's end).
+/// A broken chain logs zero tensions and `NaN` for the bow and the nodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChainField {
+    LoadTension,
+    MaxTension,
+    Bow,
+}
+
+impl ChainField {
+    pub const ALL: [ChainField; 3] = [
+        ChainField::LoadTension,
+        ChainField::MaxTension,
+        ChainField::Bow,
+    ];
+
+    pub fn suffix(self) -> &'static str {
+        match self {
+            ChainField::LoadTension => "load_tension",
+            ChainField::MaxTension => "max_tension",
+            ChainField::Bow => "bow",
+        }
+    }
+}
+
 /// What a column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColumnKind {
@@ -157,17 +185,37 @@ pub enum ColumnKind {
 pub struct LogSchema {
     vehicles: usize,
     cables: usize,
+    /// Per cable, the free nodes of a chain cable (K − 1), `None` for any other cable.
+    chains: Vec<Option<usize>>,
     diagnostics: Vec<String>,
 }
 
 impl LogSchema {
-    /// The schema the runner writes: `n` vehicles, one cable each, and the controller's
+    /// The schema of `n` vehicles, one rope or elastic cable each, and the controller's
     /// diagnostics (names without `d_`).
     pub fn new(n: usize, diagnostics: &[String]) -> Self {
         LogSchema {
             vehicles: n,
             cables: n,
+            chains: vec![None; n],
             diagnostics: diagnostics.to_vec(),
+        }
+    }
+
+    /// The schema the runner writes for `world`: its vehicles, their cables (chain cables with
+    /// their further columns) and the controller's diagnostics.
+    pub fn for_world(world: &crate::world::World, diagnostics: &[String]) -> Self {
+        let chains = world
+            .vehicles
+            .iter()
+            .map(|v| match v.cable.model {
+                crate::world::CableModel::Chain { segments, .. } => Some(segments - 1),
+                _ => None,
+            })
+            .collect();
+        LogSchema {
+            chains,
+            ..Self::new(world.vehicles.len(), diagnostics)
         }
     }
 
@@ -187,9 +235,21 @@ impl LogSchema {
                 })
                 .count()
         };
+        let cables = count("c", CableField::Length.suffix());
+        let has = |name: &str| names.clone().into_iter().any(|n| n == name);
+        let chains = (0..cables)
+            .map(|i| {
+                has(&Self::chain(i, ChainField::Bow)).then(|| {
+                    (1..)
+                        .take_while(|&k| has(&Self::chain_node(i, k, 'x')))
+                        .count()
+                })
+            })
+            .collect();
         LogSchema {
             vehicles: count("v", VehicleField::Body(BodyField::X).suffix()),
-            cables: count("c", CableField::Length.suffix()),
+            cables,
+            chains,
             diagnostics: names
                 .into_iter()
                 .filter_map(|n| n.strip_prefix("d_"))
@@ -204,6 +264,11 @@ impl LogSchema {
 
     pub fn cables(&self) -> usize {
         self.cables
+    }
+
+    /// Cable `i`'s free chain nodes, `None` when it is not a chain cable.
+    pub fn chain_nodes(&self, i: usize) -> Option<usize> {
+        self.chains.get(i).copied().flatten()
     }
 
     /// The diagnostics' names (without `d_`).
@@ -224,6 +289,17 @@ impl LogSchema {
     /// Cable `i`'s column for `f` (`c0_length`, …).
     pub fn cable(i: usize, f: CableField) -> String {
         format!("c{i}_{}", f.suffix())
+    }
+
+    /// Chain cable `i`'s column for `f` (`c0_bow`, …).
+    pub fn chain(i: usize, f: ChainField) -> String {
+        format!("c{i}_{}", f.suffix())
+    }
+
+    /// Chain cable `i`'s free node `k` (1-based from the vehicle's end), coordinate `axis`
+    /// (`'x'` or `'y'`): `c0_p3_x`.
+    pub fn chain_node(i: usize, k: usize, axis: char) -> String {
+        format!("c{i}_p{k}_{axis}")
     }
 
     /// The column of diagnostic `name` (`d_<name>`).
@@ -248,6 +324,13 @@ impl LogSchema {
                 };
                 (Self::cable(i, f), kind)
             }));
+            if let Some(nodes) = self.chain_nodes(i) {
+                out.extend(ChainField::ALL.map(|f| num(Self::chain(i, f))));
+                for k in 1..=nodes {
+                    out.push(num(Self::chain_node(i, k, 'x')));
+                    out.push(num(Self::chain_node(i, k, 'y')));
+                }
+            }
         }
         out.extend(self.diagnostics.iter().map(|d| num(Self::diagnostic(d))));
         out
@@ -264,6 +347,7 @@ impl LogSchema {
 pub struct LogWriter<W: Write> {
     out: csv::Writer<W>,
     field: String,
+    chains: Vec<Option<usize>>,
 }
 
 impl<W: Write> LogWriter<W> {
@@ -279,6 +363,7 @@ impl<W: Write> LogWriter<W> {
         Ok(LogWriter {
             out,
             field: String::with_capacity(32),
+            chains: schema.chains.clone(),
         })
     }
 
@@ -321,8 +406,28 @@ impl<W: Write> LogWriter<W> {
                 }
             }
         }
-        for c in &s.cables {
+        for (i, c) in s.cables.iter().enumerate() {
             self.cable(c)?;
+            if let Some(nodes) = self.chains.get(i).copied().flatten() {
+                let r = c.chain.unwrap_or_default();
+                self.num(r.load_tension)?;
+                self.num(r.max_tension)?;
+                let live = c.chain.is_some();
+                self.num(if live { r.bow } else { f64::NAN })?;
+                let shape = s.cable_nodes.get(i).map_or(&[][..], |v| &v[..]);
+                for k in 0..nodes {
+                    match shape.get(k) {
+                        Some(p) if live => {
+                            self.num(p.x)?;
+                            self.num(p.y)?;
+                        }
+                        _ => {
+                            self.num(f64::NAN)?;
+                            self.num(f64::NAN)?;
+                        }
+                    }
+                }
+            }
         }
         for d in diagnostics {
             self.num(d)?;

@@ -155,6 +155,9 @@ pub fn run(registry: &Registry, a: Args) -> Result<(), CliError> {
         m.min_separation_m,
         m.cable_breaks
     );
+    if let (Some(seg), Some(bow)) = (m.peak_segment_tension_n, m.max_bow_m) {
+        out!("  chain cables: largest segment tension {seg:.4} N, largest bow {bow:.4} m");
+    }
     if a.plots {
         out!("  wrote {} figure panels (fig2_*.svg)", r.figures.len());
     }

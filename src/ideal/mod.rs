@@ -179,6 +179,7 @@ impl IdealPlant {
             state: PlantState {
                 vehicles: vec![BodyState::default(); n],
                 cables: vec![CableState::default(); n],
+                cable_nodes: vec![Vec::new(); n],
                 ..Default::default()
             },
             inputs: vec![(0.0, 0.0); n],

@@ -9,10 +9,10 @@
 //! stays right during snaps (the solver's last-substep impulse does not); while a vehicle
 //! touches something the balance includes the contact, so the rope impulse is used instead.
 
-use nalgebra::Vector2;
+use nalgebra::{Matrix2, Vector2};
 use rapier2d_f64::prelude::*;
 
-use crate::chain::{Chain, ChainStep};
+use crate::chain::{Chain, ChainEnd, ChainStep};
 use crate::hydro::{added_mass_force, drag_force, to_body};
 use crate::plant::Wrench;
 use crate::plant::{
@@ -118,6 +118,9 @@ struct Cable {
     chain: Option<Chain>,
     /// The chain's last step.
     chain_step: ChainStep,
+    /// The attach points' velocities at the start of the last step (vehicle, load), from
+    /// which the next step's end accelerations are estimated; `None` before the first.
+    chain_end_velocity: Option<(Vector2<f64>, Vector2<f64>)>,
     length: f64,
     model: CableModel,
     breaking: Option<f64>,
@@ -131,6 +134,7 @@ struct Body {
     handle: RigidBodyHandle,
     collider: ColliderHandle,
     mass: f64,
+    inertia: f64,
     drag: Drag,
     added: AddedMass,
     /// Body-frame velocity relative to the water at the previous step (anisotropic added mass).
@@ -251,6 +255,7 @@ impl RapierPlant {
                     handle,
                     collider,
                     mass: p.mass,
+                    inertia: p.inertia,
                     drag,
                     added: a,
                     prev_uv: Vector2::zeros(),
@@ -303,7 +308,13 @@ impl RapierPlant {
                         .model
                         .chain_substeps(hitch.length, w.simulation.dt)
                         .expect("a chain");
-                    Chain::new(spec, v2(pv), v2(pl), sub)
+                    let chain = Chain::new(spec, v2(pv), v2(pl), sub);
+                    match w.tank.walls {
+                        true => {
+                            chain.with_walls(Vector2::new(w.tank.size[0], w.tank.size[1]) / 2.0)
+                        }
+                        false => chain,
+                    }
                 });
                 let joint = chain.is_none().then(|| {
                     joints.insert(
@@ -320,6 +331,7 @@ impl RapierPlant {
                     joint,
                     chain,
                     chain_step: ChainStep::default(),
+                    chain_end_velocity: None,
                     length: v.cable.length,
                     model: v.cable.model,
                     breaking: v.cable.breaking_load,
@@ -328,7 +340,7 @@ impl RapierPlant {
                     joint_length,
                 }
             })
-            .collect();
+            .collect::<Vec<Cable>>();
         let n = w.vehicles.len();
         let max_index = colliders
             .iter()
@@ -336,6 +348,13 @@ impl RapierPlant {
             .max()
             .unwrap_or(0);
         let touches = Touches::new(max_index);
+        let cable_nodes: Vec<Vec<Vector2<f64>>> = cables
+            .iter()
+            .map(|c| match &c.chain {
+                Some(chain) => chain.nodes()[1..chain.nodes().len() - 1].to_vec(),
+                None => Vec::new(),
+            })
+            .collect();
         let mut plant = RapierPlant {
             params,
             pipeline: PhysicsPipeline::new(),
@@ -359,6 +378,7 @@ impl RapierPlant {
                 t: 0.0,
                 vehicles: vec![BodyState::default(); n],
                 cables: vec![CableState::default(); n],
+                cable_nodes,
                 ..Default::default()
             },
             ext_force: vec![Vector2::zeros(); n],
@@ -394,7 +414,8 @@ impl RapierPlant {
                     CableCondition::Slack
                 },
                 from_impulse: false,
-                chain: None,
+                // a chain starts on its chord, carrying nothing
+                chain: c.chain.as_ref().map(|_| ChainReading::default()),
             };
         }
         plant
@@ -456,6 +477,7 @@ impl RapierPlant {
     fn break_joint(&mut self, i: usize) {
         let c = &mut self.cables[i];
         c.chain = None;
+        self.state.cable_nodes[i].clear();
         if let Some(jh) = c.joint.take() {
             self.joints.remove(jh, false);
         }
@@ -588,7 +610,30 @@ impl RapierPlant {
         let water = &self.water;
         let c = &mut self.cables[i];
         let chain = c.chain.as_mut().expect("a chain");
-        let s = chain.step(pv, vv, pl, vl, self.dt, &|p| water.velocity(p));
+        let dt = self.dt;
+        let (av, al) = match c.chain_end_velocity {
+            Some((pvv, pvl)) => ((vv - pvv) / dt, (vl - pvl) / dt),
+            None => (Vector2::zeros(), Vector2::zeros()),
+        };
+        c.chain_end_velocity = Some((vv, vl));
+        let veh = &self.vehicles[i];
+        let ends = [
+            ChainEnd {
+                position: pv,
+                velocity: vv,
+                acceleration: av,
+                mobility: mobility(veh.mass, veh.inertia, pv - v2(vb.translation())),
+                force: c.chain_step.force_a,
+            },
+            ChainEnd {
+                position: pl,
+                velocity: vl,
+                acceleration: al,
+                mobility: mobility(self.load.mass, self.load.inertia, pl - v2(lb.translation())),
+                force: c.chain_step.force_b,
+            },
+        ];
+        let s = chain.step_coupled(&ends, dt, &|p| water.velocity(p));
         c.chain_step = s;
         self.bodies[self.vehicles[i].handle].add_force_at_point(gv(s.force_a), gv(pv), false);
         self.bodies[self.load.handle].add_force_at_point(gv(s.force_b), gv(pl), false);
@@ -656,7 +701,9 @@ impl RapierPlant {
                 } else {
                     CableCondition::Taut
                 };
-                let bow = chain.bow();
+                let bow = chain.bow_between(pv, pl);
+                let nodes = chain.nodes();
+                self.state.cable_nodes[i].copy_from_slice(&nodes[1..nodes.len() - 1]);
                 if c.breaking.is_some_and(|b| s.max_tension > b) {
                     self.break_joint(i);
                     condition = CableCondition::Broken;
@@ -733,4 +780,11 @@ impl RapierPlant {
         }
         Ok(())
     }
+}
+
+/// The mobility at a point `r` from the centre of a body of `mass` and `inertia`: the point's
+/// acceleration per unit force there, 1/m + (r⊥ r⊥ᵀ)/I with r⊥ = (−r_y, r_x).
+fn mobility(mass: f64, inertia: f64, r: Vector2<f64>) -> Matrix2<f64> {
+    let rp = Vector2::new(-r.y, r.x);
+    Matrix2::identity() / mass + rp * rp.transpose() / inertia
 }

@@ -8,6 +8,7 @@
 //! | `/load/twist`, `/vehicle/<i>/twist` | `flotilla.Twist2` | vx, vy (m/s, world frame), yaw_rate (rad/s) |
 //! | `/vehicle/<i>/command` | `flotilla.Command` | f_req, tau_req, f_app, tau_app, saturated |
 //! | `/cable/<i>` | `flotilla.Cable` | length (m), tension (N), state (`taut`, `slack`, `broken`) |
+//! | `/cable/<i>` of a chain cable | `flotilla.ChainCable` | the same, and load_tension (N), max_tension (N), bow (m), points (the free nodes' [x, y], m) |
 //! | `/tracking` | `flotilla.Tracking` | error (m), heading_error (rad, wrapped) |
 //! | `/controller/diagnostics` | `flotilla.Diagnostics` | the controller's diagnostics, when it has any |
 //!
@@ -178,6 +179,27 @@ pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, Report
             ],
         ),
     )?;
+    let chain_cable = schema(
+        "flotilla.ChainCable",
+        object(
+            "flotilla.ChainCable",
+            &[
+                ("length", number()),
+                ("tension", number()),
+                (
+                    "state",
+                    json!({"type": "string", "enum": ["taut", "slack", "broken"]}),
+                ),
+                ("load_tension", number()),
+                ("max_tension", number()),
+                ("bow", number()),
+                (
+                    "points",
+                    json!({"type": "array", "items": {"type": "array", "items": number()}}),
+                ),
+            ],
+        ),
+    )?;
     let tracking = schema(
         "flotilla.Tracking",
         numbers_schema("flotilla.Tracking", &["error", "heading_error"]),
@@ -227,13 +249,30 @@ pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, Report
         );
     }
     for (k, c) in log.cables.iter().enumerate() {
-        add(
-            format!("/cable/{k}"),
-            cable,
-            Box::new(
-                move |i, _| json!({ "length": c.length[i], "tension": c.tension[i], "state": c.state[i].as_str() }),
+        match &c.chain {
+            None => add(
+                format!("/cable/{k}"),
+                cable,
+                Box::new(
+                    move |i, _| json!({ "length": c.length[i], "tension": c.tension[i], "state": c.state[i].as_str() }),
+                ),
             ),
-        );
+            Some(ch) => add(
+                format!("/cable/{k}"),
+                chain_cable,
+                Box::new(move |i, _| {
+                    json!({
+                        "length": c.length[i],
+                        "tension": c.tension[i],
+                        "state": c.state[i].as_str(),
+                        "load_tension": ch.load_tension[i],
+                        "max_tension": ch.max_tension[i],
+                        "bow": ch.bow[i],
+                        "points": ch.nodes.iter().map(|(x, y)| [x[i], y[i]]).collect::<Vec<_>>(),
+                    })
+                }),
+            ),
+        }
     }
     add(
         "/tracking".into(),

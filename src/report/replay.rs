@@ -1,6 +1,7 @@
 //! `replay.html`: one self-contained page (inline JS and data, no network) that replays one or
 //! more runs on a canvas: the tank, the reference path, the load and vehicle hulls to scale
-//! with their headings, the cables coloured by tension and dashed when slack, snap and break
+//! with their headings, the cables coloured by tension and dashed when slack (a chain cable
+//! drawn through its nodes, so a slack line shows its shape), snap and break
 //! markers, the load's trail, and live plots of tracking error and tensions. Several runs are
 //! overlaid, one colour each.
 //!
@@ -47,6 +48,11 @@ pub struct Track {
     pub tension: Vec<Vec<f64>>,
     /// Per cable, its condition at each sample.
     pub state: Vec<Vec<CableCondition>>,
+    /// Per cable, the free nodes of a chain cable (0 for any other cable).
+    pub chain_nodes: Vec<usize>,
+    /// Per cable, its free nodes' positions, sample after sample (x, y of each node from the
+    /// vehicle's end; `NaN` once broken); empty for a cable that is not a chain.
+    pub shape: Vec<Vec<f64>>,
 }
 
 impl Track {
@@ -62,6 +68,15 @@ impl Track {
             vehicles: vec![Vec::new(); n],
             tension: vec![Vec::new(); n],
             state: vec![Vec::new(); n],
+            chain_nodes: world
+                .vehicles
+                .iter()
+                .map(|v| match v.cable.model {
+                    crate::world::CableModel::Chain { segments, .. } => segments - 1,
+                    _ => 0,
+                })
+                .collect(),
+            shape: vec![Vec::new(); n],
         }
     }
 
@@ -77,6 +92,13 @@ impl Track {
         for ((ten, st), c) in self.tension.iter_mut().zip(&mut self.state).zip(&s.cables) {
             ten.push(c.tension);
             st.push(c.condition);
+        }
+        for (c, shape) in self.shape.iter_mut().enumerate() {
+            let nodes = s.cable_nodes.get(c).map_or(&[][..], |v| &v[..]);
+            for k in 0..self.chain_nodes[c] {
+                let p = nodes.get(k).map_or([f64::NAN; 2], |p| [p.x, p.y]);
+                shape.extend(p);
+            }
         }
     }
 
@@ -104,6 +126,21 @@ impl Track {
             vehicles: log.vehicles.iter().map(|v| body(&v.body)).collect(),
             tension: log.cables.iter().map(|c| c.tension.clone()).collect(),
             state: log.cables.iter().map(|c| c.state.clone()).collect(),
+            chain_nodes: log
+                .cables
+                .iter()
+                .map(|c| c.chain.as_ref().map_or(0, |ch| ch.nodes.len()))
+                .collect(),
+            shape: log
+                .cables
+                .iter()
+                .map(|c| match &c.chain {
+                    Some(ch) => (0..log.len())
+                        .flat_map(|i| ch.nodes.iter().flat_map(move |(x, y)| [x[i], y[i]]))
+                        .collect(),
+                    None => Vec::new(),
+                })
+                .collect(),
         }
     }
 
@@ -305,6 +342,29 @@ fn run_json(track: &Track, index: usize, pos_dec: usize, out: &mut String) -> f6
         })
         .collect();
     let _ = write!(out, ",\"state\":[{}]", states.join(","));
+    // a chain cable's free nodes per frame, flat (x, y, x, y, ...); null for other cables
+    let shapes: Vec<String> = track
+        .shape
+        .iter()
+        .zip(&track.chain_nodes)
+        .map(|(v, &n)| {
+            if n == 0 {
+                return "null".to_string();
+            }
+            array(
+                frames
+                    .iter()
+                    .flat_map(|&i| v[2 * n * i..2 * n * (i + 1)].iter().copied()),
+                pos_dec,
+            )
+        })
+        .collect();
+    let _ = write!(out, ",\"shape\":[{}]", shapes.join(","));
+    let _ = write!(
+        out,
+        ",\"shape_nodes\":{}",
+        serde_json::to_string(&track.chain_nodes).unwrap_or_else(|_| "[]".into())
+    );
     let _ = write!(out, ",\"error\":{}", pick(&error, pos_dec + 1));
     let events: Vec<String> = events.into_iter().map(|e| e.1).collect();
     let _ = write!(out, ",\"events\":[{}]}}", events.join(","));

@@ -4,7 +4,8 @@
 //! replay and the MCAP export read runs through it.
 //!
 //! The schema is taken from the header (vehicles from the `v<i>_x` columns, cables from the
-//! `c<i>_length` columns, diagnostics from the `d_` ones); every column it implies must be there,
+//! `c<i>_length` columns, chain cables from `c<i>_bow` and their nodes from `c<i>_p<k>_x`,
+//! diagnostics from the `d_` ones); every column it implies must be there,
 //! others are ignored. Fields are trimmed; blank lines are skipped. Errors name the file and the
 //! line or column.
 
@@ -14,7 +15,9 @@ use std::path::Path;
 
 use super::error::{io_error, ReportError};
 use crate::plant::CableCondition;
-use crate::record::{BodyField, CableField, ColumnKind, LogSchema, RefField, VehicleField, TIME};
+use crate::record::{
+    BodyField, CableField, ChainField, ColumnKind, LogSchema, RefField, VehicleField, TIME,
+};
 
 /// One body's pose and velocity over the log.
 #[derive(Debug, Clone, Default)]
@@ -39,12 +42,24 @@ pub struct VehicleSeries {
     pub saturated: Vec<f64>,
 }
 
-/// One cable: attach-point distance, tension and condition.
+/// One cable: attach-point distance, tension and condition, and a chain cable's further
+/// readings.
 #[derive(Debug, Clone, Default)]
 pub struct CableSeries {
     pub length: Vec<f64>,
     pub tension: Vec<f64>,
     pub state: Vec<CableCondition>,
+    pub chain: Option<ChainSeries>,
+}
+
+/// A chain cable's load-end tension, largest tension, bow and free nodes over the log.
+#[derive(Debug, Clone, Default)]
+pub struct ChainSeries {
+    pub load_tension: Vec<f64>,
+    pub max_tension: Vec<f64>,
+    pub bow: Vec<f64>,
+    /// Per free node (from the vehicle's end), its x and y over the log (`NaN` once broken).
+    pub nodes: Vec<(Vec<f64>, Vec<f64>)>,
 }
 
 /// Every column of a `log.csv`, one vector per column, all of the log's length.
@@ -217,6 +232,19 @@ impl RunLog {
                     .states
                     .remove(&LogSchema::cable(i, CableField::State))
                     .unwrap_or_default(),
+                chain: schema.chain_nodes(i).map(|nodes| ChainSeries {
+                    load_tension: p.num(&LogSchema::chain(i, ChainField::LoadTension)),
+                    max_tension: p.num(&LogSchema::chain(i, ChainField::MaxTension)),
+                    bow: p.num(&LogSchema::chain(i, ChainField::Bow)),
+                    nodes: (1..=nodes)
+                        .map(|k| {
+                            (
+                                p.num(&LogSchema::chain_node(i, k, 'x')),
+                                p.num(&LogSchema::chain_node(i, k, 'y')),
+                            )
+                        })
+                        .collect(),
+                }),
             })
             .collect();
         Ok(RunLog {

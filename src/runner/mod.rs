@@ -27,7 +27,7 @@ use crate::ideal::IdealPlant;
 use crate::metrics::{Metrics, MetricsAccumulator, Termination};
 use crate::physics::RapierPlant;
 use crate::plant::{CableCondition, Plant, PlantState};
-use crate::record::LogWriter;
+use crate::record::{LogSchema, LogWriter};
 use crate::sensing::Sensing;
 use crate::trajectory::ReferenceSample;
 use crate::world::{Fault, Model, ThrusterSide, WorldError};
@@ -164,8 +164,8 @@ pub struct Frame<'a> {
 /// a Python callback, ...). The runner itself writes nothing.
 pub trait Observer {
     /// Before the first frame, once the controller's diagnostics are named (after its first
-    /// tick).
-    fn start(&mut self, vehicles: usize, diagnostics: &[String]) -> std::io::Result<()>;
+    /// tick), with the columns of the log (vehicles, cables, diagnostics).
+    fn start(&mut self, schema: &LogSchema) -> std::io::Result<()>;
     fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()>;
     /// After the last frame.
     fn finish(&mut self) -> std::io::Result<()> {
@@ -189,9 +189,9 @@ impl<W: Write> LogObserver<W> {
 }
 
 impl<W: Write> Observer for LogObserver<W> {
-    fn start(&mut self, vehicles: usize, diagnostics: &[String]) -> std::io::Result<()> {
+    fn start(&mut self, schema: &LogSchema) -> std::io::Result<()> {
         if let Some(out) = self.out.take() {
-            self.writer = Some(LogWriter::new(out, vehicles, diagnostics)?);
+            self.writer = Some(LogWriter::with_schema(out, schema)?);
         }
         Ok(())
     }
@@ -713,8 +713,9 @@ impl Runner {
                     // the diagnostics' names are known after the first tick
                     let names = self.diagnostics.names();
                     self.logged_diagnostics = Some(names.len());
+                    let schema = LogSchema::for_world(self.model.world(), names);
                     for o in observers.iter_mut() {
-                        o.start(self.model.vehicle_count(), names)?;
+                        o.start(&schema)?;
                     }
                     started = true;
                 }

@@ -1,4 +1,4 @@
-//! The harnesses and outputs: compare and the user-controller example, sweeps and their
+//! The harnesses and outputs: compare and the user-controller example, what a chain cable logs, sweeps and their
 //! specs, scenario suites and their scorecards, bench and its scene, the Fig. 2 panels, the replay page, MCAP, and the exit code of a stopped run.
 //!
 //! One test binary of several modules (a binary per file cost a link each); each module
@@ -11,6 +11,7 @@ mod support;
 
 mod bench_cli;
 mod bench_scene;
+mod chain_outputs;
 mod compare_and_example;
 mod external_stepping;
 mod mcap_export;

@@ -2,7 +2,8 @@
 //! a longitudinal pulse along a taut cable arrives after L / sqrt(EA/μ); a cable held still
 //! between two fixed points in a uniform cross current takes the bow of a uniformly loaded
 //! string, q·D²/(8H); the work the ends put in equals the kinetic and strain energy gained plus
-//! what damping and drag took out; a slack cable (chord shorter than L) carries nothing.
+//! what damping and drag took out; a slack cable (chord shorter than L) carries nothing; a line
+//! blown against a tank wall stops at it.
 
 use flotilla::chain::{Chain, ChainSpec, RHO_WATER};
 use nalgebra::Vector2;
@@ -190,4 +191,30 @@ fn the_spec_rules_name_the_field() {
     damped.damping = 0.05;
     let rate = 4.0 * damped.damping / (damped.node_mass() * damped.segment_length());
     assert!(rate * dt / Chain::substeps_for(&damped, dt) <= 1.0);
+}
+
+#[test]
+fn a_line_blown_against_a_wall_stops_at_it() {
+    // a slack line (0.3 m between ends 0.1 m apart, 0.05 m from the wall at x = 0.1) in a
+    // 0.1 m/s current towards the wall: without the wall it bows to x = 0.183 (measured)
+    let mut spec = line(20);
+    spec.cdn = 1.2;
+    spec.cdt = 0.01;
+    spec.damping = 0.002;
+    let dt = 1.0 / 240.0;
+    let sub = Chain::substeps_for(&spec, dt) as usize;
+    let (a, b) = (Vector2::new(0.05, -0.05), Vector2::new(0.05, 0.05));
+    let flow = |_: Vector2<f64>| Vector2::new(0.1, 0.0);
+    let mut walled = Chain::new(spec, a, b, sub).with_walls(Vector2::new(0.1, 1.0));
+    let mut open = Chain::new(spec, a, b, sub);
+    for _ in 0..2400 {
+        walled.step(a, Vector2::zeros(), b, Vector2::zeros(), dt, &flow);
+        open.step(a, Vector2::zeros(), b, Vector2::zeros(), dt, &flow);
+    }
+    let reach = |c: &Chain| c.nodes().iter().map(|p| p.x).fold(f64::MIN, f64::max);
+    assert!(reach(&open) > 0.17, "open water: {}", reach(&open));
+    assert!(reach(&walled) <= 0.1, "walled: {}", reach(&walled));
+    // the line lies along the wall: 13 of its 21 nodes touch it (measured)
+    let touching = walled.nodes().iter().filter(|p| p.x == 0.1).count();
+    assert!(touching >= 10, "{touching} nodes on the wall");
 }
