@@ -36,6 +36,26 @@ def test_run_with_log_matches_the_written_log(tmp_path, short_world):
         np.testing.assert_array_equal(log[k], on_disk[k])
 
 
+def test_a_chain_run_logs_its_shape_and_reports_its_bow():
+    world = flotilla.load_world(
+        os.path.join(os.path.dirname(__file__), "..", "..", "worlds", "slack_start_chain.toml"),
+        set=["simulation.duration=2.0", "simulation.settle_time=1.0"],
+    )
+    m, log = flotilla.run_with_log(world, controller="formation_pd")
+    assert m["termination"] == "completed"
+    assert m["max_bow_m"] > 0.0 and m["cables"][0]["mean_bow_m"] > 0.0
+    # K = 20 segments: 19 free nodes per cable, vehicle end first
+    assert {"c0_bow", "c0_max_tension", "c1_load_tension", "c1_p19_y"} <= set(log)
+    assert "c0_p20_x" not in log
+    assert np.nanmax(log["c0_bow"]) <= m["max_bow_m"]
+    assert np.all(log["c0_max_tension"] >= log["c0_tension"])
+
+
+def test_a_rope_run_reports_no_bow(short_world):
+    m = flotilla.run(short_world)
+    assert m["max_bow_m"] is None and m["cables"][0]["peak_segment_tension_n"] is None
+
+
 def test_run_seed_and_plant_are_honoured(short_world):
     a = flotilla.run(short_world, seed=5, plant="ideal")
     b = flotilla.run(short_world, seed=5, plant="ideal")

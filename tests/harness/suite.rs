@@ -5,7 +5,8 @@
 //! team-size axis gives N vehicles on the default fan, cable length unchanged (N cables in
 //! the results), and `vehicles.*` keys set every vehicle; and the standard suite parses,
 //! has at least 48 scenarios over every registered controller and 3 seeds, and every one of its
-//! scenarios passes the checks before any run.
+//! scenarios passes the checks before any run; so does the chain suite's 24 (`suites/chain.toml`,
+//! its heavy line set on every vehicle of a team).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -220,6 +221,52 @@ fn the_standard_suite_has_at_least_48_valid_scenarios() {
     );
     assert!(
         stdout.contains(&format!("{total} runs in the suite, 1 in this shard")),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn the_chain_suite_plans_24_scenarios_with_every_line_set() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/chain.toml");
+    let reg = Registry::builtin();
+    let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(plan.cells, 24);
+    assert_eq!(plan.success.settled_rms_max, 0.02);
+    // the heavy family's line is every vehicle's, not only the replicated first one's
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/worlds/paper_tank_chain.toml"
+    ))
+    .unwrap();
+    let o = expand(
+        &[
+            "team.size=4".into(),
+            "vehicles.*.cable.model.mass_per_length=0.05".into(),
+        ],
+        &text,
+    )
+    .unwrap();
+    let w = load_world(
+        Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/worlds/paper_tank_chain.toml"
+        )),
+        &o,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(w.vehicles.len(), 4);
+    for v in &w.vehicles {
+        match v.cable.model {
+            flotilla::world::CableModel::Chain {
+                mass_per_length, ..
+            } => assert_eq!(mass_per_length, 0.05),
+            other => panic!("{other:?}"),
+        }
+    }
+    let out = dir("chain_one");
+    let stdout = suite(Path::new(path), &out, &["--shard", "0/192"]);
+    assert!(
+        stdout.contains("192 runs in the suite, 1 in this shard"),
         "{stdout}"
     );
 }

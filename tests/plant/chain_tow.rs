@@ -45,8 +45,8 @@ fn a_chain_without_drag_tows_like_the_rope_and_carries_the_loads_drag() {
     support::assert_valid(&w);
     let (r, c) = (tow(&rope, 30.0), tow(&w, 30.0));
     let (ur, uc) = (r.load.velocity.x, c.load.velocity.x);
-    // measured: 0.13117376903 vs 0.13117376904 m/s (5e-11 relative)
-    assert!((uc - ur).abs() < 1e-6 * ur, "chain {uc} vs rope {ur} m/s");
+    // measured: 0.13117376903 vs 0.13117376904 m/s (5.4e-11 relative)
+    assert!((uc - ur).abs() < 1e-9 * ur, "chain {uc} vs rope {ur} m/s");
     let dl = w.load.drag;
     let load_drag = dl.xu * uc + dl.xuu * uc * uc;
     let s = c.cables[0];
@@ -56,8 +56,9 @@ fn a_chain_without_drag_tows_like_the_rope_and_carries_the_loads_drag() {
         ("vehicle end", s.tension),
         ("load end", reading.load_tension),
     ] {
+        // measured: 2.8e-9 relative at both ends
         assert!(
-            (t - load_drag).abs() < 1e-3 * load_drag,
+            (t - load_drag).abs() < 1e-7 * load_drag,
             "{what} {t} N vs the load's drag {load_drag} N"
         );
     }
@@ -79,9 +80,9 @@ fn the_lines_drag_slows_the_tow_and_loads_the_vehicle_end() {
     let u = c.load.velocity.x;
     let line = 0.5 * 1000.0 * 0.008 * std::f64::consts::PI * 0.0015 * 0.3 * u * u * 0.9;
     let extra = s.tension - r.load_tension;
-    // measured: 8.6323e-5 N both (to the 5 digits printed)
+    // measured: 8.632312e-5 N vs 8.632312e-5 N (1.2e-8 relative)
     assert!(
-        (extra - line).abs() < 1e-3 * line,
+        (extra - line).abs() < 1e-6 * line,
         "vehicle end minus load end {extra:.4e} N vs the line's drag {line:.4e} N"
     );
 }
