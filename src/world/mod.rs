@@ -560,8 +560,8 @@ pub struct Simulation {
     pub settle_time: f64,
     /// Root seed of every random stream.
     pub seed: u64,
-    /// Most physics steps (duration/dt) the run may take (default 10 000 000); raise it to
-    /// allow a longer run.
+    /// Most physics steps (duration/dt) the run may take (default 10 000 000), chain cables'
+    /// segment sub-steps counted at 200 a step; raise it to allow a longer run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<u64>,
 }

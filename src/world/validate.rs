@@ -120,12 +120,12 @@ fn limits(w: &World, o: &mut Vec<(String, String)>) {
     }
     let steps = sim.duration / sim.dt;
     let max = sim.max_steps.unwrap_or(DEFAULT_MAX_STEPS);
+    let how = if sim.max_steps.is_some() {
+        "raise `simulation.max_steps`"
+    } else {
+        "set `simulation.max_steps` to allow more"
+    };
     if steps.round() > max as f64 {
-        let how = if sim.max_steps.is_some() {
-            "raise `simulation.max_steps`"
-        } else {
-            "set `simulation.max_steps` to allow more"
-        };
         o.push((
             "simulation.duration".into(),
             format!(
@@ -134,6 +134,21 @@ fn limits(w: &World, o: &mut Vec<(String, String)>) {
                 sim.duration, sim.dt
             ),
         ));
+    } else {
+        let per_step = chain_work_per_step(w);
+        let work = steps.round() * (1.0 + per_step / CHAIN_SUBSTEPS_PER_STEP);
+        if work > max as f64 {
+            o.push((
+                "simulation.duration".into(),
+                format!(
+                    "the run's chain cables would take {:.3e} segment sub-steps ({steps:.3e} \
+                     physics steps × {per_step} segments × sub-steps), as much work as {work:.3e} \
+                     physics steps ({CHAIN_SUBSTEPS_PER_STEP} segment sub-steps a step), more \
+                     than the limit of {max}; {how}, or use fewer segments or a softer line",
+                    steps.round() * per_step
+                ),
+            ));
+        }
     }
     if sim.log_rate > 0.0 {
         let rows = sim.duration * sim.log_rate.min(1.0 / sim.dt);
@@ -661,6 +676,27 @@ fn geometry(w: &World, o: &mut Vec<(String, String)>) {
             }
         }
     }
+}
+
+/// Segment sub-steps of chain cables that count as one physics step against
+/// `simulation.max_steps`: a segment's sub-step costs ≈ 25 ns, a two-vehicle step on ropes
+/// ≈ 5.8 µs (`flotilla bench`, release), so the default limit stays ≈ 50 s of wall time.
+pub const CHAIN_SUBSTEPS_PER_STEP: f64 = 200.0;
+
+/// Σ segments × sub-steps over the world's chain cables that pass their own rules (a cable that
+/// breaks them is reported there, not counted here).
+fn chain_work_per_step(w: &World) -> f64 {
+    let dt = w.simulation.dt;
+    w.vehicles
+        .iter()
+        .filter_map(|v| {
+            let spec = v.cable.model.chain_spec(v.cable.length)?;
+            spec.check().ok()?;
+            let n = v.cable.model.chain_substeps(v.cable.length, dt)?;
+            (spec.segments <= MAX_CHAIN_SEGMENTS && (1..=MAX_CHAIN_SUBSTEPS).contains(&n))
+                .then(|| (spec.segments * n) as f64)
+        })
+        .sum()
 }
 
 /// Most sub-steps a chain cable may take per physics step, and most segments: sizes that drive

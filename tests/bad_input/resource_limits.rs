@@ -295,6 +295,46 @@ fn max_steps_raises_the_step_limit_but_not_the_log_row_limit() {
 }
 
 #[test]
+fn chain_lines_of_10000_sub_steps_a_step_are_refused_not_a_minute_long_run() {
+    // both of the chain world's lines (20 segments) at 10 000 sub-steps: 2.74e9 segment sub-steps
+    // over the 28.5 s run, ≈ 70 s of wall time at 25 ns each; at 1 000 sub-steps it is fine
+    let chain = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank_chain.toml");
+    let set = |n: u32| {
+        [0, 1]
+            .map(|i| format!("vehicles.{i}.cable.model.substeps={n}"))
+            .into_iter()
+            .flat_map(|s| ["--set".to_string(), s])
+            .collect::<Vec<_>>()
+    };
+    let args = |n: u32| {
+        let mut a = vec!["check".to_string(), chain.to_string()];
+        a.extend(set(n));
+        a
+    };
+    let heavy = args(10000);
+    let heavy: Vec<&str> = heavy.iter().map(String::as_str).collect();
+    refused(
+        &heavy,
+        2,
+        &[
+            "simulation.duration",
+            "2.736e9 segment sub-steps",
+            "400000 segments × sub-steps",
+            "1.369e7 physics steps",
+            "limit of 10000000",
+        ],
+    );
+    let fine = args(1000);
+    let fine: Vec<&str> = fine.iter().map(String::as_str).collect();
+    let (code, _, err) = flotilla(&fine);
+    assert_eq!(code, 0, "{err}");
+    let mut raised = heavy.clone();
+    raised.extend(["--set", "simulation.max_steps=20000000"]);
+    let (code, _, err) = flotilla(&raised);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
 fn substeps_100000_is_refused_not_accepted_silently() {
     let t = replace(&paper_text(), "substeps = 4", "substeps = 100000");
     assert_rejected(
