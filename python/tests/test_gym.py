@@ -25,6 +25,22 @@ def test_spaces_are_as_documented():
     assert obs[-3:].tolist() == [1.0, 1.0, 1.0]
 
 
+def test_a_chain_world_keeps_the_observation_shape_and_passes_check_env():
+    # chain cables add log columns, not observation entries: the controller still gets each
+    # cable's end tension and chord
+    env = TowEnv(
+        "paper_tank_chain", set=["simulation.duration=2.0", "simulation.settle_time=0.0"]
+    )
+    assert env.observation_space.shape == TowEnv("paper_tank").observation_space.shape
+    check_env(env, skip_render_check=True)
+    obs, _ = env.reset(seed=1)
+    for _ in range(60):
+        obs, r, term, trunc, _ = env.step(np.zeros((2, 2)))
+        assert np.all(np.isfinite(obs)) and np.isfinite(r)
+        if term or trunc:
+            break
+
+
 def rollout(env, seed, steps=120):
     obs, _ = env.reset(seed=seed)
     out = [obs]
