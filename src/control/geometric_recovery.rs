@@ -43,7 +43,8 @@ use crate::world::Drag;
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RecoveryParams {
-    /// Slack (fraction of the cable length) above which a vehicle starts recovering.
+    /// Slack (fraction of the cable length) above which a vehicle starts recovering. Well above
+    /// the few per cent a start's transient gives, which the tracking law takes back itself.
     pub slack_enter: f64,
     /// Slack (fraction of the cable length) below which it hands back to the tracking law.
     pub slack_exit: f64,
@@ -66,7 +67,7 @@ pub struct RecoveryParams {
 impl Default for RecoveryParams {
     fn default() -> Self {
         RecoveryParams {
-            slack_enter: 0.02,
+            slack_enter: 0.10,
             slack_exit: 0.005,
             speed: 0.05,
             gain: 2.0,

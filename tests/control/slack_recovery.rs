@@ -144,6 +144,38 @@ fn three_vehicle_paper_tank_start_needs_no_regroup() {
     assert_eq!(rec.tracking_rms_settled_m, plain.tracking_rms_settled_m);
 }
 
+#[test]
+fn six_stern_vehicles_on_the_line_are_not_thrown_into_recovery_by_the_start_transient() {
+    // the standard suite's line, N = 6 at the sterns: the start's transient slackens cables by
+    // up to 2.7 % of their length (measured from the poses) and the plain law takes them back
+    // taut (0.9 mm settled). At the old threshold (2 %) the recovery took over, two vehicles
+    // recovered, the formation folded into a regroup and the run settled 3.7 cm off with 33 %
+    // slack; at 10 % it never intervenes and runs exactly like `geometric`
+    let mut w = support::paper_team(6, -0.06);
+    w.reference = flotilla::world::ReferenceSpec::Line {
+        start: [-0.8, -0.8],
+        heading: std::f64::consts::FRAC_PI_4,
+        speed: 0.07,
+    };
+    let go = |name| {
+        let ctrl = registry::build(&w.controller, Some(name)).expect("controller");
+        let m = support::runner(&w, ctrl)
+            .run(None::<std::io::Sink>)
+            .expect("run");
+        assert_eq!(m.termination.as_str(), "completed", "{name}");
+        m
+    };
+    let (plain, rec) = (go("geometric"), go("geometric_recovery"));
+    assert!(
+        plain.tracking_rms_settled_m < 2e-3,
+        "plain {}",
+        plain.tracking_rms_settled_m
+    );
+    assert_eq!(rec.controller_flags.get("recovering").copied(), Some(0));
+    assert_eq!(rec.tracking_rms_settled_m, plain.tracking_rms_settled_m);
+    assert_eq!(rec.slack_fraction_settled, 0.0);
+}
+
 /// `worlds/load_drift.toml` with its gust scaled by `k`.
 fn drift(k: f64) -> Vec<String> {
     vec![format!(
@@ -155,9 +187,10 @@ fn drift(k: f64) -> Vec<String> {
 
 #[test]
 fn load_drifting_onto_a_vehicle_folds_the_plain_formation_but_not_the_recovery() {
-    // measured at 1.5×: plain 0.46 m (19 % settled slack), recovery 4.4e-2 m with 2 % settled
-    // slack. Worse than on the published law (1.2e-2 m): the gust is an unmodelled force on the
-    // load, which the current estimate reads as a current until it fades (README's gust table)
+    // measured at 1.5×: plain 0.46 m (19 % settled slack), recovery 2.2e-2 m with no settled
+    // slack (4.4e-2 m, 2 % at the old 2 % recovery threshold). Worse than on the published law
+    // (1.2e-2 m): the gust is an unmodelled force on the load, which the current estimate reads
+    // as a current until it fades (README's gust table)
     let k = 1.5;
     let plain = run("load_drift", "geometric", &drift(k));
     let rec = run("load_drift", "geometric_recovery", &drift(k));
@@ -167,7 +200,7 @@ fn load_drifting_onto_a_vehicle_folds_the_plain_formation_but_not_the_recovery()
         plain.tracking_rms_settled_m
     );
     assert!(
-        rec.tracking_rms_settled_m < 0.05 && rec.slack_fraction_settled < 0.05,
+        rec.tracking_rms_settled_m < 0.03 && rec.slack_fraction_settled < 0.01,
         "{k}× gust, recovery {} m, {} settled slack",
         rec.tracking_rms_settled_m,
         rec.slack_fraction_settled
