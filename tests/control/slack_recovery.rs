@@ -24,6 +24,16 @@ fn run(world: &str, controller: &str, set: &[String]) -> Metrics {
     m
 }
 
+/// Runs `controller` on a derived world (not a bundled file) to completion.
+fn run_team(w: &flotilla::world::World, controller: &str) -> Metrics {
+    let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
+    let m = support::runner(w, ctrl)
+        .run(None::<std::io::Sink>)
+        .expect("run");
+    assert_eq!(m.termination.as_str(), "completed", "{controller}");
+    m
+}
+
 fn max_snap(m: &Metrics) -> f64 {
     m.cables
         .iter()
@@ -116,14 +126,7 @@ fn three_vehicle_paper_tank_start_needs_no_regroup() {
     // 70° (5.1e-2 m settled, 15 % slack); the extended law's bounded turn keeps the formation
     // (2.5e-4 m, no slack), so the recovery never intervenes and runs exactly like it
     let w = support::paper_team(3, -0.06);
-    let go = |name| {
-        let ctrl = registry::build(&w.controller, Some(name)).expect("controller");
-        let m = support::runner(&w, ctrl)
-            .run(None::<std::io::Sink>)
-            .expect("run");
-        assert_eq!(m.termination.as_str(), "completed", "{name}");
-        m
-    };
+    let go = |name| run_team(&w, name);
     let (paper, plain, rec) = (
         go("geometric_paper"),
         go("geometric"),
@@ -157,14 +160,7 @@ fn six_stern_vehicles_on_the_line_are_not_thrown_into_recovery_by_the_start_tran
         heading: std::f64::consts::FRAC_PI_4,
         speed: 0.07,
     };
-    let go = |name| {
-        let ctrl = registry::build(&w.controller, Some(name)).expect("controller");
-        let m = support::runner(&w, ctrl)
-            .run(None::<std::io::Sink>)
-            .expect("run");
-        assert_eq!(m.termination.as_str(), "completed", "{name}");
-        m
-    };
+    let go = |name| run_team(&w, name);
     let (plain, rec) = (go("geometric"), go("geometric_recovery"));
     assert!(
         plain.tracking_rms_settled_m < 2e-3,
