@@ -91,19 +91,12 @@ fn stepping_the_full_loop_does_not_allocate() {
                 e.name,
                 if ideal { "ideal" } else { "rapier" }
             );
-            if e.name == "mpc" {
-                // clarabel's solve rebuilds a hash table of its internal timers on each call
-                // (upstream): one a control tick, 500 in 2000 steps, measured 500 on both plants
-                assert!(
-                    outside <= 500,
-                    "{what}: {outside} allocations outside the plant in 2000 steps"
-                );
-            } else {
-                assert_eq!(
-                    outside, 0,
-                    "{what}: {outside} allocations outside the plant in 2000 steps"
-                );
-            }
+            // `mpc` solves a QP every tick: with the released clarabel 0.11.1 that made one
+            // allocation a solve (500 in 2000 steps, its timers); vendor/clarabel/PATCH.md
+            assert_eq!(
+                outside, 0,
+                "{what}: {outside} allocations outside the plant in 2000 steps"
+            );
             if ideal {
                 assert_eq!(
                     in_plant, 0,
