@@ -165,39 +165,30 @@ pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, Report
             ],
         ),
     )?;
-    let cable = schema(
-        "flotilla.Cable",
-        object(
-            "flotilla.Cable",
-            &[
-                ("length", number()),
-                ("tension", number()),
-                (
-                    "state",
-                    json!({"type": "string", "enum": ["taut", "slack", "broken"]}),
-                ),
-            ],
+    // a chain cable's message is a rope's with the line's own readings added
+    let cable_fields = [
+        ("length", number()),
+        ("tension", number()),
+        (
+            "state",
+            json!({"type": "string", "enum": ["taut", "slack", "broken"]}),
         ),
-    )?;
+    ];
+    let chain_fields = [
+        ("load_tension", number()),
+        ("max_tension", number()),
+        ("bow", number()),
+        (
+            "points",
+            json!({"type": "array", "items": {"type": "array", "items": number()}}),
+        ),
+    ];
+    let cable = schema("flotilla.Cable", object("flotilla.Cable", &cable_fields))?;
     let chain_cable = schema(
         "flotilla.ChainCable",
         object(
             "flotilla.ChainCable",
-            &[
-                ("length", number()),
-                ("tension", number()),
-                (
-                    "state",
-                    json!({"type": "string", "enum": ["taut", "slack", "broken"]}),
-                ),
-                ("load_tension", number()),
-                ("max_tension", number()),
-                ("bow", number()),
-                (
-                    "points",
-                    json!({"type": "array", "items": {"type": "array", "items": number()}}),
-                ),
-            ],
+            &[&cable_fields[..], &chain_fields[..]].concat(),
         ),
     )?;
     let tracking = schema(
@@ -249,27 +240,23 @@ pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, Report
         );
     }
     for (k, c) in log.cables.iter().enumerate() {
+        let rope = move |i: usize| json!({ "length": c.length[i], "tension": c.tension[i], "state": c.state[i].as_str() });
         match &c.chain {
-            None => add(
-                format!("/cable/{k}"),
-                cable,
-                Box::new(
-                    move |i, _| json!({ "length": c.length[i], "tension": c.tension[i], "state": c.state[i].as_str() }),
-                ),
-            ),
+            None => add(format!("/cable/{k}"), cable, Box::new(move |i, _| rope(i))),
             Some(ch) => add(
                 format!("/cable/{k}"),
                 chain_cable,
                 Box::new(move |i, _| {
-                    json!({
-                        "length": c.length[i],
-                        "tension": c.tension[i],
-                        "state": c.state[i].as_str(),
-                        "load_tension": ch.load_tension[i],
-                        "max_tension": ch.max_tension[i],
-                        "bow": ch.bow[i],
-                        "points": ch.nodes.iter().map(|(x, y)| [x[i], y[i]]).collect::<Vec<_>>(),
-                    })
+                    let mut m = rope(i);
+                    m["load_tension"] = json!(ch.load_tension[i]);
+                    m["max_tension"] = json!(ch.max_tension[i]);
+                    m["bow"] = json!(ch.bow[i]);
+                    m["points"] = json!(ch
+                        .nodes
+                        .iter()
+                        .map(|(x, y)| [x[i], y[i]])
+                        .collect::<Vec<_>>());
+                    m
                 }),
             ),
         }
