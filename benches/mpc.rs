@@ -1,8 +1,9 @@
 //! The `mpc` controller's cost per control tick (issue 14, item 2): criterion times one
 //! `update` (linearise, condense, solve the QP) inside a closed loop on the paper tank with its
 //! two vehicles and with a team of four (`mpc_tick/N`); then a whole closed-loop run of each
-//! prints the median, 99th percentile and worst wall time of a tick's `update`, the figure the
-//! 60 Hz control rate's 16.7 ms budget is judged by (the target is ≤ 1 ms at N = 2).
+//! prints the median, 99th percentile and worst wall time of a tick's `update` (of one run, and
+//! per tick the least of five identical runs: the cost without the host's preemptions), the
+//! figure the 60 Hz control rate's 16.7 ms budget is judged by (the target is ≤ 1 ms at N = 2).
 //! Run: `cargo bench --bench mpc`.
 
 use std::sync::{Arc, Mutex};
@@ -109,28 +110,53 @@ fn mpc_tick(c: &mut Criterion) {
     g.finish();
 }
 
-/// Median, 99th percentile and worst `update` over a whole run of the paper tank's team of n.
+/// Median, 99th percentile and worst `update` over a whole run of the paper tank's team of n,
+/// as measured, and per tick the least of `REPS` runs: the runs are bit-identical, so a tick
+/// does the same work in each and its least time is its cost without the host's preemptions
+/// (on a shared 2-core machine those, not the QP, set the raw worst tick).
 fn worst_ticks() {
+    const REPS: usize = 5;
     println!("mpc per-tick update wall time over a whole run (Rapier plant, 60 Hz):");
     for n in [2usize, 4] {
         let w = team(n);
         let model = Model::compile(&w, &Registry::builtin()).expect("team world");
-        let times = Arc::new(Mutex::new(Vec::with_capacity(4096)));
-        let timed = Timed {
-            inner: mpc(&w),
-            times: times.clone(),
+        let mut least: Vec<Duration> = Vec::new();
+        let mut raw: Vec<Duration> = Vec::new();
+        for rep in 0..REPS {
+            let times = Arc::new(Mutex::new(Vec::with_capacity(4096)));
+            let timed = Timed {
+                inner: mpc(&w),
+                times: times.clone(),
+            };
+            let mut r = Runner::new(&model, PlantKind::Rapier, Box::new(timed)).expect("runner");
+            while r.step() {}
+            let times = times.lock().expect("times").clone();
+            if rep == 0 {
+                least = times.clone();
+                raw = times;
+            } else {
+                assert_eq!(times.len(), least.len(), "identical runs");
+                for (l, t) in least.iter_mut().zip(&times) {
+                    *l = (*l).min(*t);
+                }
+            }
+        }
+        let worst_at = (0..least.len()).max_by_key(|&i| least[i]).unwrap_or(0);
+        let report = |what: &str, mut t: Vec<Duration>| {
+            t.sort();
+            let q = |f: f64| t[((t.len() - 1) as f64 * f) as usize].as_secs_f64() * 1e3;
+            println!(
+                "  N = {n}, {what}: {} ticks, median {:.3} ms, p99 {:.3} ms, worst {:.3} ms",
+                t.len(),
+                q(0.5),
+                q(0.99),
+                q(1.0)
+            );
         };
-        let mut r = Runner::new(&model, PlantKind::Rapier, Box::new(timed)).expect("runner");
-        while r.step() {}
-        let mut times = times.lock().expect("times").clone();
-        times.sort();
-        let q = |f: f64| times[((times.len() - 1) as f64 * f) as usize].as_secs_f64() * 1e3;
-        println!(
-            "  N = {n}: {} ticks, median {:.3} ms, p99 {:.3} ms, worst {:.3} ms",
-            times.len(),
-            q(0.5),
-            q(0.99),
-            q(1.0)
+        report("one run", raw);
+        report(
+            &format!("least of {REPS} runs per tick (worst at tick {worst_at})"),
+            least,
         );
     }
 }
