@@ -13,24 +13,27 @@ use flotilla::control::registry;
 use flotilla::metrics::Metrics;
 use flotilla::world::load_world;
 
+/// Runs `controller` on the bundled world `world` with `set` applied, to completion.
 fn run(world: &str, controller: &str, set: &[String]) -> Metrics {
     let path = format!("{}/worlds/{world}.toml", env!("CARGO_MANIFEST_DIR"));
-    let w = load_world(path.as_ref(), set).expect("bundled world");
-    let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
-    let m = support::runner(&w, ctrl)
-        .run(None::<std::io::Sink>)
-        .expect("run");
-    assert_eq!(m.termination.as_str(), "completed", "{world} {controller}");
-    m
+    run_team(
+        &load_world(path.as_ref(), set).expect("bundled world"),
+        controller,
+    )
 }
 
-/// Runs `controller` on a derived world (not a bundled file) to completion.
+/// Runs `controller` on `w` (a bundled world or one derived from it) to completion.
 fn run_team(w: &flotilla::world::World, controller: &str) -> Metrics {
     let ctrl = registry::build(&w.controller, Some(controller)).expect("controller");
     let m = support::runner(w, ctrl)
         .run(None::<std::io::Sink>)
         .expect("run");
-    assert_eq!(m.termination.as_str(), "completed", "{controller}");
+    assert_eq!(
+        m.termination.as_str(),
+        "completed",
+        "{} {controller}",
+        w.name
+    );
     m
 }
 
