@@ -1,7 +1,7 @@
 //! `mpc`: a linear time-varying model predictive controller on the reduced towing model
 //! (docs/model.md), the baseline that plans within the input limits.
 //!
-//! Each tick it predicts the towing system over `horizon` steps of `step` seconds (8 × 0.25 s)
+//! Each tick it predicts the towing system over `horizon` steps of `step` seconds (7 × 2/7 s)
 //! from the measured state, with the thrusters' first-order lag, linearises the prediction along
 //! the previous plan shifted to this tick (real-time iteration: one QP per tick, its solution the
 //! next tick's nominal), and solves one convex QP with clarabel for the change of the plan: track
@@ -21,7 +21,9 @@
 //! differences of the continuous model and the RK4 polynomial of that frozen linearisation. The
 //! condensed QP's variables are the plan's changes in units of each vehicle's surge and torque
 //! capacity (optionally held over `hold` steps); both clarabel solvers (the hard problem, and a
-//! soft one whose cable rows have penalised slacks) are set up at reset and updated in place.
+//! soft one whose cable rows have penalised slacks) are set up at reset and updated in place;
+//! each two-sided cable row reaches clarabel as an equality on a new variable and its box
+//! (`Qp`: one dense row in the KKT system instead of two).
 //! The current is estimated as by `geometric` (`current = "estimate"`) and the prediction runs
 //! in the water's frame.
 //!
@@ -36,7 +38,7 @@ use std::time::Instant;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
 };
 use nalgebra::{DMatrix, DVector, Vector2};
 use serde::Deserialize;
@@ -112,8 +114,8 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Params {
-            horizon: 8,
-            step: 0.25,
+            horizon: 7,
+            step: 2.0 / 7.0,
             hold: 1,
             q_position: 1.0e4,
             q_heading: 10.0,
@@ -276,10 +278,31 @@ impl Predictor {
     }
 }
 
-/// One persistent clarabel QP: min ½ zᵀPz + qᵀz s.t. Az ≤ b, with fixed sparsity (P dense upper
-/// triangle; A's pattern set at construction), values copied in each solve.
+/// Where a value of the solver's A comes from: an entry of the problem's dense A, or a constant.
+#[derive(Clone, Copy)]
+enum Entry {
+    Dense(usize, usize),
+    Const(f64),
+}
+
+/// One persistent clarabel QP: min ½ zᵀPz + qᵀz s.t. Az ≤ b, with fixed sparsity (P dense
+/// upper triangle over the first `dense` variables, diagonal over the rest; A's pattern set at
+/// construction), values copied in each solve.
+///
+/// Two-sided rows are handed to clarabel split: each pair (r, r + 1) with A_{r+1} = −A_r over
+/// the dense variables (l ≤ a·z ≤ u, as a·z ≤ u and −a·z ≤ −l) becomes one equality row
+/// a·z − y = 0 on a new variable y and the two rows ±y ≤ b. The problem and its solution are
+/// the same; the KKT system clarabel factors every iteration has one dense row per pair
+/// instead of two (the largest part of a tick's cost is that factorisation).
 struct Qp {
+    /// The problem's variables (z; the split's y follow them in clarabel's problem).
     nz: usize,
+    /// P's entries as (row, column) of the problem's dense P, in clarabel's CSC order.
+    p_src: Vec<(usize, usize)>,
+    /// A's entries, in clarabel's CSC order.
+    a_src: Vec<Entry>,
+    /// Row of clarabel's b for each of the problem's rows (the equality rows come first).
+    b_row: Vec<usize>,
     p: CscMatrix<f64>,
     a: CscMatrix<f64>,
     q: Vec<f64>,
@@ -289,37 +312,74 @@ struct Qp {
 }
 
 impl Qp {
-    /// `mask[(r, c)]`: whether A has an entry at (r, c).
-    fn new(mask: &DMatrix<bool>, max_iter: u32) -> Self {
+    /// `mask[(r, c)]`: whether the problem's A has an entry at (r, c); P is dense over the
+    /// first `dense` variables and diagonal over the rest; `pairs`: the upper rows r of the
+    /// two-sided pairs (r, r + 1) to split, whose entries in the first `dense` columns are
+    /// opposite.
+    fn new(mask: &DMatrix<bool>, dense: usize, pairs: &[usize], max_iter: u32) -> Self {
         let (rows, nz) = mask.shape();
-        let mut colptr = Vec::with_capacity(nz + 1);
+        let neq = pairs.len();
+        let (crows, cnz) = (rows + neq, nz + neq);
+        let mut pair_of = vec![None; rows];
+        for (j, &r) in pairs.iter().enumerate() {
+            pair_of[r] = Some((j, 1.0));
+            pair_of[r + 1] = Some((j, -1.0));
+        }
+        let b_row: Vec<usize> = (0..rows).map(|r| neq + r).collect();
+        // columns of A: the problem's (paired rows lose their dense entries to the equality
+        // rows), then y_j: −1 in equality row j, ±1 in the pair's rows
+        let mut colptr = Vec::with_capacity(cnz + 1);
         let mut rowval = Vec::new();
+        let mut a_src = Vec::new();
         colptr.push(0);
         for c in 0..nz {
+            for (j, &r) in pairs.iter().enumerate() {
+                if c < dense && mask[(r, c)] {
+                    rowval.push(j);
+                    a_src.push(Entry::Dense(r, c));
+                }
+            }
             for r in 0..rows {
-                if mask[(r, c)] {
-                    rowval.push(r);
+                if mask[(r, c)] && (c >= dense || pair_of[r].is_none()) {
+                    rowval.push(b_row[r]);
+                    a_src.push(Entry::Dense(r, c));
                 }
             }
             colptr.push(rowval.len());
         }
+        for (j, &r) in pairs.iter().enumerate() {
+            rowval.push(j);
+            a_src.push(Entry::Const(-1.0));
+            rowval.push(b_row[r]);
+            a_src.push(Entry::Const(1.0));
+            rowval.push(b_row[r + 1]);
+            a_src.push(Entry::Const(-1.0));
+            colptr.push(rowval.len());
+        }
         let nnz = rowval.len();
-        let a = CscMatrix::new(rows, nz, colptr, rowval, vec![0.0; nnz]);
-        let mut pcol = Vec::with_capacity(nz + 1);
-        let mut prow = Vec::with_capacity(nz * (nz + 1) / 2);
+        let a = CscMatrix::new(crows, cnz, colptr, rowval, vec![0.0; nnz]);
+        let mut pcol = Vec::with_capacity(cnz + 1);
+        let mut prow = Vec::new();
+        let mut p_src = Vec::new();
         pcol.push(0);
-        for c in 0..nz {
-            prow.extend(0..=c);
+        for c in 0..cnz {
+            if c < dense {
+                prow.extend(0..=c);
+                p_src.extend((0..=c).map(|r| (r, c)));
+            } else if c < nz {
+                prow.push(c);
+                p_src.push((c, c));
+            }
             pcol.push(prow.len());
         }
-        let pn = prow.len();
-        // set up on a placeholder problem (P = I, A's entries zero, b = 1): the solver's
-        // structures are allocated here, at reset, and only updated in place afterwards
-        let mut pval = vec![0.0; pn];
-        for c in 0..nz {
-            pval[c * (c + 1) / 2 + c] = 1.0;
-        }
-        let p = CscMatrix::new(nz, nz, pcol, prow, pval);
+        // set up on a placeholder problem (P = I over the problem's variables, A's entries
+        // zero, b = 1): the solver's structures are allocated here, at reset, and only updated
+        // in place afterwards
+        let pval = p_src
+            .iter()
+            .map(|&(r, c)| if r == c { 1.0 } else { 0.0 })
+            .collect();
+        let p = CscMatrix::new(cnz, cnz, pcol, prow, pval);
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .presolve_enable(false)
@@ -335,12 +395,16 @@ impl Qp {
             .max_iter(max_iter)
             .build()
             .expect("clarabel settings");
-        let q = vec![0.0; nz];
-        let b = vec![1.0; rows];
-        let cones = vec![NonnegativeConeT(rows)];
+        let q = vec![0.0; cnz];
+        let mut b = vec![1.0; crows];
+        b[..neq].fill(0.0);
+        let cones = vec![ZeroConeT(neq), NonnegativeConeT(rows)];
         let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).ok();
         Qp {
             nz,
+            p_src,
+            a_src,
+            b_row,
             p,
             a,
             q,
@@ -359,20 +423,19 @@ impl Qp {
         b: &[f64],
         x: &mut [f64],
     ) -> (bool, u32) {
-        let mut k = 0;
-        for c in 0..self.nz {
-            for r in 0..=c {
-                self.p.nzval[k] = pd[(r, c)];
-                k += 1;
-            }
+        for (v, &(r, c)) in self.p.nzval.iter_mut().zip(&self.p_src) {
+            *v = pd[(r, c)];
         }
-        for c in 0..self.nz {
-            for k in self.a.colptr[c]..self.a.colptr[c + 1] {
-                self.a.nzval[k] = ad[(self.a.rowval[k], c)];
-            }
+        for (v, e) in self.a.nzval.iter_mut().zip(&self.a_src) {
+            *v = match *e {
+                Entry::Dense(r, c) => ad[(r, c)],
+                Entry::Const(k) => k,
+            };
         }
-        self.q.copy_from_slice(q);
-        self.b.copy_from_slice(b);
+        self.q[..self.nz].copy_from_slice(q);
+        for (&r, &v) in self.b_row.iter().zip(b) {
+            self.b[r] = v;
+        }
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         if !(finite(&self.p.nzval) && finite(&self.a.nzval) && finite(&self.q) && finite(&self.b)) {
             return (false, 0);
@@ -711,6 +774,8 @@ impl Work {
             }
             mask_s[(rows + j, nz + j)] = true;
         }
+        // the cable rows' two sides, split for clarabel (Qp)
+        let pairs: Vec<usize> = (0..2 * nt).map(|j| nbox + 2 * j).collect();
         let mut names: Vec<String> = (0..nv).map(|i| format!("T{i}_plan")).collect();
         names.shrink_to_fit();
         Ok(Work {
@@ -744,8 +809,8 @@ impl Work {
             z: vec![0.0; nz],
             z_s: vec![0.0; nz + nt],
             row: DVector::zeros(nz),
-            hard: Qp::new(&mask, p.max_iter),
-            soft: Qp::new(&mask_s, p.max_iter),
+            hard: Qp::new(&mask, nz, &pairs, p.max_iter),
+            soft: Qp::new(&mask_s, nz, &pairs, p.max_iter),
             refs: vec![ReferenceSample::default(); hz + 1],
             s0: vec![0.0; ns],
             s_pert: vec![0.0; ns],
@@ -1314,7 +1379,11 @@ mod tests {
 
     #[test]
     fn the_condensed_prediction_is_the_rollouts_linearisation() {
-        let (p, plant) = paper();
+        let (mut p, plant) = paper();
+        // the frozen Jacobians' error grows with the step: pinned at 8 × 0.25 s, where it was
+        // measured (at the default 7 × 2/7 s it is 9.6 %)
+        p.horizon = 8;
+        p.step = 0.25;
         let mut c = Mpc::new(p.clone()).expect("params");
         c.reset(&plant, 1).expect("reset");
         let w = c.work.as_deref_mut().expect("work");

@@ -41,13 +41,14 @@ fn with_params(w: &mut World, params: &str) {
 fn mpc_tracks_the_paper_tank_without_a_saturated_tick() {
     let w = support::paper();
     let (m, log) = support::run_logged(&w, false, "mpc");
-    // measured: settled RMS 3.7 mm, no slack, no saturated tick, every request inside its box,
-    // every tick's QP solved with its hard limits
+    // measured: settled RMS 4.3 mm (the default horizon 7 × 2/7 s; 3.7 mm at 8 × 0.25 s), no
+    // slack, no saturated tick, every request inside its box, every tick's QP solved with its
+    // hard limits
     assert_eq!(m.saturation_fraction, 0.0, "{m:?}");
     let excess = box_excess(&w, &log);
     assert!(excess <= 0.0, "a request {excess:.2e} N outside its box");
     assert!(
-        m.tracking_rms_settled_m <= 4e-3,
+        m.tracking_rms_settled_m <= 4.5e-3,
         "settled rms {} m",
         m.tracking_rms_settled_m
     );
@@ -62,11 +63,11 @@ fn mpc_tracks_the_paper_tank_without_a_saturated_tick() {
 fn mpc_tracks_the_paper_tank_on_the_ideal_plant() {
     let w = support::paper();
     let (m, log) = support::run_logged(&w, true, "mpc");
-    // measured: settled RMS 3.5 mm, no slack, no saturated tick
+    // measured: settled RMS 4.1 mm (3.5 mm at 8 × 0.25 s), no slack, no saturated tick
     assert_eq!(m.saturation_fraction, 0.0);
     assert!(box_excess(&w, &log) <= 0.0);
     assert!(
-        m.tracking_rms_settled_m <= 4e-3,
+        m.tracking_rms_settled_m <= 4.5e-3,
         "settled rms {} m",
         m.tracking_rms_settled_m
     );
@@ -108,7 +109,7 @@ fn a_tension_box_no_plan_can_meet_is_a_flagged_soft_qp() {
         .run(None::<&mut Vec<u8>>)
         .expect("run");
     assert_eq!(m.termination.as_str(), "completed", "{m:?}");
-    // measured: 13 logged soft ticks, 15 fallbacks; the run completes (the load lost: 0.54 m)
+    // measured: 25 soft ticks, 37 fallbacks; the run completes (the load lost: 0.53 m)
     let soft = m.controller_flags.get("qp_soft").copied().unwrap_or(0);
     assert!(soft > 0, "{m:?}");
     assert_eq!(m.saturation_fraction, 0.0);
