@@ -301,8 +301,8 @@ struct Qp {
     p_src: Vec<(usize, usize)>,
     /// A's entries, in clarabel's CSC order.
     a_src: Vec<Entry>,
-    /// Row of clarabel's b for each of the problem's rows (the equality rows come first).
-    b_row: Vec<usize>,
+    /// Clarabel's equality rows, which come before the problem's rows.
+    neq: usize,
     p: CscMatrix<f64>,
     a: CscMatrix<f64>,
     q: Vec<f64>,
@@ -320,12 +320,11 @@ impl Qp {
         let (rows, nz) = mask.shape();
         let neq = pairs.len();
         let (crows, cnz) = (rows + neq, nz + neq);
-        let mut pair_of = vec![None; rows];
-        for (j, &r) in pairs.iter().enumerate() {
-            pair_of[r] = Some((j, 1.0));
-            pair_of[r + 1] = Some((j, -1.0));
+        let mut paired = vec![false; rows];
+        for &r in pairs {
+            paired[r] = true;
+            paired[r + 1] = true;
         }
-        let b_row: Vec<usize> = (0..rows).map(|r| neq + r).collect();
         // columns of A: the problem's (paired rows lose their dense entries to the equality
         // rows), then y_j: −1 in equality row j, ±1 in the pair's rows
         let mut colptr = Vec::with_capacity(cnz + 1);
@@ -340,8 +339,8 @@ impl Qp {
                 }
             }
             for r in 0..rows {
-                if mask[(r, c)] && (c >= dense || pair_of[r].is_none()) {
-                    rowval.push(b_row[r]);
+                if mask[(r, c)] && (c >= dense || !paired[r]) {
+                    rowval.push(neq + r);
                     a_src.push(Entry::Dense(r, c));
                 }
             }
@@ -350,9 +349,9 @@ impl Qp {
         for (j, &r) in pairs.iter().enumerate() {
             rowval.push(j);
             a_src.push(Entry::Const(-1.0));
-            rowval.push(b_row[r]);
+            rowval.push(neq + r);
             a_src.push(Entry::Const(1.0));
-            rowval.push(b_row[r + 1]);
+            rowval.push(neq + r + 1);
             a_src.push(Entry::Const(-1.0));
             colptr.push(rowval.len());
         }
@@ -404,7 +403,7 @@ impl Qp {
             nz,
             p_src,
             a_src,
-            b_row,
+            neq,
             p,
             a,
             q,
@@ -433,9 +432,7 @@ impl Qp {
             };
         }
         self.q[..self.nz].copy_from_slice(q);
-        for (&r, &v) in self.b_row.iter().zip(b) {
-            self.b[r] = v;
-        }
+        self.b[self.neq..].copy_from_slice(b);
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         if !(finite(&self.p.nzval) && finite(&self.a.nzval) && finite(&self.q) && finite(&self.b)) {
             return (false, 0);
@@ -1375,6 +1372,45 @@ mod tests {
         )
         .expect("paper tank");
         (Params::default(), PlantInfo::from_world(&w))
+    }
+
+    #[test]
+    fn a_two_sided_row_split_for_clarabel_is_the_same_qp() {
+        // min ½ zᵀPz + qᵀz over 4 variables with two two-sided dense rows (each as a pair of
+        // opposite rows) and a bound on z₀; q pulls z against the upper side of the first row
+        let nz = 4;
+        let mut pd = DMatrix::<f64>::identity(nz, nz) * 2.0;
+        pd[(0, 1)] = 0.5;
+        pd[(1, 0)] = 0.5;
+        pd[(2, 3)] = -0.3;
+        pd[(3, 2)] = -0.3;
+        let q = [-3.0, -2.0, 1.0, -0.5];
+        let a1 = [1.0, 1.0, 0.5, 0.0];
+        let a2 = [0.0, -1.0, 1.0, 2.0];
+        let mut ad = DMatrix::<f64>::zeros(5, nz);
+        for c in 0..nz {
+            ad[(0, c)] = a1[c];
+            ad[(1, c)] = -a1[c];
+            ad[(2, c)] = a2[c];
+            ad[(3, c)] = -a2[c];
+        }
+        ad[(4, 0)] = 1.0;
+        // 0.2 ≤ a1·z ≤ 1, −0.5 ≤ a2·z ≤ 0.4, z₀ ≤ 0.8
+        let b = [1.0, -0.2, 0.4, 0.5, 0.8];
+        let mask = ad.map(|v| v != 0.0);
+        let mut whole = Qp::new(&mask, nz, &[], 50);
+        let mut split = Qp::new(&mask, nz, &[0, 2], 50);
+        let (mut xw, mut xs) = ([0.0; 4], [0.0; 4]);
+        assert!(whole.solve(&pd, &q, &ad, &b, &mut xw).0);
+        assert!(split.solve(&pd, &q, &ad, &b, &mut xs).0);
+        let a1z: f64 = a1.iter().zip(&xs).map(|(a, x)| a * x).sum();
+        assert!(
+            (a1z - 1.0).abs() < 1e-6,
+            "the upper side binds: a1·z = {a1z}"
+        );
+        for (w, s) in xw.iter().zip(&xs) {
+            assert!((w - s).abs() < 1e-6, "{xw:?} against {xs:?}");
+        }
     }
 
     #[test]
