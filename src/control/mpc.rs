@@ -278,13 +278,6 @@ impl Predictor {
     }
 }
 
-/// Where a value of the solver's A comes from: an entry of the problem's dense A, or a constant.
-#[derive(Clone, Copy)]
-enum Entry {
-    Dense(usize, usize),
-    Const(f64),
-}
-
 /// One persistent clarabel QP: min ½ zᵀPz + qᵀz s.t. Az ≤ b, with fixed sparsity (P dense
 /// upper triangle over the first `dense` variables, diagonal over the rest; A's pattern set at
 /// construction), values copied in each solve.
@@ -299,8 +292,9 @@ struct Qp {
     nz: usize,
     /// P's entries as (row, column) of the problem's dense P, in clarabel's CSC order.
     p_src: Vec<(usize, usize)>,
-    /// A's entries, in clarabel's CSC order.
-    a_src: Vec<Entry>,
+    /// A's entries from the problem's dense A: (index into clarabel's values, (row, column));
+    /// the split's ±1 entries are set once, at construction.
+    a_src: Vec<(usize, (usize, usize))>,
     /// Clarabel's equality rows, which come before the problem's rows.
     neq: usize,
     p: CscMatrix<f64>,
@@ -329,34 +323,32 @@ impl Qp {
         // rows), then y_j: −1 in equality row j, ±1 in the pair's rows
         let mut colptr = Vec::with_capacity(cnz + 1);
         let mut rowval = Vec::new();
+        let mut aval = Vec::new();
         let mut a_src = Vec::new();
         colptr.push(0);
         for c in 0..nz {
             for (j, &r) in pairs.iter().enumerate() {
                 if c < dense && mask[(r, c)] {
+                    a_src.push((rowval.len(), (r, c)));
                     rowval.push(j);
-                    a_src.push(Entry::Dense(r, c));
+                    aval.push(0.0);
                 }
             }
             for r in 0..rows {
                 if mask[(r, c)] && (c >= dense || !paired[r]) {
+                    a_src.push((rowval.len(), (r, c)));
                     rowval.push(neq + r);
-                    a_src.push(Entry::Dense(r, c));
+                    aval.push(0.0);
                 }
             }
             colptr.push(rowval.len());
         }
         for (j, &r) in pairs.iter().enumerate() {
-            rowval.push(j);
-            a_src.push(Entry::Const(-1.0));
-            rowval.push(neq + r);
-            a_src.push(Entry::Const(1.0));
-            rowval.push(neq + r + 1);
-            a_src.push(Entry::Const(-1.0));
+            rowval.extend([j, neq + r, neq + r + 1]);
+            aval.extend([-1.0, 1.0, -1.0]);
             colptr.push(rowval.len());
         }
-        let nnz = rowval.len();
-        let a = CscMatrix::new(crows, cnz, colptr, rowval, vec![0.0; nnz]);
+        let a = CscMatrix::new(crows, cnz, colptr, rowval, aval);
         let mut pcol = Vec::with_capacity(cnz + 1);
         let mut prow = Vec::new();
         let mut p_src = Vec::new();
@@ -372,7 +364,7 @@ impl Qp {
             pcol.push(prow.len());
         }
         // set up on a placeholder problem (P = I over the problem's variables, A's entries
-        // zero, b = 1): the solver's structures are allocated here, at reset, and only updated
+        // from the problem zero, b = 1): the solver's structures are allocated here, at reset, and only updated
         // in place afterwards
         let pval = p_src
             .iter()
@@ -425,11 +417,8 @@ impl Qp {
         for (v, &(r, c)) in self.p.nzval.iter_mut().zip(&self.p_src) {
             *v = pd[(r, c)];
         }
-        for (v, e) in self.a.nzval.iter_mut().zip(&self.a_src) {
-            *v = match *e {
-                Entry::Dense(r, c) => ad[(r, c)],
-                Entry::Const(k) => k,
-            };
+        for &(k, (r, c)) in &self.a_src {
+            self.a.nzval[k] = ad[(r, c)];
         }
         self.q[..self.nz].copy_from_slice(q);
         self.b[self.neq..].copy_from_slice(b);
