@@ -127,6 +127,13 @@ pub(crate) fn plant_info<'py>(py: Python<'py>, p: &PlantInfo) -> PyResult<Bound<
                 "load_attach",
                 PyArray1::from_slice(py, v.load_attach.as_slice()).into_any(),
             ),
+            (
+                "hull",
+                make(&[
+                    ("half_length", f(v.hull.half_length)?),
+                    ("radius", f(v.hull.radius)?),
+                ])?,
+            ),
         ])?)?;
     }
     make(&[

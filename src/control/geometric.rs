@@ -31,12 +31,14 @@ use nalgebra::{DVector, Vector2};
 use serde::Deserialize;
 
 use super::allocation::{distribute, AllocStatus};
+use super::clearance::{Placed, Turning};
 use super::current::CurrentObserver;
 use super::tow_model;
 use super::HeldMeasurements;
 use super::{
     after_reset, check_non_negative, check_positive, formation_angles, wrap_angle, BodyMeasurement,
-    Command, ControlError, Controller, Diagnostics, Observation, PlantInfo, ReferenceSample,
+    Command, ControlError, Controller, Diagnostics, HullOutline, Observation, PlantInfo,
+    ReferenceSample,
 };
 use crate::geometry::{n, u, CableTerms, TowModel, VehicleModel};
 
@@ -130,6 +132,9 @@ pub struct Params {
     /// Tension box of the allocation (N).
     pub t_min: f64,
     pub t_max: f64,
+    /// The gap (m) each vehicle's hull keeps from the others' as it turns to its heading
+    /// ([`super::clearance`]); 0: no check (the published law).
+    pub clearance: f64,
 }
 
 impl Default for Params {
@@ -159,6 +164,7 @@ impl Default for Params {
             cable_angles: None,
             t_min: 2e-4,
             t_max: 0.05,
+            clearance: 0.01,
         }
     }
 }
@@ -175,6 +181,7 @@ impl Params {
             current: CurrentModel::None,
             turn_max: 0.0,
             formation_turn: 0.0,
+            clearance: 0.0,
             ..Params::default()
         }
     }
@@ -193,6 +200,7 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
         ("current", Value::String("none".into())),
         ("turn_max", Value::Float(0.0)),
         ("formation_turn", Value::Float(0.0)),
+        ("clearance", Value::Float(0.0)),
     ];
     for (k, v) in published {
         t.entry(k).or_insert(v);
@@ -274,6 +282,9 @@ pub fn heading_torque(
         + drag_w * m.yaw_rate
 }
 
+/// The angular step of the clearance check's sweep (rad).
+const CLEARANCE_STEP: f64 = 0.035;
+
 /// Guard thresholds on |b_i|/l_i (notes §3.4).
 const B_SMALL: f64 = 0.3;
 const B_SINGULAR: f64 = 0.1;
@@ -306,6 +317,10 @@ pub struct Geometric {
     measured: Vec<f64>,
     /// The current estimate, with `current = "estimate"` (set at reset).
     observer: Option<CurrentObserver>,
+    /// Each vehicle's hull, its hitch on its axis (m), and where the hulls were measured.
+    hulls: Vec<HullOutline>,
+    hitch_x: Vec<f64>,
+    placed: Vec<Placed>,
 }
 
 /// What one evaluation of the law produced (also logged as diagnostics).
@@ -321,6 +336,8 @@ pub struct LawReport {
     pub b_small: bool,
     pub b_singular: bool,
     pub no_yaw_authority: bool,
+    /// A vehicle's heading was held short of its law's to keep its hull clear.
+    pub clearance: bool,
 }
 
 impl LawReport {
@@ -338,6 +355,7 @@ impl LawReport {
         b_small: false,
         b_singular: false,
         no_yaw_authority: false,
+        clearance: false,
     };
 }
 
@@ -368,6 +386,7 @@ impl Geometric {
             ("turn_max", p.turn_max),
             ("tension_gain", p.tension_gain),
             ("k_phi", p.k_phi),
+            ("clearance", p.clearance),
         ])?;
         if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
             return Err(format!(
@@ -404,6 +423,9 @@ impl Geometric {
             t_active: Vec::new(),
             measured: Vec::new(),
             observer: None,
+            hulls: Vec::new(),
+            hitch_x: Vec::new(),
+            placed: Vec::new(),
         })
     }
 
@@ -489,6 +511,7 @@ impl Geometric {
         };
         let fc = fu * uu + fn_ * nn;
         let (mut b_small, mut b_singular) = (false, false);
+        let mut clear_clipped = false;
         for i in 0..nv {
             let t = model.cable_terms(&self.q, &self.nu, i);
             self.rho[i] = t.r / t.len;
@@ -535,6 +558,11 @@ impl Geometric {
         } else {
             (a, alpha)
         };
+        if p.clearance > 0.0 {
+            for (j, m) in vehicles.iter().enumerate() {
+                self.placed[j] = Placed::new(&self.hulls[j], m.position, m.heading);
+            }
+        }
         for i in 0..nv {
             let veh: &VehicleModel = &model.vehicles[i];
             let t = self.terms[i];
@@ -554,6 +582,27 @@ impl Geometric {
                         law.heading(t.r, th, v, w, dd, (self.phi_star[i] + delta, delta_d));
                     (h, hd, 0.0)
                 }
+            };
+            // a vehicle yawed across its cable sweeps its hull into its neighbour's: turn only
+            // as far as stays clear, the formation's rotation the rate fed forward there
+            let (th_d, thd_d) = if p.clearance > 0.0 && nv > 1 {
+                let m = &vehicles[i];
+                let turning = Turning {
+                    me: i,
+                    outline: self.hulls[i],
+                    hitch: m.position + self.hitch_x[i] * u(m.heading),
+                    hitch_offset: self.hitch_x[i],
+                    others: &self.placed,
+                };
+                match turning.heading(m, th_d, p.clearance, CLEARANCE_STEP) {
+                    (h, true) => {
+                        clear_clipped = true;
+                        (h, w)
+                    }
+                    (_, false) => (th_d, thd_d),
+                }
+            } else {
+                (th_d, thd_d)
             };
             let wi = vehicles[i].yaw_rate;
             let torque = heading_torque(
@@ -597,6 +646,7 @@ impl Geometric {
             b_small,
             b_singular,
             no_yaw_authority,
+            clearance: clear_clipped,
         })
     }
 
@@ -666,6 +716,9 @@ impl Controller for Geometric {
             CurrentModel::Estimate => Some(CurrentObserver::new(plant, self.p.current_time)),
             CurrentModel::None => None,
         };
+        self.hulls = plant.vehicles.iter().map(|v| v.hull).collect();
+        self.hitch_x = plant.vehicles.iter().map(|v| v.vehicle_attach.x).collect();
+        self.placed = vec![Placed::default(); nv];
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
@@ -732,6 +785,9 @@ impl Controller for Geometric {
         diag.set("flag_b_small", rep.b_small as u8 as f64);
         diag.set("flag_b_singular", rep.b_singular as u8 as f64);
         diag.set("flag_no_yaw_authority", rep.no_yaw_authority as u8 as f64);
+        if self.p.clearance > 0.0 {
+            diag.set("flag_clearance", rep.clearance as u8 as f64);
+        }
         if let Some(ob) = &self.observer {
             let c = ob.estimate();
             diag.set("current_x", c.x);

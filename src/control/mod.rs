@@ -5,6 +5,7 @@
 //! the request next to what was applied.
 
 pub mod allocation;
+pub mod clearance;
 pub mod current;
 pub mod formation_pd;
 pub mod geometric;
@@ -23,7 +24,7 @@ use serde::de::DeserializeOwned;
 pub use crate::geometry::wrap_angle;
 pub use crate::plant::Wrench;
 pub use crate::trajectory::ReferenceSample;
-pub use crate::world::{BodyInfo, PlantInfo, VehicleInfo};
+pub use crate::world::{BodyInfo, HullOutline, PlantInfo, VehicleInfo};
 
 /// Why a controller could not produce a command.
 #[derive(Debug, Clone, Error, PartialEq)]

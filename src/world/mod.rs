@@ -27,7 +27,8 @@ pub use hull::{hull_aabb, hull_distance, hull_radius, hulls_overlap};
 pub use load::{apply_override, load_str, load_world, Problem, Source, WorldError};
 pub(crate) use load::{line_col, non_finite, span_in};
 pub use model::{
-    BodyInfo, ControllerCatalog, Hitch, MassProps, Model, NoControllers, PlantInfo, VehicleInfo,
+    BodyInfo, ControllerCatalog, Hitch, HullOutline, MassProps, Model, NoControllers, PlantInfo,
+    VehicleInfo,
 };
 pub use validate::{
     stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS, MAX_SAMPLES_IN_FLIGHT,

@@ -66,6 +66,40 @@ pub struct VehicleInfo {
     pub vehicle_attach: Vector2<f64>,
     /// Cable attach point in the load frame (m).
     pub load_attach: Vector2<f64>,
+    /// The hull's outline, as a stadium that covers it.
+    pub hull: HullOutline,
+}
+
+/// A hull as a controller sees it: the stadium (a segment along the vehicle's axis, centred on
+/// the hull centre, swept by a disc) that covers it, for keeping hulls clear of one another.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HullOutline {
+    /// Half the length of the segment (m).
+    pub half_length: f64,
+    /// Radius of the swept disc (m).
+    pub radius: f64,
+}
+
+impl HullOutline {
+    /// The stadium covering a hull: a box's is its length by its width with rounded ends (it
+    /// covers the corners), a capsule is its own, a disc a point with its radius.
+    pub fn of(h: &super::Hull) -> Self {
+        use super::Hull;
+        match *h {
+            Hull::Box { length, width } => HullOutline {
+                half_length: 0.5 * length,
+                radius: 0.5 * width,
+            },
+            Hull::Capsule { length, width } => HullOutline {
+                half_length: 0.5 * (length - width).max(0.0),
+                radius: 0.5 * width,
+            },
+            Hull::Circle { radius } => HullOutline {
+                half_length: 0.0,
+                radius,
+            },
+        }
+    }
 }
 
 /// The immutable plant description handed to a controller at `reset`.
@@ -121,6 +155,7 @@ impl PlantInfo {
                         cable_length: h.length,
                         vehicle_attach: Vector2::from(h.vehicle),
                         load_attach: Vector2::from(h.load),
+                        hull: HullOutline::of(&v.hull),
                     }
                 })
                 .collect(),

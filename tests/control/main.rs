@@ -16,6 +16,7 @@ mod current_rejection;
 mod determinism;
 mod geometric_ideal;
 mod geometric_rapier;
+mod hull_clearance;
 mod late_diagnostics;
 mod load_drift;
 mod mpc;
