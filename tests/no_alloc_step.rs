@@ -146,3 +146,32 @@ fn writing_a_log_row_does_not_allocate() {
     log.finish().unwrap();
     assert_eq!(during, 0, "{during} allocations in 1000 log rows");
 }
+
+#[test]
+fn keeping_six_hulls_apart_does_not_allocate() {
+    // six stern-hitched vehicles on the standard suite's circle: `geometric`'s clearance check
+    // holds a heading on 71 of the log's rows between 2.5 and 10.8 s (the steps counted here)
+    let mut w = support::paper_team(6, -0.06);
+    w.reference =
+        toml::from_str("kind = \"circle\"\ncenter = [0.0, 0.0]\nradius = 0.8\nspeed = 0.06")
+            .unwrap();
+    let ctrl = registry::build(&w.controller, Some("geometric")).unwrap();
+    let inside = Arc::new(AtomicU64::new(0));
+    let plant = Box::new(Counted {
+        inner: RapierPlant::new(&support::model(&w)),
+        inside: inside.clone(),
+    });
+    let mut r = Runner::with_plant(&support::model(&w), plant, ctrl);
+    for _ in 0..600 {
+        r.step();
+    }
+    let (before, before_inside) = (allocations(), inside.load(Ordering::Relaxed));
+    for _ in 0..2000 {
+        assert!(r.step());
+    }
+    let outside = allocations() - before - (inside.load(Ordering::Relaxed) - before_inside);
+    assert_eq!(
+        outside, 0,
+        "{outside} allocations outside the plant in 2000 steps"
+    );
+}

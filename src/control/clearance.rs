@@ -69,19 +69,38 @@ pub fn segment_distance(
         .min(point_segment(b1, a0, a1))
 }
 
-/// Vehicle `me`'s hull turning about its hitch, against every other hull.
+/// Whether hull `o` lies within `margin` of a hull with `outline` turning about its `hitch`
+/// (`hitch_offset` along its axis), whatever its heading: such a hull stays within
+/// |h| + half length + radius of its hitch. The cheap test that spares a spread-out team the
+/// sweep.
+pub fn within_reach(
+    outline: &HullOutline,
+    hitch: Vector2<f64>,
+    hitch_offset: f64,
+    o: &Placed,
+    margin: f64,
+) -> bool {
+    let reach = hitch_offset.abs() + outline.half_length + outline.radius;
+    let other = 0.5 * (o.b - o.a).norm() + o.radius;
+    let r = reach + other + margin;
+    (0.5 * (o.a + o.b) - hitch).norm_squared() < r * r
+}
+
+/// A vehicle's hull turning about its hitch, against the other hulls within its reach.
 pub struct Turning<'a> {
-    pub me: usize,
     pub outline: HullOutline,
     /// The hitch in the world frame (m), and where it sits on the vehicle's axis (m, + ahead).
     pub hitch: Vector2<f64>,
     pub hitch_offset: f64,
-    /// Every vehicle's hull where it was measured (`me`'s own is skipped).
+    /// The other vehicles' hulls within reach ([`within_reach`]), where they were measured.
     pub others: &'a [Placed],
+    /// The gap to keep (m).
+    pub margin: f64,
 }
 
 impl Turning<'_> {
-    /// The smallest gap to another hull with the vehicle at `heading`.
+    /// The smallest gap to another hull with the vehicle at `heading` (infinite when there is
+    /// none).
     pub fn gap(&self, heading: f64) -> f64 {
         let mut me = Placed::new(
             &self.outline,
@@ -96,25 +115,20 @@ impl Turning<'_> {
         }
         self.others
             .iter()
-            .enumerate()
-            .filter(|(j, _)| *j != self.me)
-            .map(|(_, o)| me.gap(o))
+            .map(|o| me.gap(o))
             .fold(f64::INFINITY, f64::min)
     }
 
     /// The heading to steer to instead of `target`, and whether it differs: turning from
     /// `current` towards `target` in steps of at most `step` (rad), the last heading before the
-    /// hull would come within `margin` (m) of another. Already within the margin, it turns
+    /// hull would come within `margin` of another. Already within the margin, it turns
     /// `step` away from the nearer hull (the side that opens the gap).
-    pub fn heading(
-        &self,
-        current: &BodyMeasurement,
-        target: f64,
-        margin: f64,
-        step: f64,
-    ) -> (f64, bool) {
+    pub fn heading(&self, current: &BodyMeasurement, target: f64, step: f64) -> (f64, bool) {
         let now = current.heading;
-        if self.gap(now) < margin {
+        if self.others.is_empty() {
+            return (target, false);
+        }
+        if self.gap(now) < self.margin {
             let away = if self.gap(now + step) >= self.gap(now - step) {
                 step
             } else {
@@ -127,7 +141,7 @@ impl Turning<'_> {
         let mut last = now;
         for s in 1..=k {
             let h = now + delta * s as f64 / k as f64;
-            if self.gap(h) < margin {
+            if self.gap(h) < self.margin {
                 return (last, true);
             }
             last = h;
@@ -166,23 +180,26 @@ mod tests {
             half_length: 0.06,
             radius: 0.02,
         };
-        let others = [
-            Placed::new(&o, Vector2::new(0.06, 0.0), 0.0),
-            Placed::new(&o, Vector2::new(0.06, -0.07), 0.0),
-        ];
+        let (hitch, far) = (
+            Vector2::new(0.0, 0.0),
+            Placed::new(&o, Vector2::new(0.0, 1.0), 0.0),
+        );
+        let others = [Placed::new(&o, Vector2::new(0.06, -0.07), 0.0)];
+        assert!(within_reach(&o, hitch, -0.06, &others[0], 0.01));
+        assert!(!within_reach(&o, hitch, -0.06, &far, 0.01));
         let t = Turning {
-            me: 0,
             outline: o,
             hitch: Vector2::new(0.0, 0.0),
             hitch_offset: -0.06,
             others: &others,
+            margin: 0.01,
         };
         let m = BodyMeasurement::default();
-        let (h, clipped) = t.heading(&m, -60f64.to_radians(), 0.01, 2f64.to_radians());
+        let (h, clipped) = t.heading(&m, -60f64.to_radians(), 2f64.to_radians());
         assert!(clipped);
         assert!(h < 0.0 && h > -60f64.to_radians(), "{h}");
         assert!(t.gap(h) >= 0.01 && t.gap(h - 2f64.to_radians()) < 0.01 + 1e-3);
         // turning away is free
-        assert_eq!(t.heading(&m, 0.5, 0.01, 2f64.to_radians()), (0.5, false));
+        assert_eq!(t.heading(&m, 0.5, 2f64.to_radians()), (0.5, false));
     }
 }

@@ -31,7 +31,7 @@ use nalgebra::{DVector, Vector2};
 use serde::Deserialize;
 
 use super::allocation::{distribute, AllocStatus};
-use super::clearance::{Placed, Turning};
+use super::clearance::{within_reach, Placed, Turning};
 use super::current::CurrentObserver;
 use super::tow_model;
 use super::HeldMeasurements;
@@ -321,6 +321,7 @@ pub struct Geometric {
     hulls: Vec<HullOutline>,
     hitch_x: Vec<f64>,
     placed: Vec<Placed>,
+    near: Vec<Placed>,
 }
 
 /// What one evaluation of the law produced (also logged as diagnostics).
@@ -426,6 +427,7 @@ impl Geometric {
             hulls: Vec::new(),
             hitch_x: Vec::new(),
             placed: Vec::new(),
+            near: Vec::new(),
         })
     }
 
@@ -587,14 +589,23 @@ impl Geometric {
             // as far as stays clear, the formation's rotation the rate fed forward there
             let (th_d, thd_d) = if p.clearance > 0.0 && nv > 1 {
                 let m = &vehicles[i];
+                let hitch = m.position + self.hitch_x[i] * u(m.heading);
+                self.near.clear(); // capacity reserved at reset
+                for (j, o) in self.placed.iter().enumerate() {
+                    if j != i
+                        && within_reach(&self.hulls[i], hitch, self.hitch_x[i], o, p.clearance)
+                    {
+                        self.near.push(*o);
+                    }
+                }
                 let turning = Turning {
-                    me: i,
                     outline: self.hulls[i],
-                    hitch: m.position + self.hitch_x[i] * u(m.heading),
+                    hitch,
                     hitch_offset: self.hitch_x[i],
-                    others: &self.placed,
+                    others: &self.near,
+                    margin: p.clearance,
                 };
-                match turning.heading(m, th_d, p.clearance, CLEARANCE_STEP) {
+                match turning.heading(m, th_d, CLEARANCE_STEP) {
                     (h, true) => {
                         clear_clipped = true;
                         (h, w)
@@ -719,6 +730,7 @@ impl Controller for Geometric {
         self.hulls = plant.vehicles.iter().map(|v| v.hull).collect();
         self.hitch_x = plant.vehicles.iter().map(|v| v.vehicle_attach.x).collect();
         self.placed = vec![Placed::default(); nv];
+        self.near = Vec::with_capacity(nv);
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
