@@ -11,7 +11,7 @@ mod support;
 use flotilla::control::registry;
 use flotilla::ideal::IdealPlant;
 use flotilla::runner::Runner;
-use flotilla::world::load_world;
+use flotilla::world::{load_world, World};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
@@ -40,6 +40,39 @@ impl<P: Plant> Plant for Counted<P> {
     }
 }
 
+/// Allocations outside and inside the plant over 2000 steps of `controller` on `w` after 600
+/// steps of warm-up, or `None` if the run ended before (a controller that loses this plant:
+/// not a hot path).
+fn allocations_over_2000_steps(w: &World, controller: &str, ideal: bool) -> Option<(u64, u64)> {
+    let ctrl = registry::build(&w.controller, Some(controller)).unwrap();
+    let inside = Arc::new(AtomicU64::new(0));
+    let plant: Box<dyn Plant> = if ideal {
+        Box::new(Counted {
+            inner: IdealPlant::new(&support::model(w)).unwrap(),
+            inside: inside.clone(),
+        })
+    } else {
+        Box::new(Counted {
+            inner: RapierPlant::new(&support::model(w)),
+            inside: inside.clone(),
+        })
+    };
+    let mut r = Runner::with_plant(&support::model(w), plant, ctrl);
+    for _ in 0..600 {
+        r.step();
+    }
+    let (before, before_inside) = (allocations(), inside.load(Ordering::Relaxed));
+    let mut steps = 0;
+    while steps < 2000 && r.step() {
+        steps += 1;
+    }
+    if steps < 2000 {
+        return None;
+    }
+    let in_plant = inside.load(Ordering::Relaxed) - before_inside;
+    Some((allocations() - before - in_plant, in_plant))
+}
+
 #[test]
 fn stepping_the_full_loop_does_not_allocate() {
     let before = allocations();
@@ -59,33 +92,9 @@ fn stepping_the_full_loop_does_not_allocate() {
     let mut checked = 0;
     for e in registry::entries() {
         for ideal in [true, false] {
-            let ctrl = registry::build(&w.controller, Some(e.name)).unwrap();
-            let inside = Arc::new(AtomicU64::new(0));
-            let plant: Box<dyn Plant> = if ideal {
-                Box::new(Counted {
-                    inner: IdealPlant::new(&support::model(&w)).unwrap(),
-                    inside: inside.clone(),
-                })
-            } else {
-                Box::new(Counted {
-                    inner: RapierPlant::new(&support::model(&w)),
-                    inside: inside.clone(),
-                })
+            let Some((outside, in_plant)) = allocations_over_2000_steps(&w, e.name, ideal) else {
+                continue;
             };
-            let mut r = Runner::with_plant(&support::model(&w), plant, ctrl);
-            for _ in 0..600 {
-                r.step();
-            }
-            let (before, before_inside) = (allocations(), inside.load(Ordering::Relaxed));
-            let mut steps = 0;
-            while steps < 2000 && r.step() {
-                steps += 1;
-            }
-            if steps < 2000 {
-                continue; // the run ended (a controller that loses this plant): not a hot path
-            }
-            let in_plant = inside.load(Ordering::Relaxed) - before_inside;
-            let outside = allocations() - before - in_plant;
             let what = format!(
                 "{} on the {} plant",
                 e.name,
@@ -155,21 +164,7 @@ fn keeping_six_hulls_apart_does_not_allocate() {
     w.reference =
         toml::from_str("kind = \"circle\"\ncenter = [0.0, 0.0]\nradius = 0.8\nspeed = 0.06")
             .unwrap();
-    let ctrl = registry::build(&w.controller, Some("geometric")).unwrap();
-    let inside = Arc::new(AtomicU64::new(0));
-    let plant = Box::new(Counted {
-        inner: RapierPlant::new(&support::model(&w)),
-        inside: inside.clone(),
-    });
-    let mut r = Runner::with_plant(&support::model(&w), plant, ctrl);
-    for _ in 0..600 {
-        r.step();
-    }
-    let (before, before_inside) = (allocations(), inside.load(Ordering::Relaxed));
-    for _ in 0..2000 {
-        assert!(r.step());
-    }
-    let outside = allocations() - before - (inside.load(Ordering::Relaxed) - before_inside);
+    let (outside, _) = allocations_over_2000_steps(&w, "geometric", false).expect("2000 steps");
     assert_eq!(
         outside, 0,
         "{outside} allocations outside the plant in 2000 steps"
