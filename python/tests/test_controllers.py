@@ -72,6 +72,22 @@ def test_the_observation_carries_measurements_cables_reference_and_last_command(
     assert np.all(np.isfinite(c.load))
 
 
+class KeepPlant(Zero):
+    def reset(self, plant, seed):
+        self.plant = plant
+        super().reset(plant, seed)
+
+
+def test_the_plant_info_describes_each_hull(short_world):
+    # the paper tank's 12 x 4 cm box hulls, as the stadium that covers each (what `geometric`
+    # keeps apart)
+    c = KeepPlant()
+    flotilla.run(short_world, c)
+    for v in c.plant.vehicles:
+        assert v.hull.half_length == pytest.approx(0.06) and v.hull.radius == pytest.approx(0.02)
+        assert v.vehicle_attach[0] == pytest.approx(-0.06)
+
+
 def test_dropouts_arrive_as_none(paper_path):
     w = flotilla.load_world(paper_path, set=["simulation.duration=2.0", "simulation.settle_time=0.0", "sensors.dropout=0.5"])
     c = Inspect()

@@ -19,8 +19,10 @@
 //! and yaw drag too, `tension_gain` closes a loop on the measured tension of taut cables around
 //! the feedforward surge force, `tension_aware` plans an infeasible demand for the load
 //! accelerations the allocated tensions give, `turn_max` bounds the backstepping's yaw-rate
-//! correction, `formation_turn` turns the formation into the reference's turns, and
-//! `current = "estimate"` runs the law in the frame of the estimated water (`super::current`).
+//! correction, `formation_turn` turns the formation into the reference's turns, `clearance`
+//! turns each vehicle only as far as keeps its hull clear of the others' (`super::clearance`),
+//! and `current = "estimate"` runs the law in the frame of the estimated water
+//! (`super::current`).
 //!
 //! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle
 //! nearly perpendicular to its cable), `flag_b_singular` (< 0.1: its thrust no longer acts on the
