@@ -120,6 +120,10 @@ pub struct Params {
     /// Heading loop natural frequency (rad/s) and damping ratio.
     pub heading_omega_n: f64,
     pub heading_zeta: f64,
+    /// Cap on ω_n τ_i, the heading loop's natural frequency times vehicle i's described thrust
+    /// lag (dimensionless; 0.7: the lag's phase at ω_n stays below 35°); 0: none (the
+    /// published law).
+    pub lag_bandwidth: f64,
     /// Cable-angle convergence rate (1/s) and the clip on the vehicle–cable angle (rad).
     pub k_phi: f64,
     pub eps_max: f64,
@@ -159,6 +163,7 @@ impl Default for Params {
             current_time: 1.0,
             heading_omega_n: 4.0,
             heading_zeta: 1.0,
+            lag_bandwidth: 0.7,
             k_phi: 0.3,
             eps_max: 70f64.to_radians(),
             formation_turn: 0.7,
@@ -184,6 +189,7 @@ impl Params {
             turn_max: 0.0,
             formation_turn: 0.0,
             clearance: 0.0,
+            lag_bandwidth: 0.0,
             ..Params::default()
         }
     }
@@ -203,6 +209,7 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
         ("turn_max", Value::Float(0.0)),
         ("formation_turn", Value::Float(0.0)),
         ("clearance", Value::Float(0.0)),
+        ("lag_bandwidth", Value::Float(0.0)),
     ];
     for (k, v) in published {
         t.entry(k).or_insert(v);
@@ -324,6 +331,8 @@ pub struct Geometric {
     hitch_x: Vec<f64>,
     placed: Vec<Placed>,
     near: Vec<Placed>,
+    /// Each vehicle's heading-loop natural frequency (rad/s), capped by its thrusters' lag.
+    omega_n: Vec<f64>,
 }
 
 /// What one evaluation of the law produced (also logged as diagnostics).
@@ -390,6 +399,7 @@ impl Geometric {
             ("tension_gain", p.tension_gain),
             ("k_phi", p.k_phi),
             ("clearance", p.clearance),
+            ("lag_bandwidth", p.lag_bandwidth),
         ])?;
         if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
             return Err(format!(
@@ -430,6 +440,7 @@ impl Geometric {
             hitch_x: Vec::new(),
             placed: Vec::new(),
             near: Vec::new(),
+            omega_n: Vec::new(),
         })
     }
 
@@ -621,7 +632,7 @@ impl Geometric {
             let torque = heading_torque(
                 veh.inertia,
                 veh.drag_w + veh.drag_ww * wi.abs(),
-                p.heading_omega_n,
+                self.omega_n[i],
                 p.heading_zeta,
                 &vehicles[i],
                 (th_d, thd_d, thdd_d),
@@ -733,6 +744,19 @@ impl Controller for Geometric {
         self.hitch_x = plant.vehicles.iter().map(|v| v.vehicle_attach.x).collect();
         self.placed = vec![Placed::default(); nv];
         self.near = Vec::with_capacity(nv);
+        // a heading loop faster than the thrusters can follow chases its own lag
+        self.omega_n = plant
+            .vehicles
+            .iter()
+            .map(|v| {
+                let (c, lag) = (self.p.lag_bandwidth, v.thrusters.lag);
+                if c > 0.0 && lag > 0.0 {
+                    self.p.heading_omega_n.min(c / lag)
+                } else {
+                    self.p.heading_omega_n
+                }
+            })
+            .collect();
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();

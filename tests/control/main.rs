@@ -23,3 +23,4 @@ mod mpc;
 mod run_paper_tank;
 mod slack_recovery;
 mod slack_start;
+mod thrust_lag;
