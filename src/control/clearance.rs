@@ -7,7 +7,7 @@
 
 use nalgebra::Vector2;
 
-use super::{wrap_angle, BodyMeasurement, HullOutline};
+use super::{wrap_angle, HullOutline};
 use crate::geometry::u;
 
 /// A hull at a pose: its stadium's segment and radius in the world frame.
@@ -120,11 +120,10 @@ impl Turning<'_> {
     }
 
     /// The heading to steer to instead of `target`, and whether it differs: turning from
-    /// `current` towards `target` in steps of at most `step` (rad), the last heading before the
+    /// the measured heading `now` towards `target` in steps of at most `step` (rad), the last heading before the
     /// hull would come within `margin` of another. Already within the margin, it turns
     /// `step` away from the nearer hull (the side that opens the gap).
-    pub fn heading(&self, current: &BodyMeasurement, target: f64, step: f64) -> (f64, bool) {
-        let now = current.heading;
+    pub fn heading(&self, now: f64, target: f64, step: f64) -> (f64, bool) {
         if self.others.is_empty() {
             return (target, false);
         }
@@ -194,12 +193,11 @@ mod tests {
             others: &others,
             margin: 0.01,
         };
-        let m = BodyMeasurement::default();
-        let (h, clipped) = t.heading(&m, -60f64.to_radians(), 2f64.to_radians());
+        let (h, clipped) = t.heading(0.0, -60f64.to_radians(), 2f64.to_radians());
         assert!(clipped);
         assert!(h < 0.0 && h > -60f64.to_radians(), "{h}");
         assert!(t.gap(h) >= 0.01 && t.gap(h - 2f64.to_radians()) < 0.01 + 1e-3);
         // turning away is free
-        assert_eq!(t.heading(&m, 0.5, 2f64.to_radians()), (0.5, false));
+        assert_eq!(t.heading(0.0, 0.5, 2f64.to_radians()), (0.5, false));
     }
 }

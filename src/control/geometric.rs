@@ -618,7 +618,7 @@ impl Geometric {
                     others: &self.near,
                     margin: p.clearance,
                 };
-                match turning.heading(m, th_d, CLEARANCE_STEP) {
+                match turning.heading(m.heading, th_d, CLEARANCE_STEP) {
                     (h, true) => {
                         clear_clipped = true;
                         (h, w)
