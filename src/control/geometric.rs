@@ -27,7 +27,9 @@
 //! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle
 //! nearly perpendicular to its cable), `flag_b_singular` (< 0.1: its thrust no longer acts on the
 //! cable; the inverse-dynamics terms are dropped for it), `flag_infeasible` (no tensions in
-//! [T_min, T_max] give F_c: soft allocation), `flag_no_yaw_authority` (|d| < 1 mm).
+//! [T_min, T_max] give F_c: soft allocation), `flag_no_yaw_authority` (|d| < 1 mm),
+//! `flag_cable_slow` (the cable-angle law could not steer a vehicle by its cable and held it
+//! parallel to the load).
 
 use nalgebra::{DVector, Vector2};
 use serde::Deserialize;
@@ -229,7 +231,10 @@ pub struct CableAngleLaw {
 
 impl CableAngleLaw {
     /// Desired heading θ_i^d and its rate, for the cable vector `r` (attach point → vehicle),
-    /// towards the nominal angle φ_i* moving at φ̇_i* (0 for a fixed formation).
+    /// towards the nominal angle φ_i* moving at φ̇_i* (0 for a fixed formation), and whether
+    /// the attach point moved along the cable slower than `v_min`, so that the cable could not
+    /// steer the vehicle and the heading is the load's (the law's blind spot: a vehicle swung
+    /// out past acos(v_min/v) stays there).
     pub fn heading(
         &self,
         r: Vector2<f64>,
@@ -238,20 +243,21 @@ impl CableAngleLaw {
         w: f64,
         d: f64,
         (phi_star, phi_star_rate): (f64, f64),
-    ) -> (f64, f64) {
+    ) -> (f64, f64, bool) {
         let len = r.norm();
         let psi = r.y.atan2(r.x);
         let phi = wrap_angle(psi - th);
         let psid_d = w + phi_star_rate - self.k_phi * wrap_angle(phi - phi_star);
         let along = v * phi.cos() + d * w * phi.sin();
-        let eps = if along < self.v_min {
+        let slow = along < self.v_min;
+        let eps = if slow {
             -phi // too slow to steer by the cable: stay parallel to the load
         } else {
             ((len * psid_d - v * phi.sin() + d * w * phi.cos()) / along)
                 .atan()
                 .clamp(-self.eps_max, self.eps_max)
         };
-        (psi + eps, psid_d)
+        (psi + eps, psid_d, slow)
     }
 }
 
@@ -350,6 +356,9 @@ pub struct LawReport {
     pub no_yaw_authority: bool,
     /// A vehicle's heading was held short of its law's to keep its hull clear.
     pub clearance: bool,
+    /// A vehicle's attach point moved along its cable slower than `v_min`: the cable-angle law
+    /// held it parallel to the load instead of steering its cable angle.
+    pub cable_slow: bool,
 }
 
 impl LawReport {
@@ -368,6 +377,7 @@ impl LawReport {
         b_singular: false,
         no_yaw_authority: false,
         clearance: false,
+        cable_slow: false,
     };
 }
 
@@ -527,6 +537,7 @@ impl Geometric {
         let fc = fu * uu + fn_ * nn;
         let (mut b_small, mut b_singular) = (false, false);
         let mut clear_clipped = false;
+        let mut cable_slow = false;
         for i in 0..nv {
             let t = model.cable_terms(&self.q, &self.nu, i);
             self.rho[i] = t.r / t.len;
@@ -593,8 +604,9 @@ impl Geometric {
                         v_min: p.v_min,
                     };
                     let (delta, delta_d) = formation_turn(p.formation_turn, t.len, r);
-                    let (h, hd) =
+                    let (h, hd, slow) =
                         law.heading(t.r, th, v, w, dd, (self.phi_star[i] + delta, delta_d));
+                    cable_slow |= slow;
                     (h, hd, 0.0)
                 }
             };
@@ -671,6 +683,7 @@ impl Geometric {
             b_singular,
             no_yaw_authority,
             clearance: clear_clipped,
+            cable_slow,
         })
     }
 
@@ -823,6 +836,9 @@ impl Controller for Geometric {
         diag.set("flag_b_small", rep.b_small as u8 as f64);
         diag.set("flag_b_singular", rep.b_singular as u8 as f64);
         diag.set("flag_no_yaw_authority", rep.no_yaw_authority as u8 as f64);
+        if self.p.heading_law == HeadingLaw::CableAngle {
+            diag.set("flag_cable_slow", rep.cable_slow as u8 as f64);
+        }
         if self.p.clearance > 0.0 {
             diag.set("flag_clearance", rep.clearance as u8 as f64);
         }

@@ -5,7 +5,9 @@
 //! plain law's formation folds and it loses the load, while the recovery regroups on the virtual
 //! structure and ends within 5 cm, its cables taut. With cables that stay taut and a formation that holds it never
 //! intervenes and runs exactly like `geometric`, also with three vehicles on the paper tank's
-//! start offset, where the published law's formation folds.
+//! start offset, where the published law's formation folds. The plain law's failure from a
+//! slack start is not silent: the vehicles it strands abeam of the load are counted
+//! (`cable_slow`).
 
 use crate::support;
 
@@ -79,6 +81,34 @@ fn recovery_tracks_from_a_slack_start_where_the_plain_law_loses_the_load() {
         recovering > 0,
         "the recovery mode ran: {:?}",
         rec.controller_flags
+    );
+}
+
+#[test]
+fn a_plain_law_vehicle_stranded_abeam_after_a_slack_start_is_flagged() {
+    // The suite's slack start (vehicle 0's cable 30 % slack on the paper tank): the plain law,
+    // which assumes taut cables, swings both vehicles out to ±85° where their tow point moves
+    // along the cables slower than v_min, holds them parallel to the load and loses it; the
+    // cable law's blind spot is counted as `cable_slow`. Measured: 0.95 m settled, cable_slow on
+    // 1315 of 1710 ticks; on the paper tank itself 7 ticks (the 15° start) and 0.2 mm.
+    let set = ["vehicles.0.start.slack=0.3".to_string()];
+    let lost = run("paper_tank", "geometric", &set);
+    let slow = |m: &Metrics| m.controller_flags.get("cable_slow").copied().unwrap_or(0);
+    assert!(
+        lost.tracking_rms_settled_m > 0.5,
+        "{}",
+        lost.tracking_rms_settled_m
+    );
+    assert!(slow(&lost) > 1200, "{:?}", lost.controller_flags);
+    let fine = run("paper_tank", "geometric", &[]);
+    assert!(fine.tracking_rms_settled_m < 1e-3);
+    assert!(slow(&fine) <= 10, "{:?}", fine.controller_flags);
+    // the recovery takes the slack cable's vehicle out of the law and tracks
+    let rec = run("paper_tank", "geometric_recovery", &set);
+    assert!(
+        rec.tracking_rms_settled_m < 0.02,
+        "{}",
+        rec.tracking_rms_settled_m
     );
 }
 
