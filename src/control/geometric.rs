@@ -143,6 +143,10 @@ pub struct Params {
     /// The gap (m) each vehicle's hull keeps from the others' as it turns to its heading
     /// ([`super::clearance`]); 0: no check (the published law).
     pub clearance: f64,
+    /// The gap (m) the formation plans between neighbouring hulls in the reference's turns: the
+    /// fan's angles widen where the hulls, yawed as the turn needs, would come closer
+    /// ([`Geometric::fan_scale`]); 0: the nominal spacing always (the published law).
+    pub slot_margin: f64,
 }
 
 impl Default for Params {
@@ -174,6 +178,7 @@ impl Default for Params {
             t_min: 2e-4,
             t_max: 0.05,
             clearance: 0.01,
+            slot_margin: 0.02,
         }
     }
 }
@@ -192,6 +197,7 @@ impl Params {
             formation_turn: 0.0,
             clearance: 0.0,
             lag_bandwidth: 0.0,
+            slot_margin: 0.0,
             ..Params::default()
         }
     }
@@ -212,6 +218,7 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
         ("formation_turn", Value::Float(0.0)),
         ("clearance", Value::Float(0.0)),
         ("lag_bandwidth", Value::Float(0.0)),
+        ("slot_margin", Value::Float(0.0)),
     ];
     for (k, v) in published {
         t.entry(k).or_insert(v);
@@ -297,6 +304,14 @@ pub fn heading_torque(
         + drag_w * m.yaw_rate
 }
 
+/// The largest nominal cable angle (rad) [`Geometric::fan_scale`] widens the fan to, and the
+/// margin over the cable law's blind spot it keeps: the outer angle stays below
+/// acos(`FAN_REACH`·v_min/v), where the outer vehicle's tow point still moves along its cable
+/// at 1.5 v_min (the law cannot steer a vehicle past acos(v_min/v): 73° at 7 cm/s, 62° at the
+/// lemniscate's 4.2 cm/s turn, where a fan widened to 60° stranded its outer vehicles).
+const FAN_MAX: f64 = 60.0 * std::f64::consts::PI / 180.0;
+const FAN_REACH: f64 = 1.5;
+
 /// The angular step of the clearance check's sweep (rad).
 const CLEARANCE_STEP: f64 = 0.035;
 
@@ -339,6 +354,10 @@ pub struct Geometric {
     near: Vec<Placed>,
     /// Each vehicle's heading-loop natural frequency (rad/s), capped by its thrusters' lag.
     omega_n: Vec<f64>,
+    /// The vehicles by nominal cable angle, and each one's cable length (m): the fan's
+    /// neighbours and radii for [`Geometric::fan_scale`].
+    fan_order: Vec<usize>,
+    cable_len: Vec<f64>,
 }
 
 /// What one evaluation of the law produced (also logged as diagnostics).
@@ -410,6 +429,7 @@ impl Geometric {
             ("k_phi", p.k_phi),
             ("clearance", p.clearance),
             ("lag_bandwidth", p.lag_bandwidth),
+            ("slot_margin", p.slot_margin),
         ])?;
         if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
             return Err(format!(
@@ -451,6 +471,8 @@ impl Geometric {
             placed: Vec::new(),
             near: Vec::new(),
             omega_n: Vec::new(),
+            fan_order: Vec::new(),
+            cable_len: Vec::new(),
         })
     }
 
@@ -537,6 +559,7 @@ impl Geometric {
         let fc = fu * uu + fn_ * nn;
         let (mut b_small, mut b_singular) = (false, false);
         let mut clear_clipped = false;
+        let fan = self.fan_scale(r, dd);
         let mut cable_slow = false;
         for i in 0..nv {
             let t = model.cable_terms(&self.q, &self.nu, i);
@@ -604,8 +627,8 @@ impl Geometric {
                         v_min: p.v_min,
                     };
                     let (delta, delta_d) = formation_turn(p.formation_turn, t.len, r);
-                    let (h, hd, slow) =
-                        law.heading(t.r, th, v, w, dd, (self.phi_star[i] + delta, delta_d));
+                    let phi_i = self.phi_star[i] * fan + delta;
+                    let (h, hd, slow) = law.heading(t.r, th, v, w, dd, (phi_i, delta_d));
                     cable_slow |= slow;
                     (h, hd, 0.0)
                 }
@@ -687,10 +710,62 @@ impl Geometric {
         })
     }
 
+    /// How far the fan widens (the factor on every φ_i*, ≥ 1) for the reference `r` and tow
+    /// offset `d`, with `slot_margin`: in a steady turn at the reference's speed and yaw rate
+    /// each vehicle heads along the load's velocity at its hitch, ε_i across its cable; two
+    /// neighbouring hulls yawed ε a chord s apart are s·cos ε apart across their axes and s·sin ε
+    /// along them, and clear when either leaves their width (or length) and the margin. The fan
+    /// widens until each neighbouring pair's chord does, its outer angle at most `FAN_MAX` and
+    /// short of the cable law's blind spot at the reference's speed (`FAN_REACH`).
+    /// ε is taken at the angles turned into the turn (`formation_turn`), where the vehicles sit
+    /// (left out, the spacing it asks for differs enough to lose suite scenarios).
+    pub fn fan_scale(&self, r: &ReferenceSample, d: f64) -> f64 {
+        let m = self.p.slot_margin;
+        if m <= 0.0 || self.fan_order.len() < 2 {
+            return 1.0;
+        }
+        let delta = formation_turn(self.p.formation_turn, self.cable_len[0], r).0;
+        let (v, w) = (r.speed, r.turn_rate);
+        let yaw = |i: usize| {
+            let (phi, len) = (self.phi_star[i] + delta, self.cable_len[i]);
+            let p = Vector2::new(d + len * phi.cos(), len * phi.sin());
+            let vel = Vector2::new(v - w * p.y, w * p.x);
+            if vel.norm() < 1e-9 {
+                0.0
+            } else {
+                wrap_angle(vel.y.atan2(vel.x) - phi).abs().min(1.5)
+            }
+        };
+        let (mut k, mut outer) = (1.0f64, 0.0f64);
+        for pair in self.fan_order.windows(2) {
+            let (i, j) = (pair[0], pair[1]);
+            outer = outer
+                .max(self.phi_star[i].abs())
+                .max(self.phi_star[j].abs());
+            let e = yaw(i).max(yaw(j));
+            let (hi, hj) = (&self.hulls[i], &self.hulls[j]);
+            let width = hi.radius + hj.radius + m;
+            let length = hi.half_length + hi.radius + hj.half_length + hj.radius + m;
+            let chord = (width / e.cos()).min(length / e.sin().max(1e-9));
+            let len = 0.5 * (self.cable_len[i] + self.cable_len[j]);
+            let need = 2.0 * (chord / (2.0 * len)).min(1.0).asin();
+            let have = (self.phi_star[i] - self.phi_star[j]).abs();
+            if have > 1e-9 {
+                k = k.max(need / have);
+            }
+        }
+        if outer > 0.0 {
+            let reach = (FAN_REACH * self.p.v_min / v.max(1e-9)).min(1.0).acos();
+            k = k.min(FAN_MAX.min(reach) / outer);
+        }
+        k.max(1.0)
+    }
+
     /// Vehicle `i`'s nominal cable angle in the load frame (rad) for a cable `len` long on the
     /// reference `r`: φ_i*, turned into the reference's turn by `formation_turn`.
     pub(crate) fn nominal_angle(&self, i: usize, len: f64, r: &ReferenceSample) -> f64 {
-        self.phi_star[i] + formation_turn(self.p.formation_turn, len, r).0
+        let d = self.model.as_ref().map_or(0.0, |m| m.tow_offset);
+        self.phi_star[i] * self.fan_scale(r, d) + formation_turn(self.p.formation_turn, len, r).0
     }
 
     /// Planned tensions of the last evaluation (N).
@@ -770,6 +845,10 @@ impl Controller for Geometric {
                 }
             })
             .collect();
+        self.fan_order = (0..nv).collect();
+        let phi = &self.phi_star;
+        self.fan_order.sort_by(|&a, &b| phi[b].total_cmp(&phi[a]));
+        self.cable_len = plant.vehicles.iter().map(|v| v.cable_length).collect();
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();

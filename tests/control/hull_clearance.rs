@@ -1,7 +1,9 @@
 //! Six boats on one tow point sit a few centimetres apart: the extended `geometric` keeps each
 //! hull clear of the others as it turns to its heading (`clearance`, the check of
-//! `control::clearance`), where without it the boats' hulls collide, the cables go slack and the
-//! formation is lost (the standard suite's six stern-hitched vehicles on the circle).
+//! `control::clearance`) and plans its fan's slots wide enough for the hulls the turn yaws
+//! (`slot_margin`, `Geometric::fan_scale`); each alone keeps the hulls apart on the standard
+//! suite's circle with six stern-hitched vehicles, where without either the hulls collide, the
+//! cables go slack and the formation is lost.
 
 use crate::support;
 
@@ -24,8 +26,8 @@ fn run(w: &World) -> Metrics {
 
 #[test]
 fn six_stern_hitched_vehicles_on_a_circle_keep_their_hulls_apart() {
-    // measured: no collision, hulls at least 8.6 mm apart, settled RMS 1.9 mm, no slack; the
-    // check held a heading on 299 ticks
+    // measured: no collision, hulls at least 8.8 mm apart, settled RMS 1.9 mm, no slack; the
+    // check held a heading on 191 ticks (299 with slot_margin = 0)
     let m = run(&six_on_the_circle());
     assert_eq!(m.collisions, 0, "{m:?}");
     assert!(m.min_separation_m > 0.005, "{}", m.min_separation_m);
@@ -38,16 +40,40 @@ fn six_stern_hitched_vehicles_on_a_circle_keep_their_hulls_apart() {
     assert!(m.controller_flags.get("clearance").copied().unwrap_or(0) > 0);
 }
 
-#[test]
-fn without_the_clearance_check_six_hulls_collide_and_lose_the_load() {
-    // measured with clearance = 0: 24 collisions, 71 % settled slack, settled RMS 0.26 m
+/// The circle with `geometric`'s parameters `zero` set to 0.
+fn without(zero: &[&str]) -> World {
     let mut w = six_on_the_circle();
-    w.controller
+    let t = w
+        .controller
         .params
         .entry("geometric".to_string())
-        .or_default()
-        .insert("clearance".into(), toml::Value::Float(0.0));
-    let m = run(&w);
+        .or_default();
+    for k in zero {
+        t.insert(k.to_string(), toml::Value::Float(0.0));
+    }
+    w
+}
+
+#[test]
+fn the_planned_slots_alone_keep_six_hulls_apart_on_the_circle() {
+    // measured with clearance = 0: no collision, hulls at least 2.3 mm apart, settled RMS
+    // 2.0 mm, no slack
+    let m = run(&without(&["clearance"]));
+    assert_eq!(m.collisions, 0, "{m:?}");
+    assert!(m.min_separation_m > 1e-3, "{}", m.min_separation_m);
+    assert!(
+        m.tracking_rms_settled_m < 2.5e-3,
+        "{}",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(m.slack_fraction_settled, 0.0);
+}
+
+#[test]
+fn without_hull_awareness_six_hulls_collide_and_lose_the_load() {
+    // measured with clearance = 0 and slot_margin = 0: 24 collisions, 71 % settled slack,
+    // settled RMS 0.26 m
+    let m = run(&without(&["clearance", "slot_margin"]));
     assert!(m.collisions > 10, "{}", m.collisions);
     assert!(
         m.slack_fraction_settled > 0.3,
@@ -59,4 +85,49 @@ fn without_the_clearance_check_six_hulls_collide_and_lose_the_load() {
         "{}",
         m.tracking_rms_settled_m
     );
+}
+
+#[test]
+fn the_fan_widens_only_where_a_turn_would_bring_the_hulls_together() {
+    // Five centre-hitched vehicles (nominal ±35°, 9.1 cm apart) on the suite's lemniscate: as
+    // its lobe tightens the hulls, yawed as the turn needs, would come within the margin and
+    // the fan widens (measured ×1.18 at t = 10 s, R = 0.31 m), in its 0.19 m turn (t = 12.9 s,
+    // 4.2 cm/s) only as far as keeps the outer tow point moving along its cable at 1.5 v_min
+    // (×1.25: its outer angle 43.8°); on the straight crossing (t = 0 and 6 s) and on the line,
+    // and with slot_margin = 0, it keeps its nominal angles.
+    use flotilla::control::geometric::{Geometric, Params};
+    use flotilla::control::{Controller, PlantInfo};
+    let mut w = support::paper_team(5, 0.0);
+    w.reference = toml::from_str(
+        "kind = \"lemniscate\"\ncenter = [0.0, 0.0]\nhalf_width = 0.9\nperiod = 90.0",
+    )
+    .expect("reference");
+    let info = PlantInfo::from_world(&w);
+    let d = info.vehicles[0].load_attach.x;
+    let fan = |p: Params, t: f64| {
+        let mut c = Geometric::new(p).expect("params");
+        c.reset(&info, 1).expect("reset");
+        c.fan_scale(&w.reference.sample(t), d)
+    };
+    let reach = |t: f64| {
+        let v = w.reference.sample(t).speed;
+        (1.5 * Params::default().v_min / v).acos() / 35f64.to_radians()
+    };
+    let widening = fan(Params::default(), 10.0);
+    assert!((1.1..1.25).contains(&widening), "{widening}");
+    assert!(widening < reach(10.0) - 0.1, "{widening} {}", reach(10.0));
+    let turn = fan(Params::default(), 12.9);
+    assert!((turn - reach(12.9)).abs() < 1e-9, "{turn} {}", reach(12.9));
+    assert!(turn > 1.2, "{turn}");
+    assert_eq!(fan(Params::default(), 0.0), 1.0);
+    assert_eq!(fan(Params::default(), 6.0), 1.0);
+    assert_eq!(fan(Params::paper(), 12.9), 1.0);
+    let mut line = w.clone();
+    line.reference = toml::from_str(
+        "kind = \"line\"\nstart = [-0.8, -0.8]\nheading = 0.7853981633974483\nspeed = 0.07",
+    )
+    .expect("reference");
+    let mut c = Geometric::new(Params::default()).expect("params");
+    c.reset(&PlantInfo::from_world(&line), 1).expect("reset");
+    assert_eq!(c.fan_scale(&line.reference.sample(5.0), d), 1.0);
 }
