@@ -354,9 +354,11 @@ pub struct Geometric {
     near: Vec<Placed>,
     /// Each vehicle's heading-loop natural frequency (rad/s), capped by its thrusters' lag.
     omega_n: Vec<f64>,
-    /// The vehicles by nominal cable angle, and each one's cable length (m): the fan's
-    /// neighbours and radii for [`Geometric::fan_scale`].
+    /// The vehicles by nominal cable angle, the fan's middle angle (rad, midway between its
+    /// edges), and each one's cable length (m): the neighbours, the centre and the radii for
+    /// [`Geometric::fan_scale`].
     fan_order: Vec<usize>,
+    fan_mid: f64,
     cable_len: Vec<f64>,
 }
 
@@ -472,6 +474,7 @@ impl Geometric {
             near: Vec::new(),
             omega_n: Vec::new(),
             fan_order: Vec::new(),
+            fan_mid: 0.0,
             cable_len: Vec::new(),
         })
     }
@@ -627,7 +630,7 @@ impl Geometric {
                         v_min: p.v_min,
                     };
                     let (delta, delta_d) = formation_turn(p.formation_turn, t.len, r);
-                    let phi_i = self.phi_star[i] * fan + delta;
+                    let phi_i = self.slot(i, fan) + delta;
                     let (h, hd, slow) = law.heading(t.r, th, v, w, dd, (phi_i, delta_d));
                     cable_slow |= slow;
                     (h, hd, 0.0)
@@ -710,12 +713,13 @@ impl Geometric {
         })
     }
 
-    /// How far the fan widens (the factor on every φ_i*, ≥ 1) for the reference `r` and tow
+    /// How far the fan widens (the factor ≥ 1 on every φ_i*'s offset from the fan's middle,
+    /// midway between its edges: 0 for the symmetric default) for the reference `r` and tow
     /// offset `d`, with `slot_margin`: in a steady turn at the reference's speed and yaw rate
     /// each vehicle heads along the load's velocity at its hitch, ε_i across its cable; two
     /// neighbouring hulls yawed ε a chord s apart are s·cos ε apart across their axes and s·sin ε
     /// along them, and clear when either leaves their width (or length) and the margin. The fan
-    /// widens until each neighbouring pair's chord does, its outer angle at most `FAN_MAX` and
+    /// widens until each neighbouring pair's chord does, its edges at most `FAN_MAX` and
     /// short of the cable law's blind spot at the reference's speed (`FAN_REACH`).
     /// ε is taken at the angles turned into the turn (`formation_turn`), where the vehicles sit
     /// (left out, the spacing it asks for differs enough to lose suite scenarios).
@@ -740,8 +744,8 @@ impl Geometric {
         for pair in self.fan_order.windows(2) {
             let (i, j) = (pair[0], pair[1]);
             outer = outer
-                .max(self.phi_star[i].abs())
-                .max(self.phi_star[j].abs());
+                .max((self.phi_star[i] - self.fan_mid).abs())
+                .max((self.phi_star[j] - self.fan_mid).abs());
             let e = yaw(i).max(yaw(j));
             let (hi, hj) = (&self.hulls[i], &self.hulls[j]);
             let width = hi.radius + hj.radius + m;
@@ -756,16 +760,22 @@ impl Geometric {
         }
         if outer > 0.0 {
             let reach = (FAN_REACH * self.p.v_min / v.max(1e-9)).min(1.0).acos();
-            k = k.min(FAN_MAX.min(reach) / outer);
+            k = k.min((FAN_MAX.min(reach) - self.fan_mid.abs()) / outer);
         }
         k.max(1.0)
+    }
+
+    /// Vehicle `i`'s slot angle in the load frame (rad) with the fan widened `k`-fold about its
+    /// middle: φ_m + k (φ_i* − φ_m).
+    fn slot(&self, i: usize, k: f64) -> f64 {
+        self.fan_mid + k * (self.phi_star[i] - self.fan_mid)
     }
 
     /// Vehicle `i`'s nominal cable angle in the load frame (rad) for a cable `len` long on the
     /// reference `r`: φ_i*, turned into the reference's turn by `formation_turn`.
     pub(crate) fn nominal_angle(&self, i: usize, len: f64, r: &ReferenceSample) -> f64 {
         let d = self.model.as_ref().map_or(0.0, |m| m.tow_offset);
-        self.phi_star[i] * self.fan_scale(r, d) + formation_turn(self.p.formation_turn, len, r).0
+        self.slot(i, self.fan_scale(r, d)) + formation_turn(self.p.formation_turn, len, r).0
     }
 
     /// Planned tensions of the last evaluation (N).
@@ -848,6 +858,10 @@ impl Controller for Geometric {
         self.fan_order = (0..nv).collect();
         let phi = &self.phi_star;
         self.fan_order.sort_by(|&a, &b| phi[b].total_cmp(&phi[a]));
+        self.fan_mid = match (self.fan_order.first(), self.fan_order.last()) {
+            (Some(&hi), Some(&lo)) => 0.5 * (phi[hi] + phi[lo]),
+            _ => 0.0,
+        };
         self.cable_len = plant.vehicles.iter().map(|v| v.cable_length).collect();
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];

@@ -7,6 +7,8 @@
 
 use crate::support;
 
+use flotilla::control::geometric::{Geometric, Params};
+use flotilla::control::{Controller, PlantInfo};
 use flotilla::metrics::Metrics;
 use flotilla::world::World;
 
@@ -87,6 +89,22 @@ fn without_hull_awareness_six_hulls_collide_and_lose_the_load() {
     );
 }
 
+const LEMNISCATE: &str =
+    "kind = \"lemniscate\"\ncenter = [0.0, 0.0]\nhalf_width = 0.9\nperiod = 90.0";
+const LINE: &str =
+    "kind = \"line\"\nstart = [-0.8, -0.8]\nheading = 0.7853981633974483\nspeed = 0.07";
+
+/// `geometric`'s fan factor with `p` for `n` centre-hitched paper-tank vehicles on `reference`
+/// at time `t`.
+fn fan(n: usize, reference: &str, p: Params, t: f64) -> f64 {
+    let mut w = support::paper_team(n, 0.0);
+    w.reference = toml::from_str(reference).expect("reference");
+    let info = PlantInfo::from_world(&w);
+    let mut c = Geometric::new(p).expect("params");
+    c.reset(&info, 1).expect("reset");
+    c.fan_scale(&w.reference.sample(t), info.vehicles[0].load_attach.x)
+}
+
 #[test]
 fn the_fan_widens_only_where_a_turn_would_bring_the_hulls_together() {
     // Five centre-hitched vehicles (nominal ±35°, 9.1 cm apart) on the suite's lemniscate: as
@@ -95,39 +113,36 @@ fn the_fan_widens_only_where_a_turn_would_bring_the_hulls_together() {
     // 4.2 cm/s) only as far as keeps the outer tow point moving along its cable at 1.5 v_min
     // (×1.25: its outer angle 43.8°); on the straight crossing (t = 0 and 6 s) and on the line,
     // and with slot_margin = 0, it keeps its nominal angles.
-    use flotilla::control::geometric::{Geometric, Params};
-    use flotilla::control::{Controller, PlantInfo};
-    let mut w = support::paper_team(5, 0.0);
-    w.reference = toml::from_str(
-        "kind = \"lemniscate\"\ncenter = [0.0, 0.0]\nhalf_width = 0.9\nperiod = 90.0",
-    )
-    .expect("reference");
-    let info = PlantInfo::from_world(&w);
-    let d = info.vehicles[0].load_attach.x;
-    let fan = |p: Params, t: f64| {
-        let mut c = Geometric::new(p).expect("params");
-        c.reset(&info, 1).expect("reset");
-        c.fan_scale(&w.reference.sample(t), d)
-    };
+    let lem = |p: Params, t: f64| fan(5, LEMNISCATE, p, t);
     let reach = |t: f64| {
+        let mut w = support::paper_team(5, 0.0);
+        w.reference = toml::from_str(LEMNISCATE).expect("reference");
         let v = w.reference.sample(t).speed;
         (1.5 * Params::default().v_min / v).acos() / 35f64.to_radians()
     };
-    let widening = fan(Params::default(), 10.0);
+    let widening = lem(Params::default(), 10.0);
     assert!((1.1..1.25).contains(&widening), "{widening}");
     assert!(widening < reach(10.0) - 0.1, "{widening} {}", reach(10.0));
-    let turn = fan(Params::default(), 12.9);
+    let turn = lem(Params::default(), 12.9);
     assert!((turn - reach(12.9)).abs() < 1e-9, "{turn} {}", reach(12.9));
     assert!(turn > 1.2, "{turn}");
-    assert_eq!(fan(Params::default(), 0.0), 1.0);
-    assert_eq!(fan(Params::default(), 6.0), 1.0);
-    assert_eq!(fan(Params::paper(), 12.9), 1.0);
-    let mut line = w.clone();
-    line.reference = toml::from_str(
-        "kind = \"line\"\nstart = [-0.8, -0.8]\nheading = 0.7853981633974483\nspeed = 0.07",
-    )
-    .expect("reference");
-    let mut c = Geometric::new(Params::default()).expect("params");
-    c.reset(&PlantInfo::from_world(&line), 1).expect("reset");
-    assert_eq!(c.fan_scale(&line.reference.sample(5.0), d), 1.0);
+    assert_eq!(lem(Params::default(), 0.0), 1.0);
+    assert_eq!(lem(Params::default(), 6.0), 1.0);
+    assert_eq!(lem(Params::paper(), 12.9), 1.0);
+    assert_eq!(fan(5, LINE, Params::default(), 5.0), 1.0);
+}
+
+#[test]
+fn an_asymmetric_fan_widens_about_its_middle() {
+    // Three vehicles at 57.3°, 48.7° and 40.1° (cable_angles 1.0 / 0.85 / 0.7 rad) on a line at
+    // 7 cm/s: parallel to the load they are yawed up to 57° across their cables, 4.5 cm apart,
+    // and ask ×2.5; the fan widens about its middle (48.7°) until its edge reaches 60°: ×1.31
+    // (about the load's axis its edge would have reached 60° at ×1.05).
+    let p = Params {
+        cable_angles: Some(vec![1.0, 0.85, 0.7]),
+        ..Params::default()
+    };
+    let k = fan(3, LINE, p, 5.0);
+    let edge = (60f64.to_radians() - 0.85) / 0.15;
+    assert!((k - edge).abs() < 1e-9, "{k} against {edge}");
 }
