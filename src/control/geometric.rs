@@ -771,11 +771,18 @@ impl Geometric {
         self.fan_mid + k * (self.phi_star[i] - self.fan_mid)
     }
 
-    /// Vehicle `i`'s nominal cable angle in the load frame (rad) for a cable `len` long on the
-    /// reference `r`: φ_i*, turned into the reference's turn by `formation_turn`.
-    pub(crate) fn nominal_angle(&self, i: usize, len: f64, r: &ReferenceSample) -> f64 {
+    /// The fan's widening on the reference `r` at the model's tow offset ([`Self::fan_scale`]),
+    /// once per tick for every [`Self::nominal_angle`].
+    pub(crate) fn fan_for(&self, r: &ReferenceSample) -> f64 {
         let d = self.model.as_ref().map_or(0.0, |m| m.tow_offset);
-        self.slot(i, self.fan_scale(r, d)) + formation_turn(self.p.formation_turn, len, r).0
+        self.fan_scale(r, d)
+    }
+
+    /// Vehicle `i`'s nominal cable angle in the load frame (rad) for a cable `len` long on the
+    /// reference `r`: its slot in the fan widened `fan`-fold ([`Self::fan_for`]), turned into
+    /// the reference's turn by `formation_turn`.
+    pub(crate) fn nominal_angle(&self, i: usize, len: f64, r: &ReferenceSample, fan: f64) -> f64 {
+        self.slot(i, fan) + formation_turn(self.p.formation_turn, len, r).0
     }
 
     /// Planned tensions of the last evaluation (N).

@@ -269,6 +269,7 @@ impl Controller for GeometricRecovery {
         };
         let tow = load.position + rot(load.heading) * self.tow;
         let (mut folded, mut home) = (false, true);
+        let fan = self.law.fan_for(&obs.reference);
         for i in 0..self.modes.len() {
             let v = &self.vehicles[i];
             let m = &self.meas[i];
@@ -278,7 +279,7 @@ impl Controller for GeometricRecovery {
             let psi = self.cable[i].y.atan2(self.cable[i].x);
             let nominal = self
                 .law
-                .nominal_angle(i, self.cable[i].norm(), &obs.reference);
+                .nominal_angle(i, self.cable[i].norm(), &obs.reference, fan);
             let err = wrap_angle(psi - load.heading - nominal);
             if obs.cables.get(i).is_some_and(|c| c.broken) {
                 self.modes[i] = Mode::Broken;
