@@ -298,9 +298,12 @@ impl Chain {
             let mid = 0.5 * (self.pos[j] + self.pos[j + 1]);
             let v_mean = 0.5 * (self.vel[j] + self.vel[j + 1]);
             let v = v_mean - water(mid);
-            let vt = v.dot(&t) * t;
+            // t is a unit vector (or 0): |v_t| = |v·t| and |v_n| = |v × t|, without the two
+            // square roots of the norms (this loop runs K × hundreds of sub-steps per step)
+            let (along, across) = (v.dot(&t), v.x * t.y - v.y * t.x);
+            let vt = along * t;
             let vn = v - vt;
-            let f = -cn * vn.norm() * vn - ct * vt.norm() * vt;
+            let f = -cn * across.abs() * vn - ct * along.abs() * vt;
             // the drag's power on the chain (negative in still water; a current can feed it)
             dissipated -= f.dot(&v_mean);
             self.force[j] += 0.5 * f;
