@@ -21,7 +21,10 @@
 //! accelerations the allocated tensions give, `turn_max` bounds the backstepping's yaw-rate
 //! correction, `formation_turn` turns the formation into the reference's turns, `clearance`
 //! turns each vehicle only as far as keeps its hull clear of the others' (`super::clearance`),
-//! and `current = "estimate"` runs the law in the frame of the estimated water
+//! `slot_margin` widens the fan where a turn would bring the hulls together, `slack_swing`
+//! carries a vehicle the cable law cannot steer across its cable by its surge while that cable
+//! is measured slack (the taut-cable surge plan does not hold there), and
+//! `current = "estimate"` runs the law in the frame of the estimated water
 //! (`super::current`).
 //!
 //! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle
@@ -29,7 +32,7 @@
 //! cable; the inverse-dynamics terms are dropped for it), `flag_infeasible` (no tensions in
 //! [T_min, T_max] give F_c: soft allocation), `flag_no_yaw_authority` (|d| < 1 mm),
 //! `flag_cable_slow` (the cable-angle law could not steer a vehicle by its cable and held it
-//! parallel to the load).
+//! parallel to the load), `flag_slack_swing` (such a vehicle, its cable slack, was swung).
 
 use nalgebra::{DVector, Vector2};
 use serde::Deserialize;
@@ -147,6 +150,12 @@ pub struct Params {
     /// fan's angles widen where the hulls, yawed as the turn needs, would come closer
     /// ([`Geometric::fan_scale`]); 0: the nominal spacing always (the published law).
     pub slot_margin: f64,
+    /// Slack (fraction of the cable length, from the measured poses) above which a vehicle in
+    /// the cable law's blind spot (`v_min`) is swung across its cable by its surge instead of
+    /// the taut-cable surge plan; 0: never (the published law).
+    pub slack_swing: f64,
+    /// Largest surge speed of that swing (m/s).
+    pub swing_speed: f64,
 }
 
 impl Default for Params {
@@ -179,6 +188,8 @@ impl Default for Params {
             t_max: 0.05,
             clearance: 0.01,
             slot_margin: 0.02,
+            slack_swing: 0.02,
+            swing_speed: 0.25,
         }
     }
 }
@@ -198,6 +209,7 @@ impl Params {
             clearance: 0.0,
             lag_bandwidth: 0.0,
             slot_margin: 0.0,
+            slack_swing: 0.0,
             ..Params::default()
         }
     }
@@ -219,6 +231,7 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
         ("clearance", Value::Float(0.0)),
         ("lag_bandwidth", Value::Float(0.0)),
         ("slot_margin", Value::Float(0.0)),
+        ("slack_swing", Value::Float(0.0)),
     ];
     for (k, v) in published {
         t.entry(k).or_insert(v);
@@ -236,12 +249,25 @@ pub struct CableAngleLaw {
     pub v_min: f64,
 }
 
-impl CableAngleLaw {
-    /// Desired heading θ_i^d and its rate, for the cable vector `r` (attach point → vehicle),
-    /// towards the nominal angle φ_i* moving at φ̇_i* (0 for a fixed formation), and whether
-    /// the attach point moved along the cable slower than `v_min`, so that the cable could not
+/// What [`CableAngleLaw::heading`] asks of one vehicle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CableHeading {
+    /// Desired heading θ_i^d (rad).
+    pub heading: f64,
+    /// The cable's desired rate ψ̇_i^d (rad/s), fed forward as the heading's rate.
+    pub rate: f64,
+    /// The attach point moved along the cable slower than `v_min`, so that the cable could not
     /// steer the vehicle and the heading is the load's (the law's blind spot: a vehicle swung
     /// out past acos(v_min/v) stays there).
+    pub slow: bool,
+    /// The vehicle's speed across its cable (m/s, along the cable's left normal) at which the
+    /// cable angle would follow the law: l ψ̇_i^d + v_a·n(ψ_i), v_a the attach point's velocity.
+    pub cross: f64,
+}
+
+impl CableAngleLaw {
+    /// The heading law for the cable vector `r` (attach point → vehicle), towards the nominal
+    /// angle φ_i* moving at φ̇_i* (0 for a fixed formation).
     pub fn heading(
         &self,
         r: Vector2<f64>,
@@ -250,21 +276,25 @@ impl CableAngleLaw {
         w: f64,
         d: f64,
         (phi_star, phi_star_rate): (f64, f64),
-    ) -> (f64, f64, bool) {
+    ) -> CableHeading {
         let len = r.norm();
         let psi = r.y.atan2(r.x);
         let phi = wrap_angle(psi - th);
         let psid_d = w + phi_star_rate - self.k_phi * wrap_angle(phi - phi_star);
         let along = v * phi.cos() + d * w * phi.sin();
         let slow = along < self.v_min;
+        let cross = len * psid_d - v * phi.sin() + d * w * phi.cos();
         let eps = if slow {
             -phi // too slow to steer by the cable: stay parallel to the load
         } else {
-            ((len * psid_d - v * phi.sin() + d * w * phi.cos()) / along)
-                .atan()
-                .clamp(-self.eps_max, self.eps_max)
+            (cross / along).atan().clamp(-self.eps_max, self.eps_max)
         };
-        (psi + eps, psid_d, slow)
+        CableHeading {
+            heading: psi + eps,
+            rate: psid_d,
+            slow,
+            cross,
+        }
     }
 }
 
@@ -318,6 +348,12 @@ const CLEARANCE_STEP: f64 = 0.035;
 /// Guard thresholds on |b_i|/l_i (notes §3.4).
 const B_SMALL: f64 = 0.3;
 const B_SINGULAR: f64 = 0.1;
+
+/// The slack swing (`slack_swing`) acts only on a vehicle whose axis is more than 30° off its
+/// cable (|sin| > 0.5), where its surge moves it across the cable; its surge-speed loop's
+/// bandwidth (1/s; 2, 4 and 8 gave the same standard suite).
+const SWING_ACROSS: f64 = 0.5;
+const SWING_GAIN: f64 = 4.0;
 
 pub struct Geometric {
     p: Params,
@@ -380,6 +416,9 @@ pub struct LawReport {
     /// A vehicle's attach point moved along its cable slower than `v_min`: the cable-angle law
     /// held it parallel to the load instead of steering its cable angle.
     pub cable_slow: bool,
+    /// A vehicle in the blind spot with its cable slack was swung across it by its surge
+    /// (`slack_swing`).
+    pub slack_swing: bool,
 }
 
 impl LawReport {
@@ -399,6 +438,7 @@ impl LawReport {
         no_yaw_authority: false,
         clearance: false,
         cable_slow: false,
+        slack_swing: false,
     };
 }
 
@@ -418,6 +458,7 @@ impl Geometric {
             ("v_min", p.v_min),
             ("t_max", p.t_max),
             ("current_time", p.current_time),
+            ("swing_speed", p.swing_speed),
         ])?;
         if !p.formation_turn.is_finite() || !(0.0..=1.0).contains(&p.formation_turn) {
             return Err(format!(
@@ -433,6 +474,12 @@ impl Geometric {
             ("lag_bandwidth", p.lag_bandwidth),
             ("slot_margin", p.slot_margin),
         ])?;
+        if !p.slack_swing.is_finite() || !(0.0..1.0).contains(&p.slack_swing) {
+            return Err(format!(
+                "slack_swing must be in [0, 1) (got {})",
+                p.slack_swing
+            ));
+        }
         if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
             return Err(format!(
                 "t_min must be in [0, t_max = {}] (got {})",
@@ -564,6 +611,7 @@ impl Geometric {
         let mut clear_clipped = false;
         let fan = self.fan_scale(r, dd);
         let mut cable_slow = false;
+        let mut slack_swung = false;
         for i in 0..nv {
             let t = model.cable_terms(&self.q, &self.nu, i);
             self.rho[i] = t.r / t.len;
@@ -620,6 +668,7 @@ impl Geometric {
             let t = self.terms[i];
             let ratio = t.b / t.len;
             b_small |= ratio.abs() < B_SMALL;
+            let mut swing = None;
             // 3. heading law (notes §4.3)
             let (th_d, thd_d, thdd_d) = match p.heading_law {
                 HeadingLaw::Paper => (r.heading, r.turn_rate, r.turn_accel),
@@ -631,9 +680,21 @@ impl Geometric {
                     };
                     let (delta, delta_d) = formation_turn(p.formation_turn, t.len, r);
                     let phi_i = self.slot(i, fan) + delta;
-                    let (h, hd, slow) = law.heading(t.r, th, v, w, dd, (phi_i, delta_d));
-                    cable_slow |= slow;
-                    (h, hd, 0.0)
+                    let h = law.heading(t.r, th, v, w, dd, (phi_i, delta_d));
+                    cable_slow |= h.slow;
+                    // in the blind spot with the cable measurably slack, the taut-cable surge
+                    // plan does not hold (the vehicle is free) and the heading cannot steer the
+                    // cable: the surge carries the vehicle across its cable at the law's rate
+                    let slack = self.cable_len[i] - t.len;
+                    let across = (vehicles[i].heading - t.r.y.atan2(t.r.x)).sin();
+                    if h.slow
+                        && p.slack_swing > 0.0
+                        && slack > p.slack_swing * self.cable_len[i]
+                        && across.abs() > SWING_ACROSS
+                    {
+                        swing = Some((h.cross / across).clamp(-p.swing_speed, p.swing_speed));
+                    }
+                    (h.heading, h.rate, 0.0)
                 }
             };
             // a vehicle yawed across its cable sweeps its hull into its neighbour's: turn only
@@ -679,7 +740,11 @@ impl Geometric {
             // depends on it (η_i ω̇_i) and the planned tension's moment −T_i h_i e_i/l_i acts on
             // the yaw, fed forward (both vanish at h = 0: the paper's law)
             let wdot = (torque - veh.yaw_drag(wi)) / veh.inertia;
-            let force = if ratio.abs() < B_SINGULAR {
+            let force = if let Some(vd) = swing {
+                slack_swung = true;
+                let vi = vehicles[i].velocity.dot(&u(vehicles[i].heading));
+                veh.surge_drag(vd) + veh.mass * SWING_GAIN * (vd - vi) + self.tensions[i] * ratio
+            } else if ratio.abs() < B_SINGULAR {
                 b_singular = true;
                 veh.surge_drag(vehicles[i].velocity.dot(&u(vehicles[i].heading)))
             } else {
@@ -710,6 +775,7 @@ impl Geometric {
             no_yaw_authority,
             clearance: clear_clipped,
             cable_slow,
+            slack_swing: slack_swung,
         })
     }
 
@@ -938,6 +1004,9 @@ impl Controller for Geometric {
         diag.set("flag_no_yaw_authority", rep.no_yaw_authority as u8 as f64);
         if self.p.heading_law == HeadingLaw::CableAngle {
             diag.set("flag_cable_slow", rep.cable_slow as u8 as f64);
+            if self.p.slack_swing > 0.0 {
+                diag.set("flag_slack_swing", rep.slack_swing as u8 as f64);
+            }
         }
         if self.p.clearance > 0.0 {
             diag.set("flag_clearance", rep.clearance as u8 as f64);

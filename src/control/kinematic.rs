@@ -157,8 +157,8 @@ impl Controller for Kinematic {
                 * (p.speed_kp * ev + p.speed_ki * self.integral[i])
                 + d.xu * vd
                 + d.xuu * vd.abs() * vd;
-            let (hd, hdd, _) =
-                law.heading(rvec, th, vc, wc, veh.load_attach.x, (self.phi_star[i], 0.0));
+            let h = law.heading(rvec, th, vc, wc, veh.load_attach.x, (self.phi_star[i], 0.0));
+            let (hd, hdd) = (h.heading, h.rate);
             cmd.vehicles[i].torque = heading_torque(
                 veh.body.inertia,
                 d.nr,

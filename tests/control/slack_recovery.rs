@@ -5,9 +5,10 @@
 //! plain law's formation folds and it loses the load, while the recovery regroups on the virtual
 //! structure and ends within 5 cm, its cables taut. With cables that stay taut and a formation that holds it never
 //! intervenes and runs exactly like `geometric`, also with three vehicles on the paper tank's
-//! start offset, where the published law's formation folds. The plain law's failure from a
-//! slack start is not silent: the vehicles it strands abeam of the load are counted
-//! (`cable_slow`).
+//! start offset, where the published law's formation folds. Without its slack swing the plain
+//! law's failure from a slack start is not silent: the vehicles it strands abeam of the load are
+//! counted (`cable_slow`); with it (the default) a slack vehicle in that blind spot is carried
+//! across its cable by its surge and the same start tracks.
 
 use crate::support;
 
@@ -86,12 +87,16 @@ fn recovery_tracks_from_a_slack_start_where_the_plain_law_loses_the_load() {
 
 #[test]
 fn a_plain_law_vehicle_stranded_abeam_after_a_slack_start_is_flagged() {
-    // The suite's slack start (vehicle 0's cable 30 % slack on the paper tank): the plain law,
-    // which assumes taut cables, swings both vehicles out to ±85° where their tow point moves
-    // along the cables slower than v_min, holds them parallel to the load and loses it; the
-    // cable law's blind spot is counted as `cable_slow`. Measured: 0.95 m settled, cable_slow on
-    // 1315 of 1710 ticks; on the paper tank itself 7 ticks (the 15° start) and 0.2 mm.
-    let set = ["vehicles.0.start.slack=0.3".to_string()];
+    // The suite's slack start (vehicle 0's cable 30 % slack on the paper tank) without the slack
+    // swing (`slack_swing = 0`): the law, which assumes taut cables, swings both vehicles out to
+    // ±85° where their tow point moves along the cables slower than v_min, holds them parallel
+    // to the load and loses it; the cable law's blind spot is counted as `cable_slow`. Measured:
+    // 0.95 m settled, cable_slow on 1315 of 1710 ticks; on the paper tank itself 7 ticks (the
+    // 15° start) and 0.2 mm.
+    let set = [
+        "vehicles.0.start.slack=0.3".to_string(),
+        "controller.params.geometric.slack_swing=0".to_string(),
+    ];
     let lost = run("paper_tank", "geometric", &set);
     let slow = |m: &Metrics| m.controller_flags.get("cable_slow").copied().unwrap_or(0);
     assert!(
@@ -104,12 +109,40 @@ fn a_plain_law_vehicle_stranded_abeam_after_a_slack_start_is_flagged() {
     assert!(fine.tracking_rms_settled_m < 1e-3);
     assert!(slow(&fine) <= 10, "{:?}", fine.controller_flags);
     // the recovery takes the slack cable's vehicle out of the law and tracks
-    let rec = run("paper_tank", "geometric_recovery", &set);
+    let rec = run("paper_tank", "geometric_recovery", &set[..1]);
     assert!(
         rec.tracking_rms_settled_m < 0.02,
         "{}",
         rec.tracking_rms_settled_m
     );
+}
+
+#[test]
+fn a_slack_vehicle_in_the_blind_spot_is_swung_across_its_cable_not_stranded() {
+    // The same start with the default `slack_swing = 0.02`: while vehicle 0's cable is slack
+    // (> 2 % of its length, from the poses) and the law cannot steer it by the cable, its surge
+    // carries it across the cable at the law's rate instead of following the taut-cable plan
+    // (which braked it as it turned: the hitch term η_i ω̇_i), so it is not left abeam.
+    // Measured: 1.26 mm settled, no settled slack, the swing on 11 ticks, cable_slow on 34
+    // (was 0.95 m and 1315 without the swing).
+    let set = ["vehicles.0.start.slack=0.3".to_string()];
+    let m = run("paper_tank", "geometric", &set);
+    assert!(
+        m.tracking_rms_settled_m < 2e-3,
+        "{}",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(m.slack_fraction_settled, 0.0);
+    let flag = |k: &str| m.controller_flags.get(k).copied().unwrap_or(0);
+    assert!(
+        (1..=30).contains(&flag("slack_swing")),
+        "{:?}",
+        m.controller_flags
+    );
+    assert!(flag("cable_slow") <= 60, "{:?}", m.controller_flags);
+    // the published law has no swing (no flag either)
+    let paper = run("paper_tank", "geometric_paper", &set);
+    assert!(!paper.controller_flags.contains_key("slack_swing"));
 }
 
 #[test]
@@ -268,4 +301,31 @@ fn recovery_parameters_are_checked() {
     assert!(build("angle_enter = 4.0").unwrap().contains("angle_enter"));
     assert!(build("no_such_key = 1.0").is_some());
     assert!(build("t_min = 1e-3\nspeed = 0.08").is_none());
+}
+
+#[test]
+fn slack_swing_parameters_are_checked() {
+    let build = |t: &str| {
+        let table: toml::Table = t.parse().expect("toml");
+        registry::Registry::builtin()
+            .find("geometric")
+            .map(|e| e.build(&table).err())
+            .expect("registered")
+    };
+    for bad in [
+        "slack_swing = nan",
+        "slack_swing = 1.0",
+        "slack_swing = -0.1",
+    ] {
+        let err = build(bad).unwrap_or_else(|| panic!("{bad}: accepted"));
+        assert!(
+            err.contains("slack_swing must be in [0, 1)"),
+            "{bad}: {err}"
+        );
+    }
+    for bad in ["swing_speed = 0.0", "swing_speed = inf"] {
+        let err = build(bad).unwrap_or_else(|| panic!("{bad}: accepted"));
+        assert!(err.contains("swing_speed"), "{bad}: {err}");
+    }
+    assert!(build("slack_swing = 0.0\nswing_speed = 0.1").is_none());
 }
