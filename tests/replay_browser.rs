@@ -135,7 +135,13 @@ fn chromium_renders_the_paper_tank_replay_and_play_advances_time() {
     let dom = headless(
         &dir.join("profile-dom"),
         &format!("{url}#autoplay&speed=4"),
-        &["--virtual-time-budget=3000".into(), "--dump-dom".into()],
+        &[
+            "--virtual-time-budget=3000".into(),
+            // without it the virtual clock sometimes ran out before any animation frame (time
+            // stayed 0 with playing = true: 3 of 31 runs here, once in CI); with it 0 of 35
+            "--run-all-compositor-stages-before-draw".into(),
+            "--dump-dom".into(),
+        ],
     );
     let s = status(&dom);
     eprintln!("page status: {s}");
