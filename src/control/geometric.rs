@@ -686,7 +686,8 @@ impl Geometric {
                     // plan does not hold (the vehicle is free) and the heading cannot steer the
                     // cable: the surge carries the vehicle across its cable at the law's rate
                     let slack = self.cable_len[i] - t.len;
-                    let across = (vehicles[i].heading - t.r.y.atan2(t.r.x)).sin();
+                    // sin(θ_i − ψ_i) = −e_i/l_i (e_i = r_i·n_i)
+                    let across = -t.e / t.len;
                     if h.slow
                         && p.slack_swing > 0.0
                         && slack > p.slack_swing * self.cable_len[i]
@@ -740,13 +741,13 @@ impl Geometric {
             // depends on it (η_i ω̇_i) and the planned tension's moment −T_i h_i e_i/l_i acts on
             // the yaw, fed forward (both vanish at h = 0: the paper's law)
             let wdot = (torque - veh.yaw_drag(wi)) / veh.inertia;
+            let surge = vehicles[i].velocity.dot(&u(vehicles[i].heading));
             let force = if let Some(vd) = swing {
                 slack_swung = true;
-                let vi = vehicles[i].velocity.dot(&u(vehicles[i].heading));
-                veh.surge_drag(vd) + veh.mass * SWING_GAIN * (vd - vi) + self.tensions[i] * ratio
+                veh.surge_drag(vd) + veh.mass * SWING_GAIN * (vd - surge) + self.tensions[i] * ratio
             } else if ratio.abs() < B_SINGULAR {
                 b_singular = true;
-                veh.surge_drag(vehicles[i].velocity.dot(&u(vehicles[i].heading)))
+                veh.surge_drag(surge)
             } else {
                 veh.mass * (t.beta * a + t.gamma * alpha + t.eta * wdot + t.kappa)
                     + veh.surge_drag(t.v_i)
