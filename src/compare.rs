@@ -64,7 +64,7 @@ pub fn run_all_with(
                 track: tracks.then(|| Track::new(name, model.world())),
             };
             let metrics = match episode.runner(model, registry) {
-                Err(e) => stand_in(model, e).finish(0.0),
+                Err(e) => unstarted(model, e).finish(0.0),
                 Ok(r) => r.run_observed(&mut [&mut trace]).expect("no i/o"),
             };
             CompareRun {
@@ -104,34 +104,16 @@ impl Observer for Trace {
     }
 }
 
-/// A runner of `model` whose controller fails at reset with `why` (an episode that could not
-/// be set up), so the run records it as `controller_failed` and the other runs go on.
-pub(crate) fn stand_in(model: &Model, why: impl std::fmt::Display) -> Runner {
-    Runner::with_plant(
-        model,
-        Box::new(crate::physics::RapierPlant::new(model)),
-        Box::new(Unbuildable(why.to_string())),
-    )
-}
-
-/// A stand-in that fails at reset with the build error, so the run records it.
-struct Unbuildable(String);
-impl crate::control::Controller for Unbuildable {
-    fn reset(
-        &mut self,
-        _: &crate::control::PlantInfo,
-        _: u64,
-    ) -> Result<(), crate::control::ControlError> {
-        Err(crate::control::ControlError(self.0.clone()))
-    }
-    fn update(
-        &mut self,
-        _: &crate::control::Observation,
-        _: &mut crate::control::Command,
-        _: &mut crate::control::Diagnostics,
-    ) -> Result<(), crate::control::ControlError> {
-        Err(crate::control::ControlError(self.0.clone()))
-    }
+/// A run of `model` that could not be set up (`why`: the episode's error), already ended as
+/// `controller_failed` at t = 0, so that it is recorded and the other runs go on.
+pub(crate) fn unstarted(model: &Model, why: impl std::fmt::Display) -> Runner {
+    let plant = Box::new(crate::physics::RapierPlant::new(model));
+    let mut runner = Runner::without_controller(model, plant);
+    runner.terminate(
+        crate::metrics::Termination::ControllerFailed,
+        format!("reset: {why}"),
+    );
+    runner
 }
 
 /// Every metric of a run as (column, value) pairs: numbers, termination, flags flattened

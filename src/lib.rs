@@ -13,45 +13,65 @@
 //! Layers, bottom first; each uses only layers below it (pinned by
 //! `tests/control/controller_contract.rs`, which fails on an upward `use` or an import circle):
 //!
-//! 1. `geometry`, `trajectory`: the paper's objects and references; `chain`: the lumped-mass
+//! 1. `input`: the one reader of user-named files (regular files only, size-limited);
+//!    `geometry`, `trajectory`: the paper's objects and references; `chain`: the lumped-mass
 //!    cable's integrator (pure math)
 //! 2. `world`: the spec, its loader and rules, the compiled `Model` and the `PlantInfo` it gives
 //!    controllers
 //! 3. `plant` (the plant interface, `Wrench`), `water`, `hydro`, `disturbance`
 //! 4. `physics` (the Rapier plant; the only module that imports rapier), `ideal`
 //! 5. `control`: the controller boundary, the registry and the controllers
-//! 6. `sensing`, `actuation`, `metrics`, `record` (the log schema), `manifest`, `outdir`
-//! 7. `report`: figures, replay, MCAP
-//! 8. `runner`: the loop, episodes and observers
-//! 9. `rundir`, `compare`, `bench`: one run directory, many runs, step rates
-//! 10. `sweep`: grids of runs and scenario suites with their scorecards (builds on `compare`'s
-//!     metric columns)
-//! 11. `cli`: one file per command
+//! 6. `sensing`, `actuation`, `metrics`, `record` (the log schema and writer), `manifest`,
+//!    `outdir`
+//! 7. `runlog`: the one `log.csv` reader
+//! 8. `report`: figures, replay, MCAP            (feature `report`)
+//! 9. `runner`: the loop (steppable without a controller), episodes and observers
+//! 10. `rundir`: one run directory; `compare`, `bench`: many runs, step rates (feature `harness`)
+//! 11. `sweep`: grids of runs and scenario suites with their scorecards (feature `harness`)
+//! 12. `cli`: one file per command                (feature `cli`)
+//!
+//! # Cargo features
+//!
+//! The default feature `cli` builds the `flotilla` command line and everything it needs:
+//! `harness` (compare, sweep, suite, bench: rayon, progress bars) and `report` (figures with
+//! plotters, the HTML replay, MCAP). With `default-features = false` the crate is the simulator
+//! core alone: world, model, plants, controllers, runner, metrics, the run log and run
+//! directory (`rundir` then refuses plots, replay and MCAP with a typed error). The `mpc`
+//! controller's patched QP solver (`vendor/clarabel`) is an ordinary path dependency, so it
+//! reaches crates that depend on flotilla too.
 //!
 //! The Python bindings (`python/`, a workspace member built by maturin) sit on top: worlds,
 //! runs, Python controllers through the [`control::Controller`] boundary, and Gymnasium
-//! environments over the runner's externally driven stepping ([`runner::Runner::advance_to_tick`]).
+//! environments over the runner's controller-free stepping
+//! ([`runner::Runner::without_controller`], [`runner::Runner::advance_to_tick`]).
 
 pub mod actuation;
+#[cfg(feature = "harness")]
 pub mod bench;
 pub mod chain;
+#[cfg(feature = "cli")]
 pub mod cli;
+#[cfg(feature = "harness")]
 pub mod compare;
 pub mod control;
 pub mod disturbance;
 pub mod geometry;
 pub mod hydro;
 pub mod ideal;
+pub mod input;
 pub mod manifest;
 pub mod metrics;
 pub mod outdir;
 pub mod physics;
 pub mod plant;
 pub mod record;
+#[cfg(feature = "report")]
 pub mod report;
 pub mod rundir;
+pub mod runlog;
 pub mod runner;
 pub mod sensing;
+#[cfg(feature = "harness")]
 pub mod sweep;
 pub mod trajectory;
 pub mod water;

@@ -6,7 +6,7 @@
 //! are written in Rust's shortest round-trip form, so equal runs give byte-identical files.
 //!
 //! [`LogSchema`] is the one definition of the columns: the writer ([`LogWriter`]) writes its
-//! header and rows in its order, and readers (`report::runlog`) and tests look columns up
+//! header and rows in its order, and readers (`runlog`) and tests look columns up
 //! through it.
 
 use std::fmt::Write as _;

@@ -13,8 +13,8 @@ use thiserror::Error;
 use crate::control::registry::Registry;
 use crate::manifest::{sorted_json, RunManifest};
 use crate::metrics::Metrics;
-use crate::report::error::ReportError;
-use crate::report::mcap::McapSummary;
+#[cfg(feature = "report")]
+use crate::report::{error::ReportError, mcap::McapSummary};
 use crate::runner::{Episode, LogObserver, SetupError};
 use crate::world::Model;
 
@@ -61,12 +61,16 @@ pub enum RunError {
     /// The plots, replay and MCAP are drawn from the log.
     #[error("plots, replay and mcap need the log")]
     NoLog,
+    /// The plots, replay and MCAP need flotilla's `report` cargo feature.
+    #[error("plots, replay and mcap need flotilla built with its `report` feature")]
+    NoReport,
     #[error("{what} {}: {source}", path.display())]
     Io {
         what: &'static str,
         path: PathBuf,
         source: std::io::Error,
     },
+    #[cfg(feature = "report")]
     #[error("{what}: {source}")]
     Report {
         what: &'static str,
@@ -79,7 +83,7 @@ impl RunError {
     pub fn is_bad_input(&self) -> bool {
         matches!(
             self,
-            RunError::Setup(_) | RunError::NoLog | RunError::Busy(_)
+            RunError::Setup(_) | RunError::NoLog | RunError::NoReport | RunError::Busy(_)
         )
     }
 }
@@ -94,6 +98,7 @@ pub struct RunRecord {
     pub figures: Vec<PathBuf>,
     /// Size of `replay.html` (bytes), when written.
     pub replay_bytes: Option<u64>,
+    #[cfg(feature = "report")]
     pub mcap: Option<McapSummary>,
 }
 
@@ -107,8 +112,12 @@ pub fn write_run(
     options: &RunOptions,
     provenance: &Provenance,
 ) -> Result<RunRecord, RunError> {
-    if !options.log && (options.plots || options.replay || options.mcap) {
+    let drawn = options.plots || options.replay || options.mcap;
+    if !options.log && drawn {
         return Err(RunError::NoLog);
+    }
+    if drawn && cfg!(not(feature = "report")) {
+        return Err(RunError::NoReport);
     }
     // the episode's own model, compiled once; the runner reuses it as it is
     let run_model = episode.model(model, registry).map_err(SetupError::from)?;
@@ -148,18 +157,30 @@ pub fn write_run(
     .map_err(io("cannot write", &log_path))?;
     let path = dir.join("metrics.json");
     std::fs::write(&path, sorted_json(&metrics)).map_err(io("cannot write", &path))?;
+    #[allow(unused_mut)] // the drawn outputs need the `report` feature
     let mut record = RunRecord {
         dir: dir.to_path_buf(),
         manifest,
         metrics,
         figures: Vec::new(),
         replay_bytes: None,
+        #[cfg(feature = "report")]
         mcap: None,
     };
+    #[cfg(feature = "report")]
+    draw(options, &log_path, &mut record)?;
+    Ok(record)
+}
+
+/// The outputs drawn from the written log: the Fig. 2 panels, the replay, the MCAP file.
+#[cfg(feature = "report")]
+fn draw(options: &RunOptions, log_path: &Path, record: &mut RunRecord) -> Result<(), RunError> {
+    let dir = record.dir.clone();
+    let dir = dir.as_path();
     let report = |what| move |source| RunError::Report { what, source };
     if options.plots {
         record.figures =
-            crate::report::fig2::write_fig2(&log_path, dir).map_err(report("plotting"))?;
+            crate::report::fig2::write_fig2(log_path, dir).map_err(report("plotting"))?;
     }
     if options.replay {
         let track = crate::report::replay::Track::from_run_dir(dir).map_err(report("replay"))?;
@@ -168,10 +189,11 @@ pub fn write_run(
         record.replay_bytes = Some(n);
     }
     if options.mcap {
-        let log = crate::report::runlog::RunLog::read(&log_path).map_err(report("mcap"))?;
+        let log = crate::runlog::RunLog::read(log_path)
+            .map_err(|e| report("mcap")(ReportError::from(e)))?;
         let s =
             crate::report::mcap::write_mcap(&log, &dir.join("run.mcap")).map_err(report("mcap"))?;
         record.mcap = Some(s);
     }
-    Ok(record)
+    Ok(())
 }

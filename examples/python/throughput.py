@@ -28,7 +28,7 @@ class Trivial:
 
 
 def best(f, repeats):
-    """The median rate of `repeats` runs (the host has slow spells; see README Performance)."""
+    """The median rate of `repeats` runs (the host has slow spells; see docs/results.md, Performance)."""
     return statistics.median(f() for _ in range(repeats))
 
 

@@ -5,7 +5,6 @@
 //! and lag downstream. The vector, the action, the reward and the termination are defined
 //! here once and documented in `flotilla/gym.py`.
 
-use flotilla::control::registry::Registry;
 use flotilla::control::{wrap_angle, HeldMeasurements, Wrench};
 use flotilla::metrics::LiveCounts;
 use flotilla::runner::{Episode, PlantKind, Runner};
@@ -147,12 +146,13 @@ impl Core {
     }
 
     fn build(&mut self, seed: u64) -> Result<(), String> {
-        let reg = Registry::builtin();
+        let reg = crate::registry();
+        // the world's own controller: never built, only its name is part of the model
         let episode = Episode {
             seed,
-            controller: "open_loop".into(),
             duration: self.duration,
             plant: self.plant,
+            ..Episode::of(&self.base)
         };
         let model = episode.model(&self.base, &reg).map_err(|e| {
             e.problems
@@ -161,10 +161,8 @@ impl Core {
                 .collect::<Vec<_>>()
                 .join("\n")
         })?;
-        // the runner's own controller is never called in this mode
-        let idle = reg.build(&model.world().controller, Some("open_loop"))?;
         let plant = self.plant.build(&model).map_err(|e| e.to_string())?;
-        self.runner = Some(Runner::with_plant(&model, plant, idle));
+        self.runner = Some(Runner::without_controller(&model, plant));
         Ok(())
     }
 

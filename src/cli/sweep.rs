@@ -8,7 +8,7 @@ use crate::sweep::{Outcome, Shard};
 
 #[derive(clap::Args)]
 pub struct SweepArgs {
-    /// Sweep spec, or for `suite` the suite file (TOML; formats in README and `flotilla::sweep`).
+    /// Sweep spec, or for `suite` the suite file (TOML; formats in docs/sweeps.md and `flotilla::sweep`).
     spec: PathBuf,
     /// Worker threads (default: all cores).
     #[arg(long)]

@@ -38,6 +38,15 @@ pub(crate) fn write_error(path: &Path) -> impl FnOnce(std::io::Error) -> ReportE
     }
 }
 
+impl From<crate::runlog::LogError> for ReportError {
+    fn from(e: crate::runlog::LogError) -> Self {
+        match e {
+            crate::runlog::LogError::Io(e) => ReportError::Io(e),
+            crate::runlog::LogError::Format(m) => ReportError::Format(m),
+        }
+    }
+}
+
 impl ReportError {
     /// An output could not be written (exit 1); every other report error is about the input.
     pub fn is_write(&self) -> bool {

@@ -10,8 +10,8 @@ use super::plot::{
     finite_range, path_series, plottable, thin_markers, time_series, vehicle_color, write_panels,
     Dash, LegendEntry, LegendSample, Mark, Markers, Panel, DASHED, DOTTED, LOAD, REFERENCE,
 };
-use super::runlog::{BodySeries, RunLog};
 use crate::plant::CableCondition;
+use crate::runlog::{BodySeries, RunLog};
 
 /// Writes the six panels of the paper's Fig. 2 for the run whose log is `log_csv` into `out_dir`:
 /// fig2_trajectories.svg (reference dotted, load solid, each vehicle; x east, y north, equal axis scale),

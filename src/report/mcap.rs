@@ -23,7 +23,7 @@ use std::path::Path;
 use serde_json::{json, Value};
 
 use super::error::{write_error, ReportError};
-use super::runlog::{BodySeries, RunLog};
+use crate::runlog::{BodySeries, RunLog};
 
 fn mcap_error(e: mcap::McapError, out: &Path) -> ReportError {
     match e {

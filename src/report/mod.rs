@@ -1,4 +1,5 @@
-//! Reports: figures, replays and exports built from run outputs.
+//! Reports: figures, replays and exports built from run outputs (the `report` feature; the
+//! run-log reader they share is the core's [`crate::runlog`]).
 
 pub mod error;
 pub mod fig2;
@@ -7,4 +8,3 @@ pub mod mcap;
 pub mod overlay;
 pub mod plot;
 pub mod replay;
-pub mod runlog;

@@ -19,9 +19,9 @@ use std::path::{Path, PathBuf};
 use serde_json::json;
 
 use super::error::{io_error, write_error, ReportError};
-use super::runlog::RunLog;
 use crate::manifest::RunManifest;
 use crate::plant::{CableCondition, PlantState};
+use crate::runlog::RunLog;
 use crate::trajectory::ReferenceSample;
 use crate::world::{Pose2, World};
 
@@ -111,7 +111,7 @@ impl Track {
                 .map(|((x, y), h)| [*x, *y, *h])
                 .collect()
         };
-        let body = |b: &super::runlog::BodySeries| zip3(&b.x, &b.y, &b.heading);
+        let body = |b: &crate::runlog::BodySeries| zip3(&b.x, &b.y, &b.heading);
         Track {
             label: label.to_string(),
             world: world.clone(),

@@ -5,6 +5,14 @@
 //! are handed to the plant at the start of a step. A [`Runner`] is the mutable data of one
 //! [`Episode`] over an immutable [`Model`]; `run`, `compare`, `sweep` and `bench` are thin
 //! layers over it.
+//!
+//! A runner needs no controller: [`Runner::without_controller`] is stepped by its caller (a
+//! Gymnasium environment, an RL policy, a controller in another language), like MuJoCo's
+//! `mj_step1` / `mj_step2`: [`Runner::advance_to_tick`] simulates up to the next control tick
+//! and stops there with the tick's [`Observation`]; the caller computes a command and hands it
+//! to [`Runner::apply_tick`], which requests it from the thrusters and simulates that step.
+//! [`Runner::step`] does the same with the runner's own controller, or with the held command
+//! (see [`Runner::set_command`]) when it has none.
 
 mod monitor;
 
@@ -231,11 +239,12 @@ pub struct RunTimings {
     pub metrics: std::time::Duration,
 }
 
-/// One episode of a model with a controller: the mutable data of a run.
+/// One episode of a model, with or without a controller: the mutable data of a run.
 pub struct Runner {
     model: Model,
     plant: Box<dyn Plant>,
-    controller: Box<dyn Controller>,
+    /// `None`: the caller chooses the commands ([`Runner::apply_tick`], [`Runner::set_command`]).
+    controller: Option<Box<dyn Controller>>,
     sensing: Sensing,
     actuators: Actuators,
     obs: Observation,
@@ -280,20 +289,27 @@ impl Runner {
         plant: Box<dyn Plant>,
         mut controller: Box<dyn Controller>,
     ) -> Self {
+        let seed = model.world().simulation.seed;
+        let reset = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            controller.reset(model.plant_info(), seed)
+        }));
+        let mut runner = Self::without_controller(model, plant);
+        runner.controller = Some(controller);
+        match reset {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => runner.terminate(Termination::ControllerFailed, format!("reset: {e}")),
+            Err(_) => runner.terminate(Termination::ControllerFailed, "reset panicked".into()),
+        }
+        runner
+    }
+
+    /// A runner with no controller: its caller chooses every command, through
+    /// [`Runner::advance_to_tick`] and [`Runner::apply_tick`] (or [`Runner::set_command`] and
+    /// [`Runner::step`]). Until a command is given the thrusters are asked for nothing.
+    pub fn without_controller(model: &Model, plant: Box<dyn Plant>) -> Self {
         let world = model.world();
         let n = model.vehicle_count();
         let sim = world.simulation;
-        let mut termination = None;
-        let reset = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            controller.reset(model.plant_info(), sim.seed)
-        }));
-        match reset {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => {
-                termination = Some((Termination::ControllerFailed, format!("reset: {e}")))
-            }
-            Err(_) => termination = Some((Termination::ControllerFailed, "reset panicked".into())),
-        }
         let metrics = MetricsAccumulator::new(model, plant.state());
         let mut faults: Vec<(usize, Fault)> = world
             .faults
@@ -328,11 +344,11 @@ impl Runner {
             step: 0,
             control_every: model.control_every(),
             log_every: model.log_every(),
-            termination,
+            termination: None,
             profile: None,
             model: model.clone(),
             plant,
-            controller,
+            controller: None,
         }
     }
 
@@ -378,16 +394,14 @@ impl Runner {
         self.sensing.deliver(self.step, s, &mut self.obs);
     }
 
-    /// The controller's update on the tick's observation.
+    /// The controller's update on the tick's observation (none: the held command stays).
     fn control_tick(&mut self) {
         let t = self.obs.t;
+        let Some(ctrl) = self.controller.as_mut() else {
+            return;
+        };
         // a panicking controller ends its own run, never the process (compare and sweep go on)
-        let (ctrl, obs, req, diag) = (
-            &mut self.controller,
-            &self.obs,
-            &mut self.requested,
-            &mut self.diagnostics,
-        );
+        let (obs, req, diag) = (&self.obs, &mut self.requested, &mut self.diagnostics);
         let outcome =
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| ctrl.update(obs, req, diag)))
                 .unwrap_or_else(|payload| {
@@ -524,8 +538,8 @@ impl Runner {
     /// up to the next control tick and stops there with its observation delivered
     /// ([`Runner::observation`]), so that the caller can choose the tick's command and hand it
     /// to [`Runner::apply_tick`]. Between ticks the last command is held, as for a
-    /// controller. The runner's own controller is not called. Returns false when the run is
-    /// over (see [`Runner::termination`]).
+    /// controller. A runner's own controller, if it has one, is not called. Returns false when
+    /// the run is over (see [`Runner::termination`]).
     pub fn advance_to_tick(&mut self) -> bool {
         loop {
             if self.tick_pending {
@@ -556,6 +570,18 @@ impl Runner {
             return false;
         }
         self.tick_pending = false;
+        if !self.set_command(command) {
+            return false;
+        }
+        self.metrics.on_diagnostics(&self.diagnostics);
+        self.actuate();
+        self.advance()
+    }
+
+    /// Holds `command` as the request to the thrusters from now on (until the next tick's
+    /// controller, or the next command). A non-finite command or one of the wrong length ends
+    /// the run as `controller_failed` and returns false.
+    pub fn set_command(&mut self, command: &[Wrench]) -> bool {
         let t = self.step as f64 * self.model.dt();
         if command.len() != self.requested.vehicles.len() {
             self.termination = Some((
@@ -582,9 +608,12 @@ impl Runner {
             return false;
         }
         self.requested.vehicles.copy_from_slice(command);
-        self.metrics.on_diagnostics(&self.diagnostics);
-        self.actuate();
-        self.advance()
+        true
+    }
+
+    /// Whether this runner calls a controller of its own at each tick.
+    pub fn has_controller(&self) -> bool {
+        self.controller.is_some()
     }
 
     /// The observation of the latest control tick (what a controller was, or is about to be,

@@ -85,7 +85,7 @@ impl Manifest {
         else {
             return Ok(None);
         };
-        let text = std::fs::read_to_string(&p).map_err(io_err("cannot read", &p))?;
+        let text = super::read_input(&p, "sweep manifest", crate::input::TEXT_MAX_BYTES)?;
         serde_json::from_str(&text)
             .map(Some)
             .map_err(|e| SweepError::Bad(format!("{}: not a sweep manifest: {e}", p.display())))

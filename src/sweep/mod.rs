@@ -125,16 +125,21 @@ use manifest::Manifest;
 use results::{read_results, write_rows, Row};
 use summary::{heatmaps, overall, summary, Table};
 
-use crate::compare::{columns, stand_in};
+use crate::compare::{columns, unstarted};
 use crate::control::registry::Registry;
 use crate::metrics::Metrics;
 use crate::runner::Episode;
 use crate::world::{Model, WorldError};
 
 /// Why a sweep or merge stopped: bad input (exit 2) or an I/O failure (exit 1).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SweepError {
+    /// The spec, a file it names, or an output directory is refused; the message names the
+    /// file (and line), the field and the rule.
+    #[error("{0}")]
     Bad(String),
+    /// An output could not be written or read back.
+    #[error("{0}")]
     Io(String),
 }
 
@@ -143,14 +148,6 @@ impl SweepError {
         match self {
             SweepError::Bad(_) => 2,
             SweepError::Io(_) => 1,
-        }
-    }
-}
-
-impl std::fmt::Display for SweepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SweepError::Bad(m) | SweepError::Io(m) => f.write_str(m),
         }
     }
 }
@@ -172,6 +169,22 @@ fn hold(out: &Path) -> Result<crate::outdir::Held, SweepError> {
 pub(crate) fn io_err(what: &str, path: &Path) -> impl FnOnce(std::io::Error) -> SweepError {
     let what = format!("{what} {}", path.display());
     move |e| SweepError::Io(format!("{what}: {e}"))
+}
+
+/// The text of an output file read back (to resume or merge): a file that cannot be read is
+/// an i/o error, one that is not a regular file, too large or not text is bad input.
+pub(crate) fn read_input(
+    path: &Path,
+    what: &'static str,
+    limit: u64,
+) -> Result<String, SweepError> {
+    use crate::input::{read_bytes, InputError};
+    let bytes = read_bytes(path, what, limit).map_err(|e| match e {
+        InputError::Io { .. } => SweepError::Io(e.to_string()),
+        _ => SweepError::Bad(e.to_string()),
+    })?;
+    String::from_utf8(bytes)
+        .map_err(|_| SweepError::Bad(format!("{}: not UTF-8 text", path.display())))
 }
 
 /// `--shard K/N`: this process does the runs with index % N == K.
@@ -301,13 +314,25 @@ fn prepare(plan: Plan, reg: &Registry) -> Result<Prepared, SweepError> {
             String::new()
         };
         let world_path = plan.world_path(fam);
-        let world_text = std::fs::read_to_string(&world_path).map_err(|e| {
+        let world_text = crate::input::read_text(&world_path, "world file").map_err(|e| {
             SweepError::Bad(format!(
-                "{}: {label}world: cannot read {}: {e}",
+                "{}: {label}world: cannot read {}: {}",
                 fam.at,
-                world_path.display()
+                world_path.display(),
+                e.reason()
             ))
         })?;
+        if toml::from_str::<toml::Table>(&world_text).is_err() {
+            // the world loader's own message: the base world's file, line, column and rule
+            let file = world_path.display().to_string();
+            if let Err(e) = crate::world::load_str(&world_text, &file) {
+                return Err(SweepError::Bad(format!(
+                    "{}: {label}the base world does not parse:{}",
+                    fam.at,
+                    world_problems(&e)
+                )));
+            }
+        }
         let expand = |o: &[String]| {
             scenario::expand(o, &world_text)
                 .map_err(|e| SweepError::Bad(format!("{}: {label}{e}", fam.at)))
@@ -398,7 +423,7 @@ fn prepare(plan: Plan, reg: &Registry) -> Result<Prepared, SweepError> {
         .iter()
         .max_by_key(|w| w.vehicle_count())
         .expect("at least one cell");
-    let template = stand_in(widest, "the header's template").finish(0.0);
+    let template = unstarted(widest, "the header's template").finish(0.0);
     let mut header = fixed_columns(&plan);
     header.extend(columns);
     header.push("success".into());
@@ -543,7 +568,7 @@ fn run_row(p: &Prepared, reg: &Registry, i: u64) -> Vec<u8> {
     };
     let m = episode
         .runner(model, reg)
-        .unwrap_or_else(|e| stand_in(model, e))
+        .unwrap_or_else(|e| unstarted(model, e))
         .run(None::<std::io::Sink>)
         .expect("no log, no i/o");
     let mut cells = vec![i.to_string(), id.cell.to_string()];

@@ -25,7 +25,7 @@ where
 /// The complete rows of a `results.csv` by run index, and its header. A last line without its
 /// newline (an interrupted write) and rows of the wrong width are dropped.
 pub(crate) fn read_results(path: &Path) -> Result<(Row, BTreeMap<u64, Row>), SweepError> {
-    let text = std::fs::read_to_string(path).map_err(io_err("cannot read", path))?;
+    let text = super::read_input(path, "results table", crate::input::TABLE_MAX_BYTES)?;
     let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)

@@ -326,14 +326,9 @@ pub struct Family {
 }
 
 /// A spec the sweep refuses; the message names the file (and line) and the field.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
 pub struct SpecError(pub String);
-
-impl std::fmt::Display for SpecError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
 
 /// A broken rule: the TOML path it is located at, the field as named in the message, the rule.
 struct Rule {
@@ -706,9 +701,14 @@ impl Family {
     }
 }
 
-fn read(path: &Path, what: &str) -> Result<String, SpecError> {
-    std::fs::read_to_string(path)
-        .map_err(|e| SpecError(format!("{}: cannot read the {what}: {e}", path.display())))
+fn read(path: &Path, what: &'static str) -> Result<String, SpecError> {
+    crate::input::read_text(path, what).map_err(|e| {
+        SpecError(format!(
+            "{}: cannot read the {what}: {}",
+            path.display(),
+            e.reason()
+        ))
+    })
 }
 
 /// Syntax, non-finite numbers and strict types of a spec text, and the locator of its paths.

@@ -184,8 +184,9 @@ impl WorldError {
 /// numbers. The semantic rules are [`super::Model::compile`]'s.
 pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| WorldError::single(&file, "-", format!("cannot read the file: {e}")))?;
+    let text = crate::input::read_text(path, "world file").map_err(|e| {
+        WorldError::single(&file, "-", format!("cannot read the file: {}", e.reason()))
+    })?;
     let text = if overrides.is_empty() {
         text
     } else {
@@ -516,6 +517,7 @@ fn path_at(spans: &[(String, Range<usize>)], pos: usize) -> Option<String> {
 
 /// The span in `item` (a parsed document) of a dotted path (`family[1].param[0]`), or of its
 /// nearest ancestor present (the sweep and suite files locate their rules with it).
+#[cfg_attr(not(feature = "harness"), allow(dead_code))]
 pub(crate) fn span_in(item: &Item, path: &str) -> Option<Range<usize>> {
     span_of(&walk(item), path)
 }

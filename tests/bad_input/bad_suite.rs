@@ -199,3 +199,25 @@ fn family_world_that_cannot_be_read() {
         &["family `a`", "cannot read", "no_such_world.toml"],
     );
 }
+
+#[test]
+fn a_family_base_world_that_does_not_parse_is_reported_at_its_own_file_and_line() {
+    // it was reported at the family alone, with neither the world's path nor its line
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("bad_suite");
+    std::fs::create_dir_all(&dir).unwrap();
+    let world = dir.join("unparsable_world.toml");
+    std::fs::write(&world, "[load]\nmass = = 1\n").unwrap();
+    let t = format!(
+        "{HEAD}[[family]]\nname = \"a\"\nworld = \"{}\"\n",
+        world.display()
+    );
+    assert_suite_rejected(
+        "suite_unparsable_world",
+        &t,
+        line_of(&t, "[[family]]"),
+        &[
+            "the base world does not parse",
+            &format!("{}:2:8: -: TOML syntax error", world.display()),
+        ],
+    );
+}

@@ -409,3 +409,44 @@ fn mcap_on_a_full_disk_is_exit_1_naming_run_mcap_not_malformed_log() {
     let err = refused(&args, 1, &["cannot write", "run.mcap", "No space left"]);
     assert!(!err.contains("malformed"), "{err}");
 }
+
+#[test]
+fn a_device_or_fifo_named_as_an_input_is_refused_not_read_until_memory_runs_out() {
+    // `check /dev/zero` grew ~530 MB/s until killed; a FIFO blocked forever in `open`
+    for cmd in ["check", "run"] {
+        refused(
+            &[cmd, "/dev/zero"],
+            2,
+            &["/dev/zero", "not a regular file (a device)"],
+        );
+    }
+    let dir = tmp("fifo");
+    let fifo = dir.join("world.toml");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+    let fifo = fifo.to_str().unwrap();
+    refused(&["check", fifo], 2, &["not a regular file (a FIFO)"]);
+    // a sweep spec and a suite whose base world is the device
+    let spec = dir.join("spec.toml");
+    std::fs::write(
+        &spec,
+        "world = \"/dev/zero\"\ncontrollers = [\"geometric\"]\nseeds = 1\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    refused(
+        &[
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        2,
+        &["/dev/zero", "not a regular file (a device)"],
+    );
+    refused(
+        &["sweep", "/dev/zero", "--out", out.to_str().unwrap()],
+        2,
+        &["not a regular file (a device)"],
+    );
+}

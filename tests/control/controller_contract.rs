@@ -216,7 +216,7 @@ fn controller_modules_do_not_import_the_engine() {
 /// The layers of `src/`, bottom first (the same list as `lib.rs`'s docs): a module may use only
 /// modules of lower layers.
 const LAYERS: &[&[&str]] = &[
-    &["geometry", "trajectory", "chain"],
+    &["input", "geometry", "trajectory", "chain"],
     &["world"],
     &["plant", "water", "hydro", "disturbance"],
     &["physics", "ideal"],
@@ -229,6 +229,7 @@ const LAYERS: &[&[&str]] = &[
         "manifest",
         "outdir",
     ],
+    &["runlog"],
     &["report"],
     &["runner"],
     &["rundir", "compare", "bench"],

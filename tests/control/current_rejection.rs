@@ -10,7 +10,7 @@
 use crate::support;
 
 use flotilla::metrics::Metrics;
-use flotilla::report::runlog::RunLog;
+use flotilla::runlog::RunLog;
 use flotilla::world::World;
 
 const DIRECTIONS: [[f64; 2]; 4] = [[0.02, 0.0], [-0.02, 0.0], [0.0, 0.02], [0.0, -0.02]];

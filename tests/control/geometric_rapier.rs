@@ -2,7 +2,7 @@
 //! (`geometric`: the stern hitch, the full drag and the tension loop) and as published
 //! (`geometric_paper`): on the Rapier plant both converge to the curve, the extended law to
 //! ≤ 1.5 mm and the published one to ≤ 5 mm settled RMS, with no slack after 15 s, and their
-//! thrust and torque (read back from `log.csv` through `report::runlog`) fall after convergence
+//! thrust and torque (read back from `log.csv` through `runlog`) fall after convergence
 //! as in the paper's Fig. 2. On the ideal plant with the cables at the centres each law on its own
 //! model tracks to ≤ 0.1 mm; with them at the sterns the published law has its cables push
 //! (2.8 % of the time with linear drag) and loses the load with the paper tank's quadratic drag,
@@ -14,7 +14,7 @@
 use crate::support;
 
 use flotilla::metrics::Metrics;
-use flotilla::report::runlog::RunLog;
+use flotilla::runlog::RunLog;
 use flotilla::world::{load_world, World};
 
 fn run(w: &World, ideal: bool) -> (Metrics, RunLog) {

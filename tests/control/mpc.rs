@@ -9,7 +9,7 @@ use crate::support;
 use flotilla::control::registry;
 use flotilla::world::World;
 
-fn series<'a>(log: &'a flotilla::report::runlog::RunLog, name: &str) -> &'a [f64] {
+fn series<'a>(log: &'a flotilla::runlog::RunLog, name: &str) -> &'a [f64] {
     &log.diagnostics
         .iter()
         .find(|(n, _)| n == name)
@@ -18,7 +18,7 @@ fn series<'a>(log: &'a flotilla::report::runlog::RunLog, name: &str) -> &'a [f64
 }
 
 /// The largest excess of a request over its thruster box (N; ≤ 0 when every request fits).
-fn box_excess(w: &World, log: &flotilla::report::runlog::RunLog) -> f64 {
+fn box_excess(w: &World, log: &flotilla::runlog::RunLog) -> f64 {
     let mut worst = f64::NEG_INFINITY;
     for (v, spec) in log.vehicles.iter().zip(&w.vehicles) {
         let t = spec.thrusters;

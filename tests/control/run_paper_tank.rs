@@ -1,12 +1,12 @@
 //! End to end: `flotilla run worlds/paper_tank.toml` completes with termination "completed",
 //! finite metrics with every documented key, a log with one row per logged step whose header is
-//! exactly `record::LogSchema`'s (read back through `report::runlog`) and a manifest that
+//! exactly `record::LogSchema`'s (read back through `runlog`) and a manifest that
 //! reproduces the run.
 
 use std::process::Command;
 
 use flotilla::record::LogSchema;
-use flotilla::report::runlog::RunLog;
+use flotilla::runlog::RunLog;
 
 #[test]
 fn paper_tank_run_completes_with_finite_metrics() {

@@ -252,7 +252,7 @@ fn load_drifting_onto_a_vehicle_folds_the_plain_formation_but_not_the_recovery()
     // measured at 1.5×: plain 0.46 m (19 % settled slack), recovery 2.2e-2 m with no settled
     // slack (4.4e-2 m, 2 % at the old 2 % recovery threshold). Worse than on the published law
     // (1.2e-2 m): the gust is an unmodelled force on the load, which the current estimate reads
-    // as a current until it fades (README's gust table)
+    // as a current until it fades (docs/results.md's gust table)
     let k = 1.5;
     let plain = run("load_drift", "geometric", &drift(k));
     let rec = run("load_drift", "geometric_recovery", &drift(k));

@@ -12,7 +12,7 @@ use crate::common;
 
 use std::path::{Path, PathBuf};
 
-use flotilla::report::runlog::RunLog;
+use flotilla::runlog::RunLog;
 use flotilla::world::{load_world, Pose2};
 
 const WORLD: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/slack_start_chain.toml");
@@ -67,7 +67,7 @@ fn a_chain_run_logs_its_readings_and_shape_and_they_agree() {
             assert!(ch.max_tension[i] >= ch.load_tension[i] - 1e-15, "row {i}");
             assert!(ch.bow[i] >= 0.0);
             // the bow is the logged nodes' largest distance from the logged chord
-            let pose = |b: &flotilla::report::runlog::BodySeries| Pose2 {
+            let pose = |b: &flotilla::runlog::BodySeries| Pose2 {
                 x: b.x[i],
                 y: b.y[i],
                 heading: b.heading[i],

@@ -11,7 +11,7 @@ use crate::common;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use flotilla::report::runlog::RunLog;
+use flotilla::runlog::RunLog;
 
 #[test]
 fn run_mcap_matches_the_log() {

@@ -43,7 +43,7 @@ pub fn run_logged(
     w: &World,
     ideal: bool,
     controller: &str,
-) -> (flotilla::metrics::Metrics, flotilla::report::runlog::RunLog) {
+) -> (flotilla::metrics::Metrics, flotilla::runlog::RunLog) {
     let ctrl =
         flotilla::control::registry::build(&w.controller, Some(controller)).expect("controller");
     let runner = if ideal {
@@ -56,7 +56,7 @@ pub fn run_logged(
     let mut log = Vec::new();
     let m = runner.run(Some(&mut log)).expect("run");
     assert_eq!(m.termination.as_str(), "completed", "{m:?}");
-    let log = flotilla::report::runlog::RunLog::from_reader(&log[..], "log.csv".as_ref())
+    let log = flotilla::runlog::RunLog::from_reader(&log[..], "log.csv".as_ref())
         .expect("the log reads back");
     (m, log)
 }

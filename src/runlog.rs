@@ -13,11 +13,30 @@ use std::collections::HashMap;
 use std::io::Read;
 use std::path::Path;
 
-use super::error::{io_error, ReportError};
 use crate::plant::CableCondition;
 use crate::record::{
     BodyField, CableField, ChainField, ColumnKind, LogSchema, RefField, VehicleField, TIME,
 };
+
+/// Why a log could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum LogError {
+    /// Opening or reading the file failed; the message names the file.
+    #[error("i/o error: {0}")]
+    Io(#[from] std::io::Error),
+    /// The log is malformed (missing column, wrong field count, non-numeric value, …): the
+    /// message names the file and the line or column.
+    #[error("malformed log: {0}")]
+    Format(String),
+}
+
+/// An i/o error that names what failed on which file.
+fn io_error(e: std::io::Error, what: &str, path: &Path) -> LogError {
+    LogError::Io(std::io::Error::new(
+        e.kind(),
+        format!("{what} {}: {e}", path.display()),
+    ))
+}
 
 /// One body's pose and velocity over the log.
 #[derive(Debug, Clone, Default)]
@@ -122,15 +141,21 @@ impl Parsed {
 
 impl RunLog {
     /// Reads the `log.csv` at `path`; errors name the file and the line or column.
-    pub fn read(path: &Path) -> Result<RunLog, ReportError> {
-        let file = std::fs::File::open(path).map_err(|e| io_error(e, "cannot open", path))?;
-        RunLog::from_reader(std::io::BufReader::new(file), path)
+    pub fn read(path: &Path) -> Result<RunLog, LogError> {
+        let bytes = crate::input::read_bytes(path, "run log", crate::input::TABLE_MAX_BYTES)
+            .map_err(|e| match e {
+                crate::input::InputError::Io { source, .. } => {
+                    io_error(source, "cannot open", path)
+                }
+                e => LogError::Format(e.to_string()),
+            })?;
+        RunLog::from_reader(&bytes[..], path)
     }
 
     /// Reads a `log.csv` from `input`; `path` names it in errors.
-    pub fn from_reader(input: impl Read, path: &Path) -> Result<RunLog, ReportError> {
-        let format = |msg: String| ReportError::Format(format!("{}: {msg}", path.display()));
-        let csv_error = |e: csv::Error| -> ReportError {
+    pub fn from_reader(input: impl Read, path: &Path) -> Result<RunLog, LogError> {
+        let format = |msg: String| LogError::Format(format!("{}: {msg}", path.display()));
+        let csv_error = |e: csv::Error| -> LogError {
             let line = e.position().map(|p| p.line()).unwrap_or(0);
             match e.into_kind() {
                 csv::ErrorKind::Io(e) => io_error(e, "cannot read", path),

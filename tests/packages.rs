@@ -1,0 +1,116 @@
+//! The packages built from this repository besides the `flotilla` binary. The Python package
+//! (`python/`): `cargo test` runs its pytest suite, so the README's one test command covers the
+//! bindings too. `python/run-tests` makes a venv (python/.venv) with maturin, numpy, gymnasium
+//! and pytest from the Python registry, builds the extension into it and runs pytest; the test
+//! fails with pytest's output when any Python test fails. An embedding crate
+//! (`tests/downstream`, flotilla with `default-features = false`): its dependency tree holds
+//! none of the shells' crates (clap, indicatif, plotters, mcap, rayon, signal-hook), and its own
+//! test runs the `mpc` tick without allocating (the patched solver reaches embedders). Both
+//! build in their own target directory (`target/python`, sharing the dependencies' artifacts):
+//! cargo holds this one's lock while the tests run.
+
+use std::path::Path;
+use std::process::{Command, Output};
+use std::sync::Mutex;
+
+/// The two builds share `target/python`; one at a time keeps their output readable (cargo
+/// would serialise them on the directory's lock anyway).
+static TARGET: Mutex<()> = Mutex::new(());
+
+fn root() -> &'static str {
+    env!("CARGO_MANIFEST_DIR")
+}
+
+fn text(out: &Output) -> String {
+    format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+#[test]
+fn the_python_package_passes_its_pytest_suite() {
+    let _one = TARGET.lock().unwrap_or_else(|e| e.into_inner());
+    let root = root();
+    let out = Command::new("bash")
+        .arg(format!("{root}/python/run-tests"))
+        .env("CARGO_TARGET_DIR", format!("{root}/target/python"))
+        .env("FLOTILLA_BIN", env!("CARGO_BIN_EXE_flotilla"))
+        .output()
+        .expect("bash runs python/run-tests");
+    let text = text(&out);
+    assert!(out.status.success(), "python/run-tests failed:\n{text}");
+    assert!(text.contains(" passed"), "{text}");
+    assert!(
+        !text.contains("skipped"),
+        "every Python test runs here:\n{text}"
+    );
+}
+
+/// `cargo <args>` on the downstream crate, with the root's lock file (so it resolves to the
+/// versions this repository tests, offline: the root's build has fetched them all).
+fn downstream(args: &[&str]) -> Output {
+    let root = root();
+    let dir = Path::new(root).join("tests/downstream");
+    std::fs::copy(Path::new(root).join("Cargo.lock"), dir.join("Cargo.lock"))
+        .expect("copy the root's Cargo.lock");
+    Command::new(env!("CARGO"))
+        .args(args)
+        .arg("--offline")
+        .arg("--manifest-path")
+        .arg(dir.join("Cargo.toml"))
+        .env("CARGO_TARGET_DIR", format!("{root}/target/python"))
+        .output()
+        .expect("cargo runs")
+}
+
+#[test]
+fn the_core_alone_pulls_in_none_of_the_shells_crates() {
+    let out = downstream(&[
+        "tree", "-e", "normal", "--prefix", "none", "--format", "{p}",
+    ]);
+    let text = text(&out);
+    assert!(out.status.success(), "cargo tree failed:\n{text}");
+    let crates: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    for needed in ["flotilla", "rapier2d-f64", "clarabel", "serde"] {
+        assert!(crates.contains(&needed), "{needed} missing from:\n{text}");
+    }
+    for shell in [
+        "clap",
+        "indicatif",
+        "plotters",
+        "mcap",
+        "rayon",
+        "signal-hook",
+    ] {
+        assert!(
+            !crates.contains(&shell),
+            "{shell} reaches the core:\n{text}"
+        );
+    }
+    // the patched solver: a path dependency, so the tree names its directory
+    let solver = text
+        .lines()
+        .find(|l| l.starts_with("clarabel "))
+        .expect("clarabel in the tree");
+    assert!(solver.contains("vendor/clarabel"), "{solver}");
+}
+
+#[test]
+fn an_embedding_crate_runs_the_mpc_tick_without_allocating() {
+    let _one = TARGET.lock().unwrap_or_else(|e| e.into_inner());
+    let out = downstream(&["test", "--test", "mpc_tick"]);
+    let text = text(&out);
+    assert!(
+        out.status.success(),
+        "the downstream crate's test failed:\n{text}"
+    );
+    assert!(
+        text.contains("test the_mpc_tick_does_not_allocate_in_an_embedding_crate ... ok"),
+        "{text}"
+    );
+}
