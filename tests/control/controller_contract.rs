@@ -194,21 +194,29 @@ fn update_does_not_allocate_after_warm_up() {
 fn controller_modules_do_not_import_the_engine() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/src/control");
     let mut checked = 0;
-    for e in std::fs::read_dir(dir).expect("src/control") {
-        let p = e.expect("entry").path();
-        let text = std::fs::read_to_string(&p).expect("read");
-        for (i, line) in text.lines().enumerate() {
-            let code = line.split("//").next().unwrap_or("");
-            assert!(
-                !code.contains("rapier")
-                    && !code.contains("crate::physics")
-                    && !code.contains("parry"),
-                "{}:{}: a controller must not reach the engine: {line}",
-                p.display(),
-                i + 1
-            );
+    // a controller split into a folder (`mpc/mod.rs` and its parts) is read file by file
+    let mut dirs = vec![std::path::PathBuf::from(dir)];
+    while let Some(d) = dirs.pop() {
+        for e in std::fs::read_dir(&d).expect("src/control") {
+            let p = e.expect("entry").path();
+            if p.is_dir() {
+                dirs.push(p);
+                continue;
+            }
+            let text = std::fs::read_to_string(&p).expect("read");
+            for (i, line) in text.lines().enumerate() {
+                let code = line.split("//").next().unwrap_or("");
+                assert!(
+                    !code.contains("rapier")
+                        && !code.contains("crate::physics")
+                        && !code.contains("parry"),
+                    "{}:{}: a controller must not reach the engine: {line}",
+                    p.display(),
+                    i + 1
+                );
+            }
+            checked += 1;
         }
-        checked += 1;
     }
     assert!(checked >= 5);
 }

@@ -1,0 +1,290 @@
+//! `geometric`'s parameters (`[controller.params.geometric]`): the choices between the published
+//! law and the extended one, the gains and limits, their defaults, the published law's values
+//! ([`Params::paper`], [`paper_params`]) and their validation ([`Geometric::new`]).
+
+use nalgebra::{DVector, Vector2};
+use serde::Deserialize;
+
+use super::Geometric;
+use crate::control::{check_non_negative, check_positive, HeldMeasurements};
+
+/// Which heading each vehicle steers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeadingLaw {
+    /// The paper's: every vehicle parallel to the reference tangent, θ_i^d = θ_r.
+    Paper,
+    /// Cable-angle regulation: steer so the cable angle φ_i converges to its nominal φ_i*.
+    CableAngle,
+}
+
+/// Where the law puts each cable on its vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Hitch {
+    /// At the hitch the plant description states (`vehicle_attach`, on the vehicle's axis), with
+    /// no-sway at the hull centre: the cable's yaw moment is fed forward in the torque and the
+    /// hitch's sway from the yaw rate in the surge force (docs/model.md, "The hitch").
+    Model,
+    /// The paper's: the cable at the vehicle's no-sway point (the measured pose is moved to the
+    /// hitch, whose sway the law then ignores, and the heading loop fights the cable's moment).
+    Paper,
+}
+
+/// Which drag the law's feedforward uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DragModel {
+    /// The plant description's: linear and quadratic, in surge and yaw.
+    Full,
+    /// The paper's: linear only.
+    Linear,
+}
+
+/// What the law assumes of the water's motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CurrentModel {
+    /// Still water (the paper's).
+    None,
+    /// A uniform current, estimated online ([`CurrentObserver`]); the law runs in the frame
+    /// moving with the estimated water.
+    ///
+    /// [`CurrentObserver`]: crate::control::current::CurrentObserver
+    Estimate,
+}
+
+/// Parameters of `geometric` (`[controller.params.geometric]`); gains from the notes §4.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    pub k1: f64,
+    pub k2: f64,
+    pub k3: f64,
+    pub lambda1: f64,
+    pub lambda2: f64,
+    pub k4: f64,
+    pub k5: f64,
+    pub heading_law: HeadingLaw,
+    /// Where the law puts the cables on the vehicles (default `model`; `paper`: the published law).
+    pub hitch: Hitch,
+    /// The drag the feedforward uses (default `full`; `linear`: the published law).
+    pub drag: DragModel,
+    /// Gain k_T of the loop on the measured tension: the surge force gains
+    /// k_T (T_i^plan − T_i^meas) l_i/|b_i| (dimensionless; 0: pure feedforward, the published law).
+    pub tension_gain: f64,
+    /// On an infeasible demand, compute the vehicles' forces for the load accelerations the
+    /// allocated tensions give (default true), not for the unreachable demand (the published law).
+    pub tension_aware: bool,
+    /// Bound on the backstepping's yaw-rate correction |ω_c − ω_r| (rad/s, smooth: tanh); 0
+    /// leaves it unbounded (the published law).
+    pub turn_max: f64,
+    /// The water's motion the law assumes (default `estimate`; `none`: the published law).
+    pub current: CurrentModel,
+    /// Time constant of the current estimate's low-pass (s).
+    pub current_time: f64,
+    /// Heading loop natural frequency (rad/s) and damping ratio.
+    pub heading_omega_n: f64,
+    pub heading_zeta: f64,
+    /// Cap on ω_n τ_i, the heading loop's natural frequency times vehicle i's described thrust
+    /// lag (dimensionless; 0.7: the lag's phase at ω_n stays below 35°); 0: none (the
+    /// published law).
+    pub lag_bandwidth: f64,
+    /// Cable-angle convergence rate (1/s) and the clip on the vehicle–cable angle (rad).
+    pub k_phi: f64,
+    pub eps_max: f64,
+    /// How far the formation turns into the reference's turns ([`formation_turn`]; 0: fixed,
+    /// the published law).
+    ///
+    /// [`formation_turn`]: super::formation_turn
+    pub formation_turn: f64,
+    /// Below this attach-point speed along the cable (m/s) the cable law holds the vehicle
+    /// parallel to the load.
+    pub v_min: f64,
+    /// Nominal cable angles φ_i* in the load frame (rad); symmetric defaults when omitted.
+    pub cable_angles: Option<Vec<f64>>,
+    /// Tension box of the allocation (N).
+    pub t_min: f64,
+    pub t_max: f64,
+    /// The gap (m) each vehicle's hull keeps from the others' as it turns to its heading
+    /// ([`super::clearance`]); 0: no check (the published law).
+    ///
+    /// [`super::clearance`]: crate::control::clearance
+    pub clearance: f64,
+    /// The gap (m) the formation plans between neighbouring hulls in the reference's turns: the
+    /// fan's angles widen where the hulls, yawed as the turn needs, would come closer
+    /// ([`Geometric::fan_scale`]); 0: the nominal spacing always (the published law).
+    pub slot_margin: f64,
+    /// Slack (fraction of the cable length, from the measured poses) above which a vehicle in
+    /// the cable law's blind spot (`v_min`) is swung across its cable by its surge instead of
+    /// the taut-cable surge plan; 0: never (the published law).
+    pub slack_swing: f64,
+    /// Largest surge speed of that swing (m/s).
+    pub swing_speed: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            k1: 1.0,
+            k2: 40.0,
+            k3: 8.0,
+            lambda1: 1.0,
+            lambda2: 1.0,
+            k4: 3.0,
+            k5: 3.0,
+            heading_law: HeadingLaw::CableAngle,
+            hitch: Hitch::Model,
+            drag: DragModel::Full,
+            tension_gain: 0.5,
+            tension_aware: true,
+            turn_max: 0.1,
+            current: CurrentModel::Estimate,
+            current_time: 1.0,
+            heading_omega_n: 4.0,
+            heading_zeta: 1.0,
+            lag_bandwidth: 0.7,
+            k_phi: 0.3,
+            eps_max: 70f64.to_radians(),
+            formation_turn: 0.7,
+            v_min: 0.02,
+            cable_angles: None,
+            t_min: 2e-4,
+            t_max: 0.05,
+            clearance: 0.01,
+            slot_margin: 0.02,
+            slack_swing: 0.02,
+            swing_speed: 0.25,
+        }
+    }
+}
+
+impl Params {
+    /// The published law, as corrected in docs/model.md: the cable at the no-sway point,
+    /// linear drag, pure feedforward, the demand planned even when infeasible.
+    pub fn paper() -> Self {
+        Params {
+            hitch: Hitch::Paper,
+            drag: DragModel::Linear,
+            tension_gain: 0.0,
+            tension_aware: false,
+            current: CurrentModel::None,
+            turn_max: 0.0,
+            formation_turn: 0.0,
+            clearance: 0.0,
+            lag_bandwidth: 0.0,
+            slot_margin: 0.0,
+            slack_swing: 0.0,
+            ..Params::default()
+        }
+    }
+}
+
+/// Reads `geometric_paper`'s table: the published law's values ([`Params::paper`]) where the
+/// table is silent.
+pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
+    use toml::Value;
+    let mut t = t.clone();
+    let published = [
+        ("hitch", Value::String("paper".into())),
+        ("drag", Value::String("linear".into())),
+        ("tension_gain", Value::Float(0.0)),
+        ("tension_aware", Value::Boolean(false)),
+        ("current", Value::String("none".into())),
+        ("turn_max", Value::Float(0.0)),
+        ("formation_turn", Value::Float(0.0)),
+        ("clearance", Value::Float(0.0)),
+        ("lag_bandwidth", Value::Float(0.0)),
+        ("slot_margin", Value::Float(0.0)),
+        ("slack_swing", Value::Float(0.0)),
+    ];
+    for (k, v) in published {
+        t.entry(k).or_insert(v);
+    }
+    crate::control::params(&t)
+}
+
+impl Geometric {
+    pub fn new(p: Params) -> Result<Self, String> {
+        check_positive(&[
+            ("k1", p.k1),
+            ("k2", p.k2),
+            ("k3", p.k3),
+            ("lambda1", p.lambda1),
+            ("lambda2", p.lambda2),
+            ("k4", p.k4),
+            ("k5", p.k5),
+            ("heading_omega_n", p.heading_omega_n),
+            ("heading_zeta", p.heading_zeta),
+            ("eps_max", p.eps_max),
+            ("v_min", p.v_min),
+            ("t_max", p.t_max),
+            ("current_time", p.current_time),
+            ("swing_speed", p.swing_speed),
+        ])?;
+        if !p.formation_turn.is_finite() || !(0.0..=1.0).contains(&p.formation_turn) {
+            return Err(format!(
+                "formation_turn must be in [0, 1] (got {})",
+                p.formation_turn
+            ));
+        }
+        check_non_negative(&[
+            ("turn_max", p.turn_max),
+            ("tension_gain", p.tension_gain),
+            ("k_phi", p.k_phi),
+            ("clearance", p.clearance),
+            ("lag_bandwidth", p.lag_bandwidth),
+            ("slot_margin", p.slot_margin),
+        ])?;
+        if !p.slack_swing.is_finite() || !(0.0..1.0).contains(&p.slack_swing) {
+            return Err(format!(
+                "slack_swing must be in [0, 1) (got {})",
+                p.slack_swing
+            ));
+        }
+        if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
+            return Err(format!(
+                "t_min must be in [0, t_max = {}] (got {})",
+                p.t_max, p.t_min
+            ));
+        }
+        if p.eps_max >= std::f64::consts::FRAC_PI_2 {
+            return Err(format!("eps_max must be < π/2 (got {})", p.eps_max));
+        }
+        if let Some(a) = &p.cable_angles {
+            if a.iter().any(|x| !x.is_finite()) {
+                return Err("cable_angles must be finite".into());
+            }
+        }
+        let consistent = p.tension_aware;
+        Ok(Geometric {
+            p,
+            model: None,
+            attach: Vec::new(),
+            phi_star: Vec::new(),
+            held: HeldMeasurements::default(),
+            meas: Vec::new(),
+            q: DVector::zeros(0),
+            nu: DVector::zeros(0),
+            rho: Vec::new(),
+            terms: Vec::new(),
+            tensions: Vec::new(),
+            names: Vec::new(),
+            active: Vec::new(),
+            consistent,
+            reference_offset: (Vector2::zeros(), 0.0),
+            rho_active: Vec::new(),
+            t_active: Vec::new(),
+            measured: Vec::new(),
+            observer: None,
+            hulls: Vec::new(),
+            hitch_x: Vec::new(),
+            placed: Vec::new(),
+            near: Vec::new(),
+            omega_n: Vec::new(),
+            fan_order: Vec::new(),
+            fan_mid: 0.0,
+            cable_len: Vec::new(),
+        })
+    }
+}

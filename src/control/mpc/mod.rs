@@ -1,0 +1,333 @@
+//! `mpc`: a linear time-varying model predictive controller on the reduced towing model
+//! (docs/model.md), the baseline that plans within the input limits.
+//!
+//! Each tick it predicts the towing system over `horizon` steps of `step` seconds (7 × 2/7 s)
+//! from the measured state, with the thrusters' first-order lag, linearises the prediction along
+//! the previous plan shifted to this tick (real-time iteration: one QP per tick, its solution the
+//! next tick's nominal), and solves one convex QP with clarabel for the change of the plan: track
+//! the load's reference pose and speed, hold the formation (each cable at its nominal angle in
+//! the load's frame, each vehicle along its cable), change the inputs smoothly and the plan by
+//! small steps (a proximal term: the linearisation holds near the plan it was taken along),
+//! subject to hard limits on every thruster's set point, T_min ≤ T_i ≤ T_max on every cable at
+//! every step and |ε_i| ≤ ε_max on each vehicle's angle to its cable (a vehicle across its cable
+//! is the model's singularity, b_i = 0). The first step of the plan is sent. The thruster limits
+//! hold by construction: the command is inside the box (shrunk by a part in 10⁶), so the
+//! actuators never clamp it.
+//!
+//! The model: minimal coordinates s = (x, y, θ, ψ_1..ψ_N, θ_1..θ_N, v, ω, ω_1..ω_N) (ψ_i the
+//! world angle of cable i from the tow point to the hitch, so every cable is taut at its
+//! length), the applied wrenches as lag states, RK4 for the nominal over a step under the step's
+//! mean wrench (exact for the lag under a held set point), the step's Jacobians from forward
+//! differences of the continuous model and the RK4 polynomial of that frozen linearisation. The
+//! condensed QP's variables are the plan's changes in units of each vehicle's surge and torque
+//! capacity (optionally held over `hold` steps); both clarabel solvers (the hard problem, and a
+//! soft one whose cable rows have penalised slacks) are set up at reset and updated in place;
+//! each two-sided cable row reaches clarabel as an equality on a new variable and its box
+//! (`Qp`: one dense row in the KKT system instead of two).
+//! The current is estimated as by `geometric` (`current = "estimate"`) and the prediction runs
+//! in the water's frame.
+//!
+//! Guards: `flag_qp_soft` (the hard QP had no solution: the cable rows were relaxed, e.g. a slack
+//! start), `flag_qp_failed` (neither QP solved, or the prediction along the plan broke down: the
+//! plan is dropped and the tick idles; the next starts from nothing). Diagnostics `qp_status`
+//! (0 hard, 1 soft, 2 neither QP solved, 3 the prediction was singular), `qp_iterations`, the
+//! planned tension `T<i>_plan`, and with `timing = true` the wall time of the tick's update
+//! `solve_time` (s; off by default, since it makes logs differ run to run).
+//!
+//! The parts: `params` (the parameters and their validation), `predict` (the reduced model's
+//! prediction and its linearisation along the plan), `condense` (the condensed QP built from
+//! that linearisation), `qp` (the clarabel glue) and `work` (the state built at reset, and the
+//! plan between ticks); this file holds the controller, its state ([`Work`]) and its tick.
+
+mod condense;
+mod params;
+mod predict;
+mod qp;
+mod work;
+
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector, Vector2};
+
+use super::current::CurrentObserver;
+use super::tow_model;
+use super::{
+    BodyMeasurement, Command, ControlError, Controller, Diagnostics, HeldMeasurements, Observation,
+    PlantInfo, ReferenceSample,
+};
+use crate::trajectory::ReferenceSpec;
+use predict::{Predictor, VehicleConst};
+use qp::Qp;
+
+pub use params::{Params, MAX_HORIZON};
+
+/// How a tick's plan was obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum QpOutcome {
+    Hard,
+    Soft,
+    /// Neither QP solved.
+    Fallback,
+    /// The prediction along the plan broke down (non-finite: a vehicle across its cable).
+    Singular,
+}
+
+/// Everything sized at reset.
+struct Work {
+    pred: Predictor,
+    /// Steps per input block of the QP.
+    hold: usize,
+    veh: Vec<VehicleConst>,
+    /// Scale of each plan input (f_1, τ_1, …): its vehicle's surge or torque capacity.
+    scale: Vec<f64>,
+    phi_star: Vec<f64>,
+    spec: ReferenceSpec,
+    /// Plan: set points per step (f_1, τ_1, …), H × 2N, and the time of its first step.
+    plan: Vec<f64>,
+    plan_t: f64,
+    planned: bool,
+    /// Nominal inputs, states (H + 1) × n, tensions at each step H × N.
+    ubar: Vec<f64>,
+    xbar: Vec<f64>,
+    tbar: Vec<f64>,
+    /// Per step: ∂s⁺/∂s (ns × ns), ∂s⁺/∂w (ns × 2N), ∂T/∂s (N × ns), ∂T/∂w (N × 2N).
+    as_: Vec<DMatrix<f64>>,
+    bw: Vec<DMatrix<f64>>,
+    ts: Vec<DMatrix<f64>>,
+    tw: Vec<DMatrix<f64>>,
+    /// δX_k = G_k z, k = 0..H (n × nz).
+    g: Vec<DMatrix<f64>>,
+    a_full: DMatrix<f64>,
+    b_full: DMatrix<f64>,
+    /// Dense QP data: Hessian, gradient, constraint matrix and bounds (hard, then soft with the
+    /// slack columns and rows appended).
+    hess: DMatrix<f64>,
+    grad: Vec<f64>,
+    amat: DMatrix<f64>,
+    bvec: Vec<f64>,
+    hess_s: DMatrix<f64>,
+    grad_s: Vec<f64>,
+    amat_s: DMatrix<f64>,
+    bvec_s: Vec<f64>,
+    z: Vec<f64>,
+    z_s: Vec<f64>,
+    row: DVector<f64>,
+    hard: Qp,
+    soft: Qp,
+    refs: Vec<ReferenceSample>,
+    s0: Vec<f64>,
+    s_pert: Vec<f64>,
+    w_nom: Vec<f64>,
+    w_pert: Vec<f64>,
+    t_pert: Vec<f64>,
+    /// Continuous Jacobians of a step's start and the RK4 polynomial's scratch.
+    ac: DMatrix<f64>,
+    bc: DMatrix<f64>,
+    poly: DMatrix<f64>,
+    tmpm: DMatrix<f64>,
+    ds_nom: Vec<f64>,
+    ds_pert: Vec<f64>,
+    applied: Vec<f64>,
+    held: HeldMeasurements,
+    meas: Vec<BodyMeasurement>,
+    last_cmd: Vec<f64>,
+    observer: Option<CurrentObserver>,
+    names: Vec<String>,
+    t_plan: Vec<f64>,
+}
+
+pub struct Mpc {
+    p: Params,
+    work: Option<Box<Work>>,
+}
+
+impl Controller for Mpc {
+    fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+        let tow = plant
+            .vehicles
+            .first()
+            .map(|v| v.load_attach)
+            .unwrap_or_else(Vector2::zeros);
+        if tow.y != 0.0 || plant.vehicles.iter().any(|v| v.load_attach != tow) {
+            return Err(ControlError(
+                "mpc needs every cable at one tow point on the load's axis (tow_point = [d, 0])"
+                    .into(),
+            ));
+        }
+        if plant.vehicles.iter().any(|v| v.vehicle_attach.y != 0.0) {
+            return Err(ControlError(
+                "mpc needs every hitch on its vehicle's axis (vehicle_attach = [h, 0])".into(),
+            ));
+        }
+        if plant
+            .vehicles
+            .iter()
+            .any(|v| v.thrusters.speed_loop.is_some())
+        {
+            return Err(ControlError(
+                "mpc plans thruster forces; a vehicle with an onboard speed loop takes speed \
+                 set points (remove thrusters.speed_loop)"
+                    .into(),
+            ));
+        }
+        if plant
+            .vehicles
+            .iter()
+            .any(|v| v.thrusters.max <= v.thrusters.min || v.thrusters.separation <= 0.0)
+        {
+            return Err(ControlError(
+                "mpc needs thrusters with max > min and a separation > 0".into(),
+            ));
+        }
+        let model = tow_model(plant, 1.0, true);
+        self.work = Some(Box::new(Work::build(&self.p, plant, model)?));
+        Ok(())
+    }
+
+    fn update(
+        &mut self,
+        obs: &Observation,
+        cmd: &mut Command,
+        diag: &mut Diagnostics,
+    ) -> Result<(), ControlError> {
+        let p = &self.p;
+        let w = self
+            .work
+            .as_deref_mut()
+            .ok_or_else(|| ControlError("update before reset".into()))?;
+        let started = p.timing.then(Instant::now);
+        let nv = w.pred.n;
+        let m = 2 * nv;
+        let hz = p.horizon;
+        w.held.update(obs);
+        let mut meas = std::mem::take(&mut w.meas);
+        let load = w.held.complete(&mut meas);
+        w.meas = meas;
+        let mut outcome = QpOutcome::Hard;
+        let mut iters = 0;
+        match load {
+            None => {
+                cmd.idle();
+                w.t_plan.fill(0.0);
+            }
+            Some(load) => {
+                let c = match w.observer.as_mut() {
+                    Some(ob) => ob.update(&load, &w.meas, &obs.cables),
+                    None => Vector2::zeros(),
+                };
+                w.measure(&load, c);
+                // the reference at each step, in the frame of the water
+                for k in 0..=hz {
+                    let tk = obs.t + k as f64 * p.step;
+                    let r = w.spec.sample(tk);
+                    w.refs[k] = ReferenceSample::from_derivatives(
+                        tk,
+                        r.position - c * (tk - obs.t),
+                        r.velocity - c,
+                        r.acceleration,
+                        r.jerk,
+                    );
+                }
+                let passes = if w.planned { 1 } else { p.first_passes };
+                w.shift_plan(obs.t, p.step, hz);
+                // the thrusters' present output (their lag state): what was applied last period
+                for c in 0..m {
+                    let a = obs.last_applied.get(c / 2).copied().unwrap_or_default();
+                    w.applied[c] = if c % 2 == 0 { a.force } else { a.torque };
+                }
+                let applied_now = std::mem::take(&mut w.applied);
+                for _ in 0..passes {
+                    if !w.linearise(p.step, hz, &applied_now) {
+                        outcome = QpOutcome::Singular;
+                        break;
+                    }
+                    w.condense(p);
+                    let (ok, it) = w.hard.solve(&w.hess, &w.grad, &w.amat, &w.bvec, &mut w.z);
+                    iters += it;
+                    if ok {
+                        outcome = QpOutcome::Hard;
+                    } else {
+                        w.soften(p);
+                        let (ok, it) = w
+                            .soft
+                            .solve(&w.hess_s, &w.grad_s, &w.amat_s, &w.bvec_s, &mut w.z_s);
+                        iters += it;
+                        if ok {
+                            outcome = QpOutcome::Soft;
+                            let nz = w.z.len();
+                            w.z.copy_from_slice(&w.z_s[..nz]);
+                        } else {
+                            outcome = QpOutcome::Fallback;
+                            break;
+                        }
+                    }
+                    let z = std::mem::take(&mut w.z);
+                    w.step_plan(&z);
+                    w.z = z;
+                }
+                w.applied = applied_now;
+                let failed = matches!(outcome, QpOutcome::Fallback | QpOutcome::Singular);
+                if failed {
+                    // the plan led the prediction into a singular or unsolvable place: drop it
+                    // (every later linearisation along it would fail too) and idle this tick;
+                    // the next starts again from nothing, like the first
+                    w.ubar.fill(0.0);
+                    w.planned = false;
+                } else {
+                    w.planned = true;
+                }
+                // the new plan, its first step clamped into the thrust box (a no-op for a
+                // solved QP up to its tolerance)
+                w.plan.copy_from_slice(&w.ubar);
+                w.plan_t = obs.t;
+                for i in 0..nv {
+                    let vc = w.veh[i];
+                    let (f, tq) = (w.plan[2 * i], w.plan[2 * i + 1]);
+                    let l = (0.5 * f - tq / vc.sep).clamp(vc.lo, vc.hi);
+                    let r = (0.5 * f + tq / vc.sep).clamp(vc.lo, vc.hi);
+                    let (f, tq) = (l + r, 0.5 * (r - l) * vc.sep);
+                    cmd.vehicles[i] = super::Wrench {
+                        force: f,
+                        torque: tq,
+                    };
+                    w.last_cmd[2 * i] = w.plan[2 * i];
+                    w.last_cmd[2 * i + 1] = w.plan[2 * i + 1];
+                    // the planned tension at this step: T̄_0 + its row · z
+                    let row = 4 * nv * hz + 4 * i;
+                    let mut t = w.tbar[i];
+                    if !failed {
+                        for c in 0..m {
+                            t += p.t_max * w.amat[(row, c)] * w.z[c];
+                        }
+                    }
+                    w.t_plan[i] = t;
+                }
+            }
+        }
+        for i in 0..nv {
+            diag.set(&w.names[i], w.t_plan[i]);
+        }
+        let code = match outcome {
+            QpOutcome::Hard => 0.0,
+            QpOutcome::Soft => 1.0,
+            QpOutcome::Fallback => 2.0,
+            QpOutcome::Singular => 3.0,
+        };
+        diag.set("qp_status", code);
+        diag.set("qp_iterations", iters as f64);
+        diag.set("flag_qp_soft", (outcome == QpOutcome::Soft) as u8 as f64);
+        diag.set(
+            "flag_qp_failed",
+            matches!(outcome, QpOutcome::Fallback | QpOutcome::Singular) as u8 as f64,
+        );
+        if let Some(ob) = &w.observer {
+            let c = ob.estimate();
+            diag.set("current_x", c.x);
+            diag.set("current_y", c.y);
+        }
+        if let Some(t0) = started {
+            diag.set("solve_time", t0.elapsed().as_secs_f64());
+        }
+        Ok(())
+    }
+}

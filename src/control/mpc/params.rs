@@ -1,0 +1,173 @@
+//! `mpc`'s parameters (`[controller.params.mpc]`): the horizon, the weights of the cost, the
+//! limits on the cables and on each vehicle's angle to its cable, the solver's settings, their
+//! defaults, and their validation ([`Mpc::new`]).
+
+use serde::Deserialize;
+
+use super::Mpc;
+use crate::control::geometric::CurrentModel;
+use crate::control::{check_non_negative, check_positive};
+
+/// Parameters of `mpc` (`[controller.params.mpc]`); every field has a default.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Number of prediction steps H (2..=40).
+    pub horizon: usize,
+    /// Length of one prediction step (s).
+    pub step: f64,
+    /// Prediction steps over which one change of the plan is held (move blocking: the QP has
+    /// ⌈horizon / hold⌉ input blocks; the nominal plan still varies step by step).
+    pub hold: usize,
+    /// Weight on the load's position error (1/m², per step).
+    pub q_position: f64,
+    /// Weight on the load's heading error (1/rad²).
+    pub q_heading: f64,
+    /// Weight on the load's surge-speed error ((s/m)²).
+    pub q_speed: f64,
+    /// Weight on the load's yaw-rate error ((s/rad)²).
+    pub q_yaw_rate: f64,
+    /// Weight on each cable's angle from its nominal angle in the load's frame (1/rad²).
+    pub q_formation: f64,
+    /// Weight on each vehicle's heading from its cable's direction (1/rad²).
+    pub q_align: f64,
+    /// Weight on each vehicle's yaw rate from the reference's ((s/rad)²).
+    pub q_vehicle_yaw_rate: f64,
+    /// Factor on the state weights at the last step.
+    pub terminal: f64,
+    /// Weight on each step's change of the inputs, in units of each vehicle's capacity.
+    pub r_rate: f64,
+    /// Weight on the inputs themselves, in units of capacity.
+    pub r_effort: f64,
+    /// Weight on each tick's change of the plan, in units of capacity (a proximal term: the
+    /// linearisation holds near the plan it was taken along, so the plan moves in steps).
+    pub r_step: f64,
+    /// Tension limits on every cable at every step (N).
+    pub t_min: f64,
+    pub t_max: f64,
+    /// Bound on each vehicle's angle to its cable at every step (rad, < π/2).
+    pub eps_max: f64,
+    /// Penalty per unit of tension-limit violation (in units of t_max) in the soft fallback QP.
+    pub soft_penalty: f64,
+    /// Nominal cable angles in the load frame (rad); symmetric defaults when omitted.
+    pub cable_angles: Option<Vec<f64>>,
+    /// How far the nominal formation turns into the reference's turns (as `geometric`'s).
+    pub formation_turn: f64,
+    /// The water's motion assumed (default `estimate`, as `geometric`; `none`: still water).
+    pub current: CurrentModel,
+    /// Time constant of the current estimate's low-pass (s).
+    pub current_time: f64,
+    /// Iterations of the interior-point solver per QP.
+    pub max_iter: u32,
+    /// Linearise-and-solve passes on the first tick (later ticks: one).
+    pub first_passes: usize,
+    /// Report each tick's solve wall time as `d_solve_time` (makes logs differ run to run).
+    pub timing: bool,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            horizon: 7,
+            step: 2.0 / 7.0,
+            hold: 1,
+            q_position: 1.0e4,
+            q_heading: 10.0,
+            q_speed: 1.0e2,
+            q_yaw_rate: 30.0,
+            q_formation: 10.0,
+            q_align: 1.0,
+            q_vehicle_yaw_rate: 0.1,
+            terminal: 5.0,
+            r_rate: 100.0,
+            r_effort: 0.01,
+            r_step: 300.0,
+            t_min: 1.0e-3,
+            t_max: 0.05,
+            eps_max: 1.0,
+            soft_penalty: 1.0e3,
+            cable_angles: None,
+            formation_turn: 0.7,
+            current: CurrentModel::Estimate,
+            current_time: 1.0,
+            max_iter: 50,
+            first_passes: 1,
+            timing: false,
+        }
+    }
+}
+
+/// Most prediction steps (the QP's size grows with its square).
+pub const MAX_HORIZON: usize = 40;
+
+impl Mpc {
+    pub fn new(p: Params) -> Result<Self, String> {
+        if !(2..=MAX_HORIZON).contains(&p.horizon) {
+            return Err(format!(
+                "horizon must be in 2..={MAX_HORIZON} steps (got {})",
+                p.horizon
+            ));
+        }
+        if !(1..=p.horizon).contains(&p.hold) {
+            return Err(format!(
+                "hold must be in 1..=horizon = {} steps (got {})",
+                p.horizon, p.hold
+            ));
+        }
+        check_positive(&[
+            ("step", p.step),
+            ("q_position", p.q_position),
+            ("t_max", p.t_max),
+            ("soft_penalty", p.soft_penalty),
+            ("current_time", p.current_time),
+        ])?;
+        check_non_negative(&[
+            ("q_heading", p.q_heading),
+            ("q_speed", p.q_speed),
+            ("q_yaw_rate", p.q_yaw_rate),
+            ("q_formation", p.q_formation),
+            ("q_align", p.q_align),
+            ("q_vehicle_yaw_rate", p.q_vehicle_yaw_rate),
+            ("terminal", p.terminal),
+            ("r_rate", p.r_rate),
+            ("r_effort", p.r_effort),
+            ("r_step", p.r_step),
+        ])?;
+        if p.r_rate + p.r_effort <= 0.0 {
+            return Err("r_rate + r_effort must be > 0 (the QP needs a cost on the inputs)".into());
+        }
+        if !(p.eps_max > 0.0 && p.eps_max < std::f64::consts::FRAC_PI_2) {
+            return Err(format!("eps_max must be in (0, π/2) (got {})", p.eps_max));
+        }
+        if p.step > 1.0 {
+            return Err(format!("step must be ≤ 1 s (got {})", p.step));
+        }
+        if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
+            return Err(format!(
+                "t_min must be in [0, t_max = {}] (got {})",
+                p.t_max, p.t_min
+            ));
+        }
+        if !p.formation_turn.is_finite() || !(0.0..=1.0).contains(&p.formation_turn) {
+            return Err(format!(
+                "formation_turn must be in [0, 1] (got {})",
+                p.formation_turn
+            ));
+        }
+        if !(1..=1000).contains(&p.max_iter) {
+            return Err(format!("max_iter must be in 1..=1000 (got {})", p.max_iter));
+        }
+        if !(1..=20).contains(&p.first_passes) {
+            return Err(format!(
+                "first_passes must be in 1..=20 (got {})",
+                p.first_passes
+            ));
+        }
+        if let Some(a) = &p.cable_angles {
+            if a.iter().any(|x| !x.is_finite()) {
+                return Err("cable_angles must be finite".into());
+            }
+        }
+        Ok(Mpc { p, work: None })
+    }
+}

@@ -1,0 +1,177 @@
+//! `mpc`'s state built at reset ([`Work::build`]: the plan, the nominal rollout and its
+//! linearisation, the condensed QP's storage and both solvers, the measurements and the
+//! current estimate, all sized once) and the plan between ticks: shifted to the tick, moved by
+//! the QP's solution.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::predict::{Layout, Predictor, VehicleConst};
+use super::qp::Qp;
+use super::{Params, Work};
+use crate::control::current::CurrentObserver;
+use crate::control::geometric::CurrentModel;
+use crate::control::{
+    formation_angles, BodyMeasurement, ControlError, HeldMeasurements, PlantInfo, ReferenceSample,
+};
+use crate::geometry::TowModel;
+
+/// Thrust box margin, as a fraction of each thruster's range: the command is kept this far
+/// inside the limits so rounding in the actuators' split never reads as a clamp.
+const BOX_MARGIN: f64 = 1e-6;
+
+impl Work {
+    pub(super) fn build(
+        p: &Params,
+        plant: &PlantInfo,
+        model: TowModel,
+    ) -> Result<Work, ControlError> {
+        let nv = model.n();
+        let l = Layout { nv };
+        let (ns, nx, m, hz) = (l.ns(), l.nx(), 2 * nv, p.horizon);
+        let nz = m * hz.div_ceil(p.hold);
+        let blk = |k: usize| k / p.hold;
+        let veh: Vec<VehicleConst> = plant
+            .vehicles
+            .iter()
+            .map(|v| {
+                let t = v.thrusters;
+                let (alpha, beta) = if t.lag > 0.0 {
+                    let a = 1.0 - (-p.step / t.lag).exp();
+                    (a, 1.0 - t.lag / p.step * a)
+                } else {
+                    (1.0, 1.0)
+                };
+                let cap = t.max.abs().max(t.min.abs());
+                let margin = BOX_MARGIN * (t.max - t.min);
+                VehicleConst {
+                    alpha,
+                    beta,
+                    f_scale: 2.0 * cap,
+                    tau_scale: cap * t.separation,
+                    lo: t.min + margin,
+                    hi: t.max - margin,
+                    sep: t.separation,
+                }
+            })
+            .collect();
+        let phi_star = formation_angles(&p.cable_angles, nv)?;
+        // constraint rows: 4 per vehicle and step (two thrusters, two sides), then 4 per cable
+        // and step (tension above and below, the vehicle's angle to its cable above and below)
+        let nbox = 4 * nv * hz;
+        let nt = nv * hz;
+        let rows = nbox + 4 * nt;
+        let mut mask = DMatrix::from_element(rows, nz, false);
+        for k in 0..hz {
+            for i in 0..nv {
+                for r in 0..4 {
+                    let row = 4 * (k * nv + i) + r;
+                    mask[(row, blk(k) * m + 2 * i)] = true;
+                    mask[(row, blk(k) * m + 2 * i + 1)] = true;
+                }
+                for r in 0..4 {
+                    let row = nbox + 4 * (k * nv + i) + r;
+                    for c in 0..(blk(k) + 1) * m {
+                        mask[(row, c)] = true;
+                    }
+                }
+            }
+        }
+        // the soft problem: slack σ per cable and step (columns after z), rows −σ ≤ 0 appended
+        let mut mask_s = DMatrix::from_element(rows + nt, nz + nt, false);
+        mask_s.view_mut((0, 0), (rows, nz)).copy_from(&mask);
+        for j in 0..nt {
+            for r in 0..4 {
+                mask_s[(nbox + 4 * j + r, nz + j)] = true;
+            }
+            mask_s[(rows + j, nz + j)] = true;
+        }
+        // the cable rows' two sides, split for clarabel (Qp)
+        let pairs: Vec<usize> = (0..2 * nt).map(|j| nbox + 2 * j).collect();
+        let mut names: Vec<String> = (0..nv).map(|i| format!("T{i}_plan")).collect();
+        names.shrink_to_fit();
+        Ok(Work {
+            hold: p.hold,
+            pred: Predictor::new(model),
+            scale: veh.iter().flat_map(|v| [v.f_scale, v.tau_scale]).collect(),
+            veh,
+            phi_star,
+            spec: plant.reference.clone(),
+            plan: vec![0.0; m * hz],
+            plan_t: 0.0,
+            planned: false,
+            ubar: vec![0.0; m * hz],
+            xbar: vec![0.0; (hz + 1) * nx],
+            tbar: vec![0.0; hz * nv],
+            as_: vec![DMatrix::zeros(ns, ns); hz],
+            bw: vec![DMatrix::zeros(ns, m); hz],
+            ts: vec![DMatrix::zeros(nv, ns); hz],
+            tw: vec![DMatrix::zeros(nv, m); hz],
+            g: vec![DMatrix::zeros(nx, nz); hz + 1],
+            a_full: DMatrix::zeros(nx, nx),
+            b_full: DMatrix::zeros(nx, m),
+            hess: DMatrix::zeros(nz, nz),
+            grad: vec![0.0; nz],
+            amat: DMatrix::zeros(rows, nz),
+            bvec: vec![0.0; rows],
+            hess_s: DMatrix::zeros(nz + nt, nz + nt),
+            grad_s: vec![0.0; nz + nt],
+            amat_s: DMatrix::zeros(rows + nt, nz + nt),
+            bvec_s: vec![0.0; rows + nt],
+            z: vec![0.0; nz],
+            z_s: vec![0.0; nz + nt],
+            row: DVector::zeros(nz),
+            hard: Qp::new(&mask, nz, &pairs, p.max_iter),
+            soft: Qp::new(&mask_s, nz, &pairs, p.max_iter),
+            refs: vec![ReferenceSample::default(); hz + 1],
+            s0: vec![0.0; ns],
+            s_pert: vec![0.0; ns],
+            w_nom: vec![0.0; m],
+            w_pert: vec![0.0; m],
+            applied: vec![0.0; m],
+            t_pert: vec![0.0; nv],
+            ac: DMatrix::zeros(ns, ns),
+            bc: DMatrix::zeros(ns, m),
+            poly: DMatrix::zeros(ns, ns),
+            tmpm: DMatrix::zeros(ns, ns),
+            ds_nom: vec![0.0; ns],
+            ds_pert: vec![0.0; ns],
+            held: HeldMeasurements::new(nv),
+            meas: vec![BodyMeasurement::default(); nv],
+            last_cmd: vec![0.0; m],
+            observer: match p.current {
+                CurrentModel::Estimate => Some(CurrentObserver::new(plant, p.current_time)),
+                CurrentModel::None => None,
+            },
+            names,
+            t_plan: vec![0.0; nv],
+        })
+    }
+
+    /// Moves the nominal plan by the QP's solution z: ū_k += S z_b(k).
+    pub(super) fn step_plan(&mut self, z: &[f64]) {
+        let m = self.scale.len();
+        for (k, u) in self.ubar.chunks_mut(m).enumerate() {
+            for (c, u) in u.iter_mut().enumerate() {
+                *u += self.scale[c] * z[(k / self.hold) * m + c];
+            }
+        }
+    }
+
+    /// Nominal inputs for this tick: the previous plan shifted to `t` (held past its end).
+    pub(super) fn shift_plan(&mut self, t: f64, step: f64, hz: usize) {
+        let m = 2 * self.pred.n;
+        for k in 0..hz {
+            let src = if self.planned {
+                (((t + k as f64 * step - self.plan_t) / step + 1e-9)
+                    .floor()
+                    .max(0.0) as usize)
+                    .min(hz - 1)
+            } else {
+                k
+            };
+            for c in 0..m {
+                self.ubar[k * m + c] = self.plan[src * m + c];
+            }
+        }
+    }
+}
