@@ -10,7 +10,7 @@
 
 use flotilla::control::registry::{Entry, Registry};
 use flotilla::control::{wrap_angle, Command, ControlError, Controller, Diagnostics};
-use flotilla::control::{Observation, PlantInfo};
+use flotilla::control::{Observation, ParamError, PlantInfo};
 use flotilla::runner::Episode;
 use flotilla::world::Model;
 use nalgebra::Vector2;
@@ -49,7 +49,7 @@ impl Controller for Pursuit {
 }
 
 /// Builds from `[controller.params.pursuit]` (`gain`, optional, > 0).
-fn build(t: &toml::Table) -> Result<Box<dyn Controller>, String> {
+fn build(t: &toml::Table) -> Result<Box<dyn Controller>, ParamError> {
     let gain = match t.get("gain") {
         None => 0.05,
         Some(g) => g

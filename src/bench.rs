@@ -25,18 +25,23 @@ use crate::world::{hull_aabb, Model, Pose2, VehicleStart, World};
 /// paper tank's mASV, room for the formation's transients.
 pub const CLEARANCE: f64 = 0.1;
 
+/// Why a benchmark star could not be built from the base world.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct StarError(pub String);
+
 /// The benchmark star: `base`'s first vehicle replicated `n` times on one fan ahead of the load,
 /// at the cable angles every bundled controller holds by default (±30° for two, ±35° for more,
 /// evenly spaced), on cables long enough that neighbouring hulls pointing along their cables
 /// clear each other by [`CLEARANCE`]; the load's mass, inertia and drag scaled by n/2 so that
 /// each vehicle's share of the tow is the paper tank's. Validated like any world.
-pub fn star_world(base: &World, n: usize) -> Result<World, String> {
-    let w = star_spec(base, n)?;
+pub fn star_world(base: &World, n: usize) -> Result<World, StarError> {
+    let w = star_spec(base, n).map_err(StarError)?;
     match crate::world::validate(&w).as_slice() {
         [] => Ok(w),
-        problems => Err(format!(
+        problems => Err(StarError(format!(
             "the star of {n} is not a valid world: {problems:?}"
-        )),
+        ))),
     }
 }
 

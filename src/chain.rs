@@ -28,6 +28,18 @@ pub const RHO_WATER: f64 = 1000.0;
 pub const STABILITY_MARGIN: f64 = 1.0;
 
 /// The physical description of one chain cable.
+/// A chain line's properties refused by [`ChainSpec::check`]: the message names the field and
+/// the rule.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct ChainError(pub String);
+
+impl From<String> for ChainError {
+    fn from(m: String) -> Self {
+        ChainError(m)
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChainSpec {
     /// Number of segments K (≥ 2).
@@ -69,12 +81,9 @@ impl ChainSpec {
     }
 
     /// Checks the values; the messages name the field and the rule.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ChainError> {
         if self.segments < 2 {
-            return Err(format!(
-                "segments must be at least 2 (got {})",
-                self.segments
-            ));
+            return Err(format!("segments must be at least 2 (got {})", self.segments).into());
         }
         for (name, v) in [
             ("length", self.length),
@@ -83,7 +92,7 @@ impl ChainSpec {
             ("diameter", self.diameter),
         ] {
             if !v.is_finite() || v <= 0.0 {
-                return Err(format!("{name} must be a finite number > 0 (got {v})"));
+                return Err(format!("{name} must be a finite number > 0 (got {v})").into());
             }
         }
         for (name, v) in [
@@ -93,7 +102,7 @@ impl ChainSpec {
             ("added_mass_n", self.added_mass_n),
         ] {
             if !v.is_finite() || v < 0.0 {
-                return Err(format!("{name} must be a finite number >= 0 (got {v})"));
+                return Err(format!("{name} must be a finite number >= 0 (got {v})").into());
             }
         }
         Ok(())

@@ -106,6 +106,17 @@ pub fn read_bytes(path: &Path, what: &'static str, limit: u64) -> Result<Vec<u8>
 }
 
 /// The UTF-8 text of the regular file `path` (at most [`TEXT_MAX_BYTES`]).
+///
+/// ```
+/// use flotilla::input::{read_text, InputError};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+/// assert!(read_text(path.as_ref(), "world file")?.contains("[simulation]"));
+/// let e = read_text("/dev/zero".as_ref(), "world file").unwrap_err();
+/// assert!(matches!(e, InputError::NotAFile { kind: "a device", .. }));
+/// assert_eq!(e.to_string(), "/dev/zero: not a regular file (a device)");
+/// # Ok::<(), InputError>(())
+/// ```
 pub fn read_text(path: &Path, what: &'static str) -> Result<String, InputError> {
     let bytes = read_bytes(path, what, TEXT_MAX_BYTES)?;
     String::from_utf8(bytes).map_err(|_| InputError::NotText {

@@ -10,6 +10,59 @@
 //! [`runner::Observer`]s (the log writer, ...) see every log-rate frame;
 //! [`rundir::write_run`] is the one call that writes a run directory.
 //!
+//! # A run in five lines
+//!
+//! Load a world, compile it against the bundled controllers, and run its own episode (its
+//! seed, controller and duration, on Rapier):
+//!
+//! ```
+//! use flotilla::control::registry::Registry;
+//! use flotilla::runner::Episode;
+//! use flotilla::world::Model;
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+//! let short = ["simulation.duration=1.0".into(), "simulation.settle_time=0.5".into()];
+//! let registry = Registry::builtin();
+//! let model = Model::load(path.as_ref(), &short, &registry)?;
+//! let metrics = Episode::of(&model)
+//!     .runner(&model, &registry)?
+//!     .run(None::<std::io::Sink>)?;
+//! assert_eq!(metrics.termination.as_str(), "completed");
+//! assert!(metrics.tracking_rms_m < 0.1);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! # Stepping without a controller
+//!
+//! A caller that computes the commands itself (an RL policy, a controller in another
+//! language) steps a runner that has no controller: stop at each control tick, read the
+//! observation, hand over the tick's command.
+//!
+//! ```
+//! use flotilla::control::{registry::Registry, Wrench};
+//! use flotilla::runner::{PlantKind, Runner};
+//! use flotilla::world::Model;
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+//! let short = ["simulation.duration=0.5".into(), "simulation.settle_time=0.25".into()];
+//! let model = Model::load(path.as_ref(), &short, &Registry::builtin())?;
+//! let mut runner = Runner::without_controller(&model, PlantKind::Rapier.build(&model)?);
+//! let mut ticks = 0;
+//! while runner.advance_to_tick() {
+//!     let obs = runner.observation();
+//!     // pull gently towards the reference, whatever the measurements say
+//!     let pull = if obs.reference.speed > 0.0 { 0.01 } else { 0.0 };
+//!     let command = vec![Wrench { force: pull, torque: 0.0 }; model.vehicle_count()];
+//!     ticks += 1;
+//!     if !runner.apply_tick(&command) {
+//!         break;
+//!     }
+//! }
+//! assert_eq!(ticks, model.steps().div_ceil(model.control_every()));
+//! assert!(runner.termination().is_none(), "the run reached its duration");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! Layers, bottom first; each uses only layers below it (pinned by
 //! `tests/control/controller_contract.rs`, which fails on an upward `use` or an import circle):
 //!

@@ -104,6 +104,28 @@ pub struct RunRecord {
 
 /// Runs `episode` of `model` (controllers from `registry`) and writes its directory `dir`.
 /// The manifest is written before the run, so a directory always says what it holds.
+///
+/// ```
+/// use flotilla::control::registry::Registry;
+/// use flotilla::rundir::{write_run, Provenance, RunOptions};
+/// use flotilla::runner::{Episode, PlantKind};
+/// use flotilla::world::Model;
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+/// let short = ["simulation.duration=1.0".into(), "simulation.settle_time=0.5".into()];
+/// let registry = Registry::builtin();
+/// let model = Model::load(path.as_ref(), &short, &registry)?;
+/// let episode = Episode { plant: PlantKind::Ideal, ..Episode::of(&model) };
+/// let dir = std::env::temp_dir().join(format!("flotilla-doc-run-{}", std::process::id()));
+/// let options = RunOptions { log: true, ..Default::default() };
+/// let record = write_run(&model, &episode, &registry, &dir, &options, &Provenance::default())?;
+/// for f in ["manifest.json", "log.csv", "metrics.json"] {
+///     assert!(dir.join(f).is_file(), "{f}");
+/// }
+/// assert_eq!(record.metrics.termination.as_str(), "completed");
+/// std::fs::remove_dir_all(&dir)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn write_run(
     model: &Model,
     episode: &Episode,

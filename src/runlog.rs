@@ -6,8 +6,8 @@
 //! The schema is taken from the header (vehicles from the `v<i>_x` columns, cables from the
 //! `c<i>_length` columns, chain cables from `c<i>_bow` and their nodes from `c<i>_p<k>_x`,
 //! diagnostics from the `d_` ones); every column it implies must be there,
-//! others are ignored. Fields are trimmed; blank lines are skipped. Errors name the file and the
-//! line or column.
+//! others are ignored. Fields are trimmed; blank lines are skipped; a last line without its
+//! newline is refused (a torn write). Errors name the file and the line or column.
 
 use std::collections::HashMap;
 use std::io::Read;
@@ -36,6 +36,14 @@ fn io_error(e: std::io::Error, what: &str, path: &Path) -> LogError {
         e.kind(),
         format!("{what} {}: {e}", path.display()),
     ))
+}
+
+/// The bytes of the log file `path` (a regular file within the table size limit).
+fn read_log_bytes(path: &Path) -> Result<Vec<u8>, LogError> {
+    crate::input::read_bytes(path, "run log", crate::input::TABLE_MAX_BYTES).map_err(|e| match e {
+        crate::input::InputError::Io { source, .. } => io_error(source, "cannot open", path),
+        e => LogError::Format(e.to_string()),
+    })
 }
 
 /// One body's pose and velocity over the log.
@@ -139,21 +147,105 @@ impl Parsed {
     }
 }
 
+/// A run's log written to memory and read back:
+///
+/// ```
+/// use flotilla::control::registry::Registry;
+/// use flotilla::runner::Episode;
+/// use flotilla::runlog::{LogError, RunLog};
+/// use flotilla::world::Model;
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+/// let short = ["simulation.duration=1.0".into(), "simulation.settle_time=0.5".into()];
+/// let registry = Registry::builtin();
+/// let model = Model::load(path.as_ref(), &short, &registry)?;
+/// let mut csv = Vec::new();
+/// Episode::of(&model).runner(&model, &registry)?.run(Some(&mut csv))?;
+/// let log = RunLog::from_reader(&csv[..], "log.csv".as_ref())?;
+/// assert_eq!(log.t.len(), 21); // 1 s at the paper tank's 20 Hz log rate, both ends
+/// assert_eq!(log.vehicles.len(), 2);
+/// // a cut row is refused with its line
+/// let cut = &csv[..csv.len() - 20];
+/// let e = RunLog::from_reader(cut, "log.csv".as_ref()).unwrap_err();
+/// assert!(matches!(e, LogError::Format(ref m) if m.contains("line 22")), "{e}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 impl RunLog {
     /// Reads the `log.csv` at `path`; errors name the file and the line or column.
     pub fn read(path: &Path) -> Result<RunLog, LogError> {
-        let bytes = crate::input::read_bytes(path, "run log", crate::input::TABLE_MAX_BYTES)
-            .map_err(|e| match e {
-                crate::input::InputError::Io { source, .. } => {
-                    io_error(source, "cannot open", path)
-                }
-                e => LogError::Format(e.to_string()),
-            })?;
-        RunLog::from_reader(&bytes[..], path)
+        RunLog::from_reader(&read_log_bytes(path)?[..], path)
+    }
+
+    /// Reads a `log.csv` from `input`; `path` names it in errors. The writer ends every row
+    /// with a newline, so a last row without one is a torn write (a killed run): refused, since
+    /// its last number may be cut short and still parse.
+    pub fn from_reader(mut input: impl Read, path: &Path) -> Result<RunLog, LogError> {
+        let mut bytes = Vec::new();
+        input
+            .read_to_end(&mut bytes)
+            .map_err(|e| io_error(e, "cannot read", path))?;
+        let (schema, table) = LogTable::parse(&bytes, path)?;
+        Ok(RunLog::from_table(&schema, table))
+    }
+
+    /// The typed series of a parsed table.
+    fn from_table(schema: &LogSchema, table: LogTable) -> RunLog {
+        let mut p = Parsed::default();
+        for (name, column) in table.names.into_iter().zip(table.columns) {
+            match column {
+                LogColumn::Numbers(n) => p.num.insert(name, n).map(drop),
+                LogColumn::States(s) => p.states.insert(name, s).map(drop),
+            };
+        }
+        RunLog::assemble(schema, p)
+    }
+}
+
+/// One column of a log: numbers, or a cable's states.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LogColumn {
+    Numbers(Vec<f64>),
+    States(Vec<CableCondition>),
+}
+
+/// A log's columns by name, in the order of [`LogSchema::columns`] (what the Python package's
+/// `read_log` gives as arrays), read with the same checks as [`RunLog`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogTable {
+    pub names: Vec<String>,
+    pub columns: Vec<LogColumn>,
+}
+
+impl LogTable {
+    /// Reads the `log.csv` at `path` (see [`RunLog::read`]).
+    pub fn read(path: &Path) -> Result<LogTable, LogError> {
+        LogTable::from_reader(&read_log_bytes(path)?[..], path)
     }
 
     /// Reads a `log.csv` from `input`; `path` names it in errors.
-    pub fn from_reader(input: impl Read, path: &Path) -> Result<RunLog, LogError> {
+    pub fn from_reader(mut input: impl Read, path: &Path) -> Result<LogTable, LogError> {
+        let mut bytes = Vec::new();
+        input
+            .read_to_end(&mut bytes)
+            .map_err(|e| io_error(e, "cannot read", path))?;
+        Ok(LogTable::parse(&bytes, path)?.1)
+    }
+
+    /// The schema of the header and the columns it implies; an earlier malformed line is
+    /// reported first, then a torn last one.
+    fn parse(bytes: &[u8], path: &Path) -> Result<(LogSchema, LogTable), LogError> {
+        let parsed = LogTable::parse_rows(bytes, path)?;
+        if !bytes.is_empty() && !bytes.ends_with(b"\n") {
+            let line = bytes.iter().filter(|&&b| b == b'\n').count() + 1;
+            return Err(LogError::Format(format!(
+                "{}: line {line} is cut short (no newline at its end: a torn write)",
+                path.display()
+            )));
+        }
+        Ok(parsed)
+    }
+
+    fn parse_rows(input: &[u8], path: &Path) -> Result<(LogSchema, LogTable), LogError> {
         let format = |msg: String| LogError::Format(format!("{}: {msg}", path.display()));
         let csv_error = |e: csv::Error| -> LogError {
             let line = e.position().map(|p| p.line()).unwrap_or(0);
@@ -227,14 +319,23 @@ impl RunLog {
                 }
             }
         }
-        let mut p = Parsed::default();
+        let mut table = LogTable {
+            names: Vec::with_capacity(columns.len()),
+            columns: Vec::with_capacity(columns.len()),
+        };
         for ((_, name, kind), (n, s)) in columns.into_iter().zip(num.into_iter().zip(states)) {
-            match kind {
-                ColumnKind::Number => p.num.insert(name, n).map(drop),
-                ColumnKind::CableState => p.states.insert(name, s).map(drop),
-            };
+            table.names.push(name);
+            table.columns.push(match kind {
+                ColumnKind::Number => LogColumn::Numbers(n),
+                ColumnKind::CableState => LogColumn::States(s),
+            });
         }
+        Ok((schema, table))
+    }
+}
 
+impl RunLog {
+    fn assemble(schema: &LogSchema, mut p: Parsed) -> RunLog {
         let load = p.body(LogSchema::load);
         let vehicles = (0..schema.vehicles())
             .map(|i| {
@@ -272,7 +373,7 @@ impl RunLog {
                 }),
             })
             .collect();
-        Ok(RunLog {
+        RunLog {
             t: p.num(TIME),
             ref_x: p.num(RefField::X.column()),
             ref_y: p.num(RefField::Y.column()),
@@ -285,7 +386,7 @@ impl RunLog {
                 .iter()
                 .map(|d| (d.clone(), p.num(&LogSchema::diagnostic(d))))
                 .collect(),
-        })
+        }
     }
 
     /// Number of rows.

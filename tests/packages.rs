@@ -3,22 +3,31 @@
 //! bindings too. `python/run-tests` makes a venv (python/.venv) with maturin, numpy, gymnasium
 //! and pytest from the Python registry, builds the extension into it and runs pytest; the test
 //! fails with pytest's output when any Python test fails. An embedding crate
-//! (`tests/downstream`, flotilla with `default-features = false`): its dependency tree holds
-//! none of the shells' crates (clap, indicatif, plotters, mcap, rayon, signal-hook), and its own
-//! test runs the `mpc` tick without allocating (the patched solver reaches embedders). Both
-//! build in their own target directory (`target/python`, sharing the dependencies' artifacts):
-//! cargo holds this one's lock while the tests run.
+//! (`tests/downstream`, a workspace member with flotilla's `default-features = false`): its
+//! dependency tree holds none of the shells' crates (clap, indicatif, plotters, mcap, rayon,
+//! signal-hook), and its own test runs the `mpc` tick without allocating (the patched solver
+//! reaches embedders). Both
+//! build into this build's own target directory, so the dependencies compiled for the tests
+//! (rapier, nalgebra, ...) are reused, not compiled a second time: cargo releases the
+//! directory's lock once the test binaries are built.
 
 use std::path::Path;
 use std::process::{Command, Output};
 use std::sync::Mutex;
 
-/// The two builds share `target/python`; one at a time keeps their output readable (cargo
-/// would serialise them on the directory's lock anyway).
+/// The two builds share the target directory; one at a time keeps their output readable
+/// (cargo would serialise them on the directory's lock anyway).
 static TARGET: Mutex<()> = Mutex::new(());
 
 fn root() -> &'static str {
     env!("CARGO_MANIFEST_DIR")
+}
+
+/// This build's target directory (the parent of `CARGO_TARGET_TMPDIR`).
+fn target_dir() -> &'static Path {
+    Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .parent()
+        .expect("CARGO_TARGET_TMPDIR is <target>/tmp")
 }
 
 fn text(out: &Output) -> String {
@@ -35,7 +44,7 @@ fn the_python_package_passes_its_pytest_suite() {
     let root = root();
     let out = Command::new("bash")
         .arg(format!("{root}/python/run-tests"))
-        .env("CARGO_TARGET_DIR", format!("{root}/target/python"))
+        .env("CARGO_TARGET_DIR", target_dir())
         .env("FLOTILLA_BIN", env!("CARGO_BIN_EXE_flotilla"))
         .output()
         .expect("bash runs python/run-tests");
@@ -48,19 +57,14 @@ fn the_python_package_passes_its_pytest_suite() {
     );
 }
 
-/// `cargo <args>` on the downstream crate, with the root's lock file (so it resolves to the
-/// versions this repository tests, offline: the root's build has fetched them all).
+/// `cargo <args> -p flotilla-downstream`: a workspace member, built alone, so with flotilla's
+/// default features off (offline: this build has fetched every crate).
 fn downstream(args: &[&str]) -> Output {
-    let root = root();
-    let dir = Path::new(root).join("tests/downstream");
-    std::fs::copy(Path::new(root).join("Cargo.lock"), dir.join("Cargo.lock"))
-        .expect("copy the root's Cargo.lock");
     Command::new(env!("CARGO"))
         .args(args)
-        .arg("--offline")
-        .arg("--manifest-path")
-        .arg(dir.join("Cargo.toml"))
-        .env("CARGO_TARGET_DIR", format!("{root}/target/python"))
+        .args(["--offline", "-p", "flotilla-downstream", "--manifest-path"])
+        .arg(Path::new(root()).join("Cargo.toml"))
+        .env("CARGO_TARGET_DIR", target_dir())
         .output()
         .expect("cargo runs")
 }

@@ -17,6 +17,7 @@ use std::sync::{Arc, Mutex};
 use flotilla::control::registry::Registry;
 use flotilla::metrics::Metrics;
 use flotilla::rundir::{write_run, Provenance, RunOptions};
+use flotilla::runlog::{LogColumn, LogTable};
 use flotilla::runner::{Episode, LogObserver, PlantKind};
 use flotilla::world::Model;
 use numpy::PyArray1;
@@ -76,8 +77,8 @@ fn world_error(py: Python<'_>, e: &flotilla::world::WorldError) -> PyErr {
     err
 }
 
-fn bad(msg: impl Into<String>) -> PyErr {
-    WorldError::new_err(msg.into())
+fn bad(msg: impl std::fmt::Display) -> PyErr {
+    WorldError::new_err(msg.to_string())
 }
 
 /// Controllers registered from Python: name → (summary, factory).
@@ -122,7 +123,7 @@ fn register_instance(
         } else {
             obj.clone()
         };
-        Ok(Box::new(controller::PyController::new(obj, label.clone())))
+        Ok::<_, String>(Box::new(controller::PyController::new(obj, label.clone())))
     })
     .map_err(bad)
 }
@@ -578,61 +579,23 @@ fn read_log<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>>
         } else {
             path.clone()
         };
-        let (names, cols) = py
-            .detach(|| read_columns(csv::Reader::from_path(&file).map_err(|e| e.to_string())?))
-            .map_err(|e| bad(format!("{}: {e}", file.display())))?;
-        columns_dict(py, &names, cols)
+        // the core's one log reader: the same checks as `flotilla plot` and `replay`
+        let table = py.detach(|| LogTable::read(&file)).map_err(bad)?;
+        columns_dict(py, table)
     })
 }
 
-/// A log column: numbers, or the words of a state column (`c0_state`: taut, slack, broken).
-enum Column {
-    Numbers(Vec<f64>),
-    Words(Vec<String>),
-}
-
-/// The columns of a log CSV: numeric ones as floats, the others as strings.
-fn read_columns<R: std::io::Read>(
-    mut r: csv::Reader<R>,
-) -> Result<(Vec<String>, Vec<Column>), String> {
-    let names: Vec<String> = r
-        .headers()
-        .map_err(|e| e.to_string())?
-        .iter()
-        .map(String::from)
-        .collect();
-    let mut raw = vec![Vec::new(); names.len()];
-    for rec in r.records() {
-        let rec = rec.map_err(|e| e.to_string())?;
-        for (c, v) in raw.iter_mut().zip(rec.iter()) {
-            c.push(v.to_string());
-        }
-    }
-    let cols = raw
-        .into_iter()
-        .map(|c| {
-            let nums: Result<Vec<f64>, _> = c.iter().map(|v| v.parse::<f64>()).collect();
-            match nums {
-                Ok(n) => Column::Numbers(n),
-                Err(_) => Column::Words(c),
-            }
-        })
-        .collect();
-    Ok((names, cols))
-}
-
 /// The columns as a dict of numpy arrays (float64, or str for the state columns).
-fn columns_dict<'py>(
-    py: Python<'py>,
-    names: &[String],
-    cols: Vec<Column>,
-) -> PyResult<Bound<'py, PyDict>> {
+fn columns_dict<'py>(py: Python<'py>, table: LogTable) -> PyResult<Bound<'py, PyDict>> {
     let np = py.import("numpy")?;
     let d = PyDict::new(py);
-    for (n, c) in names.iter().zip(cols) {
+    for (n, c) in table.names.iter().zip(table.columns) {
         match c {
-            Column::Numbers(v) => d.set_item(n, PyArray1::from_vec(py, v))?,
-            Column::Words(v) => d.set_item(n, np.call_method1("array", (v,))?)?,
+            LogColumn::Numbers(v) => d.set_item(n, PyArray1::from_vec(py, v))?,
+            LogColumn::States(v) => {
+                let words: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+                d.set_item(n, np.call_method1("array", (words,))?)?
+            }
         }
     }
     Ok(d)
@@ -667,9 +630,9 @@ fn run_log<'py>(
                 Ok::<_, flotilla::runner::SetupError>((m, buf))
             })
             .map_err(|e| setup_error(py, &e))?;
-        let (names, cols) =
-            read_columns(csv::Reader::from_reader(bytes.as_slice())).map_err(internal)?;
-        Ok((metrics_dict(py, &m)?, columns_dict(py, &names, cols)?))
+        let table =
+            LogTable::from_reader(bytes.as_slice(), "log.csv".as_ref()).map_err(internal)?;
+        Ok((metrics_dict(py, &m)?, columns_dict(py, table)?))
     })
 }
 

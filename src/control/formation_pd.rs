@@ -52,7 +52,7 @@ pub struct FormationPd {
 }
 
 impl FormationPd {
-    pub fn new(p: Params) -> Result<Self, String> {
+    pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("omega_n", p.omega_n),
             ("zeta", p.zeta),

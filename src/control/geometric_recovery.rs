@@ -129,7 +129,7 @@ pub struct GeometricRecovery {
 
 impl GeometricRecovery {
     /// Builds from one parameter table holding the law's and the recovery's keys.
-    pub fn from_table(t: &toml::Table) -> Result<Self, String> {
+    pub fn from_table(t: &toml::Table) -> Result<Self, crate::control::ParamError> {
         let mut law = t.clone();
         let mut rec = toml::Table::new();
         for k in RECOVERY_KEYS {
@@ -140,7 +140,7 @@ impl GeometricRecovery {
         Self::new(params(&law)?, params(&rec)?)
     }
 
-    pub fn new(lp: LawParams, rp: RecoveryParams) -> Result<Self, String> {
+    pub fn new(lp: LawParams, rp: RecoveryParams) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("slack_enter", rp.slack_enter),
             ("slack_exit", rp.slack_exit),
@@ -155,13 +155,15 @@ impl GeometricRecovery {
             return Err(format!(
                 "need 0 < angle_exit < angle_enter < π (got {} and {})",
                 rp.angle_exit, rp.angle_enter
-            ));
+            )
+            .into());
         }
         if rp.slack_exit >= rp.slack_enter || rp.slack_enter >= 1.0 {
             return Err(format!(
                 "need 0 < slack_exit < slack_enter < 1 (got {} and {})",
                 rp.slack_exit, rp.slack_enter
-            ));
+            )
+            .into());
         }
         let (omega_n, zeta) = (lp.heading_omega_n, lp.heading_zeta);
         let fallback = FormationPd::new(SlotParams {

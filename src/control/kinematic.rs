@@ -64,7 +64,7 @@ pub struct Kinematic {
 }
 
 impl Kinematic {
-    pub fn new(p: Params) -> Result<Self, String> {
+    pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("k1", p.k1),
             ("k2", p.k2),

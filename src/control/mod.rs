@@ -194,6 +194,54 @@ impl Diagnostics {
 
 /// A towing controller. `reset` starts a run; `update` is called at the control rate and the
 /// command is held in between.
+///
+/// A controller of your own, registered beside the bundled ones so that a world file can name
+/// it (`[controller] kind = "steady"`) and every harness can run it:
+///
+/// ```
+/// use flotilla::control::registry::{Entry, Registry};
+/// use flotilla::control::{
+///     Command, ControlError, Controller, Diagnostics, Observation, ParamError, PlantInfo,
+/// };
+///
+/// /// Every vehicle pulls with a constant force.
+/// struct Steady(f64);
+///
+/// impl Controller for Steady {
+///     fn reset(&mut self, _plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+///         Ok(())
+///     }
+///     fn update(
+///         &mut self,
+///         _obs: &Observation,
+///         cmd: &mut Command,
+///         diag: &mut Diagnostics,
+///     ) -> Result<(), ControlError> {
+///         for w in &mut cmd.vehicles {
+///             w.force = self.0;
+///             w.torque = 0.0;
+///         }
+///         diag.set("pull", self.0);
+///         Ok(())
+///     }
+/// }
+///
+/// fn build(t: &toml::Table) -> Result<Box<dyn Controller>, ParamError> {
+///     let pull = t.get("pull").and_then(|v| v.as_float()).unwrap_or(0.01);
+///     if !pull.is_finite() {
+///         return Err("pull must be finite".into());
+///     }
+///     Ok(Box::new(Steady(pull)))
+/// }
+///
+/// let mut registry = Registry::builtin();
+/// registry.register(Entry { name: "steady", summary: "a constant pull", build })?;
+/// assert!(registry.names().ends_with("steady"));
+/// // a taken name is refused, typed
+/// let again = registry.register(Entry { name: "steady", summary: "", build });
+/// assert!(matches!(again, Err(flotilla::control::registry::RegistryError::Taken(_))));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub trait Controller: Send {
     /// Start of a run: clear internal state, seed internal randomness.
     fn reset(&mut self, plant: &PlantInfo, seed: u64) -> Result<(), ControlError>;
@@ -236,27 +284,46 @@ pub fn default_cable_angles(n: usize) -> impl Iterator<Item = f64> {
     })
 }
 
+/// Why a controller's parameters were refused: the message names the parameter and the rule
+/// (`k1 must be a finite number > 0 (got -1)`).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{0}")]
+pub struct ParamError(pub String);
+
+impl From<String> for ParamError {
+    fn from(m: String) -> Self {
+        ParamError(m)
+    }
+}
+
+impl From<&str> for ParamError {
+    fn from(m: &str) -> Self {
+        ParamError(m.to_string())
+    }
+}
+
 /// Reads a controller's parameter table into its typed parameters (use
 /// `#[serde(deny_unknown_fields, default)]` on them, so typos are errors).
-pub fn params<P: DeserializeOwned>(t: &toml::Table) -> Result<P, String> {
-    P::deserialize(toml::Value::Table(t.clone())).map_err(|e| e.message().trim().to_string())
+pub fn params<P: DeserializeOwned>(t: &toml::Table) -> Result<P, ParamError> {
+    P::deserialize(toml::Value::Table(t.clone()))
+        .map_err(|e| ParamError(e.message().trim().to_string()))
 }
 
 /// Checks that every named parameter is a finite number > 0 (the controllers' constructors).
-pub(crate) fn check_positive(params: &[(&str, f64)]) -> Result<(), String> {
+pub(crate) fn check_positive(params: &[(&str, f64)]) -> Result<(), ParamError> {
     for (k, v) in params {
         if !v.is_finite() || *v <= 0.0 {
-            return Err(format!("{k} must be a finite number > 0 (got {v})"));
+            return Err(format!("{k} must be a finite number > 0 (got {v})").into());
         }
     }
     Ok(())
 }
 
 /// Checks that every named parameter is a finite number ≥ 0.
-pub(crate) fn check_non_negative(params: &[(&str, f64)]) -> Result<(), String> {
+pub(crate) fn check_non_negative(params: &[(&str, f64)]) -> Result<(), ParamError> {
     for (k, v) in params {
         if !v.is_finite() || *v < 0.0 {
-            return Err(format!("{k} must be a finite number ≥ 0 (got {v})"));
+            return Err(format!("{k} must be a finite number ≥ 0 (got {v})").into());
         }
     }
     Ok(())

@@ -24,10 +24,10 @@ pub struct OpenLoop {
 }
 
 impl OpenLoop {
-    pub fn new(p: Params) -> Result<Self, String> {
+    pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         let gain = p.gain.unwrap_or(1.0);
         if !gain.is_finite() || gain < 0.0 {
-            return Err(format!("gain must be a finite number ≥ 0 (got {gain})"));
+            return Err(format!("gain must be a finite number ≥ 0 (got {gain})").into());
         }
         Ok(OpenLoop { gain, plant: None })
     }

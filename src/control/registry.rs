@@ -4,16 +4,37 @@
 
 use super::{
     formation_pd, geometric, geometric_recovery, kinematic, mpc, open_loop, params,
-    tension_allocation, Controller,
+    tension_allocation, Controller, ParamError,
 };
 use crate::world::{ControllerCatalog, ControllerSpec};
 use std::sync::Arc;
+use thiserror::Error;
 
 /// Builds a controller from its parameter table (empty table = defaults).
-pub type Build = fn(&toml::Table) -> Result<Box<dyn Controller>, String>;
+pub type Build = fn(&toml::Table) -> Result<Box<dyn Controller>, ParamError>;
 
 /// A constructor that captures state (a Python class, a closure over a model file, ...).
-pub type BuildFn = dyn Fn(&toml::Table) -> Result<Box<dyn Controller>, String> + Send + Sync;
+pub type BuildFn = dyn Fn(&toml::Table) -> Result<Box<dyn Controller>, ParamError> + Send + Sync;
+
+/// Why the registry could not register or build a controller.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum RegistryError {
+    /// No controller of that name is registered.
+    #[error("unknown controller `{name}` (known: {known})")]
+    Unknown { name: String, known: String },
+    /// A name must be non-empty, without spaces or commas (it is listed comma-separated).
+    #[error("controller name `{0}` must be non-empty, without spaces or commas")]
+    BadName(String),
+    /// The name is taken.
+    #[error("a controller named `{0}` is already registered")]
+    Taken(String),
+    /// The controller refused its parameters.
+    #[error("{controller}: {source}")]
+    Params {
+        controller: String,
+        source: ParamError,
+    },
+}
 
 /// One controller written in Rust, registered by a plain constructor.
 #[derive(Clone, Copy)]
@@ -33,7 +54,7 @@ pub struct Registered {
 
 impl Registered {
     /// A new controller from its parameter table.
-    pub fn build(&self, params: &toml::Table) -> Result<Box<dyn Controller>, String> {
+    pub fn build(&self, params: &toml::Table) -> Result<Box<dyn Controller>, ParamError> {
         (self.build)(params)
     }
 }
@@ -106,30 +127,29 @@ impl Registry {
     }
 
     /// Adds a controller; its name must be new.
-    pub fn register(&mut self, e: Entry) -> Result<(), String> {
+    pub fn register(&mut self, e: Entry) -> Result<(), RegistryError> {
         self.register_fn(e.name, e.summary, e.build)
     }
 
     /// Adds a controller whose constructor captures state (the Python bindings register
-    /// Python classes this way); its name must be new and not empty.
-    pub fn register_fn(
+    /// Python classes this way); its name must be new and not empty. The constructor's error
+    /// is anything that converts into a [`ParamError`] (a `String` does).
+    pub fn register_fn<E: Into<ParamError>>(
         &mut self,
         name: &str,
         summary: &str,
-        build: impl Fn(&toml::Table) -> Result<Box<dyn Controller>, String> + Send + Sync + 'static,
-    ) -> Result<(), String> {
+        build: impl Fn(&toml::Table) -> Result<Box<dyn Controller>, E> + Send + Sync + 'static,
+    ) -> Result<(), RegistryError> {
         if name.is_empty() || name.contains(|c: char| c.is_whitespace() || c == ',') {
-            return Err(format!(
-                "controller name `{name}` must be non-empty, without spaces or commas"
-            ));
+            return Err(RegistryError::BadName(name.into()));
         }
         if self.find(name).is_some() {
-            return Err(format!("a controller named `{name}` is already registered"));
+            return Err(RegistryError::Taken(name.into()));
         }
         self.entries.push(Registered {
             name: name.into(),
             summary: summary.into(),
-            build: Arc::new(build),
+            build: Arc::new(move |t: &toml::Table| build(t).map_err(Into::into)),
         });
         Ok(())
     }
@@ -151,18 +171,41 @@ impl Registry {
     }
 
     /// Builds controller `name` (default: the spec's kind) with its parameters from the spec.
+    ///
+    /// ```
+    /// use flotilla::control::registry::{Registry, RegistryError};
+    /// use flotilla::world::ControllerSpec;
+    ///
+    /// let registry = Registry::builtin();
+    /// let mut spec = ControllerSpec {
+    ///     kind: "formation_pd".into(),
+    ///     params: Default::default(),
+    ///     belief: Default::default(),
+    /// };
+    /// assert!(registry.build(&spec, Some("formation_pd")).is_ok());
+    /// let e = registry.build(&spec, Some("nope")).err().unwrap();
+    /// assert!(matches!(e, RegistryError::Unknown { .. }));
+    /// // parameters are checked by the controller's constructor, and named
+    /// spec.params.insert("formation_pd".into(), toml::toml! { omega_n = -1.0 });
+    /// let e = registry.build(&spec, Some("formation_pd")).err().unwrap();
+    /// assert!(e.to_string().starts_with("formation_pd: omega_n"), "{e}");
+    /// ```
     pub fn build(
         &self,
         spec: &ControllerSpec,
         name: Option<&str>,
-    ) -> Result<Box<dyn Controller>, String> {
+    ) -> Result<Box<dyn Controller>, RegistryError> {
         let name = name.unwrap_or(&spec.kind);
-        let e = self
-            .find(name)
-            .ok_or_else(|| format!("unknown controller `{name}` (known: {})", self.names()))?;
+        let e = self.find(name).ok_or_else(|| RegistryError::Unknown {
+            name: name.into(),
+            known: self.names(),
+        })?;
         let empty = toml::Table::new();
         e.build(spec.params.get(name).unwrap_or(&empty))
-            .map_err(|m| format!("{name}: {m}"))
+            .map_err(|source| RegistryError::Params {
+                controller: name.into(),
+                source,
+            })
     }
 }
 
@@ -192,7 +235,7 @@ impl ControllerCatalog for Registry {
                 )),
                 Some(e) => {
                     if let Err(m) = e.build(table) {
-                        out.push((format!("controller.params.{name}"), m));
+                        out.push((format!("controller.params.{name}"), m.0));
                     }
                 }
             }
@@ -207,6 +250,9 @@ pub fn entries() -> &'static [Entry] {
 }
 
 /// Builds a bundled controller (see [`Registry::build`]); a user's registry builds its own.
-pub fn build(spec: &ControllerSpec, name: Option<&str>) -> Result<Box<dyn Controller>, String> {
+pub fn build(
+    spec: &ControllerSpec,
+    name: Option<&str>,
+) -> Result<Box<dyn Controller>, RegistryError> {
     Registry::builtin().build(spec, name)
 }

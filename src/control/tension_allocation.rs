@@ -80,7 +80,7 @@ impl TensionAllocation {
         }
     }
 
-    pub fn new(p: Params) -> Result<Self, String> {
+    pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("kp", p.kp),
             ("kd", p.kd),
@@ -93,10 +93,10 @@ impl TensionAllocation {
             ("t_max", p.t_max),
         ])?;
         if !p.k_lateral.is_finite() || p.k_lateral < 0.0 {
-            return Err(format!("k_lateral must be ≥ 0 (got {})", p.k_lateral));
+            return Err(format!("k_lateral must be ≥ 0 (got {})", p.k_lateral).into());
         }
         if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
-            return Err(format!("t_min must be in [0, t_max] (got {})", p.t_min));
+            return Err(format!("t_min must be in [0, t_max] (got {})", p.t_min).into());
         }
         Ok(TensionAllocation {
             p,

@@ -72,13 +72,18 @@ impl PlantKind {
     }
 }
 
+/// A plant name that is not `rapier` or `ideal`.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("unknown plant `{0}` (known: rapier, ideal)")]
+pub struct UnknownPlant(pub String);
+
 impl std::str::FromStr for PlantKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = UnknownPlant;
+    fn from_str(s: &str) -> Result<Self, UnknownPlant> {
         PlantKind::ALL
             .into_iter()
             .find(|p| p.name() == s)
-            .ok_or_else(|| format!("unknown plant `{s}` (known: rapier, ideal)"))
+            .ok_or_else(|| UnknownPlant(s.to_string()))
     }
 }
 
@@ -90,7 +95,7 @@ pub enum SetupError {
     World(#[from] WorldError),
     /// The controller cannot be built (unknown name, bad parameters).
     #[error("controller: {0}")]
-    Controller(String),
+    Controller(#[from] crate::control::registry::RegistryError),
     /// The chosen plant cannot represent the world.
     #[error("{0}")]
     Plant(String),

@@ -9,8 +9,17 @@ use crate::world::{hull_radius, World};
 
 use super::spec::TEAM_KEY;
 
+/// A scenario override that cannot be expanded against its base world.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct ScenarioError(pub String);
+
 /// `overrides` with the team size and `vehicles.*` keys expanded against the base world's text.
-pub fn expand(overrides: &[String], world_text: &str) -> Result<Vec<String>, String> {
+pub fn expand(overrides: &[String], world_text: &str) -> Result<Vec<String>, ScenarioError> {
+    expand_text(overrides, world_text).map_err(ScenarioError)
+}
+
+fn expand_text(overrides: &[String], world_text: &str) -> Result<Vec<String>, String> {
     let world: toml::Table = toml::from_str(world_text)
         .map_err(|e| format!("the base world does not parse: {}", e.message()))?;
     let vehicles = world

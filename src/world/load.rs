@@ -182,6 +182,24 @@ impl WorldError {
 
 /// Reads, overrides (`key.path=value`) and parses a world file: syntax, types and finite
 /// numbers. The semantic rules are [`super::Model::compile`]'s.
+///
+/// ```
+/// use flotilla::control::registry::Registry;
+/// use flotilla::world::{load_world, Model};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+/// let w = load_world(path.as_ref(), &["load.mass=0.3".into()])?;
+/// assert_eq!(w.load.mass, 0.3);
+/// // a broken rule names the file (or the override), the field and the rule
+/// let w = load_world(path.as_ref(), &["simulation.dt=-1.0".into()])?;
+/// let e = Model::compile(&w, &Registry::builtin()).unwrap_err();
+/// assert_eq!(e.problems[0].field, "simulation.dt");
+/// assert!(e.problems[0].to_string().contains("(--set simulation.dt=-1.0)"));
+/// // so does a file that is not a world file at all, before it is read
+/// let e = load_world("/dev/zero".as_ref(), &[]).unwrap_err();
+/// assert!(e.problems[0].rule.contains("not a regular file"));
+/// # Ok::<(), flotilla::world::WorldError>(())
+/// ```
 pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError> {
     let file = path.display().to_string();
     let text = crate::input::read_text(path, "world file").map_err(|e| {
@@ -197,7 +215,7 @@ pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError
         for o in overrides {
             apply_override(&mut doc, o).map_err(|rule| {
                 let key = o.split_once('=').map_or(o.as_str(), |(k, _)| k).trim();
-                WorldError::single(&format!("{file} (--set {o})"), key, rule)
+                WorldError::single(&format!("{file} (--set {o})"), key, rule.0)
             })?;
         }
         doc.to_string()
@@ -205,9 +223,21 @@ pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError
     load_text(&text, &file, overrides)
 }
 
+/// A `--set` override that cannot be applied (not `key=value`, a key that does not reach
+/// into the document, a value that starts like a number but is not one).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{0}")]
+pub struct OverrideError(pub String);
+
+impl From<String> for OverrideError {
+    fn from(m: String) -> Self {
+        OverrideError(m)
+    }
+}
+
 /// Applies one `dotted.path=value` override (array indices as numbers: `vehicles.0.mass`).
 /// The value is read as a TOML value, or as a string when it is not one.
-pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
+pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), OverrideError> {
     let (key, raw) = spec
         .split_once('=')
         .ok_or_else(|| format!("--set expects key=value, got `{spec}`"))?;
@@ -217,7 +247,8 @@ pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
         return Err(format!(
             "--set `{}`: keys and values must be one line without control characters",
             spec.escape_debug()
-        ));
+        )
+        .into());
     }
     let raw = raw.trim();
     let value: Value = match format!("v = {raw}").parse::<DocumentMut>() {
@@ -228,16 +259,13 @@ pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
         // a bare word is a string (`--set controller.kind=geometric`), but what starts like a
         // number is one: `1e400` is an overflow, not the string "1e400"
         Err(e) if raw.starts_with(|c: char| c.is_ascii_digit() || "+-.".contains(c)) => {
-            return Err(format!(
-                "`{raw}` is not a TOML number: {}",
-                e.message().trim()
-            ));
+            return Err(format!("`{raw}` is not a TOML number: {}", e.message().trim()).into());
         }
         Err(_) => Value::from(raw),
     };
     let segs: Vec<&str> = key.split('.').collect();
     if segs.iter().any(|s| s.is_empty()) {
-        return Err(format!("--set key `{key}` has an empty segment"));
+        return Err(format!("--set key `{key}` has an empty segment").into());
     }
     let mut item: &mut Item = doc.as_item_mut();
     for (n, seg) in segs.iter().enumerate() {
@@ -249,12 +277,10 @@ pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), String> {
         if !exists {
             let walked = segs[..n].join(".");
             let Some(t) = item.as_table_like_mut() else {
-                return Err(format!(
-                    "--set key `{key}`: `{walked}` has no element `{seg}`"
-                ));
+                return Err(format!("--set key `{key}`: `{walked}` has no element `{seg}`").into());
             };
             if seg.parse::<usize>().is_ok() {
-                return Err(format!("--set key `{key}`: `{walked}` is not an array"));
+                return Err(format!("--set key `{key}`: `{walked}` is not an array").into());
             }
             // new keys are allowed (optional fields); the world's own rules judge them
             t.insert(

@@ -24,7 +24,7 @@ pub use events::{
     ThrusterSide,
 };
 pub use hull::{hull_aabb, hull_distance, hull_radius, hulls_overlap};
-pub use load::{apply_override, load_str, load_world, Problem, Source, WorldError};
+pub use load::{apply_override, load_str, load_world, OverrideError, Problem, Source, WorldError};
 // the sweep and suite loader (the `harness` feature) reads its files with these too
 #[cfg_attr(not(feature = "harness"), allow(unused_imports))]
 pub(crate) use load::{line_col, non_finite, span_in};

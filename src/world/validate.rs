@@ -713,7 +713,7 @@ fn chain_rules(
     dt: f64,
 ) {
     let f = format!("{p}.cable.model");
-    if let Err(m) = spec.check() {
+    if let Err(crate::chain::ChainError(m)) = spec.check() {
         let field = m.split_whitespace().next().unwrap_or("").to_string();
         o.push((format!("{f}.{field}"), m));
         return;

@@ -135,7 +135,7 @@ fn bad_mpc_parameters_are_clear_errors() {
         with_params(&mut w, params);
         let err = match registry::build(&w.controller, Some("mpc")) {
             Ok(_) => panic!("{params}: accepted"),
-            Err(e) => e,
+            Err(e) => e.to_string(),
         };
         assert!(err.contains(needle), "{params}: {err}");
     }

@@ -283,7 +283,7 @@ fn recovery_parameters_are_checked() {
         let table: toml::Table = t.parse().expect("toml");
         registry::Registry::builtin()
             .find("geometric_recovery")
-            .map(|e| e.build(&table).err())
+            .map(|e| e.build(&table).err().map(|e| e.to_string()))
             .expect("registered")
     };
     assert!(build("slack_exit = 0.05\nslack_enter = 0.02")
@@ -309,7 +309,7 @@ fn slack_swing_parameters_are_checked() {
         let table: toml::Table = t.parse().expect("toml");
         registry::Registry::builtin()
             .find("geometric")
-            .map(|e| e.build(&table).err())
+            .map(|e| e.build(&table).err().map(|e| e.to_string()))
             .expect("registered")
     };
     for bad in [

@@ -203,7 +203,8 @@ fn degenerate_logs_give_panels_or_errors_never_panics() {
             .collect::<Vec<_>>()
             .join(",");
     }
-    let nan = write("nan.csv", lines.join("\n"));
+    // (every row ends with its newline, as the writer's do: a last row without one is torn)
+    let nan = write("nan.csv", lines.join("\n") + "\n");
     for path in write_fig2(&nan, &dir.join("nan")).unwrap() {
         let svg = std::fs::read_to_string(path).unwrap();
         assert!(!svg.contains("NaN") && !svg.contains("inf"));

@@ -170,13 +170,13 @@ fn a_slack_cable_carries_nothing() {
 #[test]
 fn the_spec_rules_name_the_field() {
     let mut s = line(1);
-    assert!(s.check().unwrap_err().contains("segments"));
+    assert!(s.check().unwrap_err().to_string().contains("segments"));
     s = line(10);
     s.ea = f64::NAN;
-    assert!(s.check().unwrap_err().contains("ea"));
+    assert!(s.check().unwrap_err().to_string().contains("ea"));
     s = line(10);
     s.cdn = -1.0;
-    assert!(s.check().unwrap_err().contains("cdn"));
+    assert!(s.check().unwrap_err().to_string().contains("cdn"));
     assert!(line(10).check().is_ok());
     // the sub-step rule: omega_max * h <= 1
     let spec = line(20);

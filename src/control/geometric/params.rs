@@ -182,7 +182,7 @@ impl Params {
 
 /// Reads `geometric_paper`'s table: the published law's values ([`Params::paper`]) where the
 /// table is silent.
-pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
+pub fn paper_params(t: &toml::Table) -> Result<Params, crate::control::ParamError> {
     use toml::Value;
     let mut t = t.clone();
     let published = [
@@ -205,7 +205,7 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, String> {
 }
 
 impl Geometric {
-    pub fn new(p: Params) -> Result<Self, String> {
+    pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("k1", p.k1),
             ("k2", p.k2),
@@ -226,7 +226,8 @@ impl Geometric {
             return Err(format!(
                 "formation_turn must be in [0, 1] (got {})",
                 p.formation_turn
-            ));
+            )
+            .into());
         }
         check_non_negative(&[
             ("turn_max", p.turn_max),
@@ -237,19 +238,17 @@ impl Geometric {
             ("slot_margin", p.slot_margin),
         ])?;
         if !p.slack_swing.is_finite() || !(0.0..1.0).contains(&p.slack_swing) {
-            return Err(format!(
-                "slack_swing must be in [0, 1) (got {})",
-                p.slack_swing
-            ));
+            return Err(format!("slack_swing must be in [0, 1) (got {})", p.slack_swing).into());
         }
         if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
             return Err(format!(
                 "t_min must be in [0, t_max = {}] (got {})",
                 p.t_max, p.t_min
-            ));
+            )
+            .into());
         }
         if p.eps_max >= std::f64::consts::FRAC_PI_2 {
-            return Err(format!("eps_max must be < π/2 (got {})", p.eps_max));
+            return Err(format!("eps_max must be < π/2 (got {})", p.eps_max).into());
         }
         if let Some(a) = &p.cable_angles {
             if a.iter().any(|x| !x.is_finite()) {

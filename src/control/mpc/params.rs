@@ -101,18 +101,20 @@ impl Default for Params {
 pub const MAX_HORIZON: usize = 40;
 
 impl Mpc {
-    pub fn new(p: Params) -> Result<Self, String> {
+    pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         if !(2..=MAX_HORIZON).contains(&p.horizon) {
             return Err(format!(
                 "horizon must be in 2..={MAX_HORIZON} steps (got {})",
                 p.horizon
-            ));
+            )
+            .into());
         }
         if !(1..=p.horizon).contains(&p.hold) {
             return Err(format!(
                 "hold must be in 1..=horizon = {} steps (got {})",
                 p.horizon, p.hold
-            ));
+            )
+            .into());
         }
         check_positive(&[
             ("step", p.step),
@@ -137,31 +139,30 @@ impl Mpc {
             return Err("r_rate + r_effort must be > 0 (the QP needs a cost on the inputs)".into());
         }
         if !(p.eps_max > 0.0 && p.eps_max < std::f64::consts::FRAC_PI_2) {
-            return Err(format!("eps_max must be in (0, π/2) (got {})", p.eps_max));
+            return Err(format!("eps_max must be in (0, π/2) (got {})", p.eps_max).into());
         }
         if p.step > 1.0 {
-            return Err(format!("step must be ≤ 1 s (got {})", p.step));
+            return Err(format!("step must be ≤ 1 s (got {})", p.step).into());
         }
         if !p.t_min.is_finite() || p.t_min < 0.0 || p.t_min > p.t_max {
             return Err(format!(
                 "t_min must be in [0, t_max = {}] (got {})",
                 p.t_max, p.t_min
-            ));
+            )
+            .into());
         }
         if !p.formation_turn.is_finite() || !(0.0..=1.0).contains(&p.formation_turn) {
             return Err(format!(
                 "formation_turn must be in [0, 1] (got {})",
                 p.formation_turn
-            ));
+            )
+            .into());
         }
         if !(1..=1000).contains(&p.max_iter) {
-            return Err(format!("max_iter must be in 1..=1000 (got {})", p.max_iter));
+            return Err(format!("max_iter must be in 1..=1000 (got {})", p.max_iter).into());
         }
         if !(1..=20).contains(&p.first_passes) {
-            return Err(format!(
-                "first_passes must be in 1..=20 (got {})",
-                p.first_passes
-            ));
+            return Err(format!("first_passes must be in 1..=20 (got {})", p.first_passes).into());
         }
         if let Some(a) = &p.cable_angles {
             if a.iter().any(|x| !x.is_finite()) {

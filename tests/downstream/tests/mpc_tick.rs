@@ -43,9 +43,15 @@ fn the_mpc_tick_does_not_allocate_in_an_embedding_crate() {
     let mut episode = Episode::of(&model);
     episode.controller = "mpc".into();
     episode.plant = PlantKind::Ideal;
-    let mut runner = episode.runner(&model, &registry).expect("mpc runs the paper tank");
+    let mut runner = episode
+        .runner(&model, &registry)
+        .expect("mpc runs the paper tank");
     for _ in 0..600 {
-        assert!(runner.step(), "the warm-up ended: {:?}", runner.termination());
+        assert!(
+            runner.step(),
+            "the warm-up ended: {:?}",
+            runner.termination()
+        );
     }
     let before = allocations();
     let probe = std::hint::black_box(vec![0u8; 16]);
@@ -55,5 +61,9 @@ fn the_mpc_tick_does_not_allocate_in_an_embedding_crate() {
     for _ in 0..2000 {
         assert!(runner.step(), "the run ended: {:?}", runner.termination());
     }
-    assert_eq!(allocations() - before, 0, "allocations in 2000 steps of mpc");
+    assert_eq!(
+        allocations() - before,
+        0,
+        "allocations in 2000 steps of mpc"
+    );
 }
