@@ -1,0 +1,146 @@
+//! One step of the Rapier plant: the forces put on the bodies (drag relative to the current,
+//! thrust, elastic cables, gusts, the anisotropic added mass, a chain cable's end forces), then
+//! the engine step and the touches it leaves.
+
+use nalgebra::{Matrix2, Vector2};
+use rapier2d_f64::prelude::*;
+
+use super::{gv, v2, RapierPlant};
+use crate::chain::ChainEnd;
+use crate::plant::Wrench;
+use crate::world::CableModel;
+
+impl RapierPlant {
+    /// The bare-Rapier baseline of the benchmarks: the same bodies, joints and forces (drag,
+    /// thrust, springs) stepped through the pipeline, with nothing read back.
+    pub fn step_bare(&mut self, applied: &[Wrench]) {
+        self.apply_forces(applied);
+        self.engine_step();
+        self.read_bodies(); // drag needs the velocities
+    }
+
+    pub(super) fn apply_forces(&mut self, applied: &[Wrench]) {
+        // forces: reset (Rapier keeps user forces across steps), then drag, thrust, springs
+        let s = self.state.load;
+        let water = self.water(s.position);
+        let (f, n) = self.load.hydro(&s, water, self.dt);
+        let lb = &mut self.bodies[self.load.handle];
+        lb.reset_forces(false);
+        lb.reset_torques(false);
+        lb.add_force(gv(f + self.external[0]), false);
+        lb.add_torque(n, false);
+        for i in 0..self.vehicles.len() {
+            // a vehicle without a command coasts
+            let cmd = applied.get(i).copied().unwrap_or_default();
+            let s = self.state.vehicles[i];
+            let water = self.water(s.position);
+            let (mut f, mut n) = self.vehicles[i].hydro(&s, water, self.dt);
+            let (sn, cs) = s.heading.sin_cos();
+            f += cmd.force * Vector2::new(cs, sn) + self.external[i + 1];
+            n += cmd.torque;
+            self.ext_force[i] = f;
+            self.v_before[i] = s.velocity;
+            let b = &mut self.bodies[self.vehicles[i].handle];
+            b.reset_forces(false);
+            b.reset_torques(false);
+            b.add_force(gv(f), false);
+            b.add_torque(n, false);
+        }
+        for i in 0..self.cables.len() {
+            self.spring[i] = 0.0;
+            if self.cables[i].chain.is_some() {
+                self.step_chain(i);
+                continue;
+            }
+            let c = &self.cables[i];
+            if c.joint.is_none() {
+                continue;
+            }
+            if let CableModel::Elastic {
+                stiffness, damping, ..
+            } = c.model
+            {
+                let (pv, pl, d, ddot) = self.cable_geometry(i);
+                if d > c.length {
+                    let t = (stiffness * (d - c.length) + damping * ddot).max(0.0);
+                    let e = (pv - pl) / d;
+                    self.spring[i] = t;
+                    self.bodies[self.vehicles[i].handle].add_force_at_point(
+                        gv(-t * e),
+                        gv(pv),
+                        false,
+                    );
+                    self.bodies[self.load.handle].add_force_at_point(gv(t * e), gv(pl), false);
+                }
+            }
+        }
+        // the field at t was used for this step's drag; move it to t + dt
+        self.water.advance(self.dt);
+    }
+
+    /// Advances chain cable `i` over the coming step from the hulls' state now, and puts its
+    /// mean end forces on the vehicle's hitch and the load's tow point (held over the step).
+    fn step_chain(&mut self, i: usize) {
+        let (pv, pl, _, _) = self.cable_geometry(i);
+        let vb = &self.bodies[self.vehicles[i].handle];
+        let lb = &self.bodies[self.load.handle];
+        let vv = v2(vb.velocity_at_point(gv(pv)));
+        let vl = v2(lb.velocity_at_point(gv(pl)));
+        let water = &self.water;
+        let c = &mut self.cables[i];
+        let chain = c.chain.as_mut().expect("a chain");
+        let dt = self.dt;
+        let (av, al) = match c.chain_end_velocity {
+            Some((pvv, pvl)) => ((vv - pvv) / dt, (vl - pvl) / dt),
+            None => (Vector2::zeros(), Vector2::zeros()),
+        };
+        c.chain_end_velocity = Some((vv, vl));
+        let veh = &self.vehicles[i];
+        let ends = [
+            ChainEnd {
+                position: pv,
+                velocity: vv,
+                acceleration: av,
+                mobility: mobility(veh.mass, veh.inertia, pv - v2(vb.translation())),
+                force: c.chain_step.force_a,
+            },
+            ChainEnd {
+                position: pl,
+                velocity: vl,
+                acceleration: al,
+                mobility: mobility(self.load.mass, self.load.inertia, pl - v2(lb.translation())),
+                force: c.chain_step.force_b,
+            },
+        ];
+        let s = chain.step_coupled(&ends, dt, &|p| water.velocity(p));
+        c.chain_step = s;
+        self.bodies[self.vehicles[i].handle].add_force_at_point(gv(s.force_a), gv(pv), false);
+        self.bodies[self.load.handle].add_force_at_point(gv(s.force_b), gv(pl), false);
+    }
+
+    pub(super) fn engine_step(&mut self) {
+        self.pipeline.step(
+            Vector::ZERO,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.joints,
+            &mut self.multibody,
+            &mut self.soft,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+        self.new_contacts = self.touches.update(&self.narrow_phase);
+    }
+}
+
+/// The mobility at a point `r` from the centre of a body of `mass` and `inertia`: the point's
+/// acceleration per unit force there, 1/m + (r⊥ r⊥ᵀ)/I with r⊥ = (−r_y, r_x).
+fn mobility(mass: f64, inertia: f64, r: Vector2<f64>) -> Matrix2<f64> {
+    let rp = Vector2::new(-r.y, r.x);
+    Matrix2::identity() / mass + rp * rp.transpose() / inertia
+}

@@ -1,0 +1,425 @@
+//! Making a [`Plan`] of a spec: loading and parsing a sweep or suite, and every rule of its
+//! controllers, seeds, draws, families and parameters (each located at its line), with the
+//! limits on worlds and runs.
+
+use std::path::Path;
+
+use crate::control::registry::Registry;
+
+use super::enumeration::grid_len;
+use super::locate::{parse_toml, read, rule, Locate, Rule};
+use super::{
+    toml_text, Axis, Family, FamilySpec, Linspace, Param, Plan, Source, Spec, SpecError, SuiteSpec,
+    MAX_RUNS, MAX_TEAM, MAX_WORLDS, TEAM_KEY,
+};
+
+impl Plan {
+    /// Reads and checks a sweep spec file.
+    pub fn load(path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
+        let text = read(path, "sweep spec")?;
+        Plan::parse(&text, path, registry)
+    }
+
+    /// Reads and checks a suite file.
+    pub fn load_suite(path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
+        let text = read(path, "suite file")?;
+        Plan::parse_suite(&text, path, registry)
+    }
+
+    /// Parses and checks sweep spec text; `path` names it in messages (and anchors `world`).
+    pub fn parse(text: &str, path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
+        let (spec, at) = parse_toml::<Spec>(text, path)?;
+        Plan::build(Source::Sweep(spec), path, registry, &at)
+    }
+
+    /// Parses and checks suite text; `path` names it in messages (and anchors the worlds).
+    pub fn parse_suite(text: &str, path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
+        let (spec, at) = parse_toml::<SuiteSpec>(text, path)?;
+        Plan::build(Source::Suite(spec), path, registry, &at)
+    }
+
+    /// Checks a parsed spec (also used for the copy kept in `sweep.json`); its controllers must
+    /// be in `registry`.
+    pub fn from_spec(spec: Spec, path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
+        Plan::from_source(Source::Sweep(spec), path, registry)
+    }
+
+    /// Checks a sweep or suite kept in a manifest.
+    pub fn from_source(
+        source: Source,
+        path: &Path,
+        registry: &Registry,
+    ) -> Result<Plan, SpecError> {
+        let at = Locate {
+            file: path.display().to_string(),
+            text: "",
+            doc: None,
+        };
+        Plan::build(source, path, registry, &at)
+    }
+
+    /// Whether this plan is a suite (families) rather than a sweep.
+    pub fn is_suite(&self) -> bool {
+        matches!(self.source, Source::Suite(_))
+    }
+
+    fn build(source: Source, path: &Path, reg: &Registry, at: &Locate) -> Result<Plan, SpecError> {
+        let stem = || {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "sweep".into())
+        };
+        let (name, controllers, seeds, seed, draws, success, families) = match &source {
+            Source::Sweep(s) => {
+                let name = s.name.clone().unwrap_or_else(stem);
+                let f = FamilySpec {
+                    name: name.clone(),
+                    world: s.world.clone(),
+                    set: s.set.clone(),
+                    params: s.params.clone(),
+                };
+                (
+                    name,
+                    &s.controllers,
+                    s.seeds,
+                    s.seed,
+                    s.draws,
+                    &s.success,
+                    vec![(String::new(), f)],
+                )
+            }
+            Source::Suite(s) => {
+                if s.families.is_empty() {
+                    return Err(at.error(rule(
+                        "family",
+                        "family",
+                        "the suite has no [[family]] (it needs at least one)".into(),
+                    )));
+                }
+                let fams = s
+                    .families
+                    .iter()
+                    .enumerate()
+                    .map(|(i, f)| (format!("family[{i}]"), f.clone()))
+                    .collect();
+                let name = s.name.clone().unwrap_or_else(stem);
+                (
+                    name,
+                    &s.controllers,
+                    s.seeds,
+                    s.seed,
+                    s.draws,
+                    &s.success,
+                    fams,
+                )
+            }
+        };
+        let fail = |r: Rule| at.error(r);
+        check_controllers(controllers, reg).map_err(fail)?;
+        if seeds == 0 {
+            return Err(fail(rule("seeds", "seeds", "must be ≥ 1".into())));
+        }
+        if draws == 0 {
+            return Err(fail(rule("draws", "draws", "must be ≥ 1".into())));
+        }
+        let mut built: Vec<Family> = Vec::new();
+        let mut cells = 0u64;
+        for (fpath, f) in &families {
+            if !fpath.is_empty() {
+                let field = format!("{fpath} (`{}`)", f.name);
+                if f.name.is_empty()
+                    || !f
+                        .name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+                {
+                    return Err(fail(rule(
+                        &format!("{fpath}.name"),
+                        &field,
+                        "name must be letters, digits, `_` or `-`".into(),
+                    )));
+                }
+                if built.iter().any(|g| g.name == f.name) {
+                    return Err(fail(rule(
+                        &format!("{fpath}.name"),
+                        &field,
+                        format!("another family is already named `{}`", f.name),
+                    )));
+                }
+            }
+            let mut fam = family(fpath, f, at).map_err(fail)?;
+            fam.first_cell = cells;
+            cells = cells
+                .checked_add(fam.cells)
+                .ok_or_else(|| fail(rule("param", "param", "the grid is too large".into())))?;
+            built.push(fam);
+        }
+        let random = built.iter().any(|f| f.grid.len() < f.params.len());
+        if draws > 1 && !random {
+            return Err(fail(rule(
+                "draws",
+                "draws",
+                format!("is {draws} but no parameter is random"),
+            )));
+        }
+        let worlds = cells.saturating_mul(draws);
+        if worlds > MAX_WORLDS {
+            return Err(fail(rule(
+                "param",
+                "param",
+                format!(
+                    "{cells} grid cells × {draws} draws = {worlds} worlds, more than the limit of \
+                     {MAX_WORLDS} (each is compiled and kept in memory); split the sweep into \
+                     several specs"
+                ),
+            )));
+        }
+        let runs = worlds
+            .saturating_mul(seeds)
+            .saturating_mul(controllers.len() as u64);
+        if runs > MAX_RUNS {
+            return Err(fail(rule(
+                "seeds",
+                "seeds",
+                format!(
+                    "{worlds} worlds × {seeds} seeds × {} controllers = {runs} runs, more than the \
+                     limit of {MAX_RUNS} (results.csv is sorted in memory at the end); split the \
+                     sweep into several specs",
+                    controllers.len()
+                ),
+            )));
+        }
+        Ok(Plan {
+            name,
+            controllers: controllers.clone(),
+            seeds,
+            seed,
+            draws,
+            success: success.clone(),
+            families: built,
+            cells,
+            spec_file: path.to_path_buf(),
+            source,
+        })
+    }
+}
+
+fn check_controllers(controllers: &[String], reg: &Registry) -> Result<(), Rule> {
+    if controllers.is_empty() {
+        return Err(rule(
+            "controllers",
+            "controllers",
+            "names no controller".into(),
+        ));
+    }
+    for (i, c) in controllers.iter().enumerate() {
+        let field = format!("controllers[{i}]");
+        if reg.find(c).is_none() {
+            return Err(rule(
+                &field,
+                &field,
+                format!("unknown controller `{c}` (known: {})", reg.names()),
+            ));
+        }
+        if controllers[..i].contains(c) {
+            return Err(rule(&field, &field, format!("`{c}` is listed twice")));
+        }
+    }
+    Ok(())
+}
+
+/// Checks one family's parameters (a sweep's are the family at path ``).
+fn family(fpath: &str, f: &FamilySpec, at: &Locate) -> Result<Family, Rule> {
+    let prefix = if fpath.is_empty() {
+        String::new()
+    } else {
+        format!("{fpath} (`{}`).", f.name)
+    };
+    let tpath = |p: &str| {
+        if fpath.is_empty() {
+            p.to_string()
+        } else {
+            format!("{fpath}.{p}")
+        }
+    };
+    let mut params = Vec::new();
+    let fixed = [
+        "run",
+        "cell",
+        "family",
+        "draw",
+        "controller",
+        "seed",
+        "success",
+    ];
+    for (i, p) in f.params.iter().enumerate() {
+        let path = tpath(&format!("param[{i}]"));
+        let field = format!("{prefix}param[{i}] (`{}`)", p.name);
+        let bad = |r: String| rule(&path, &field, r);
+        if p.name.is_empty()
+            || !p
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
+        {
+            return Err(bad("name must be letters, digits, `_` or `.`".into()));
+        }
+        if fixed.contains(&p.name.as_str()) || f.params[..i].iter().any(|q| q.name == p.name) {
+            return Err(bad(format!("the name `{}` is already a column", p.name)));
+        }
+        let keys: Vec<String> = p.key.iter().cloned().chain(p.keys.clone()).collect();
+        if keys.is_empty() {
+            return Err(bad("needs `key` or `keys`".into()));
+        }
+        if let Some(k) = keys.iter().find(|k| k.is_empty() || k.contains('=')) {
+            return Err(bad(format!("`{k}` is not a key path")));
+        }
+        if let Some(k) = keys.iter().find(|k| {
+            k.contains('*') && !(k.starts_with("vehicles.*.") && k.matches('*').count() == 1)
+        }) {
+            return Err(bad(format!(
+                "`{k}`: `*` stands only for the vehicle index, as in `vehicles.*.mass`"
+            )));
+        }
+        if let Some(t) = &p.template {
+            if !t.contains("{}") {
+                return Err(bad(format!("template `{t}` has no `{{}}` for the value")));
+            }
+        }
+        let mut axes = Vec::new();
+        if let Some(v) = &p.values {
+            if v.is_empty() {
+                return Err(bad(
+                    "values is empty (an axis needs at least one value)".into()
+                ));
+            }
+            if let Some(x) = v.iter().find(|x| {
+                !matches!(
+                    x,
+                    toml::Value::Integer(_)
+                        | toml::Value::Float(_)
+                        | toml::Value::Boolean(_)
+                        | toml::Value::String(_)
+                )
+            }) {
+                return Err(bad(format!(
+                    "values: `{x}` is not a number, boolean or string (use a template for structured fields)"
+                )));
+            }
+            axes.push(Axis::Grid(v.clone()));
+        }
+        if let Some(l) = p.linspace {
+            if l.num == 0 {
+                return Err(bad("linspace.num must be ≥ 1".into()));
+            }
+            if l.num > MAX_WORLDS {
+                return Err(bad(format!(
+                    "linspace.num is {}, more than the limit of {MAX_WORLDS} worlds in a sweep",
+                    l.num
+                )));
+            }
+            axes.push(Axis::Grid(linspace(l)));
+        }
+        if let Some(b) = p.uniform {
+            if b.low > b.high {
+                return Err(bad("uniform: low must be ≤ high".into()));
+            }
+            axes.push(Axis::Uniform(b));
+        }
+        if let Some(n) = p.normal {
+            if n.std < 0.0 {
+                return Err(bad("normal.std must be ≥ 0".into()));
+            }
+            axes.push(Axis::Normal(n));
+        }
+        if let Some(b) = p.log_uniform {
+            if !(b.low > 0.0 && b.low <= b.high) {
+                return Err(bad("log_uniform: needs 0 < low ≤ high".into()));
+            }
+            axes.push(Axis::LogUniform(b));
+        }
+        if axes.len() != 1 {
+            return Err(bad(
+                "needs exactly one of values, linspace, uniform, normal, log_uniform".into(),
+            ));
+        }
+        let param = Param {
+            name: p.name.clone(),
+            keys,
+            template: p.template.clone(),
+            axis: axes.remove(0),
+            at: at.at(&path),
+        };
+        if param.keys.iter().any(|k| k == TEAM_KEY) {
+            team_rule(&param, &params).map_err(bad)?;
+        }
+        params.push(param);
+    }
+    let grid: Vec<usize> = (0..params.len())
+        .filter(|&i| matches!(params[i].axis, Axis::Grid(_)))
+        .collect();
+    let cells = grid
+        .iter()
+        .map(|&i| grid_len(&params[i]))
+        .try_fold(1u64, |a, n| a.checked_mul(n))
+        .ok_or_else(|| {
+            rule(
+                &tpath("param"),
+                &format!("{prefix}param"),
+                "the grid is too large".into(),
+            )
+        })?;
+    Ok(Family {
+        name: f.name.clone(),
+        world: f.world.clone(),
+        set: f.set.clone(),
+        params,
+        grid,
+        cells,
+        first_cell: 0,
+        path: fpath.to_string(),
+        // a sweep's world errors point at its `world`, a suite's at the `[[family]]`
+        at: at.at(if fpath.is_empty() { "world" } else { fpath }),
+    })
+}
+
+/// A `team.size` parameter: its only key, no template, whole values 1..=MAX_TEAM, one a family.
+fn team_rule(p: &Param, earlier: &[Param]) -> Result<(), String> {
+    if p.keys.len() != 1 || p.template.is_some() {
+        return Err(format!(
+            "`{TEAM_KEY}` must be the parameter's only key, without a template"
+        ));
+    }
+    if earlier.iter().any(Param::is_team) {
+        return Err(format!("a family sets `{TEAM_KEY}` once"));
+    }
+    let Axis::Grid(v) = &p.axis else {
+        return Err(format!("`{TEAM_KEY}` takes `values` (whole numbers)"));
+    };
+    match v
+        .iter()
+        .find(|x| !matches!(x, toml::Value::Integer(n) if (1..=MAX_TEAM).contains(n)))
+    {
+        Some(x) => Err(format!(
+            "`{TEAM_KEY}` values must be whole numbers from 1 to {MAX_TEAM} (got {})",
+            toml_text(x)
+        )),
+        None => Ok(()),
+    }
+}
+
+/// `num` evenly spaced values from `start` to `stop`, both ends exact.
+pub fn linspace(l: Linspace) -> Vec<toml::Value> {
+    (0..l.num)
+        .map(|k| {
+            let v = if k + 1 == l.num && l.num > 1 {
+                l.stop
+            } else if l.num == 1 {
+                l.start
+            } else {
+                l.start + (l.stop - l.start) * k as f64 / (l.num - 1) as f64
+            };
+            toml::Value::Float(v)
+        })
+        .collect()
+}
