@@ -26,9 +26,11 @@
 //! 7. `runlog`: the one `log.csv` reader
 //! 8. `report`: figures, replay, MCAP            (feature `report`)
 //! 9. `runner`: the loop (steppable without a controller), episodes and observers
-//! 10. `rundir`: one run directory; `compare`, `bench`: many runs, step rates (feature `harness`)
-//! 11. `sweep`: grids of runs and scenario suites with their scorecards (feature `harness`)
-//! 12. `cli`: one file per command                (feature `cli`)
+//! 10. `task`: the Gymnasium task over the controller-free runner (observation, action,
+//!     reward, termination), which the Python environments wrap
+//! 11. `rundir`: one run directory; `compare`, `bench`: many runs, step rates (feature `harness`)
+//! 12. `sweep`: grids of runs and scenario suites with their scorecards (feature `harness`)
+//! 13. `cli`: one file per command                (feature `cli`)
 //!
 //! # Cargo features
 //!
@@ -42,7 +44,7 @@
 //!
 //! The Python bindings (`python/`, a workspace member built by maturin) sit on top: worlds,
 //! runs, Python controllers through the [`control::Controller`] boundary, and Gymnasium
-//! environments over the runner's controller-free stepping
+//! environments over [`task::Task`], the task on the runner's controller-free stepping
 //! ([`runner::Runner::without_controller`], [`runner::Runner::advance_to_tick`]).
 
 pub mod actuation;
@@ -73,6 +75,7 @@ pub mod runner;
 pub mod sensing;
 #[cfg(feature = "harness")]
 pub mod sweep;
+pub mod task;
 pub mod trajectory;
 pub mod water;
 pub mod world;

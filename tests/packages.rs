@@ -2,12 +2,18 @@
 //! (`python/`): `cargo test` runs its pytest suite, so the README's one test command covers the
 //! bindings too. `python/run-tests` makes a venv (python/.venv) with maturin, numpy, gymnasium
 //! and pytest from the Python registry, builds the extension into it and runs pytest; the test
-//! fails with pytest's output when any Python test fails. An embedding crate
+//! fails with pytest's output when any Python test fails. Before it, the Gymnasium task's
+//! reference rollout runs here in Rust (`tests/support/task_rollout.rs`) and goes to pytest as a
+//! JSON file (`FLOTILLA_TASK_ROLLOUT`): the Python environment must give the same bits. An
+//! embedding crate
 //! (`tests/downstream`, flotilla with `default-features = false`): its dependency tree holds
 //! none of the shells' crates (clap, indicatif, plotters, mcap, rayon, signal-hook), and its own
 //! test runs the `mpc` tick without allocating (the patched solver reaches embedders). Both
 //! build in their own target directory (`target/python`, sharing the dependencies' artifacts):
 //! cargo holds this one's lock while the tests run.
+
+#[path = "support/task_rollout.rs"]
+mod task_rollout;
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -29,13 +35,27 @@ fn text(out: &Output) -> String {
     )
 }
 
+/// The reference rollout of `flotilla::task` run here in Rust, written as JSON (floats as the
+/// hex of their bits) for `python/tests/test_gym.py`, which replays it through
+/// `flotilla.gym.TowEnv` and asserts the same bits.
+fn write_task_rollout() -> std::path::PathBuf {
+    let r = task_rollout::rollout(&mut task_rollout::task(), task_rollout::SEED);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    std::fs::create_dir_all(dir).expect("the target's tmp directory");
+    let path = dir.join("task_rollout.json");
+    std::fs::write(&path, task_rollout::to_json(&r, task_rollout::SEED)).expect("write");
+    path
+}
+
 #[test]
 fn the_python_package_passes_its_pytest_suite() {
     let _one = TARGET.lock().unwrap_or_else(|e| e.into_inner());
     let root = root();
+    let rollout = write_task_rollout();
     let out = Command::new("bash")
         .arg(format!("{root}/python/run-tests"))
         .env("CARGO_TARGET_DIR", format!("{root}/target/python"))
+        .env("FLOTILLA_TASK_ROLLOUT", &rollout)
         .env("FLOTILLA_BIN", env!("CARGO_BIN_EXE_flotilla"))
         .output()
         .expect("bash runs python/run-tests");

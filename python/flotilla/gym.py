@@ -4,12 +4,19 @@
 terminate_on_collision=True)`` and ``TowVectorEnv(world, num_envs, ...)`` (K copies stepped
 inside Rust across threads, numpy in and out, no per-environment Python loop).
 
+The task itself (action, observation, reward, termination and truncation, as below) lives in
+the Rust core as ``flotilla::task::Task`` (its rustdoc, ``src/task.rs``, holds the same
+tables); these environments only convert numpy arrays, so a Rust program runs the same task
+bit for bit (``tests/packages.rs`` checks it against ``TowEnv``).
+
 Action, shape (N, 2), in [-1, 1]: the set point of each vehicle's left and right thruster,
 mapped affinely onto that thruster's [min, max] from the world file (-1 -> min, 1 -> max;
-values outside are clipped). The pair becomes the vehicle's command (surge force
-f = T_left + T_right, yaw torque = (T_right - T_left) * separation / 2), held over the
-control period; the thrusters' lag, deadband and reverse efficiency act downstream, as for
-every controller. A non-finite action ends the episode as ``controller_failed``.
+values outside are clipped). Action 0 is the midpoint of the thrust range, not zero thrust
+(on the paper tank, min -0.02 N and max 0.04 N, it asks 0.01 N of each thruster). The pair
+becomes the vehicle's command (surge force f = T_left + T_right, yaw torque =
+(T_right - T_left) * separation / 2), held over the control period; the thrusters' lag,
+deadband and reverse efficiency act downstream, as for every controller. A NaN action (NaN is not clipped; an infinite one is) ends the episode as
+``controller_failed``.
 
 Observation, float64, length 10 + 13 N, from the *measured* state (sensor noise, latency and
 dropout as the world sets them; the last delivered measurement is held through a dropout),

@@ -1,312 +1,69 @@
 //! The stepping environments under `flotilla.gym`: [`Env`] (one world) and [`VecEnv`] (K
-//! worlds stepped inside Rust across threads). One step is one control tick of the runner's
-//! externally driven mode (`Runner::advance_to_tick` / `apply_tick`): the agent's action is
-//! the tick's command, held over the control period like any controller's, with saturation
-//! and lag downstream. The vector, the action, the reward and the termination are defined
-//! here once and documented in `flotilla/gym.py`.
+//! worlds stepped inside Rust across threads), thin shells over the core's
+//! [`flotilla::task::Task`], which owns the task (observation, action, reward, termination and
+//! truncation; documented there and in `flotilla/gym.py`). This file only converts: numpy
+//! arrays and dicts in and out, [`TaskError`] as `flotilla.WorldError`, and the rayon threads
+//! of [`VecEnv`].
 
-use flotilla::control::{wrap_angle, HeldMeasurements, Wrench};
-use flotilla::metrics::LiveCounts;
-use flotilla::runner::{Episode, PlantKind, Runner};
-use flotilla::world::Model;
+use flotilla::control::registry::Registry;
+use flotilla::runner::PlantKind;
+use flotilla::task::{StepOutcome, Task, TaskError, Weights};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-use crate::{bad, guard, metrics_dict, World};
+use crate::{bad, guard, metrics_dict, registry, world_error, World};
 
-/// Weights of the default reward (see `flotilla/gym.py`).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Weights {
-    tracking: f64,
-    effort: f64,
-    slack: f64,
-    snap: f64,
-    collision: f64,
-}
-
-impl Default for Weights {
-    fn default() -> Self {
-        Weights {
-            tracking: 100.0,
-            effort: 0.01,
-            slack: 1.0,
-            snap: 1.0,
-            collision: 10.0,
-        }
-    }
-}
-
+/// The reward weights from Python's `reward_weights` dict (checked by the core).
 fn weights(d: Option<&Bound<'_, PyDict>>) -> PyResult<Weights> {
     let mut w = Weights::default();
     if let Some(d) = d {
         for (k, v) in d.iter() {
             let k: String = k.extract()?;
             let v: f64 = v.extract()?;
-            if !v.is_finite() || v < 0.0 {
-                return Err(bad(format!(
-                    "reward_weights.{k} must be a finite number >= 0 (got {v})"
-                )));
-            }
-            match k.as_str() {
-                "tracking" => w.tracking = v,
-                "effort" => w.effort = v,
-                "slack" => w.slack = v,
-                "snap" => w.snap = v,
-                "collision" => w.collision = v,
-                _ => {
-                    return Err(bad(format!(
-                        "reward_weights: unknown key `{k}` (known: tracking, effort, slack, \
-                         snap, collision)"
-                    )))
-                }
-            }
+            w.set(&k, v).map_err(|e| bad(e.to_string()))?;
         }
     }
     Ok(w)
 }
 
-/// What one step gives back.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct StepOut {
-    reward: f64,
-    terminated: bool,
-    truncated: bool,
-    /// Ground-truth distance of the load from its reference at the new tick (m).
-    error: f64,
+/// A task that could not be made or reset: bad input, `flotilla.WorldError` (with `problems`
+/// when the world broke a rule).
+fn task_error(py: Python<'_>, e: TaskError) -> PyErr {
+    match &e {
+        TaskError::World(we) => world_error(py, we),
+        _ => bad(e.to_string()),
+    }
 }
 
-/// One world driven tick by tick.
-pub(crate) struct Core {
-    base: Model,
+/// The task on `world` from the constructor's arguments; `reg` (the bundled and the
+/// Python-registered controllers) recompiles the world, which may name one, at each reset.
+fn task(
+    py: Python<'_>,
+    world: &World,
     plant: PlantKind,
-    duration: f64,
+    duration: Option<f64>,
     terminate_on_collision: bool,
     w: Weights,
-    n: usize,
-    /// Per vehicle: thruster min, max, separation.
-    limits: Vec<(f64, f64, f64)>,
-    cable_length: Vec<f64>,
-    runner: Option<Runner>,
-    held: HeldMeasurements,
-    cmd: Vec<Wrench>,
-    counts: LiveCounts,
-    slack_before: Vec<bool>,
-    /// The episode's seed.
-    seed: u64,
-    done: bool,
+    reg: Registry,
+) -> PyResult<Task> {
+    Task::new(
+        &world.model,
+        plant,
+        duration,
+        terminate_on_collision,
+        w,
+        reg,
+    )
+    .map_err(|e| task_error(py, e))
 }
 
-impl Core {
-    fn new(
-        world: &World,
-        plant: PlantKind,
-        duration: Option<f64>,
-        terminate_on_collision: bool,
-        w: Weights,
-    ) -> PyResult<Self> {
-        let m = &world.model;
-        let duration = duration.unwrap_or(m.world().simulation.duration);
-        if !duration.is_finite() || duration <= 0.0 {
-            return Err(bad(format!(
-                "duration must be a finite number > 0 (got {duration})"
-            )));
-        }
-        let info = m.plant_info();
-        let n = m.vehicle_count();
-        let mut core = Core {
-            base: m.clone(),
-            plant,
-            duration,
-            terminate_on_collision,
-            w,
-            n,
-            limits: info
-                .vehicles
-                .iter()
-                .map(|v| (v.thrusters.min, v.thrusters.max, v.thrusters.separation))
-                .collect(),
-            cable_length: info.vehicles.iter().map(|v| v.cable_length).collect(),
-            runner: None,
-            held: HeldMeasurements::new(n),
-            cmd: vec![Wrench::default(); n],
-            counts: LiveCounts::default(),
-            slack_before: vec![false; n],
-            seed: m.world().simulation.seed,
-            done: true,
-        };
-        // the episode must be valid (the ideal plant refuses some worlds): fail at creation
-        core.build(core.seed).map_err(bad)?;
-        Ok(core)
-    }
-
-    fn obs_dim(n: usize) -> usize {
-        10 + 13 * n
-    }
-
-    fn build(&mut self, seed: u64) -> Result<(), String> {
-        let reg = crate::registry();
-        // the world's own controller: never built, only its name is part of the model
-        let episode = Episode {
-            seed,
-            duration: self.duration,
-            plant: self.plant,
-            ..Episode::of(&self.base)
-        };
-        let model = episode.model(&self.base, &reg).map_err(|e| {
-            e.problems
-                .iter()
-                .map(|p| p.to_string())
-                .collect::<Vec<_>>()
-                .join("\n")
-        })?;
-        let plant = self.plant.build(&model).map_err(|e| e.to_string())?;
-        self.runner = Some(Runner::without_controller(&model, plant));
-        Ok(())
-    }
-
-    fn reset(&mut self, seed: u64, obs: &mut [f64]) -> Result<(), String> {
-        self.build(seed)?;
-        self.seed = seed;
-        self.held = HeldMeasurements::new(self.n);
-        self.cmd.fill(Wrench::default());
-        self.counts = LiveCounts::default();
-        let r = self.runner.as_mut().expect("built");
-        self.done = !r.advance_to_tick();
-        self.slack_before = r.observation().cables.iter().map(|c| !c.taut).collect();
-        self.observe(obs);
-        Ok(())
-    }
-
-    /// The observation vector (see `flotilla/gym.py` for the layout).
-    fn observe(&mut self, out: &mut [f64]) {
-        let r = self.runner.as_ref().expect("reset");
-        let o = r.observation();
-        self.held.update(o);
-        out.fill(0.0);
-        let rf = &o.reference;
-        let mut k = 0;
-        let mut put = |x: f64| {
-            out[k] = x;
-            k += 1;
-        };
-        let load = self.held.load.unwrap_or_default();
-        let pl = if self.held.load.is_some() {
-            load.position
-        } else {
-            rf.position
-        };
-        put(pl.x - rf.position.x);
-        put(pl.y - rf.position.y);
-        put(if self.held.load.is_some() {
-            wrap_angle(load.heading - rf.heading)
-        } else {
-            0.0
-        });
-        put(load.velocity.x);
-        put(load.velocity.y);
-        put(load.yaw_rate);
-        put(rf.velocity.x);
-        put(rf.velocity.y);
-        put(rf.turn_rate);
-        for v in &self.held.vehicles {
-            match v {
-                Some(m) => {
-                    put(m.position.x - pl.x);
-                    put(m.position.y - pl.y);
-                    put(m.heading.cos());
-                    put(m.heading.sin());
-                    put(m.velocity.x);
-                    put(m.velocity.y);
-                    put(m.yaw_rate);
-                }
-                None => (0..7).for_each(|_| put(0.0)),
-            }
-        }
-        for (c, l) in o.cables.iter().zip(&self.cable_length) {
-            put(c.length / l);
-            put(c.tension);
-            put(f64::from(u8::from(c.taut)));
-        }
-        for w in &o.last_applied {
-            put(w.force);
-            put(w.torque);
-        }
-        put(f64::from(u8::from(o.load.is_some())));
-        for v in &o.vehicles {
-            put(f64::from(u8::from(v.is_some())));
-        }
-    }
-
-    /// One control tick with the normalised action `a` (N × 2: left, right thruster in
-    /// [−1, 1]).
-    fn step(&mut self, a: &[f64], obs: &mut [f64]) -> StepOut {
-        if self.done {
-            self.observe(obs);
-            return StepOut {
-                terminated: true,
-                ..Default::default()
-            };
-        }
-        let mut effort = 0.0;
-        for (i, (w, &(lo, hi, sep))) in self.cmd.iter_mut().zip(&self.limits).enumerate() {
-            let t = |x: f64| {
-                let x = if x.is_nan() { x } else { x.clamp(-1.0, 1.0) };
-                lo + 0.5 * (x + 1.0) * (hi - lo)
-            };
-            let (l, r) = (t(a[2 * i]), t(a[2 * i + 1]));
-            let scale = hi.abs().max(lo.abs()).max(f64::MIN_POSITIVE);
-            effort += ((l / scale).powi(2) + (r / scale).powi(2)) / (2 * self.n) as f64;
-            w.force = l + r;
-            w.torque = 0.5 * (r - l) * sep;
-        }
-        let r = self.runner.as_mut().expect("reset");
-        let alive = r.apply_tick(&self.cmd) && r.advance_to_tick();
-        let counts = r.counts();
-        let s = r.plant().state();
-        let rf = r.model().world().reference.sample(s.t);
-        let error = (s.load.position - rf.position).norm();
-        let o = r.observation();
-        let broken = o.cables.iter().any(|c| c.broken);
-        let slack = o.cables.iter().filter(|c| !c.taut).count() as f64 / self.n as f64;
-        let snaps = (counts.snaps - self.counts.snaps) as f64;
-        let collisions = (counts.collisions - self.counts.collisions) as f64;
-        self.counts = counts;
-        let failed = r.termination().is_some();
-        let error = if error.is_finite() {
-            error
-        } else {
-            f64::MAX.sqrt()
-        };
-        let reward = -(self.w.tracking * error * error
-            + self.w.effort * if effort.is_finite() { effort } else { 1.0 }
-            + self.w.slack * slack
-            + self.w.snap * snaps
-            + self.w.collision * collisions);
-        let terminated = failed || broken || (self.terminate_on_collision && collisions > 0.0);
-        let truncated = !alive && !terminated;
-        self.done = terminated || truncated;
-        self.observe(obs);
-        StepOut {
-            reward,
-            terminated,
-            truncated,
-            error,
-        }
-    }
-
-    fn t(&self) -> f64 {
-        self.runner
-            .as_ref()
-            .map_or(0.0, |r| r.steps_done() as f64 * r.model().dt())
-    }
-
-    fn termination(&self) -> (Option<&'static str>, String) {
-        match self.runner.as_ref().and_then(|r| r.termination()) {
-            Some((t, d)) => (Some(t.as_str()), d.to_string()),
-            None => (None, String::new()),
-        }
+/// (termination, detail) once the episode ended other than by its duration, else (None, "").
+fn termination(t: &Task) -> (Option<&'static str>, String) {
+    match t.termination() {
+        Some((t, d)) => (Some(t.as_str()), d.to_string()),
+        None => (None, String::new()),
     }
 }
 
@@ -318,7 +75,7 @@ fn plant_arg(plant: &str) -> PyResult<PlantKind> {
 /// Unsendable: an environment lives on the Python thread that made it.
 #[pyclass(module = "flotilla", unsendable)]
 pub struct Env {
-    core: Core,
+    task: Task,
     obs: Vec<f64>,
 }
 
@@ -327,6 +84,7 @@ impl Env {
     #[new]
     #[pyo3(signature = (world, plant = "rapier", duration = None, reward_weights = None, terminate_on_collision = true))]
     fn new(
+        py: Python<'_>,
         world: &World,
         plant: &str,
         duration: Option<f64>,
@@ -334,17 +92,19 @@ impl Env {
         terminate_on_collision: bool,
     ) -> PyResult<Self> {
         guard(|| {
-            let core = Core::new(
+            let task = task(
+                py,
                 world,
                 plant_arg(plant)?,
                 duration,
                 terminate_on_collision,
                 weights(reward_weights)?,
+                registry(),
             )?;
-            let n = core.n;
+            let n = task.vehicles();
             Ok(Env {
-                core,
-                obs: vec![0.0; Core::obs_dim(n)],
+                task,
+                obs: vec![0.0; Task::obs_dim(n)],
             })
         })
     }
@@ -352,29 +112,30 @@ impl Env {
     /// Number of vehicles.
     #[getter]
     fn vehicles(&self) -> usize {
-        self.core.n
+        self.task.vehicles()
     }
     /// Length of the observation vector.
     #[getter]
     fn obs_dim(&self) -> usize {
-        Core::obs_dim(self.core.n)
+        Task::obs_dim(self.task.vehicles())
     }
     /// Control period (s): the time one step advances.
     #[getter]
     fn control_period(&self) -> f64 {
-        self.core.base.plant_info().control_period
+        self.task.control_period()
     }
     /// Seed of the current episode.
     #[getter]
     fn seed(&self) -> u64 {
-        self.core.seed
+        self.task.seed()
     }
 
     /// Starts an episode with world seed `seed`; returns the first observation.
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
-            let (core, obs) = (&mut self.core, &mut self.obs);
-            py.detach(|| core.reset(seed, obs)).map_err(bad)?;
+            let (task, obs) = (&mut self.task, &mut self.obs);
+            py.detach(|| task.reset(seed, obs))
+                .map_err(|e| task_error(py, e))?;
             Ok(PyArray1::from_slice(py, &self.obs))
         })
     }
@@ -388,16 +149,16 @@ impl Env {
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool, f64)> {
         guard(|| {
             let a = action.as_array();
-            if a.shape() != [self.core.n, 2] {
+            let n = self.task.vehicles();
+            if a.shape() != [n, 2] {
                 return Err(bad(format!(
-                    "action has shape {:?}; expected ({}, 2)",
-                    a.shape(),
-                    self.core.n
+                    "action has shape {:?}; expected ({n}, 2)",
+                    a.shape()
                 )));
             }
             let flat: Vec<f64> = a.iter().copied().collect();
-            let (core, obs) = (&mut self.core, &mut self.obs);
-            let s = py.detach(|| core.step(&flat, obs));
+            let (task, obs) = (&mut self.task, &mut self.obs);
+            let s = py.detach(|| task.step(&flat, obs));
             Ok((
                 PyArray1::from_slice(py, &self.obs),
                 s.reward,
@@ -411,19 +172,19 @@ impl Env {
     /// Simulation time (s).
     #[getter]
     fn t(&self) -> f64 {
-        self.core.t()
+        self.task.t()
     }
 
     /// (termination, detail) once the episode ended other than by its duration, else
     /// (None, "").
     fn termination(&self) -> (Option<&'static str>, String) {
-        self.core.termination()
+        termination(&self.task)
     }
 
     /// The metrics of the episode so far (the keys of `metrics.json`).
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| match &self.core.runner {
-            Some(r) => metrics_dict(py, &r.finish(0.0)),
+        guard(|| match self.task.metrics() {
+            Some(m) => metrics_dict(py, &m),
             None => Err(bad("metrics before reset")),
         })
     }
@@ -435,12 +196,12 @@ impl Env {
 /// observation returned), with the seed `base + k + K·e` (episode e since the last `reset`).
 #[pyclass(module = "flotilla", unsendable)]
 pub struct VecEnv {
-    cores: Vec<Core>,
+    tasks: Vec<Task>,
     needs_reset: Vec<bool>,
     episode: Vec<u64>,
     base: u64,
     obs: Vec<f64>,
-    out: Vec<StepOut>,
+    out: Vec<StepOutcome>,
 }
 
 #[pymethods]
@@ -448,6 +209,7 @@ impl VecEnv {
     #[new]
     #[pyo3(signature = (world, num_envs, plant = "rapier", duration = None, reward_weights = None, terminate_on_collision = true))]
     fn new(
+        py: Python<'_>,
         world: &World,
         num_envs: usize,
         plant: &str,
@@ -463,57 +225,60 @@ impl VecEnv {
             }
             let plant = plant_arg(plant)?;
             let w = weights(reward_weights)?;
-            let first = Core::new(world, plant, duration, terminate_on_collision, w)?;
-            let dim = Core::obs_dim(first.n);
-            let mut cores = vec![first];
-            for _ in 1..num_envs {
-                cores.push(Core::new(
-                    world,
-                    plant,
-                    duration,
-                    terminate_on_collision,
-                    w,
-                )?);
-            }
+            let reg = registry();
+            let tasks = (0..num_envs)
+                .map(|_| {
+                    task(
+                        py,
+                        world,
+                        plant,
+                        duration,
+                        terminate_on_collision,
+                        w,
+                        reg.clone(),
+                    )
+                })
+                .collect::<PyResult<Vec<Task>>>()?;
+            let dim = Task::obs_dim(tasks[0].vehicles());
             Ok(VecEnv {
                 needs_reset: vec![false; num_envs],
                 episode: vec![0; num_envs],
                 base: world.model.world().simulation.seed,
                 obs: vec![0.0; dim * num_envs],
-                out: vec![StepOut::default(); num_envs],
-                cores,
+                out: vec![StepOutcome::default(); num_envs],
+                tasks,
             })
         })
     }
 
     #[getter]
     fn num_envs(&self) -> usize {
-        self.cores.len()
+        self.tasks.len()
     }
     #[getter]
     fn vehicles(&self) -> usize {
-        self.cores[0].n
+        self.tasks[0].vehicles()
     }
     #[getter]
     fn obs_dim(&self) -> usize {
-        Core::obs_dim(self.cores[0].n)
+        Task::obs_dim(self.tasks[0].vehicles())
     }
 
     /// Resets every environment (env k with seed `seed + k`); returns observations (K, D).
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
             self.base = seed;
-            let k = self.cores.len();
+            let k = self.tasks.len();
             let dim = self.obs.len() / k;
-            let (cores, obs) = (&mut self.cores, &mut self.obs);
+            let (tasks, obs) = (&mut self.tasks, &mut self.obs);
             py.detach(|| {
-                cores
+                tasks
                     .par_iter_mut()
                     .zip(obs.par_chunks_mut(dim))
                     .enumerate()
-                    .try_for_each(|(i, (c, o))| c.reset(seed.wrapping_add(i as u64), o))
+                    .try_for_each(|(i, (t, o))| t.reset(seed.wrapping_add(i as u64), o))
             })
-            .map_err(bad)?;
+            .map_err(|e| task_error(py, e))?;
             self.needs_reset.fill(false);
             self.episode.fill(0);
             self.observations(py)
@@ -535,8 +300,8 @@ impl VecEnv {
         Bound<'py, PyArray1<f64>>,
     )> {
         guard(|| {
-            let k = self.cores.len();
-            let n = self.cores[0].n;
+            let k = self.tasks.len();
+            let n = self.tasks[0].vehicles();
             let a = actions.as_array();
             if a.shape() != [k, n, 2] {
                 return Err(bad(format!(
@@ -548,36 +313,36 @@ impl VecEnv {
             let flat = a.as_slice().expect("standard layout");
             let dim = self.obs.len() / k;
             let (base, kk) = (self.base, k as u64);
-            let (cores, obs, out, needs, episode) = (
-                &mut self.cores,
+            let (tasks, obs, out, needs, episode) = (
+                &mut self.tasks,
                 &mut self.obs,
                 &mut self.out,
                 &mut self.needs_reset,
                 &mut self.episode,
             );
             py.detach(|| {
-                cores
+                tasks
                     .par_iter_mut()
                     .zip(obs.par_chunks_mut(dim))
                     .zip(out.par_iter_mut())
                     .zip(needs.par_iter_mut())
                     .zip(episode.par_iter_mut())
                     .enumerate()
-                    .try_for_each(|(i, ((((c, o), s), need), e))| {
+                    .try_for_each(|(i, ((((t, o), s), need), e))| {
                         if *need {
                             *e += 1;
                             let seed = base.wrapping_add(i as u64).wrapping_add(kk * *e);
-                            c.reset(seed, o)?;
-                            *s = StepOut::default();
+                            t.reset(seed, o)?;
+                            *s = StepOutcome::default();
                             *need = false;
                         } else {
-                            *s = c.step(&flat[2 * n * i..2 * n * (i + 1)], o);
+                            *s = t.step(&flat[2 * n * i..2 * n * (i + 1)], o);
                             *need = s.terminated || s.truncated;
                         }
-                        Ok::<(), String>(())
+                        Ok::<(), TaskError>(())
                     })
             })
-            .map_err(bad)?;
+            .map_err(|e| task_error(py, e))?;
             let rewards: Vec<f64> = self.out.iter().map(|s| s.reward).collect();
             let term: Vec<bool> = self.out.iter().map(|s| s.terminated).collect();
             let trunc: Vec<bool> = self.out.iter().map(|s| s.truncated).collect();
@@ -595,13 +360,13 @@ impl VecEnv {
     /// Per environment: (termination, detail) of an episode that ended other than by its
     /// duration, else (None, "").
     fn terminations(&self) -> Vec<(Option<&'static str>, String)> {
-        self.cores.iter().map(|c| c.termination()).collect()
+        self.tasks.iter().map(termination).collect()
     }
 }
 
 impl VecEnv {
     fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let k = self.cores.len();
+        let k = self.tasks.len();
         let dim = self.obs.len() / k;
         PyArray1::from_slice(py, &self.obs).reshape([k, dim])
     }

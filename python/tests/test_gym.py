@@ -1,6 +1,12 @@
 """The Gymnasium environments: `TowEnv` passes gymnasium's `check_env`, resets
 reproducibly bit for bit, and terminates/truncates as documented; `TowVectorEnv` steps K
-worlds in Rust with next-step autoreset and gives the same trajectories as K single envs."""
+worlds in Rust with next-step autoreset and gives the same trajectories as K single envs;
+the task is the Rust core's `flotilla::task::Task` bit for bit (the rollout `cargo test` writes
+in Rust, replayed here)."""
+
+import json
+import os
+import struct
 
 import gymnasium as gym
 import numpy as np
@@ -131,3 +137,42 @@ def test_bad_environment_arguments_are_clear_errors():
         env = TowEnv("paper_tank")
         env.reset(seed=0)
         env._env.step(np.zeros((3, 2)))
+
+
+def _bits(x: float) -> int:
+    return struct.unpack(">Q", struct.pack(">d", float(x)))[0]
+
+
+def _float(h: str) -> float:
+    return struct.unpack(">d", struct.pack(">Q", int(h, 16)))[0]
+
+
+def test_the_env_is_the_rust_task_bit_for_bit():
+    # tests/packages.rs runs the reference rollout of `flotilla::task::Task` in Rust
+    # (tests/support/task_rollout.rs: paper tank, seed 7, a[i][j] = sin(0.1 k + i + j)) and
+    # passes its JSON here; the same world, seed and actions through TowEnv give the same bits
+    path = os.environ.get("FLOTILLA_TASK_ROLLOUT")
+    if not path:
+        pytest.skip("FLOTILLA_TASK_ROLLOUT is set by `cargo test --test packages`")
+    with open(path) as f:
+        ref = json.load(f)
+    env = TowEnv(ref["world"], set=ref["set"])
+    n = ref["vehicles"]
+    assert env.observation_space.shape == (ref["obs_dim"],) == (10 + 13 * n,)
+    obs, info = env.reset(seed=ref["seed"])
+    assert info["seed"] == ref["seed"]
+    steps = len(ref["rewards"])
+    assert steps == len(ref["actions"]) == len(ref["observations"]) - 1 > 0
+    want = np.array([int(h, 16) for h in ref["observations"][0]], dtype=np.uint64)
+    np.testing.assert_array_equal(obs.view(np.uint64), want)
+    for k in range(steps):
+        a = np.array([_float(h) for h in ref["actions"][k]]).reshape(n, 2)
+        # the actions are the documented sequence (the file's bits are what is stepped)
+        expect = np.array([[np.sin(0.1 * k + i + j) for j in range(2)] for i in range(n)])
+        np.testing.assert_allclose(a, expect, rtol=0, atol=1e-15)
+        obs, r, term, trunc, info = env.step(a)
+        want = np.array([int(h, 16) for h in ref["observations"][k + 1]], dtype=np.uint64)
+        np.testing.assert_array_equal(obs.view(np.uint64), want, err_msg=f"observation of step {k}")
+        assert _bits(r) == int(ref["rewards"][k], 16), (k, r, _float(ref["rewards"][k]))
+        assert _bits(info["tracking_error"]) == int(ref["errors"][k], 16), k
+        assert (term, trunc) == (ref["terminated"][k], ref["truncated"][k]), k

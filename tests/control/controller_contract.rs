@@ -240,6 +240,7 @@ const LAYERS: &[&[&str]] = &[
     &["runlog"],
     &["report"],
     &["runner"],
+    &["task"],
     &["rundir", "compare", "bench"],
     &["sweep"],
     &["cli"],
