@@ -28,6 +28,16 @@ pub use episode::{Episode, PlantKind, SetupError, UnknownPlant};
 pub use monitor::Monitor;
 pub use observer::{Frame, LogObserver, Observer};
 
+/// The message of a caught panic (`std::panic::catch_unwind`'s payload): the one place a
+/// panic becomes text, for a controller that panicked and for the Python bindings' guard.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 

@@ -47,11 +47,7 @@ impl Runner {
         let outcome =
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| ctrl.update(obs, req, diag)))
                 .unwrap_or_else(|payload| {
-                    let msg = payload
-                        .downcast_ref::<&str>()
-                        .map(|s| s.to_string())
-                        .or_else(|| payload.downcast_ref::<String>().cloned())
-                        .unwrap_or_else(|| "unknown panic".into());
+                    let msg = super::panic_message(payload.as_ref());
                     Err(crate::control::ControlError(format!("panicked: {msg}")))
                 });
         match outcome {
