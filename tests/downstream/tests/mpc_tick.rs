@@ -3,36 +3,14 @@
 //! allocation. Upstream clarabel 0.11 allocates on every solve (vendor/clarabel/PATCH.md), so
 //! this fails if the patched solver stops reaching embedders.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use flotilla::control::registry::Registry;
 use flotilla::runner::{Episode, PlantKind};
 use flotilla::world::{load_world, Model};
 
-struct Counting;
-thread_local! {
-    static ALLOCS: Cell<u64> = const { Cell::new(0) };
-}
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> u64 {
-    ALLOCS.with(|c| c.get())
-}
+// the root's test binaries' counting allocator, as this crate's own global allocator
+#[path = "../../counting_alloc/mod.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 #[test]
 fn the_mpc_tick_does_not_allocate_in_an_embedding_crate() {
