@@ -47,6 +47,8 @@ pub fn steady_speed(d: &Drag, f: f64) -> f64 {
 }
 
 impl Actuators {
+    /// The actuators of `vehicles` stepped every `dt` (s): each thruster's first-order lag folded
+    /// into a per-step factor, no thruster dead.
     pub fn new(vehicles: &[Vehicle], dt: f64) -> Self {
         let cfg: Vec<Thrusters> = vehicles.iter().map(|v| v.thrusters).collect();
         let alpha = cfg

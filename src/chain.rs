@@ -40,6 +40,7 @@ impl From<String> for ChainError {
     }
 }
 
+/// The physical description of one chain cable (checked by [`ChainSpec::check`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChainSpec {
     /// Number of segments K (≥ 2).
@@ -118,6 +119,7 @@ pub struct ChainStep {
     pub force_b: Vector2<f64>,
     /// Mean tension of the first / last segment over the step (N).
     pub tension_a: f64,
+    /// Mean tension of the last segment (end B, the load) over the step (N).
     pub tension_b: f64,
     /// Largest segment tension at any sub-step (N).
     pub max_tension: f64,
@@ -133,10 +135,17 @@ pub struct ChainStep {
 /// the chain force on it that the acceleration estimate already includes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChainEnd {
+    /// The attach point's position at the start of the step (m, world frame).
     pub position: Vector2<f64>,
+    /// The attach point's velocity at the start of the step (m/s, world frame).
     pub velocity: Vector2<f64>,
+    /// The body's estimated acceleration at the attach point (m/s², world frame): what it did
+    /// over the last step.
     pub acceleration: Vector2<f64>,
+    /// Acceleration of the attach point per unit force applied there (1/kg, 2 × 2, world frame).
     pub mobility: nalgebra::Matrix2<f64>,
+    /// The chain's mean force on the body over the last step (N, world frame), which
+    /// `acceleration` already includes.
     pub force: Vector2<f64>,
 }
 
@@ -201,6 +210,7 @@ impl Chain {
         self
     }
 
+    /// The chain's physical description.
     pub fn spec(&self) -> &ChainSpec {
         &self.spec
     }

@@ -49,6 +49,8 @@ pub fn step_window(t: f64, duration: f64, dt: f64) -> (usize, usize) {
 }
 
 impl Gusts {
+    /// The gusts of `d` on the load and `vehicles` vehicles, stepped every `dt` (s), drawing the
+    /// random ones from `seed`'s gust stream.
     pub fn new(d: &Disturbances, vehicles: usize, dt: f64, seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(GUST_STREAM);

@@ -23,23 +23,37 @@ pub enum InputError {
     /// It does not exist or cannot be opened or read.
     #[error("cannot read {path}: {source}")]
     Io {
+        /// The file's path as given.
         path: String,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// A directory, FIFO, socket or device.
     #[error("{path}: not a regular file ({kind})")]
-    NotAFile { path: String, kind: &'static str },
+    NotAFile {
+        /// The file's path as given.
+        path: String,
+        /// What it is instead (`a directory`, `a FIFO`, `a socket`, `a device`).
+        kind: &'static str,
+    },
     /// Larger than the limit of its kind.
     #[error("{path}: {size} bytes is more than the {limit} bytes a {what} may have")]
     TooLarge {
+        /// The file's path as given.
         path: String,
+        /// What kind of file it was read as (`world file`, ...), naming its limit.
         what: &'static str,
+        /// The file's size (bytes).
         size: u64,
+        /// The largest size a file of this kind may have (bytes).
         limit: u64,
     },
     /// Not UTF-8 text.
     #[error("{path}: not UTF-8 text")]
-    NotText { path: String },
+    NotText {
+        /// The file's path as given.
+        path: String,
+    },
 }
 
 impl InputError {

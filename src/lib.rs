@@ -100,35 +100,57 @@
 //! environments over [`task::Task`], the task on the runner's controller-free stepping
 //! ([`runner::Runner::without_controller`], [`runner::Runner::advance_to_tick`]).
 
+#[warn(missing_docs)]
 pub mod actuation;
 #[cfg(feature = "harness")]
 pub mod bench;
+#[warn(missing_docs)]
 pub mod chain;
 #[cfg(feature = "cli")]
 pub mod cli;
 #[cfg(feature = "harness")]
 pub mod compare;
+#[warn(missing_docs)]
 pub mod control;
+#[warn(missing_docs)]
 pub mod disturbance;
+#[warn(missing_docs)]
 pub mod geometry;
+#[warn(missing_docs)]
 pub mod hydro;
+#[warn(missing_docs)]
 pub mod ideal;
+#[warn(missing_docs)]
 pub mod input;
+#[warn(missing_docs)]
 pub mod manifest;
+#[warn(missing_docs)]
 pub mod metrics;
+#[warn(missing_docs)]
 pub mod outdir;
+#[warn(missing_docs)]
 pub mod physics;
+#[warn(missing_docs)]
 pub mod plant;
+#[warn(missing_docs)]
 pub mod record;
 #[cfg(feature = "report")]
 pub mod report;
+#[warn(missing_docs)]
 pub mod rundir;
+#[warn(missing_docs)]
 pub mod runlog;
+#[warn(missing_docs)]
 pub mod runner;
+#[warn(missing_docs)]
 pub mod sensing;
 #[cfg(feature = "harness")]
 pub mod sweep;
+#[warn(missing_docs)]
 pub mod task;
+#[warn(missing_docs)]
 pub mod trajectory;
+#[warn(missing_docs)]
 pub mod water;
+#[warn(missing_docs)]
 pub mod world;

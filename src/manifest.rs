@@ -10,6 +10,7 @@ use crate::world::World;
 pub struct RunManifest {
     /// Registry name of the controller.
     pub controller: String,
+    /// The flotilla crate version that made the run.
     pub crate_version: String,
     /// The source revision the binary was built from (`unknown` outside a git checkout).
     pub git_revision: String,
@@ -17,9 +18,11 @@ pub struct RunManifest {
     pub overrides: Vec<String>,
     /// `rapier` or `ideal`.
     pub plant: String,
+    /// The run's random seed (`simulation.seed`).
     pub seed: u64,
     /// The world as run (file plus overrides).
     pub world: World,
+    /// The world file's path as given on the command line.
     pub world_file: String,
     /// The same world as TOML, ready for `flotilla run`.
     pub world_toml: String,

@@ -14,6 +14,7 @@ use crate::world::{hull_distance, hull_radius, Hull, Model, Pose2};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
+    /// The run reached its duration.
     Completed,
     /// Non-finite state or a Rapier quarantine.
     Diverged,
@@ -30,6 +31,7 @@ pub enum Termination {
 }
 
 impl Termination {
+    /// The termination's name as written to `metrics.json` (`completed`, `diverged`, ...).
     pub fn as_str(&self) -> &'static str {
         match self {
             Termination::Completed => "completed",
@@ -66,6 +68,7 @@ pub struct CableMetrics {
     /// inextensible rope the whole impulse lands within one step, so this is the physical
     /// figure while the step-mean tension (J/dt) scales with 1/dt.
     pub max_snap_impulse_ns: f64,
+    /// Largest step-mean tension of this cable (N). Snaps of an inextensible rope give J/dt here.
     pub peak_tension_n: f64,
     /// True once the cable has broken.
     pub broken: bool,
@@ -156,12 +159,17 @@ pub struct Metrics {
     pub faults_fired: u64,
     /// Each fired fault, in firing order.
     pub faults: Vec<FaultEvent>,
+    /// How the run ended.
     pub termination: Termination,
     /// What ended the run, when it did not complete.
     pub termination_detail: String,
+    /// Physics steps the run took.
     pub steps: u64,
+    /// Simulated time the run reached (s).
     pub sim_time_s: f64,
+    /// Wall-clock time the run took (s).
     pub wall_time_s: f64,
+    /// Simulated time per wall-clock time (infinite when the wall time is 0).
     pub real_time_factor: f64,
 }
 
@@ -460,6 +468,8 @@ impl MetricsAccumulator {
         }
     }
 
+    /// The metrics of the run so far, ended by `termination` (with `detail`, empty when it
+    /// completed) at `sim_time` (s), having taken `wall_time` (s).
     pub fn finish(
         &self,
         termination: Termination,

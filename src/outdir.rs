@@ -11,8 +11,10 @@ const LOCK: &str = ".flotilla.lock";
 /// Why a directory could not be taken.
 #[derive(Debug, thiserror::Error)]
 pub enum OutDirError {
+    /// Another process holds the directory's lock.
     #[error("{}: in use by another flotilla process (it holds {LOCK}); wait for it or choose another --out", .0.display())]
     Busy(PathBuf),
+    /// The directory or its lock file could not be created or locked.
     #[error("cannot lock {}: {}", .0.display(), .1)]
     Io(PathBuf, std::io::Error),
 }

@@ -21,13 +21,18 @@ pub struct Wrench {
 /// True planar rigid-body state (world frame).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BodyState {
+    /// Position of the body's centre (m, world frame: x east, y north).
     pub position: Vector2<f64>,
+    /// Heading (rad, counter-clockwise from east).
     pub heading: f64,
+    /// Velocity of the body's centre over ground (m/s, world frame).
     pub velocity: Vector2<f64>,
+    /// Yaw rate (rad/s, counter-clockwise positive).
     pub yaw_rate: f64,
 }
 
 impl BodyState {
+    /// Whether every component is finite (no NaN or infinity).
     pub fn is_finite(&self) -> bool {
         self.position.iter().all(|x| x.is_finite())
             && self.velocity.iter().all(|x| x.is_finite())
@@ -39,13 +44,18 @@ impl BodyState {
 /// Whether a cable carries load.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CableCondition {
+    /// The cable carries load (a rope's tension is above [`TAUT_THRESHOLD`]; a chain's chord
+    /// is within [`CHAIN_SLACK_TOLERANCE`] of its length).
     #[default]
     Taut,
+    /// The cable has gone slack and carries no load.
     Slack,
+    /// The cable has broken and carries nothing for the rest of the run.
     Broken,
 }
 
 impl CableCondition {
+    /// The condition's name as logged (`taut`, `slack`, `broken`).
     pub fn as_str(self) -> &'static str {
         match self {
             CableCondition::Taut => "taut",
@@ -62,6 +72,7 @@ pub struct CableState {
     pub length: f64,
     /// Mean tension over the last step (N), ≥ 0; exactly 0 when slack or broken.
     pub tension: f64,
+    /// Whether the cable was taut, slack or broken over the last step.
     pub condition: CableCondition,
     /// The step's mean tension came from the rope solver's impulse instead of the vehicle's
     /// momentum balance (the vehicle touched something, so the balance included a contact).
@@ -91,8 +102,11 @@ pub const CHAIN_SLACK_TOLERANCE: f64 = 0.01;
 pub struct PlantState {
     /// Simulation time (s).
     pub t: f64,
+    /// The load's state.
     pub load: BodyState,
+    /// Each vehicle's state, in vehicle order.
     pub vehicles: Vec<BodyState>,
+    /// Each vehicle's cable's state, in vehicle order.
     pub cables: Vec<CableState>,
     /// Contact onsets (collision events) during the last step.
     pub new_contacts: u32,
@@ -105,8 +119,10 @@ pub struct PlantState {
 /// A plant failure that ends the run as `diverged`.
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum PlantFault {
+    /// The physics engine quarantined a body; the string names it.
     #[error("the physics engine quarantined {0} (non-finite state)")]
     Quarantine(String),
+    /// A body's state became non-finite; the string says which.
     #[error("non-finite state: {0}")]
     NonFinite(String),
 }
@@ -122,6 +138,7 @@ pub struct PlantTimings {
 
 /// A simulated plant: advances by one fixed step with a held wrench per vehicle.
 pub trait Plant: Send {
+    /// The true state after the last step.
     fn state(&self) -> &PlantState;
     /// Advances by `dt` with `applied` (one wrench per vehicle, already saturated).
     fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault>;
@@ -134,6 +151,7 @@ pub trait Plant: Send {
     fn break_cable(&mut self, _i: usize) {}
     /// Starts or stops timing the plant's parts (benchmarks only).
     fn set_profiling(&mut self, _on: bool) {}
+    /// Time spent in the plant's parts since profiling was switched on (zero when it never was).
     fn timings(&self) -> PlantTimings {
         PlantTimings::default()
     }

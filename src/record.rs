@@ -22,12 +22,16 @@ pub const TIME: &str = "t";
 /// The reference's columns, in log order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RefField {
+    /// `ref_x`: the reference position's x (m, east).
     X,
+    /// `ref_y`: the reference position's y (m, north).
     Y,
+    /// `ref_heading`: the reference heading (rad, counter-clockwise from east).
     Heading,
 }
 
 impl RefField {
+    /// Every reference column, in log order.
     pub const ALL: [RefField; 3] = [RefField::X, RefField::Y, RefField::Heading];
 
     /// The column's name (`ref_x`, …).
@@ -43,15 +47,22 @@ impl RefField {
 /// A body's pose and velocity, `<prefix>_<field>`: the load (`load_x`) and each vehicle (`v0_x`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BodyField {
+    /// `x`: the centre's x (m, east).
     X,
+    /// `y`: the centre's y (m, north).
     Y,
+    /// `heading`: the heading (rad, counter-clockwise from east).
     Heading,
+    /// `vx`: the velocity's x component (m/s, world frame).
     Vx,
+    /// `vy`: the velocity's y component (m/s, world frame).
     Vy,
+    /// `r`: the yaw rate (rad/s, counter-clockwise positive).
     R,
 }
 
 impl BodyField {
+    /// Every body column, in log order.
     pub const ALL: [BodyField; 6] = [
         BodyField::X,
         BodyField::Y,
@@ -61,6 +72,7 @@ impl BodyField {
         BodyField::R,
     ];
 
+    /// The column's name after the body's prefix and `_` (`x`, `vx`, …).
     pub fn suffix(self) -> &'static str {
         match self {
             BodyField::X => "x",
@@ -88,15 +100,23 @@ impl BodyField {
 /// (surge force, yaw torque) and whether the command was saturated (0 or 1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum VehicleField {
+    /// One of the vehicle's [`BodyField`] columns.
     Body(BodyField),
+    /// `f_req`: the surge force the controller requested (N).
     FReq,
+    /// `tau_req`: the yaw torque the controller requested (N m).
     TauReq,
+    /// `f_app`: the surge force applied over the step, after saturation and lag (N).
     FApp,
+    /// `tau_app`: the yaw torque applied over the step, after saturation and lag (N m).
     TauApp,
+    /// `saturated`: 1 when a thruster's set point was clipped to its limits (or a dead thruster was
+    /// asked for force), else 0.
     Saturated,
 }
 
 impl VehicleField {
+    /// Every vehicle column, in log order.
     pub const ALL: [VehicleField; 11] = [
         VehicleField::Body(BodyField::X),
         VehicleField::Body(BodyField::Y),
@@ -111,6 +131,7 @@ impl VehicleField {
         VehicleField::Saturated,
     ];
 
+    /// The column's name after the vehicle's prefix `v<i>_` (`x`, `f_req`, …).
     pub fn suffix(self) -> &'static str {
         match self {
             VehicleField::Body(b) => b.suffix(),
@@ -126,14 +147,19 @@ impl VehicleField {
 /// A cable's columns, `c<i>_<field>`, in log order. `State` is `taut`, `slack` or `broken`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CableField {
+    /// `length`: the distance between the attach points (m; a chain: its chord).
     Length,
+    /// `tension`: the mean tension over the last step (N; a chain: at the vehicle's end).
     Tension,
+    /// `state`: `taut`, `slack` or `broken`.
     State,
 }
 
 impl CableField {
+    /// Every cable column, in log order.
     pub const ALL: [CableField; 3] = [CableField::Length, CableField::Tension, CableField::State];
 
+    /// The column's name after the cable's prefix `c<i>_` (`length`, …).
     pub fn suffix(self) -> &'static str {
         match self {
             CableField::Length => "length",
@@ -149,18 +175,23 @@ impl CableField {
 /// A broken chain logs zero tensions and `NaN` for the bow and the nodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ChainField {
+    /// `load_tension`: the mean tension at the load's end over the last step (N).
     LoadTension,
+    /// `max_tension`: the largest segment tension during the last step (N).
     MaxTension,
+    /// `bow`: the largest distance of the cable from its chord (m).
     Bow,
 }
 
 impl ChainField {
+    /// Every chain column, in log order (the node positions follow them).
     pub const ALL: [ChainField; 3] = [
         ChainField::LoadTension,
         ChainField::MaxTension,
         ChainField::Bow,
     ];
 
+    /// The column's name after the cable's prefix `c<i>_` (`load_tension`, …).
     pub fn suffix(self) -> &'static str {
         match self {
             ChainField::LoadTension => "load_tension",
@@ -258,10 +289,12 @@ impl LogSchema {
         }
     }
 
+    /// The number of vehicles the log has columns for.
     pub fn vehicles(&self) -> usize {
         self.vehicles
     }
 
+    /// The number of cables the log has columns for.
     pub fn cables(&self) -> usize {
         self.cables
     }
@@ -446,6 +479,7 @@ impl<W: Write> LogWriter<W> {
         Ok(())
     }
 
+    /// Flushes the log and hands back the underlying writer.
     pub fn finish(mut self) -> std::io::Result<W> {
         self.out.flush()?;
         self.out.into_inner().map_err(|e| e.into_error())

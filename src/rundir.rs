@@ -45,7 +45,9 @@ fn ours(name: &str) -> bool {
 /// Where the world came from, recorded in the manifest.
 #[derive(Debug, Clone, Default)]
 pub struct Provenance {
+    /// The world file's path as given (recorded in the manifest).
     pub world_file: String,
+    /// The `--set` overrides applied to the world file, in order.
     pub overrides: Vec<String>,
 }
 
@@ -64,10 +66,14 @@ pub enum RunError {
     /// The plots, replay and MCAP need flotilla's `report` cargo feature.
     #[error("plots, replay and mcap need flotilla built with its `report` feature")]
     NoReport,
+    /// A file or directory of the run could not be written.
     #[error("{what} {}: {source}", path.display())]
     Io {
+        /// What was being done (`cannot write`, `cannot create`, `cannot lock`, ...).
         what: &'static str,
+        /// The file or directory it was done to.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     #[cfg(feature = "report")]
@@ -91,8 +97,11 @@ impl RunError {
 /// What a written run directory holds.
 #[derive(Debug)]
 pub struct RunRecord {
+    /// The run directory.
     pub dir: PathBuf,
+    /// The manifest written as `manifest.json`.
     pub manifest: RunManifest,
+    /// The metrics written as `metrics.json`.
     pub metrics: Metrics,
     /// The Fig. 2 panels written.
     pub figures: Vec<PathBuf>,

@@ -49,21 +49,32 @@ fn read_log_bytes(path: &Path) -> Result<Vec<u8>, LogError> {
 /// One body's pose and velocity over the log.
 #[derive(Debug, Clone, Default)]
 pub struct BodySeries {
+    /// `x`: the centre's x per row (m, east).
     pub x: Vec<f64>,
+    /// `y`: the centre's y per row (m, north).
     pub y: Vec<f64>,
+    /// `heading` per row (rad, counter-clockwise from east).
     pub heading: Vec<f64>,
+    /// `vx`: the velocity's x component per row (m/s, world frame).
     pub vx: Vec<f64>,
+    /// `vy`: the velocity's y component per row (m/s, world frame).
     pub vy: Vec<f64>,
+    /// `r`: the yaw rate per row (rad/s, counter-clockwise positive).
     pub r: Vec<f64>,
 }
 
 /// One vehicle: its body and its requested and applied (surge force, yaw torque).
 #[derive(Debug, Clone, Default)]
 pub struct VehicleSeries {
+    /// The vehicle's pose and velocity.
     pub body: BodySeries,
+    /// `f_req`: the requested surge force per row (N).
     pub f_req: Vec<f64>,
+    /// `tau_req`: the requested yaw torque per row (N m).
     pub tau_req: Vec<f64>,
+    /// `f_app`: the applied surge force per row, after saturation and lag (N).
     pub f_app: Vec<f64>,
+    /// `tau_app`: the applied yaw torque per row, after saturation and lag (N m).
     pub tau_app: Vec<f64>,
     /// 1 when the command was saturated, else 0.
     pub saturated: Vec<f64>,
@@ -73,17 +84,24 @@ pub struct VehicleSeries {
 /// readings.
 #[derive(Debug, Clone, Default)]
 pub struct CableSeries {
+    /// `length`: the distance between the attach points per row (m; a chain: its chord).
     pub length: Vec<f64>,
+    /// `tension`: the mean tension over the step per row (N; a chain: at the vehicle's end).
     pub tension: Vec<f64>,
+    /// `state`: taut, slack or broken per row.
     pub state: Vec<CableCondition>,
+    /// A chain cable's further columns; `None` for a rope or an elastic cable.
     pub chain: Option<ChainSeries>,
 }
 
 /// A chain cable's load-end tension, largest tension, bow and free nodes over the log.
 #[derive(Debug, Clone, Default)]
 pub struct ChainSeries {
+    /// `load_tension`: the mean tension at the load's end per row (N).
     pub load_tension: Vec<f64>,
+    /// `max_tension`: the largest segment tension per row (N).
     pub max_tension: Vec<f64>,
+    /// `bow`: the largest distance of the cable from its chord per row (m).
     pub bow: Vec<f64>,
     /// Per free node (from the vehicle's end), its x and y over the log (`NaN` once broken).
     pub nodes: Vec<(Vec<f64>, Vec<f64>)>,
@@ -92,12 +110,19 @@ pub struct ChainSeries {
 /// Every column of a `log.csv`, one vector per column, all of the log's length.
 #[derive(Debug, Clone, Default)]
 pub struct RunLog {
+    /// `t`: the simulation time of each row (s).
     pub t: Vec<f64>,
+    /// `ref_x`: the reference position's x per row (m, east).
     pub ref_x: Vec<f64>,
+    /// `ref_y`: the reference position's y per row (m, north).
     pub ref_y: Vec<f64>,
+    /// `ref_heading`: the reference heading per row (rad, counter-clockwise from east).
     pub ref_heading: Vec<f64>,
+    /// The load's pose and velocity (`load_*` columns).
     pub load: BodySeries,
+    /// Each vehicle's columns (`v<i>_*`), in vehicle order.
     pub vehicles: Vec<VehicleSeries>,
+    /// Each cable's columns (`c<i>_*`), in vehicle order.
     pub cables: Vec<CableSeries>,
     /// The controller's diagnostics (`d_<name>` columns) as (name without `d_`, values).
     pub diagnostics: Vec<(String, Vec<f64>)>,
@@ -204,7 +229,9 @@ impl RunLog {
 /// One column of a log: numbers, or a cable's states.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LogColumn {
+    /// A numeric column's values, one per row.
     Numbers(Vec<f64>),
+    /// A cable's `state` column, one condition per row.
     States(Vec<CableCondition>),
 }
 
@@ -212,7 +239,9 @@ pub enum LogColumn {
 /// `read_log` gives as arrays), read with the same checks as [`RunLog`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogTable {
+    /// The column names, in log order.
     pub names: Vec<String>,
+    /// The columns' values, in the order of `names`.
     pub columns: Vec<LogColumn>,
 }
 
@@ -394,6 +423,7 @@ impl RunLog {
         self.t.len()
     }
 
+    /// Whether the log has no rows.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }

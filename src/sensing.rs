@@ -38,6 +38,8 @@ pub struct Sensing {
 }
 
 impl Sensing {
+    /// The sensors of `cfg` on `bodies` bodies (load first), stepped every `dt` (s), drawing their
+    /// noise from `seed`'s sensor stream; nothing delivered yet.
     pub fn new(cfg: Sensors, dt: f64, bodies: usize, seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(SENSOR_STREAM);

@@ -78,7 +78,12 @@ pub enum TaskError {
     Duration(f64),
     /// A reward weight that is not a finite number ≥ 0.
     #[error("reward_weights.{key} must be a finite number >= 0 (got {value})")]
-    Weight { key: String, value: f64 },
+    Weight {
+        /// The weight's key in `reward_weights`.
+        key: String,
+        /// The value refused.
+        value: f64,
+    },
     /// A reward weight that does not exist (see [`Weights::KEYS`]).
     #[error("reward_weights: unknown key `{0}` (known: tracking, effort, slack, snap, collision)")]
     UnknownWeight(String),

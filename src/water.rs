@@ -23,6 +23,8 @@ pub struct CurrentField {
 }
 
 impl CurrentField {
+    /// The current `spec` in a tank of inner size `tank` [x extent, y extent] (m), drawing its
+    /// randomness from `seed`'s current stream.
     pub fn new(spec: &Current, tank: [f64; 2], seed: u64) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(CURRENT_STREAM);

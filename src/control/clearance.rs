@@ -13,8 +13,11 @@ use crate::geometry::u;
 /// A hull at a pose: its stadium's segment and radius in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Placed {
+    /// One end of the stadium's centre segment (m, world frame).
     pub a: Vector2<f64>,
+    /// The other end of the stadium's centre segment (m, world frame).
     pub b: Vector2<f64>,
+    /// The stadium's radius about its segment (m).
     pub radius: f64,
 }
 
@@ -88,9 +91,11 @@ pub fn within_reach(
 
 /// A vehicle's hull turning about its hitch, against the other hulls within its reach.
 pub struct Turning<'a> {
+    /// The turning vehicle's hull outline.
     pub outline: HullOutline,
     /// The hitch in the world frame (m), and where it sits on the vehicle's axis (m, + ahead).
     pub hitch: Vector2<f64>,
+    /// The hitch's position on the vehicle's axis from the hull centre (m, + ahead).
     pub hitch_offset: f64,
     /// The other vehicles' hulls within reach ([`within_reach`]), where they were measured.
     pub others: &'a [Placed],

@@ -38,6 +38,8 @@ pub struct CurrentObserver {
 }
 
 impl CurrentObserver {
+    /// An observer for the load of `plant`, updated every control period, whose estimate is
+    /// low-passed with time constant `tau` (s); no estimate (zero) until the first measurement.
     pub fn new(plant: &PlantInfo, tau: f64) -> Self {
         CurrentObserver {
             mass: plant.load.mass,

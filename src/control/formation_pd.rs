@@ -43,6 +43,8 @@ impl Default for Params {
     }
 }
 
+/// The `formation_pd` controller: each vehicle tracks a slot fixed in the load's reference frame,
+/// never looking at the load's measured state.
 pub struct FormationPd {
     p: Params,
     plant: Option<PlantInfo>,
@@ -52,6 +54,7 @@ pub struct FormationPd {
 }
 
 impl FormationPd {
+    /// The controller with parameters `p`; refuses gains that are not finite and > 0.
     pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("omega_n", p.omega_n),

@@ -93,9 +93,14 @@ const RECOVERY_KEYS: [&str; 8] = [
 /// What a vehicle is doing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
+    /// Following the geometric law, its cable in the allocation.
     Tracking,
+    /// Re-tensioning a slack cable: pointing along it, away from the load, out of the allocation.
     Recovering,
+    /// The whole team on the virtual-structure slots while the formation's cable angles are too far
+    /// off.
     Regrouping,
+    /// Its cable broke: out of the allocation for good, the vehicle stopped.
     Broken,
 }
 
@@ -107,6 +112,8 @@ struct VehicleConsts {
     attach: Vector2<f64>,
 }
 
+/// The `geometric_recovery` controller: the geometric law plus slack recovery and regrouping, one
+/// [`Mode`] per vehicle.
 pub struct GeometricRecovery {
     law: Geometric,
     /// The virtual structure the team falls back on while it regroups.
@@ -140,6 +147,8 @@ impl GeometricRecovery {
         Self::new(params(&law)?, params(&rec)?)
     }
 
+    /// The controller with the law's parameters `lp` and the recovery's `rp`; refuses values out of
+    /// range.
     pub fn new(lp: LawParams, rp: RecoveryParams) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("slack_enter", rp.slack_enter),

@@ -23,17 +23,26 @@ use crate::geometry::{n, u};
 pub struct Params {
     /// Kanayama gains (1/s, 1/m², 1/m).
     pub k1: f64,
+    /// Kanayama gain k2 on the cross-track error in the yaw-rate command (1/m²).
     pub k2: f64,
+    /// Kanayama gain k3 on the heading error in the yaw-rate command (1/m).
     pub k3: f64,
     /// Speed loop: proportional (1/s) and integral (1/s²) gains, per unit mass.
     pub speed_kp: f64,
+    /// Integral gain of the speed loop, per unit mass (1/s²); 0 for none.
     pub speed_ki: f64,
     /// Heading loop natural frequency (rad/s) and damping.
     pub heading_omega_n: f64,
+    /// Damping ratio of the heading loop.
     pub heading_zeta: f64,
+    /// Convergence rate of the cable angle φ_i towards φ_i* (1/s).
     pub k_phi: f64,
+    /// Clip on the vehicle–cable angle ε_i (rad).
     pub eps_max: f64,
+    /// Attach-point speed along the cable (m/s) below which the vehicle is held parallel to the
+    /// load.
     pub v_min: f64,
+    /// Nominal cable angles φ_i* in the load frame (rad); symmetric defaults when omitted.
     pub cable_angles: Option<Vec<f64>>,
 }
 
@@ -55,6 +64,8 @@ impl Default for Params {
     }
 }
 
+/// The `kinematic` controller: a velocity-level tracking law with PI loops on each vehicle's speed
+/// and heading.
 pub struct Kinematic {
     p: Params,
     plant: Option<PlantInfo>,
@@ -64,6 +75,7 @@ pub struct Kinematic {
 }
 
 impl Kinematic {
+    /// The controller with parameters `p`; refuses values out of range.
     pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("k1", p.k1),

@@ -34,9 +34,13 @@ pub struct ControlError(pub String);
 /// A measured planar rigid-body state (world frame).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BodyMeasurement {
+    /// Position of the body's centre (m, world frame: x east, y north).
     pub position: Vector2<f64>,
+    /// Heading (rad, counter-clockwise from east).
     pub heading: f64,
+    /// Velocity of the body's centre over ground (m/s, world frame).
     pub velocity: Vector2<f64>,
+    /// Yaw rate (rad/s, counter-clockwise positive).
     pub yaw_rate: f64,
     /// Time the sample was taken (s); older than `Observation::t` under latency.
     pub stamp: f64,
@@ -46,7 +50,9 @@ pub struct BodyMeasurement {
 /// (what every bundled controller acts on).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct HeldMeasurements {
+    /// The load's latest measurement; `None` until one has arrived.
     pub load: Option<BodyMeasurement>,
+    /// Each vehicle's latest measurement; `None` until one has arrived.
     pub vehicles: Vec<Option<BodyMeasurement>>,
 }
 
@@ -103,7 +109,9 @@ pub struct CableReading {
     pub length: f64,
     /// Tension (N), ≥ 0.
     pub tension: f64,
+    /// The cable is taut (carries tension).
     pub taut: bool,
+    /// The cable has broken (for good).
     pub broken: bool,
 }
 
@@ -116,6 +124,7 @@ pub struct Observation {
     pub load: Option<BodyMeasurement>,
     /// Latest delivered measurement of each vehicle; `None` on dropout.
     pub vehicles: Vec<Option<BodyMeasurement>>,
+    /// What each cable's sensor reports, one per vehicle.
     pub cables: Vec<CableReading>,
     /// The load's reference at `t`, with derivatives.
     pub reference: ReferenceSample,
@@ -126,6 +135,7 @@ pub struct Observation {
 /// The requested command, one wrench per vehicle.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Command {
+    /// Surge force and yaw torque requested of each vehicle, in vehicle order.
     pub vehicles: Vec<Wrench>,
 }
 
@@ -160,6 +170,7 @@ pub struct Diagnostics {
 }
 
 impl Diagnostics {
+    /// Sets diagnostic `name` to `value` this tick, adding the name on first use.
     pub fn set(&mut self, name: &str, value: f64) {
         let i = if self.names.get(self.cursor).is_some_and(|n| n == name) {
             Some(self.cursor)
@@ -178,15 +189,18 @@ impl Diagnostics {
             }
         }
     }
+    /// The value of diagnostic `name`, `None` if it was never set.
     pub fn get(&self, name: &str) -> Option<f64> {
         self.names
             .iter()
             .position(|n| n == name)
             .map(|i| self.values[i])
     }
+    /// The diagnostics' names, in the order they were first set.
     pub fn names(&self) -> &[String] {
         &self.names
     }
+    /// The diagnostics' values, in the order of [`Diagnostics::names`].
     pub fn values(&self) -> &[f64] {
         &self.values
     }

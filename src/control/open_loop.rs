@@ -18,12 +18,15 @@ pub struct Params {
     pub gain: Option<f64>,
 }
 
+/// The `open_loop` controller: the nominal feedforward from the reference alone, no feedback.
 pub struct OpenLoop {
     gain: f64,
     plant: Option<PlantInfo>,
 }
 
 impl OpenLoop {
+    /// The controller with parameters `p` (gain 1 when omitted); refuses a gain that is not finite
+    /// and ≥ 0.
     pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         let gain = p.gain.unwrap_or(1.0);
         if !gain.is_finite() || gain < 0.0 {

@@ -21,7 +21,12 @@ pub type BuildFn = dyn Fn(&toml::Table) -> Result<Box<dyn Controller>, ParamErro
 pub enum RegistryError {
     /// No controller of that name is registered.
     #[error("unknown controller `{name}` (known: {known})")]
-    Unknown { name: String, known: String },
+    Unknown {
+        /// The name asked for.
+        name: String,
+        /// The registered names, comma-separated.
+        known: String,
+    },
     /// A name must be non-empty, without spaces or commas (it is listed comma-separated).
     #[error("controller name `{0}` must be non-empty, without spaces or commas")]
     BadName(String),
@@ -31,7 +36,9 @@ pub enum RegistryError {
     /// The controller refused its parameters.
     #[error("{controller}: {source}")]
     Params {
+        /// The controller's registered name.
         controller: String,
+        /// What its constructor refused.
         source: ParamError,
     },
 }
@@ -39,15 +46,20 @@ pub enum RegistryError {
 /// One controller written in Rust, registered by a plain constructor.
 #[derive(Clone, Copy)]
 pub struct Entry {
+    /// The name a world file gives as `[controller] kind`.
     pub name: &'static str,
+    /// One line on what the controller does, for listings.
     pub summary: &'static str,
+    /// The constructor, from the controller's parameter table.
     pub build: Build,
 }
 
 /// A controller as the registry holds it: its name, summary and constructor.
 #[derive(Clone)]
 pub struct Registered {
+    /// The name a world file gives as `[controller] kind`.
     pub name: String,
+    /// One line on what the controller does, for listings.
     pub summary: String,
     build: Arc<BuildFn>,
 }
@@ -154,14 +166,17 @@ impl Registry {
         Ok(())
     }
 
+    /// Every registered controller, in registration order.
     pub fn entries(&self) -> &[Registered] {
         &self.entries
     }
 
+    /// The controller registered as `name`, `None` if there is none.
     pub fn find(&self, name: &str) -> Option<&Registered> {
         self.entries.iter().find(|e| e.name == name)
     }
 
+    /// The registered names, comma-separated, in registration order.
     pub fn names(&self) -> String {
         self.entries
             .iter()

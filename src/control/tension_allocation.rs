@@ -24,18 +24,28 @@ use crate::geometry::{n, u};
 pub struct Params {
     /// Load position loop (1/s², 1/s).
     pub kp: f64,
+    /// Derivative gain of the load position loop (1/s).
     pub kd: f64,
     /// Load heading loop (1/s², 1/s) and the look-ahead gain turning lateral error into heading (1/m).
     pub k_theta: f64,
+    /// Derivative gain of the load heading loop (1/s).
     pub k_omega: f64,
+    /// Look-ahead gain turning the load's lateral error into a heading correction (1/m); 0 for
+    /// none.
     pub k_lateral: f64,
     /// Vehicle station-keeping loop natural frequency (rad/s) and damping.
     pub omega_n: f64,
+    /// Damping ratio of the vehicle station-keeping loop.
     pub zeta: f64,
+    /// Natural frequency of each vehicle's heading loop (rad/s).
     pub heading_omega_n: f64,
+    /// Damping ratio of each vehicle's heading loop.
     pub heading_zeta: f64,
+    /// Lower bound of the allocated cable tensions (N).
     pub t_min: f64,
+    /// Upper bound of the allocated cable tensions (N).
     pub t_max: f64,
+    /// Nominal cable angles in the load frame (rad); symmetric defaults when omitted.
     pub cable_angles: Option<Vec<f64>>,
 }
 
@@ -58,6 +68,8 @@ impl Default for Params {
     }
 }
 
+/// The `tension_allocation` controller: a PD on the load, a QP distributing its force into cable
+/// tensions, each vehicle holding its cable's direction and tension.
 pub struct TensionAllocation {
     p: Params,
     plant: Option<PlantInfo>,
@@ -80,6 +92,7 @@ impl TensionAllocation {
         }
     }
 
+    /// The controller with parameters `p`; refuses gains and limits out of range.
     pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("kp", p.kp),

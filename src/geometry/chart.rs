@@ -240,10 +240,15 @@ pub fn keel_reactions(
 /// c = cos(θ_1 − θ). Only meaningful for d = 0 (the paper's cable meets the load centre).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairTerms {
+    /// h = Δ·u: the offset Δ = p − p_1 (load centre minus vehicle) along the load's surge axis (m).
     pub h: f64,
+    /// h_i = Δ·u_1: the offset along the vehicle's surge axis (m).
     pub h_i: f64,
+    /// k = Δ·n: the offset along the load's left normal (m).
     pub k: f64,
+    /// k_i = Δ·n_1: the offset along the vehicle's left normal (m).
     pub k_i: f64,
+    /// c = cos(θ_1 − θ): the cosine of the vehicle's heading relative to the load's.
     pub c: f64,
 }
 
@@ -264,9 +269,13 @@ pub fn pair_terms(q: &DVector<f64>) -> PairTerms {
 /// formulas in full generality; the physical load is passive (f = τ = 0, erratum E18).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PairForce {
+    /// The load's virtual surge force f (N; 0 for the physical, passive load).
     pub f: f64,
+    /// The load's virtual yaw torque τ (N m; 0 for the physical, passive load).
     pub tau: f64,
+    /// The vehicle's surge force f_i (N).
     pub f_i: f64,
+    /// The vehicle's yaw torque τ_i (N m, counter-clockwise positive).
     pub tau_i: f64,
 }
 

@@ -53,6 +53,7 @@ pub struct TowModel {
     pub load_drag_ww: f64,
     /// d: attach point ahead of the load's centre (m)
     pub tow_offset: f64,
+    /// The vehicles' models, in vehicle order.
     pub vehicles: Vec<VehicleModel>,
 }
 
@@ -90,12 +91,17 @@ pub struct CableTerms {
     pub len: f64,
     /// a_i = r_i·u, c_i = r_i·n, b_i = r_i·u_i, e_i = r_i·n_i
     pub a: f64,
+    /// b_i = r_i·u_i: the cable vector along the vehicle's surge axis (m).
     pub b: f64,
+    /// c_i = r_i·n: the cable vector along the load's left normal (m).
     pub c: f64,
+    /// e_i = r_i·n_i: the cable vector along the vehicle's left normal (m).
     pub e: f64,
     /// β_i = a_i/b_i, γ_i = d c_i/b_i, η_i = −h_i e_i/b_i, so that v_i = β_i v + γ_i ω + η_i ω_i
     pub beta: f64,
+    /// γ_i = d c_i/b_i (m): the vehicle's surge speed per unit load yaw rate.
     pub gamma: f64,
+    /// η_i = −h_i e_i/b_i (m): the vehicle's surge speed per unit of its own yaw rate.
     pub eta: f64,
     /// v_i: surge speed of the vehicle's no-sway point (m/s)
     pub v_i: f64,

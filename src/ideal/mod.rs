@@ -131,6 +131,8 @@ pub struct IdealPlant {
 }
 
 impl IdealPlant {
+    /// The ideal plant of model `m` at its start poses; refuses a world the reduced model cannot
+    /// represent (gusts, cable breaks, a non-uniform current, non-rope cables, ...).
     pub fn new(m: &Model) -> Result<Self, IdealError> {
         let w = m.world();
         let model = tow_model(m)?;
@@ -205,6 +207,7 @@ impl IdealPlant {
         (&self.q, &self.nu)
     }
 
+    /// The reduced towing model the plant integrates.
     pub fn model(&self) -> &TowModel {
         &self.model
     }

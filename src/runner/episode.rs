@@ -24,8 +24,10 @@ pub enum PlantKind {
 }
 
 impl PlantKind {
+    /// Both plants, Rapier first.
     pub const ALL: [PlantKind; 2] = [PlantKind::Rapier, PlantKind::Ideal];
 
+    /// The plant's name (`rapier`, `ideal`), as the world file and the command line give it.
     pub fn name(self) -> &'static str {
         match self {
             PlantKind::Rapier => "rapier",
@@ -83,11 +85,14 @@ fn problems(e: &WorldError) -> String {
 /// plant. [`Episode::of`] gives the world's own choices.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Episode {
+    /// The run's random seed (sensor noise, the current, gusts and the controller's `reset` draw
+    /// from it).
     pub seed: u64,
     /// Registry name of the controller.
     pub controller: String,
     /// Run length (s).
     pub duration: f64,
+    /// The plant that simulates the run.
     pub plant: PlantKind,
 }
 

@@ -167,6 +167,7 @@ impl Runner {
         }
     }
 
+    /// The plant being run (its true state is [`Plant::state`]).
     pub fn plant(&self) -> &dyn Plant {
         self.plant.as_ref()
     }
@@ -186,6 +187,8 @@ impl Runner {
         &self.applied
     }
 
+    /// Whether the run is over: ended early (diverged, controller failed, a monitor, an interrupt)
+    /// or at its duration.
     pub fn is_done(&self) -> bool {
         self.termination.is_some() || self.step >= self.model.steps()
     }

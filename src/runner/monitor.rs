@@ -28,6 +28,7 @@ fn body_name(i: usize) -> String {
 }
 
 impl Monitor {
+    /// The monitors of `model`'s world (`[monitors]`: tank bounds, cable stretch, speed).
     pub fn new(model: &Model) -> Self {
         let w = model.world();
         let m = w.monitors;

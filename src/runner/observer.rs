@@ -11,10 +11,15 @@ use crate::trajectory::ReferenceSample;
 /// What the runner shows its observers at each log row: the state at t, the reference, the
 /// command requested at the last tick and applied over [t, t + dt), and the diagnostics.
 pub struct Frame<'a> {
+    /// The true plant state at t.
     pub state: &'a PlantState,
+    /// The load's reference at t.
     pub reference: &'a ReferenceSample,
+    /// Each vehicle's wrench requested at the last control tick.
     pub requested: &'a [Wrench],
+    /// Each vehicle's wrench applied over [t, t + dt), after saturation and lag.
     pub applied: &'a [Wrench],
+    /// Whether each vehicle's request was saturated over [t, t + dt).
     pub saturated: &'a [bool],
     /// Values in the order of the names given to [`Observer::start`].
     pub diagnostics: &'a [f64],
@@ -26,6 +31,7 @@ pub trait Observer {
     /// Before the first frame, once the controller's diagnostics are named (after its first
     /// tick), with the columns of the log (vehicles, cables, diagnostics).
     fn start(&mut self, schema: &LogSchema) -> std::io::Result<()>;
+    /// One log row's frame.
     fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()>;
     /// After the last frame.
     fn finish(&mut self) -> std::io::Result<()> {
@@ -40,6 +46,7 @@ pub struct LogObserver<W: Write> {
 }
 
 impl<W: Write> LogObserver<W> {
+    /// An observer writing the log to `out` (the header at [`Observer::start`]).
     pub fn new(out: W) -> Self {
         LogObserver {
             out: Some(out),

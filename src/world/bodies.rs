@@ -12,11 +12,24 @@ use crate::trajectory::{exact, exact_opt};
 #[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Hull {
     /// A rectangle `length` (along x) by `width` (m).
-    Box { length: f64, width: f64 },
+    Box {
+        /// Length along the body's x axis (m).
+        length: f64,
+        /// Width across it (m).
+        width: f64,
+    },
     /// A stadium: a rectangle with semicircular ends, overall `length` by `width` (m).
-    Capsule { length: f64, width: f64 },
+    Capsule {
+        /// Overall length along the body's x axis, semicircular ends included (m).
+        length: f64,
+        /// Width across it, the ends' diameter (m).
+        width: f64,
+    },
     /// A disc of `radius` (m).
-    Circle { radius: f64 },
+    Circle {
+        /// Radius (m).
+        radius: f64,
+    },
 }
 
 /// Linear + quadratic drag in body axes (Fossen's notation). Values are positive damping
@@ -95,18 +108,22 @@ impl AddedMass {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Load {
+    /// The load's hull outline (body frame, centred on the centre of mass).
     pub hull: Hull,
     /// Rigid mass (kg), without added mass.
     pub mass: f64,
     /// Yaw inertia about the centre of mass (kg m²), without added inertia.
     pub inertia: f64,
+    /// The load's hydrodynamic drag, on its velocity relative to the water.
     pub drag: Drag,
+    /// The load's added mass and inertia; none (all 0) when omitted.
     #[serde(default)]
     pub added_mass: AddedMass,
     /// Default cable attach point in the load frame (m). Ahead of the centre (x > 0) so the
     /// cables can turn the load (model notes E18).
     #[serde(deserialize_with = "exact")]
     pub tow_point: [f64; 2],
+    /// Where the load starts.
     pub start: LoadStart,
     /// Initial body-frame velocity [u, v, r] (m/s, m/s, rad/s); at rest when omitted.
     #[serde(default, deserialize_with = "exact")]
@@ -118,13 +135,23 @@ pub struct Load {
 #[serde(tag = "frame", rename_all = "snake_case", deny_unknown_fields)]
 pub enum LoadStart {
     /// Absolute pose.
-    World { x: f64, y: f64, heading: f64 },
+    World {
+        /// The centre's x (m, east).
+        x: f64,
+        /// The centre's y (m, north).
+        y: f64,
+        /// Heading (rad, counter-clockwise from east).
+        heading: f64,
+    },
     /// Offset from the reference at t = 0, in the reference's path frame: `along` the path,
     /// `lateral` to its left (m), and `heading` added to the reference heading (rad).
     Reference {
+        /// Offset along the reference path from the reference at t = 0 (m); 0 when omitted.
         #[serde(default)]
         along: f64,
+        /// Offset to the left of the reference path (m).
         lateral: f64,
+        /// Heading added to the reference heading (rad, counter-clockwise).
         heading: f64,
     },
 }
@@ -133,16 +160,22 @@ pub enum LoadStart {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Vehicle {
+    /// The vehicle's hull outline (body frame, centred on the centre of mass).
     pub hull: Hull,
     /// Rigid mass (kg), without added mass.
     pub mass: f64,
     /// Yaw inertia (kg m²), without added inertia.
     pub inertia: f64,
+    /// The vehicle's hydrodynamic drag, on its velocity relative to the water.
     pub drag: Drag,
+    /// The vehicle's added mass and inertia; none (all 0) when omitted.
     #[serde(default)]
     pub added_mass: AddedMass,
+    /// The vehicle's two thrusters (limits, lag, optional onboard speed loop).
     pub thrusters: Thrusters,
+    /// The vehicle's cable to the load.
     pub cable: Cable,
+    /// Where the vehicle starts.
     pub start: VehicleStart,
     /// Initial body-frame velocity [u, v, r]; at rest when omitted.
     #[serde(default, deserialize_with = "exact")]
@@ -220,6 +253,7 @@ pub struct Cable {
         deserialize_with = "exact_opt"
     )]
     pub load_attach: Option<[f64; 2]>,
+    /// How the cable carries load (rope, elastic or chain).
     pub model: CableModel,
     /// Tension (N) above which the cable breaks; unbreakable when omitted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -321,13 +355,24 @@ fn default_backstop() -> f64 {
 #[serde(tag = "frame", rename_all = "snake_case", deny_unknown_fields)]
 pub enum VehicleStart {
     /// Absolute pose.
-    World { x: f64, y: f64, heading: f64 },
+    World {
+        /// The centre's x (m, east).
+        x: f64,
+        /// The centre's y (m, north).
+        y: f64,
+        /// Heading (rad, counter-clockwise from east).
+        heading: f64,
+    },
     /// Along its cable from the load attach point: `angle` is the cable direction in the load
     /// frame (rad, 0 = straight ahead), the attach points are `length`·(1 − `slack`) apart, and
     /// `heading` is relative to the load heading (rad).
     Cable {
+        /// Cable direction in the load frame (rad, 0 = straight ahead, counter-clockwise).
         angle: f64,
+        /// Vehicle heading relative to the load heading (rad, counter-clockwise).
         heading: f64,
+        /// Fraction of the cable length by which the attach points start closer than the length (0
+        /// = taut, the default).
         #[serde(default)]
         slack: f64,
     },

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum LoadName {
+    /// The load, written `"load"`.
     Load,
 }
 
@@ -16,7 +17,9 @@ pub enum LoadName {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(untagged)]
 pub enum BodyRef {
+    /// A vehicle, by its index in `[[vehicles]]` (from 0).
     Vehicle(usize),
+    /// The load.
     Load(LoadName),
 }
 
@@ -50,6 +53,7 @@ pub struct Disturbances {
 }
 
 impl Disturbances {
+    /// Whether the world has no disturbances (no random and no scheduled gusts).
     pub fn is_none(&self) -> bool {
         self.gusts.is_none() && self.gusts_at.is_empty()
     }
@@ -59,9 +63,12 @@ impl Disturbances {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum GustTargets {
+    /// Only the load (the default).
     #[default]
     Load,
+    /// Only the vehicles.
     Vehicles,
+    /// The load and every vehicle.
     All,
 }
 
@@ -103,8 +110,11 @@ pub struct ScheduledGust {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ThrusterSide {
+    /// The left (port, +y in the body frame) thruster.
     Left,
+    /// The right (starboard, −y in the body frame) thruster.
     Right,
+    /// Both thrusters.
     Both,
 }
 
@@ -114,24 +124,36 @@ pub enum ThrusterSide {
 pub enum Fault {
     /// Vehicle `vehicle`'s cable breaks (as if its breaking load were exceeded): it reports
     /// `broken` and carries nothing for the rest of the run.
-    CableBreak { t: f64, vehicle: usize },
+    CableBreak {
+        /// When the cable breaks (s).
+        t: f64,
+        /// The vehicle's index in `[[vehicles]]` (from 0).
+        vehicle: usize,
+    },
     /// A thruster (`left`, `right` or `both`) of vehicle `vehicle` stops and delivers no thrust
     /// for the rest of the run; a non-zero request to it counts as saturated.
     ThrusterDead {
+        /// When the thruster stops (s).
         t: f64,
+        /// The vehicle's index in `[[vehicles]]` (from 0).
         vehicle: usize,
+        /// Which of its thrusters stops.
         thruster: ThrusterSide,
     },
     /// The sensors of `body` (`"load"` or a vehicle index) take no samples (the controller gets
     /// `None`) for `duration` s; with latency the gap reaches the controller that much later.
     SensorBlackout {
+        /// When the blackout starts (s).
         t: f64,
+        /// The body whose sensors black out.
         body: BodyRef,
+        /// How long the blackout lasts (s).
         duration: f64,
     },
 }
 
 impl Fault {
+    /// The time the fault is scheduled at (s).
     pub fn t(&self) -> f64 {
         match *self {
             Fault::CableBreak { t, .. }
@@ -176,6 +198,7 @@ impl Default for Belief {
 }
 
 impl Belief {
+    /// Whether every factor is 1: the controller's belief is the true plant.
     pub fn is_nominal(&self) -> bool {
         *self == Belief::default()
     }

@@ -131,11 +131,15 @@ fn override_of<'a>(overrides: &'a [String], field: &str) -> Option<&'a str> {
 #[derive(Debug, Error, Diagnostic)]
 #[error("{}: {field}: {rule}", self.location())]
 pub struct Problem {
+    /// The world file's path, or `file (--set key=value)` for a problem an override made.
     pub file: String,
+    /// 1-based line of the offending value; 0 when the problem has no place in the file.
     pub line: usize,
+    /// 1-based column of the offending value; 0 when the problem has no place in the file.
     pub col: usize,
     /// Dotted path of the offending field (`vehicles[0].cable.length`), or `-` for syntax.
     pub field: String,
+    /// The rule the value breaks, in words.
     pub rule: String,
     #[source_code]
     src: NamedSource<String>,
@@ -158,7 +162,9 @@ impl Problem {
 #[error("{file}: {} problem(s) in the world file", problems.len())]
 #[diagnostic(code(flotilla::bad_world))]
 pub struct WorldError {
+    /// The world file's path.
     pub file: String,
+    /// Every broken rule, in file order.
     #[related]
     pub problems: Vec<Problem>,
 }

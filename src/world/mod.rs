@@ -57,8 +57,11 @@ pub struct World {
     /// Free text: where the scenario comes from.
     #[serde(default)]
     pub description: String,
+    /// The tank the run happens in (`[tank]`).
     pub tank: Tank,
+    /// The water and its current (`[water]`).
     pub water: Water,
+    /// The towed load (`[load]`).
     pub load: Load,
     /// The towing vehicles; each has exactly one cable to the load.
     pub vehicles: Vec<Vehicle>,
@@ -67,7 +70,9 @@ pub struct World {
     pub sensors: Sensors,
     /// The load's reference trajectory.
     pub reference: ReferenceSpec,
+    /// Which controller runs and its parameters (`[controller]`).
     pub controller: ControllerSpec,
+    /// Time step, rates, duration and seed (`[simulation]`).
     pub simulation: Simulation,
     /// Gusts (`[disturbances]`); none when omitted.
     #[serde(default, skip_serializing_if = "Disturbances::is_none")]
@@ -126,6 +131,7 @@ impl Default for Monitors {
 }
 
 impl Monitors {
+    /// Whether every bound has its default value.
     pub fn is_default(&self) -> bool {
         *self == Monitors::default()
     }
@@ -135,6 +141,7 @@ impl Monitors {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Water {
+    /// The current field the drag acts relative to.
     pub current: Current,
 }
 
@@ -146,6 +153,7 @@ pub enum Current {
     None,
     /// The same velocity [vx, vy] (m/s) everywhere.
     Uniform {
+        /// The current's velocity [vx, vy] (m/s, world frame).
         #[serde(deserialize_with = "exact")]
         velocity: [f64; 2],
     },
@@ -153,17 +161,23 @@ pub enum Current {
     /// `mean` (m/s): each component has stationary standard deviation `sigma` (m/s) and
     /// correlation time `tau` (s); seeded from the world's seed.
     GaussMarkov {
+        /// The mean velocity [vx, vy] (m/s, world frame).
         #[serde(deserialize_with = "exact")]
         mean: [f64; 2],
+        /// Stationary standard deviation of each velocity component (m/s).
         sigma: f64,
+        /// Correlation time of the process (s).
         tau: f64,
     },
     /// A Lamb–Oseen point vortex at `center`: tangential speed Γ/(2πr)·(1 − e^(−r²/r_c²)),
     /// counter-clockwise for `circulation` Γ > 0 (m²/s), core radius `core_radius` (m).
     PointVortex {
+        /// The vortex's centre [x, y] (m, world frame).
         #[serde(deserialize_with = "exact")]
         center: [f64; 2],
+        /// Circulation Γ (m²/s); > 0 turns counter-clockwise.
         circulation: f64,
+        /// Core radius r_c (m).
         core_radius: f64,
     },
     /// The time-periodic double gyre (Shadden et al. 2005), as used in the mCoSTe tank
@@ -172,8 +186,11 @@ pub enum Current {
     /// `amplitude` is the peak x-speed (m/s) of the unperturbed gyres, `omega` (rad/s) and
     /// `epsilon` (< 0.5) the period and size of the gyres' oscillation.
     DoubleGyre {
+        /// Peak x-speed of the unperturbed gyres (m/s).
         amplitude: f64,
+        /// Size of the gyres' oscillation ε (< 0.5; 0 for steady gyres).
         epsilon: f64,
+        /// Angular frequency of the gyres' oscillation ω (rad/s).
         omega: f64,
     },
 }
@@ -277,8 +294,11 @@ pub(crate) fn steps_per(dt: f64, rate: f64) -> usize {
 /// A 2-D pose (x, y, heading).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose2 {
+    /// x of the centre (m, east).
     pub x: f64,
+    /// y of the centre (m, north).
     pub y: f64,
+    /// Heading (rad, counter-clockwise from east).
     pub heading: f64,
 }
 

@@ -52,13 +52,17 @@ pub struct BodyInfo {
     pub mass: f64,
     /// Yaw inertia including added inertia (kg m²).
     pub inertia: f64,
+    /// Drag coefficients, on the velocity relative to the water (scaled by the belief's drag
+    /// factor).
     pub drag: Drag,
 }
 
 /// One vehicle as the controller believes it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleInfo {
+    /// The vehicle's inertia and drag as believed.
     pub body: BodyInfo,
+    /// The vehicle's thrusters as the world describes them (limits, lag, speed loop).
     pub thrusters: Thrusters,
     /// Cable length (m).
     pub cable_length: f64,
@@ -105,7 +109,9 @@ impl HullOutline {
 /// The immutable plant description handed to a controller at `reset`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlantInfo {
+    /// The load's inertia and drag as believed.
     pub load: BodyInfo,
+    /// Each vehicle as believed, in vehicle order.
     pub vehicles: Vec<VehicleInfo>,
     /// Time between two `update` calls (s).
     pub control_period: f64,

@@ -11,8 +11,12 @@ use crate::control::{wrap_angle, BodyMeasurement};
 /// and tow offset `d`, from ψ̇_i = [(v_a·ρ_i) tan ε_i − v_a·n(ψ_i)]/l_i.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CableAngleLaw {
+    /// Convergence rate of the cable angle φ_i towards φ_i* (1/s).
     pub k_phi: f64,
+    /// Clip on the vehicle–cable angle ε_i (rad).
     pub eps_max: f64,
+    /// Attach-point speed along the cable (m/s) below which the vehicle is held parallel to the
+    /// load instead.
     pub v_min: f64,
 }
 

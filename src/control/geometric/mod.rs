@@ -60,6 +60,8 @@ pub use fan::formation_turn;
 pub use heading::{heading_torque, CableAngleLaw, CableHeading};
 pub use params::{paper_params, CurrentModel, DragModel, HeadingLaw, Hitch, Params};
 
+/// The `geometric` controller (and `geometric_paper`, the published law): backstepping on the load,
+/// tension allocation, each vehicle's surge force and heading.
 pub struct Geometric {
     p: Params,
     model: Option<TowModel>,
@@ -106,15 +108,31 @@ pub struct Geometric {
 /// What one evaluation of the law produced (also logged as diagnostics).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LawReport {
+    /// Along-track error: the reference position minus the load's, along the load's surge axis (m).
     pub e1: f64,
+    /// Cross-track error: the reference position minus the load's, along the load's left normal
+    /// (m).
     pub e2: f64,
+    /// Heading error: the reference heading minus the load's, wrapped to (−π, π] (rad).
     pub e3: f64,
+    /// The Lyapunov function V = ½(e1² + e2²) + (1 − cos e3)/k2 + z1²/(2λ1) + z2²/(2k2λ2)
+    /// (non-increasing in closed loop).
     pub lyapunov: f64,
+    /// The load surge acceleration planned for (m/s²): the backstepping's, or the one the allocated
+    /// tensions give when the demand was infeasible and `tension_aware` is on.
     pub a: f64,
+    /// The load yaw acceleration planned for (rad/s², counter-clockwise), as `a`.
     pub alpha: f64,
+    /// No tensions in [t_min, t_max] give the net cable force the load needs: the allocation was
+    /// soft.
     pub infeasible: bool,
+    /// Some vehicle has |b_i|/l_i < 0.3: it is nearly perpendicular to its cable.
     pub b_small: bool,
+    /// Some vehicle has |b_i|/l_i < 0.1: its thrust no longer acts on its cable, and its
+    /// inverse-dynamics terms were dropped.
     pub b_singular: bool,
+    /// The load's tow offset |d| < 1 mm: the cables cannot turn the load, and no yaw force was
+    /// asked of them.
     pub no_yaw_authority: bool,
     /// A vehicle's heading was held short of its law's to keep its hull clear.
     pub clearance: bool,

@@ -58,13 +58,22 @@ pub enum CurrentModel {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
+    /// Gain k1 of the along-track error in the surge-speed command v_c = v_r cos e3 + k1 e1 (1/s).
     pub k1: f64,
+    /// Gain k2 of the cross-track error in the yaw-rate command, k2 v_r e2 (1/m²).
     pub k2: f64,
+    /// Gain k3 of the heading error in the yaw-rate command, k3 v_r sin e3 (1/m).
     pub k3: f64,
+    /// Backstepping gain λ1 of the along-track error in the surge acceleration (1/s²).
     pub lambda1: f64,
+    /// Backstepping gain λ2 of sin e3 in the yaw acceleration (1/s²).
     pub lambda2: f64,
+    /// Gain k4 on the surge-speed error z1 = v − v_c in the surge acceleration (1/s).
     pub k4: f64,
+    /// Gain k5 on the yaw-rate error z2 = ω − ω_c in the yaw acceleration (1/s).
     pub k5: f64,
+    /// The heading each vehicle steers to (default `cable_angle`; `paper`: parallel to the
+    /// reference tangent).
     pub heading_law: HeadingLaw,
     /// Where the law puts the cables on the vehicles (default `model`; `paper`: the published law).
     pub hitch: Hitch,
@@ -85,6 +94,7 @@ pub struct Params {
     pub current_time: f64,
     /// Heading loop natural frequency (rad/s) and damping ratio.
     pub heading_omega_n: f64,
+    /// Damping ratio of the heading loop.
     pub heading_zeta: f64,
     /// Cap on ω_n τ_i, the heading loop's natural frequency times vehicle i's described thrust
     /// lag (dimensionless; 0.7: the lag's phase at ω_n stays below 35°); 0: none (the
@@ -92,6 +102,7 @@ pub struct Params {
     pub lag_bandwidth: f64,
     /// Cable-angle convergence rate (1/s) and the clip on the vehicle–cable angle (rad).
     pub k_phi: f64,
+    /// Clip on the vehicle–cable angle ε_i (rad).
     pub eps_max: f64,
     /// How far the formation turns into the reference's turns ([`formation_turn`]; 0: fixed,
     /// the published law).
@@ -105,6 +116,7 @@ pub struct Params {
     pub cable_angles: Option<Vec<f64>>,
     /// Tension box of the allocation (N).
     pub t_min: f64,
+    /// Upper bound of the allocation's tension box (N).
     pub t_max: f64,
     /// The gap (m) each vehicle's hull keeps from the others' as it turns to its heading
     /// ([`super::clearance`]); 0: no check (the published law).
@@ -205,6 +217,8 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, crate::control::ParamErro
 }
 
 impl Geometric {
+    /// The controller with parameters `p`; refuses gains and limits that are out of range (not
+    /// finite, not > 0, or negative where 0 means off).
     pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         check_positive(&[
             ("k1", p.k1),

@@ -136,6 +136,8 @@ struct Work {
     t_plan: Vec<f64>,
 }
 
+/// The `mpc` controller: a linear time-varying MPC on the reduced towing model, one QP per tick
+/// within the input and tension limits.
 pub struct Mpc {
     p: Params,
     work: Option<Box<Work>>,

@@ -44,6 +44,7 @@ pub struct Params {
     pub r_step: f64,
     /// Tension limits on every cable at every step (N).
     pub t_min: f64,
+    /// Upper tension limit on every cable at every step (N).
     pub t_max: f64,
     /// Bound on each vehicle's angle to its cable at every step (rad, < π/2).
     pub eps_max: f64,
@@ -101,6 +102,8 @@ impl Default for Params {
 pub const MAX_HORIZON: usize = 40;
 
 impl Mpc {
+    /// The controller with parameters `p`; refuses a horizon outside 2..=[`MAX_HORIZON`] and values
+    /// out of range.
     pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
         if !(2..=MAX_HORIZON).contains(&p.horizon) {
             return Err(format!(
