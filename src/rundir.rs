@@ -76,10 +76,13 @@ pub enum RunError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// A figure, the replay or the MCAP file could not be drawn from the log.
     #[cfg(feature = "report")]
     #[error("{what}: {source}")]
     Report {
+        /// Which output (`plotting`, `replay`, `mcap`).
         what: &'static str,
+        /// Why.
         source: ReportError,
     },
 }
@@ -108,6 +111,7 @@ pub struct RunRecord {
     /// Size of `replay.html` (bytes), when written.
     pub replay_bytes: Option<u64>,
     #[cfg(feature = "report")]
+    /// What `run.mcap` holds, when written.
     pub mcap: Option<McapSummary>,
 }
 
