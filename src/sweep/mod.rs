@@ -156,7 +156,7 @@ impl SweepError {
 
 impl From<SpecError> for SweepError {
     fn from(e: SpecError) -> Self {
-        SweepError::Bad(e.0)
+        SweepError::Bad(e.to_string())
     }
 }
 

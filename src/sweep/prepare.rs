@@ -52,115 +52,18 @@ pub(super) fn prepare(plan: Plan, reg: &Registry) -> Result<Prepared, SweepError
     let mut texts = Vec::new();
     let mut worlds = Vec::new();
     let mut values = Vec::new();
+    // every family is checked, so that the problems of all of them are reported at once (of
+    // each family's cells, the first that makes an invalid world)
+    let mut bad = Vec::new();
     for fam in &plan.families {
-        let label = if plan.is_suite() {
-            format!("family `{}`: ", fam.name)
-        } else {
-            String::new()
-        };
-        let world_path = plan.world_path(fam);
-        let world_text = crate::input::read_text(&world_path, "world file").map_err(|e| {
-            SweepError::Bad(format!(
-                "{}: {label}world: cannot read {}: {}",
-                fam.at,
-                world_path.display(),
-                e.reason()
-            ))
-        })?;
-        if toml::from_str::<toml::Table>(&world_text).is_err() {
-            // the world loader's own message: the base world's file, line, column and rule
-            let file = world_path.display().to_string();
-            if let Err(e) = crate::world::load_str(&world_text, &file) {
-                return Err(SweepError::Bad(format!(
-                    "{}: {label}the base world does not parse:{}",
-                    fam.at,
-                    world_problems(&e)
-                )));
-            }
+        match prepare_family(&plan, fam, reg, &columns, &mut worlds, &mut values) {
+            Ok(text) => texts.push(text),
+            Err(SweepError::Bad(m)) => bad.push(m),
+            Err(e) => return Err(e),
         }
-        let expand = |o: &[String]| {
-            scenario::expand(o, &world_text)
-                .map_err(|e| SweepError::Bad(format!("{}: {label}{e}", fam.at)))
-        };
-        if !fam.params.iter().any(spec::Param::is_team) {
-            Model::load(&world_path, &expand(&fam.set)?, reg).map_err(|e| {
-                SweepError::Bad(format!(
-                    "{}: {label}the base world with `set` is invalid:{}",
-                    fam.at,
-                    world_problems(&e)
-                ))
-            })?;
-        }
-        for cell in fam.first_cell..fam.first_cell + fam.cells {
-            for draw in 0..plan.draws {
-                let v = plan.values(cell, draw);
-                let bad = |problems: Vec<(String, String)>, why: String| {
-                    // name the parameters whose keys the problems point at (all when none does)
-                    let blamed: Vec<usize> = (0..fam.params.len())
-                        .filter(|&i| {
-                            problems.iter().any(|(f, _)| {
-                                fam.params[i].keys.iter().any(|k| scenario::blames(f, k))
-                            })
-                        })
-                        .collect();
-                    let blamed = if blamed.is_empty() {
-                        (0..fam.params.len()).collect()
-                    } else {
-                        blamed
-                    };
-                    let at = match blamed.as_slice() {
-                        [i] => &fam.params[*i].at,
-                        _ => &fam.at,
-                    };
-                    let names: Vec<String> = blamed
-                        .iter()
-                        .map(|&i| {
-                            format!(
-                                "parameter `{}` = {}",
-                                fam.params[i].name,
-                                spec::toml_text(&v[i])
-                            )
-                        })
-                        .collect();
-                    let what = if names.is_empty() {
-                        "the family's only scenario".to_string()
-                    } else {
-                        names.join(", ")
-                    };
-                    SweepError::Bad(format!(
-                        "{at}: {label}{what} (cell {cell}, draw {draw}) {why}"
-                    ))
-                };
-                let w = Model::load(&world_path, &expand(&plan.overrides(cell, draw))?, reg)
-                    .map_err(|e| {
-                        let fields = e
-                            .problems
-                            .iter()
-                            .map(|p| (p.field.clone(), p.rule.clone()))
-                            .collect();
-                        bad(
-                            fields,
-                            format!("makes an invalid world:{}", world_problems(&e)),
-                        )
-                    })?;
-                if plan.is_suite() {
-                    if let Some(why) = scenario::leaves_tank(w.world()) {
-                        return Err(bad(
-                            vec![("reference".into(), why.clone())],
-                            format!("cannot fit: {why}"),
-                        ));
-                    }
-                }
-                let mut row = vec![String::new(); columns.len()];
-                for (p, x) in fam.params.iter().zip(&v) {
-                    let c = columns.iter().position(|c| *c == p.name).expect("a column");
-                    row[c] = spec::csv_text(x);
-                }
-                worlds.push(w);
-                values.push(row);
-            }
-        }
-        texts.push(world_text);
+    }
+    if !bad.is_empty() {
+        return Err(SweepError::Bad(bad.join("\n")));
     }
     let file = plan.spec_file.display();
     // the header: the metric columns of the world with the most cables
@@ -187,4 +90,126 @@ pub(super) fn prepare(plan: Plan, reg: &Registry) -> Result<Prepared, SweepError
         values,
         header,
     })
+}
+
+/// Checks one family's base world (read, parsed, with its `set`) and compiles each of its
+/// (cell, draw) worlds into `worlds` (their parameter columns into `values`); the base
+/// world's text.
+fn prepare_family(
+    plan: &Plan,
+    fam: &spec::Family,
+    reg: &Registry,
+    columns: &[String],
+    worlds: &mut Vec<Model>,
+    values: &mut Vec<Vec<String>>,
+) -> Result<String, SweepError> {
+    let label = if plan.is_suite() {
+        format!("family `{}`: ", fam.name)
+    } else {
+        String::new()
+    };
+    let world_path = plan.world_path(fam);
+    let world_text = crate::input::read_text(&world_path, "world file").map_err(|e| {
+        SweepError::Bad(format!(
+            "{}: {label}world: cannot read {}: {}",
+            fam.at,
+            world_path.display(),
+            e.reason()
+        ))
+    })?;
+    if toml::from_str::<toml::Table>(&world_text).is_err() {
+        // the world loader's own message: the base world's file, line, column and rule
+        let file = world_path.display().to_string();
+        if let Err(e) = crate::world::load_str(&world_text, &file) {
+            return Err(SweepError::Bad(format!(
+                "{}: {label}the base world does not parse:{}",
+                fam.at,
+                world_problems(&e)
+            )));
+        }
+    }
+    let expand = |o: &[String]| {
+        scenario::expand(o, &world_text)
+            .map_err(|e| SweepError::Bad(format!("{}: {label}{e}", fam.at)))
+    };
+    if !fam.params.iter().any(spec::Param::is_team) {
+        Model::load(&world_path, &expand(&fam.set)?, reg).map_err(|e| {
+            SweepError::Bad(format!(
+                "{}: {label}the base world with `set` is invalid:{}",
+                fam.at,
+                world_problems(&e)
+            ))
+        })?;
+    }
+    for cell in fam.first_cell..fam.first_cell + fam.cells {
+        for draw in 0..plan.draws {
+            let v = plan.values(cell, draw);
+            let bad = |problems: Vec<(String, String)>, why: String| {
+                // name the parameters whose keys the problems point at (all when none does)
+                let blamed: Vec<usize> = (0..fam.params.len())
+                    .filter(|&i| {
+                        problems
+                            .iter()
+                            .any(|(f, _)| fam.params[i].keys.iter().any(|k| scenario::blames(f, k)))
+                    })
+                    .collect();
+                let blamed = if blamed.is_empty() {
+                    (0..fam.params.len()).collect()
+                } else {
+                    blamed
+                };
+                let at = match blamed.as_slice() {
+                    [i] => &fam.params[*i].at,
+                    _ => &fam.at,
+                };
+                let names: Vec<String> = blamed
+                    .iter()
+                    .map(|&i| {
+                        format!(
+                            "parameter `{}` = {}",
+                            fam.params[i].name,
+                            spec::toml_text(&v[i])
+                        )
+                    })
+                    .collect();
+                let what = if names.is_empty() {
+                    "the family's only scenario".to_string()
+                } else {
+                    names.join(", ")
+                };
+                SweepError::Bad(format!(
+                    "{at}: {label}{what} (cell {cell}, draw {draw}) {why}"
+                ))
+            };
+            let w = Model::load(&world_path, &expand(&plan.overrides(cell, draw))?, reg).map_err(
+                |e| {
+                    let fields = e
+                        .problems
+                        .iter()
+                        .map(|p| (p.field.clone(), p.rule.clone()))
+                        .collect();
+                    bad(
+                        fields,
+                        format!("makes an invalid world:{}", world_problems(&e)),
+                    )
+                },
+            )?;
+            if plan.is_suite() {
+                if let Some(why) = scenario::leaves_tank(w.world()) {
+                    return Err(bad(
+                        vec![("reference".into(), why.clone())],
+                        format!("cannot fit: {why}"),
+                    ));
+                }
+            }
+            let mut row = vec![String::new(); columns.len()];
+            for (p, x) in fam.params.iter().zip(&v) {
+                let c = columns.iter().position(|c| *c == p.name).expect("a column");
+                row[c] = spec::csv_text(x);
+            }
+            worlds.push(w);
+            values.push(row);
+        }
+    }
+    Ok(world_text)
 }

@@ -36,9 +36,6 @@ pub use events::{
 };
 pub use hull::{hull_aabb, hull_distance, hull_radius, hulls_overlap};
 pub use load::{apply_override, load_str, load_world, OverrideError, Problem, Source, WorldError};
-// the sweep and suite loader (the `harness` feature) reads its files with these too
-#[cfg_attr(not(feature = "harness"), allow(unused_imports))]
-pub(crate) use load::{line_col, non_finite, span_in};
 pub use model::{
     BodyInfo, ControllerCatalog, Hitch, HullOutline, MassProps, Model, NoControllers, PlantInfo,
     VehicleInfo,

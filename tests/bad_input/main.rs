@@ -24,6 +24,7 @@ mod bad_non_finite;
 mod bad_non_positive;
 mod bad_outside_tank;
 mod bad_overlap;
+mod bad_spec_every_problem;
 mod bad_suite;
 mod bad_syntax;
 mod bad_thruster_limits;

@@ -7,11 +7,12 @@ use std::path::Path;
 use crate::control::registry::Registry;
 
 use super::enumeration::grid_len;
-use super::locate::{parse_toml, read, rule, Locate, Rule};
+use super::locate::{locate, parse_toml, read, rule, Rule};
 use super::{
-    toml_text, Axis, Family, FamilySpec, Linspace, Param, Plan, Source, Spec, SpecError, SuiteSpec,
-    MAX_RUNS, MAX_TEAM, MAX_WORLDS, TEAM_KEY,
+    toml_text, Axis, Family, FamilySpec, Linspace, Param, ParamSpec, Plan, Source, Spec, SpecError,
+    SuiteSpec, MAX_RUNS, MAX_TEAM, MAX_WORLDS, TEAM_KEY,
 };
+use crate::input::strict::Located;
 
 impl Plan {
     /// Reads and checks a sweep spec file.
@@ -28,14 +29,14 @@ impl Plan {
 
     /// Parses and checks sweep spec text; `path` names it in messages (and anchors `world`).
     pub fn parse(text: &str, path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
-        let (spec, at) = parse_toml::<Spec>(text, path)?;
-        Plan::build(Source::Sweep(spec), path, registry, &at)
+        let (spec, problems, at) = parse_toml::<Spec>(text, path);
+        Plan::judge(spec.map(Source::Sweep), problems, path, registry, &at)
     }
 
     /// Parses and checks suite text; `path` names it in messages (and anchors the worlds).
     pub fn parse_suite(text: &str, path: &Path, registry: &Registry) -> Result<Plan, SpecError> {
-        let (spec, at) = parse_toml::<SuiteSpec>(text, path)?;
-        Plan::build(Source::Suite(spec), path, registry, &at)
+        let (spec, problems, at) = parse_toml::<SuiteSpec>(text, path);
+        Plan::judge(spec.map(Source::Suite), problems, path, registry, &at)
     }
 
     /// Checks a parsed spec (also used for the copy kept in `sweep.json`); its controllers must
@@ -50,12 +51,8 @@ impl Plan {
         path: &Path,
         registry: &Registry,
     ) -> Result<Plan, SpecError> {
-        let at = Locate {
-            file: path.display().to_string(),
-            text: "",
-            doc: None,
-        };
-        Plan::build(source, path, registry, &at)
+        let at = Located::unread(&path.display().to_string());
+        Plan::judge(Some(source), Vec::new(), path, registry, &at)
     }
 
     /// Whether this plan is a suite (families) rather than a sweep.
@@ -63,12 +60,31 @@ impl Plan {
         matches!(self.source, Source::Suite(_))
     }
 
-    fn build(source: Source, path: &Path, reg: &Registry, at: &Locate) -> Result<Plan, SpecError> {
+    /// The plan of a source read with `problems` (the loader's: unknown keys, when the source
+    /// could still be read): every problem, the loader's and the plan's rules', at once.
+    fn judge(
+        source: Option<Source>,
+        mut problems: Vec<crate::input::strict::Problem>,
+        path: &Path,
+        reg: &Registry,
+        at: &Located,
+    ) -> Result<Plan, SpecError> {
+        let plan = source.map(|s| Plan::build(s, path, reg, at));
+        match plan {
+            Some(Ok(plan)) if problems.is_empty() => return Ok(plan),
+            Some(Err(rules)) => problems.extend(locate(at, rules)),
+            _ => {}
+        }
+        Err(SpecError::new(&at.file, problems))
+    }
+
+    fn build(source: Source, path: &Path, reg: &Registry, at: &Located) -> Result<Plan, Vec<Rule>> {
         let stem = || {
             path.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "sweep".into())
         };
+        let mut rules = Vec::new();
         let (name, controllers, seeds, seed, draws, success, families) = match &source {
             Source::Sweep(s) => {
                 let name = s.name.clone().unwrap_or_else(stem);
@@ -90,11 +106,11 @@ impl Plan {
             }
             Source::Suite(s) => {
                 if s.families.is_empty() {
-                    return Err(at.error(rule(
+                    rules.push(rule(
                         "family",
                         "family",
                         "the suite has no [[family]] (it needs at least one)".into(),
-                    )));
+                    ));
                 }
                 let fams = s
                     .families
@@ -114,16 +130,16 @@ impl Plan {
                 )
             }
         };
-        let fail = |r: Rule| at.error(r);
-        check_controllers(controllers, reg).map_err(fail)?;
+        check_controllers(controllers, reg, &mut rules);
         if seeds == 0 {
-            return Err(fail(rule("seeds", "seeds", "must be ≥ 1".into())));
+            rules.push(rule("seeds", "seeds", "must be ≥ 1".into()));
         }
         if draws == 0 {
-            return Err(fail(rule("draws", "draws", "must be ≥ 1".into())));
+            rules.push(rule("draws", "draws", "must be ≥ 1".into()));
         }
         let mut built: Vec<Family> = Vec::new();
-        let mut cells = 0u64;
+        let mut names: Vec<&str> = Vec::new();
+        let mut cells = Some(0u64);
         for (fpath, f) in &families {
             if !fpath.is_empty() {
                 let field = format!("{fpath} (`{}`)", f.name);
@@ -133,38 +149,47 @@ impl Plan {
                         .chars()
                         .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
                 {
-                    return Err(fail(rule(
+                    rules.push(rule(
                         &format!("{fpath}.name"),
                         &field,
                         "name must be letters, digits, `_` or `-`".into(),
-                    )));
-                }
-                if built.iter().any(|g| g.name == f.name) {
-                    return Err(fail(rule(
+                    ));
+                } else if names.contains(&f.name.as_str()) {
+                    rules.push(rule(
                         &format!("{fpath}.name"),
                         &field,
                         format!("another family is already named `{}`", f.name),
-                    )));
+                    ));
                 }
+                names.push(&f.name);
             }
-            let mut fam = family(fpath, f, at).map_err(fail)?;
-            fam.first_cell = cells;
-            cells = cells
-                .checked_add(fam.cells)
-                .ok_or_else(|| fail(rule("param", "param", "the grid is too large".into())))?;
+            let Some(mut fam) = family(fpath, f, at, &mut rules) else {
+                continue;
+            };
+            fam.first_cell = cells.unwrap_or(0);
+            cells = cells.and_then(|c| c.checked_add(fam.cells));
+            if cells.is_none() {
+                rules.push(rule("param", "param", "the grid is too large".into()));
+                break;
+            }
             built.push(fam);
         }
+        if !rules.is_empty() {
+            // the limits below count the plan's runs: meaningless with a family missing
+            return Err(rules);
+        }
+        let cells = cells.unwrap_or(0);
         let random = built.iter().any(|f| f.grid.len() < f.params.len());
         if draws > 1 && !random {
-            return Err(fail(rule(
+            rules.push(rule(
                 "draws",
                 "draws",
                 format!("is {draws} but no parameter is random"),
-            )));
+            ));
         }
         let worlds = cells.saturating_mul(draws);
         if worlds > MAX_WORLDS {
-            return Err(fail(rule(
+            rules.push(rule(
                 "param",
                 "param",
                 format!(
@@ -172,13 +197,13 @@ impl Plan {
                      {MAX_WORLDS} (each is compiled and kept in memory); split the sweep into \
                      several specs"
                 ),
-            )));
+            ));
         }
         let runs = worlds
             .saturating_mul(seeds)
             .saturating_mul(controllers.len() as u64);
         if runs > MAX_RUNS {
-            return Err(fail(rule(
+            rules.push(rule(
                 "seeds",
                 "seeds",
                 format!(
@@ -187,7 +212,10 @@ impl Plan {
                      sweep into several specs",
                     controllers.len()
                 ),
-            )));
+            ));
+        }
+        if !rules.is_empty() {
+            return Err(rules);
         }
         Ok(Plan {
             name,
@@ -204,9 +232,9 @@ impl Plan {
     }
 }
 
-fn check_controllers(controllers: &[String], reg: &Registry) -> Result<(), Rule> {
+fn check_controllers(controllers: &[String], reg: &Registry, rules: &mut Vec<Rule>) {
     if controllers.is_empty() {
-        return Err(rule(
+        rules.push(rule(
             "controllers",
             "controllers",
             "names no controller".into(),
@@ -215,21 +243,20 @@ fn check_controllers(controllers: &[String], reg: &Registry) -> Result<(), Rule>
     for (i, c) in controllers.iter().enumerate() {
         let field = format!("controllers[{i}]");
         if reg.find(c).is_none() {
-            return Err(rule(
+            rules.push(rule(
                 &field,
                 &field,
                 format!("unknown controller `{c}` (known: {})", reg.names()),
             ));
-        }
-        if controllers[..i].contains(c) {
-            return Err(rule(&field, &field, format!("`{c}` is listed twice")));
+        } else if controllers[..i].contains(c) {
+            rules.push(rule(&field, &field, format!("`{c}` is listed twice")));
         }
     }
-    Ok(())
 }
 
-/// Checks one family's parameters (a sweep's are the family at path ``).
-fn family(fpath: &str, f: &FamilySpec, at: &Locate) -> Result<Family, Rule> {
+/// Checks one family's parameters (a sweep's are the family at path ``): the family, or none
+/// when one of its parameters breaks a rule (each such rule pushed to `rules`).
+fn family(fpath: &str, f: &FamilySpec, at: &Located, rules: &mut Vec<Rule>) -> Option<Family> {
     let prefix = if fpath.is_empty() {
         String::new()
     } else {
@@ -242,134 +269,45 @@ fn family(fpath: &str, f: &FamilySpec, at: &Locate) -> Result<Family, Rule> {
             format!("{fpath}.{p}")
         }
     };
-    let mut params = Vec::new();
-    let fixed = [
-        "run",
-        "cell",
-        "family",
-        "draw",
-        "controller",
-        "seed",
-        "success",
-    ];
+    let mut params: Vec<Param> = Vec::new();
+    let mut broken = false;
     for (i, p) in f.params.iter().enumerate() {
         let path = tpath(&format!("param[{i}]"));
         let field = format!("{prefix}param[{i}] (`{}`)", p.name);
-        let bad = |r: String| rule(&path, &field, r);
-        if p.name.is_empty()
-            || !p
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
-        {
-            return Err(bad("name must be letters, digits, `_` or `.`".into()));
-        }
-        if fixed.contains(&p.name.as_str()) || f.params[..i].iter().any(|q| q.name == p.name) {
-            return Err(bad(format!("the name `{}` is already a column", p.name)));
-        }
-        let keys: Vec<String> = p.key.iter().cloned().chain(p.keys.clone()).collect();
-        if keys.is_empty() {
-            return Err(bad("needs `key` or `keys`".into()));
-        }
-        if let Some(k) = keys.iter().find(|k| k.is_empty() || k.contains('=')) {
-            return Err(bad(format!("`{k}` is not a key path")));
-        }
-        if let Some(k) = keys.iter().find(|k| {
-            k.contains('*') && !(k.starts_with("vehicles.*.") && k.matches('*').count() == 1)
+        let mut bad: Vec<String> = Vec::new();
+        let param = param(p, &f.params[..i], &path, at, &mut bad);
+        if let Some(param) = param.filter(|q| {
+            if q.keys.iter().any(|k| k == TEAM_KEY) {
+                if let Err(r) = team_rule(q, &params) {
+                    bad.push(r);
+                }
+            }
+            bad.is_empty()
         }) {
-            return Err(bad(format!(
-                "`{k}`: `*` stands only for the vehicle index, as in `vehicles.*.mass`"
-            )));
+            params.push(param);
         }
-        if let Some(t) = &p.template {
-            if !t.contains("{}") {
-                return Err(bad(format!("template `{t}` has no `{{}}` for the value")));
-            }
-        }
-        let mut axes = Vec::new();
-        if let Some(v) = &p.values {
-            if v.is_empty() {
-                return Err(bad(
-                    "values is empty (an axis needs at least one value)".into()
-                ));
-            }
-            if let Some(x) = v.iter().find(|x| {
-                !matches!(
-                    x,
-                    toml::Value::Integer(_)
-                        | toml::Value::Float(_)
-                        | toml::Value::Boolean(_)
-                        | toml::Value::String(_)
-                )
-            }) {
-                return Err(bad(format!(
-                    "values: `{x}` is not a number, boolean or string (use a template for structured fields)"
-                )));
-            }
-            axes.push(Axis::Grid(v.clone()));
-        }
-        if let Some(l) = p.linspace {
-            if l.num == 0 {
-                return Err(bad("linspace.num must be ≥ 1".into()));
-            }
-            if l.num > MAX_WORLDS {
-                return Err(bad(format!(
-                    "linspace.num is {}, more than the limit of {MAX_WORLDS} worlds in a sweep",
-                    l.num
-                )));
-            }
-            axes.push(Axis::Grid(linspace(l)));
-        }
-        if let Some(b) = p.uniform {
-            if b.low > b.high {
-                return Err(bad("uniform: low must be ≤ high".into()));
-            }
-            axes.push(Axis::Uniform(b));
-        }
-        if let Some(n) = p.normal {
-            if n.std < 0.0 {
-                return Err(bad("normal.std must be ≥ 0".into()));
-            }
-            axes.push(Axis::Normal(n));
-        }
-        if let Some(b) = p.log_uniform {
-            if !(b.low > 0.0 && b.low <= b.high) {
-                return Err(bad("log_uniform: needs 0 < low ≤ high".into()));
-            }
-            axes.push(Axis::LogUniform(b));
-        }
-        if axes.len() != 1 {
-            return Err(bad(
-                "needs exactly one of values, linspace, uniform, normal, log_uniform".into(),
-            ));
-        }
-        let param = Param {
-            name: p.name.clone(),
-            keys,
-            template: p.template.clone(),
-            axis: axes.remove(0),
-            at: at.at(&path),
-        };
-        if param.keys.iter().any(|k| k == TEAM_KEY) {
-            team_rule(&param, &params).map_err(bad)?;
-        }
-        params.push(param);
+        broken |= !bad.is_empty();
+        rules.extend(bad.into_iter().map(|r| rule(&path, &field, r)));
+    }
+    if broken {
+        return None;
     }
     let grid: Vec<usize> = (0..params.len())
         .filter(|&i| matches!(params[i].axis, Axis::Grid(_)))
         .collect();
-    let cells = grid
+    let Some(cells) = grid
         .iter()
         .map(|&i| grid_len(&params[i]))
         .try_fold(1u64, |a, n| a.checked_mul(n))
-        .ok_or_else(|| {
-            rule(
-                &tpath("param"),
-                &format!("{prefix}param"),
-                "the grid is too large".into(),
-            )
-        })?;
-    Ok(Family {
+    else {
+        rules.push(rule(
+            &tpath("param"),
+            &format!("{prefix}param"),
+            "the grid is too large".into(),
+        ));
+        return None;
+    };
+    Some(Family {
         name: f.name.clone(),
         world: f.world.clone(),
         set: f.set.clone(),
@@ -381,6 +319,135 @@ fn family(fpath: &str, f: &FamilySpec, at: &Locate) -> Result<Family, Rule> {
         // a sweep's world errors point at its `world`, a suite's at the `[[family]]`
         at: at.at(if fpath.is_empty() { "world" } else { fpath }),
     })
+}
+
+/// The columns a parameter may not be named after: the results' fixed columns.
+const FIXED_COLUMNS: [&str; 7] = [
+    "run",
+    "cell",
+    "family",
+    "draw",
+    "controller",
+    "seed",
+    "success",
+];
+
+/// Checks one `[[param]]` (`earlier`: the family's parameters before it): the parameter when
+/// it breaks no rule; every rule it breaks pushed to `bad`.
+fn param(
+    p: &ParamSpec,
+    earlier: &[ParamSpec],
+    path: &str,
+    at: &Located,
+    bad: &mut Vec<String>,
+) -> Option<Param> {
+    if p.name.is_empty()
+        || !p
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '.')
+    {
+        bad.push("name must be letters, digits, `_` or `.`".into());
+    } else if FIXED_COLUMNS.contains(&p.name.as_str()) || earlier.iter().any(|q| q.name == p.name) {
+        bad.push(format!("the name `{}` is already a column", p.name));
+    }
+    let keys: Vec<String> = p.key.iter().cloned().chain(p.keys.clone()).collect();
+    if keys.is_empty() {
+        bad.push("needs `key` or `keys`".into());
+    }
+    if let Some(k) = keys.iter().find(|k| k.is_empty() || k.contains('=')) {
+        bad.push(format!("`{k}` is not a key path"));
+    }
+    if let Some(k) = keys
+        .iter()
+        .find(|k| k.contains('*') && !(k.starts_with("vehicles.*.") && k.matches('*').count() == 1))
+    {
+        bad.push(format!(
+            "`{k}`: `*` stands only for the vehicle index, as in `vehicles.*.mass`"
+        ));
+    }
+    if let Some(t) = &p.template {
+        if !t.contains("{}") {
+            bad.push(format!("template `{t}` has no `{{}}` for the value"));
+        }
+    }
+    let axis = axis(p, bad)?;
+    if !bad.is_empty() {
+        return None;
+    }
+    Some(Param {
+        name: p.name.clone(),
+        keys,
+        template: p.template.clone(),
+        axis,
+        at: at.at(path),
+    })
+}
+
+/// A parameter's one axis (`values`, `linspace`, `uniform`, `normal` or `log_uniform`); every
+/// rule its axes break pushed to `bad`.
+fn axis(p: &ParamSpec, bad: &mut Vec<String>) -> Option<Axis> {
+    let mut axes = Vec::new();
+    if let Some(v) = &p.values {
+        if v.is_empty() {
+            bad.push("values is empty (an axis needs at least one value)".into());
+        } else if let Some(x) = v.iter().find(|x| {
+            !matches!(
+                x,
+                toml::Value::Integer(_)
+                    | toml::Value::Float(_)
+                    | toml::Value::Boolean(_)
+                    | toml::Value::String(_)
+            )
+        }) {
+            bad.push(format!(
+                "values: `{x}` is not a number, boolean or string (use a template for structured fields)"
+            ));
+        }
+        axes.push(Axis::Grid(v.clone()));
+    }
+    if let Some(l) = p.linspace {
+        if l.num == 0 {
+            bad.push("linspace.num must be ≥ 1".into());
+        } else if l.num > MAX_WORLDS {
+            bad.push(format!(
+                "linspace.num is {}, more than the limit of {MAX_WORLDS} worlds in a sweep",
+                l.num
+            ));
+        } else {
+            axes.push(Axis::Grid(linspace(l)));
+        }
+    }
+    if let Some(b) = p.uniform {
+        if b.low > b.high {
+            bad.push("uniform: low must be ≤ high".into());
+        }
+        axes.push(Axis::Uniform(b));
+    }
+    if let Some(n) = p.normal {
+        if n.std < 0.0 {
+            bad.push("normal.std must be ≥ 0".into());
+        }
+        axes.push(Axis::Normal(n));
+    }
+    if let Some(b) = p.log_uniform {
+        if !(b.low > 0.0 && b.low <= b.high) {
+            bad.push("log_uniform: needs 0 < low ≤ high".into());
+        }
+        axes.push(Axis::LogUniform(b));
+    }
+    let set = [
+        p.values.is_some(),
+        p.linspace.is_some(),
+        p.uniform.is_some(),
+        p.normal.is_some(),
+        p.log_uniform.is_some(),
+    ];
+    if set.iter().filter(|&&s| s).count() != 1 {
+        bad.push("needs exactly one of values, linspace, uniform, normal, log_uniform".into());
+        return None;
+    }
+    axes.pop()
 }
 
 /// A `team.size` parameter: its only key, no template, whole values 1..=MAX_TEAM, one a family.

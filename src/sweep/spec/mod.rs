@@ -16,6 +16,8 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::input::strict::Problem;
+
 pub use check::linspace;
 
 /// A sweep spec, as written in the TOML file.
@@ -329,7 +331,35 @@ pub struct Family {
     pub at: String,
 }
 
-/// A spec the sweep refuses; the message names the file (and line) and the field.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{0}")]
-pub struct SpecError(pub String);
+/// A sweep spec or suite the sweep refuses: every problem of the file at once, each with its
+/// `file:line:col`, field and rule (the world loader's [`Problem`]).
+#[derive(Debug, thiserror::Error, miette::Diagnostic)]
+#[error("{}", self.message())]
+#[diagnostic(code(flotilla::bad_spec))]
+pub struct SpecError {
+    /// The spec or suite file's path.
+    pub file: String,
+    /// Every broken rule, in the order found (syntax and types first, then the plan's rules).
+    #[related]
+    pub problems: Vec<Problem>,
+}
+
+impl SpecError {
+    pub(crate) fn new(file: &str, problems: Vec<Problem>) -> SpecError {
+        SpecError {
+            file: file.to_string(),
+            problems,
+        }
+    }
+
+    /// One problem as itself; several as a count and one line each.
+    fn message(&self) -> String {
+        match self.problems.as_slice() {
+            [one] => one.to_string(),
+            all => {
+                let lines: String = all.iter().map(|p| format!("\n  {p}")).collect();
+                format!("{}: {} problems:{lines}", self.file, all.len())
+            }
+        }
+    }
+}

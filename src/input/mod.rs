@@ -3,7 +3,10 @@
 //! read, so that no input can hang the process or fill its memory. A path must name a regular
 //! file (after links): a FIFO would block `open` forever, `/dev/zero` would never end. Its size
 //! must be at most the limit of its kind, checked on the metadata and again while reading (a
-//! file that grows while it is read). Text files must be UTF-8.
+//! file that grows while it is read). Text files must be UTF-8. The TOML files among them are
+//! then read by [`strict`], the one strict loader of worlds, sweep specs and suites.
+
+pub mod strict;
 
 use std::io::Read;
 use std::path::Path;
