@@ -201,11 +201,28 @@ pub fn measure(
     let steps = batch * BATCHES;
     // the run's length first: the star fits its tank and line to it
     let mut timed = base.clone();
-    timed.simulation.duration = (warm + 2 * steps + 10) as f64 * dt;
+    let duration = (warm + 2 * steps + 10) as f64 * dt;
+    timed.simulation.duration = duration;
+    // a short bench (few --steps) would end before the world's settle time: its settled
+    // window starts halfway through instead
+    if timed.simulation.settle_time >= duration {
+        timed.simulation.settle_time = duration / 2.0;
+    }
     let mut w = star_spec(&timed, n)?;
     w.controller.kind = controller.to_string();
-    let model = Model::compile(&w, registry)
-        .map_err(|e| format!("the star of {n} is not a valid world: {e:?}"))?;
+    let model = Model::compile(&w, registry).map_err(|e| {
+        let rules: Vec<String> = e
+            .problems
+            .iter()
+            .map(|p| format!("{}: {}", p.field, p.rule))
+            .collect();
+        format!(
+            "the bench's star of {n} (from {}, run for {duration:.3} s to time {steps} steps) \
+             is not a valid world: {}",
+            e.file,
+            rules.join("; ")
+        )
+    })?;
     let mut r = Episode::of(&model)
         .runner(&model, registry)
         .map_err(|e| e.to_string())?;

@@ -28,6 +28,45 @@ pub struct CompareRun {
     pub track: Option<Track>,
 }
 
+/// A list of controllers a comparison refuses.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CompareError {
+    /// No controller at all.
+    #[error("names no controller")]
+    Empty,
+    /// A name the registry does not know.
+    #[error("unknown controller `{name}` (known: {known})")]
+    Unknown {
+        /// The name as given.
+        name: String,
+        /// The registry's names, comma-separated.
+        known: String,
+    },
+    /// A name given twice: its rows would be written twice and counted as two runs per seed.
+    #[error("`{0}` is listed twice (each controller runs once per seed)")]
+    Twice(String),
+}
+
+/// The controllers of a comparison: at least one, each known to `registry`, none twice (the
+/// command line and the Python package both check with this, before any run).
+pub fn check_controllers(controllers: &[String], registry: &Registry) -> Result<(), CompareError> {
+    if controllers.is_empty() {
+        return Err(CompareError::Empty);
+    }
+    for (i, c) in controllers.iter().enumerate() {
+        if registry.find(c).is_none() {
+            return Err(CompareError::Unknown {
+                name: c.clone(),
+                known: registry.names(),
+            });
+        }
+        if controllers[..i].contains(c) {
+            return Err(CompareError::Twice(c.clone()));
+        }
+    }
+    Ok(())
+}
+
 /// Runs `controllers` × `seeds` on `model` in parallel. A controller that cannot be built ends
 /// its runs as `controller_failed` with the message; the others go on.
 pub fn run_all(

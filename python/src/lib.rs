@@ -365,20 +365,33 @@ fn compare<'py>(
         let names: Vec<String> = match controllers {
             None => reg.entries().iter().map(|e| e.name.clone()).collect(),
             Some(list) => {
-                let mut names = Vec::new();
+                let mut names: Vec<String> = Vec::new();
+                let mut instances: Vec<Arc<Py<PyAny>>> = Vec::new();
                 for c in &list {
-                    let (name, instance) = controller_arg(py, world, Some(c))?;
+                    let (mut name, instance) = controller_arg(py, world, Some(c))?;
                     if let Some(obj) = instance {
-                        register_instance(&mut reg, &name, obj, true)?;
+                        if instances.iter().any(|o| o.bind(py).is(obj.bind(py))) {
+                            return Err(bad(format!(
+                                "controllers: the same `{name}` instance is listed twice"
+                            )));
+                        }
+                        // two instances of one class are two controllers: `Name`, `Name#2`
+                        let base = name.clone();
+                        let mut k = 2;
+                        while names.contains(&name) {
+                            name = format!("{base}#{k}");
+                            k += 1;
+                        }
+                        register_instance(&mut reg, &name, obj.clone(), true)?;
+                        instances.push(obj);
                     }
                     names.push(name);
                 }
                 names
             }
         };
-        if names.is_empty() {
-            return Err(bad("controllers: the list is empty"));
-        }
+        flotilla::compare::check_controllers(&names, &reg)
+            .map_err(|e| bad(format!("controllers: {e}")))?;
         let seeds: Vec<u64> = match seeds {
             None => vec![1],
             Some(s) => {

@@ -178,7 +178,12 @@ pub fn bench(reg: &Registry, a: Args) -> Result<(), CliError> {
         });
         out!("{}", serde_json::to_string_pretty(&v).expect("json"));
     } else {
-        out!("fit: {slope:.3} µs per vehicle + {icpt:.2} µs; dt = {} s, {} substeps, controller {controller}; rates are the median of {} batches", w.simulation.dt, w.simulation.substeps, crate::bench::BATCHES);
+        let fit = if slope.is_finite() {
+            format!("fit: {slope:.3} µs per vehicle + {icpt:.2} µs")
+        } else {
+            "fit: needs two or more team sizes (--vehicles)".to_string()
+        };
+        out!("{fit}; dt = {} s, {} substeps, controller {controller}; rates are the median of {} batches", w.simulation.dt, w.simulation.substeps, crate::bench::BATCHES);
         out!("tow: settled tracking RMS, settled slack fraction, collisions, smallest hull gap (a valid tow: < 20 mm, < 5 %, 0)");
         if let Some((x, y, c)) = mc {
             out!("Monte Carlo (paper tank, 5 s episodes, {mc_runs} runs): {x:.1} runs/s on 1 thread, {y:.1} on {c} ({:.2}×)", y / x);

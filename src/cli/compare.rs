@@ -72,12 +72,8 @@ pub fn compare(reg: &Registry, a: Args) -> Result<(), CliError> {
     } else {
         a.controllers
     };
-    if let Some(bad) = names.iter().find(|n| reg.find(n).is_none()) {
-        return Err(CliError::Bad(format!(
-            "unknown controller `{bad}` (known: {})",
-            reg.names()
-        )));
-    }
+    crate::compare::check_controllers(&names, reg)
+        .map_err(|e| CliError::Bad(format!("--controllers: {e}")))?;
     check_size(
         a.seeds,
         names.len(),

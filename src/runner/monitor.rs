@@ -5,7 +5,7 @@
 
 use crate::metrics::Termination;
 use crate::plant::{BodyState, CableCondition, PlantState};
-use crate::world::{CableModel, Model};
+use crate::world::{CableModel, Model, MonitorName};
 
 /// The compiled bounds of one model; `check` reads a state and allocates only when it fails.
 #[derive(Debug, Clone)]
@@ -31,17 +31,21 @@ impl Monitor {
     /// The monitors of `model`'s world (`[monitors]`: tank bounds, cable stretch, speed).
     pub fn new(model: &Model) -> Self {
         let w = model.world();
-        let m = w.monitors;
+        let m = &w.monitors;
+        // a monitor switched off has an infinite bound: the checks stay branch-free
+        let bound = |name, v: f64| if m.is_on(name) { v } else { f64::INFINITY };
         let pad = if w.tank.walls {
             w.tank.wall_thickness
         } else {
             m.tank_margin
         };
+        let pad = bound(MonitorName::TankMargin, pad);
+        let max_stretch = bound(MonitorName::MaxStretch, m.max_stretch);
         Monitor {
             half: [w.tank.size[0] / 2.0 + pad, w.tank.size[1] / 2.0 + pad],
             walls: w.tank.walls,
-            max_speed: m.max_speed,
-            max_stretch: m.max_stretch,
+            max_speed: bound(MonitorName::MaxSpeed, m.max_speed),
+            max_stretch,
             cables: (0..w.vehicles.len())
                 .map(|i| {
                     let l = model.hitch(i).length;
@@ -49,7 +53,7 @@ impl Monitor {
                         CableModel::Rope | CableModel::Chain { .. } => l,
                         CableModel::Elastic { backstop, .. } => backstop * l,
                     };
-                    (base, base * (1.0 + m.max_stretch))
+                    (base, base * (1.0 + max_stretch))
                 })
                 .collect(),
         }

@@ -38,8 +38,8 @@ pub(super) fn fixed_columns(plan: &Plan) -> Vec<String> {
     c.into_iter().map(String::from).collect()
 }
 
-/// Checks every (cell, draw) world of `plan` (and for a suite that its reference stays in the
-/// tank) before any run, and makes the results.csv header.
+/// Checks every (cell, draw) world of `plan` before any run (the world's own rules, the
+/// reference's reach of the tank among them), and makes the results.csv header.
 pub(super) fn prepare(plan: Plan, reg: &Registry) -> Result<Prepared, SweepError> {
     let mut columns: Vec<String> = Vec::new();
     for f in &plan.families {
@@ -194,14 +194,6 @@ fn prepare_family(
                     )
                 },
             )?;
-            if plan.is_suite() {
-                if let Some(why) = scenario::leaves_tank(w.world()) {
-                    return Err(bad(
-                        vec![("reference".into(), why.clone())],
-                        format!("cannot fit: {why}"),
-                    ));
-                }
-            }
             let mut row = vec![String::new(); columns.len()];
             for (p, x) in fam.params.iter().zip(&v) {
                 let c = columns.iter().position(|c| *c == p.name).expect("a column");

@@ -5,7 +5,6 @@
 //! tank.
 
 use crate::control::default_cable_angles;
-use crate::world::{hull_radius, World};
 
 use super::spec::TEAM_KEY;
 
@@ -74,33 +73,4 @@ pub fn blames(field: &str, key: &str) -> bool {
     }
     let (fs, ks): (Vec<&str>, Vec<&str>) = (f.split('.').collect(), key.split('.').collect());
     fs.iter().zip(&ks).all(|(a, b)| *b == "*" || a == b)
-}
-
-/// Why a suite scenario's reference leaves the tank, if it does: the path's box over the run
-/// must stay inside the tank less the team's reach (the longest cable plus its vehicle's hull
-/// radius), so that no vehicle is pushed into a wall by the reference itself.
-pub fn leaves_tank(w: &World) -> Option<String> {
-    let reach = w
-        .vehicles
-        .iter()
-        .map(|v| v.cable.length + hull_radius(&v.hull))
-        .fold(0.0, f64::max);
-    let d = w.simulation.duration;
-    let b = w.reference.bounds(d);
-    let (hx, hy) = (w.tank.size[0] / 2.0 - reach, w.tank.size[1] / 2.0 - reach);
-    let inside = b[0] >= -hx && b[1] >= -hy && b[2] <= hx && b[3] <= hy;
-    (!inside).then(|| {
-        format!(
-            "the reference leaves the tank: over the {d} s run the `{}` path spans x [{:.3}, {:.3}], \
-             y [{:.3}, {:.3}] m, but with the team's reach of {reach:.3} m (cable + hull) it must \
-             stay within ±{hx:.3} × ±{hy:.3} m of the centre of the {} × {} m tank",
-            w.reference.kind_name(),
-            b[0],
-            b[2],
-            b[1],
-            b[3],
-            w.tank.size[0],
-            w.tank.size[1]
-        )
-    })
 }

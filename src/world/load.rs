@@ -173,6 +173,16 @@ pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), OverrideE
     let mut item: &mut Item = doc.as_item_mut();
     for (n, seg) in segs.iter().enumerate() {
         let last = n + 1 == segs.len();
+        // a value in place of one `[[vehicles]]` element is dropped when the document is
+        // written back: `vehicles.0=5` silently deleted the vehicle
+        if last && item.is_array_of_tables() && seg.parse::<usize>().is_ok() {
+            let walked = segs[..n].join(".");
+            return Err(format!(
+                "--set key `{key}` names a whole `[[{walked}]]` element; set its fields one by \
+                 one (`{key}.<field>=<value>`)"
+            )
+            .into());
+        }
         let exists = match seg.parse::<usize>() {
             Ok(i) => item.get(i).is_some(),
             Err(_) => item.get(*seg).is_some(),

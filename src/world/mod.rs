@@ -41,7 +41,8 @@ pub use model::{
     VehicleInfo,
 };
 pub use validate::{
-    stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS, MAX_SAMPLES_IN_FLIGHT,
+    reference_leaves_tank, stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS,
+    MAX_SAMPLES_IN_FLIGHT,
 };
 
 /// A complete scenario: tank, water, load, vehicles with their cables, sensors, reference,
@@ -102,7 +103,7 @@ pub struct Tank {
 /// Bounds of physical sanity, checked after every step: a run that breaks one ends with a
 /// named termination (`left_tank`, `rope_overstretched`, `speed_exceeded`) instead of
 /// `completed`. The defaults sit far above anything a valid tank tow shows.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Monitors {
     /// Largest stretch of a cable, (d − L)/L for a rope, (d − b·L)/(b·L) against an elastic
@@ -113,7 +114,28 @@ pub struct Monitors {
     /// Without walls: how far (m) beyond the tank's extent a body's centre may go (with walls
     /// the bound is the walls' outer face, ±size/2 + wall_thickness).
     pub tank_margin: f64,
+    /// Monitors switched off, by the name of their bound (`["max_speed"]`): the one way to
+    /// run without one, since each bound has an upper limit.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub off: Vec<MonitorName>,
 }
+
+/// A monitor, named by its bound.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum MonitorName {
+    /// The cable stretch monitor (`rope_overstretched`).
+    MaxStretch,
+    /// The speed monitor (`speed_exceeded`).
+    MaxSpeed,
+    /// The tank monitor (`left_tank`).
+    TankMargin,
+}
+
+/// The largest `max_stretch`: a cable whose ends are twice its length apart is not towing.
+pub const MAX_STRETCH_LIMIT: f64 = 1.0;
+/// The largest `max_speed` (m/s): far above any surface vehicle that tows a load.
+pub const MAX_SPEED_LIMIT: f64 = 100.0;
 
 impl Default for Monitors {
     fn default() -> Self {
@@ -123,6 +145,7 @@ impl Default for Monitors {
             max_stretch: 0.05,
             max_speed: 10.0,
             tank_margin: 1.0,
+            off: Vec::new(),
         }
     }
 }
@@ -131,6 +154,11 @@ impl Monitors {
     /// Whether every bound has its default value.
     pub fn is_default(&self) -> bool {
         *self == Monitors::default()
+    }
+
+    /// Whether the monitor of this bound is on.
+    pub fn is_on(&self, m: MonitorName) -> bool {
+        !self.off.contains(&m)
     }
 }
 

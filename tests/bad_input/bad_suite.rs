@@ -155,7 +155,7 @@ fn reference_that_leaves_the_tank() {
         line_of(&t, "[[family.param]]"),
         &[
             "parameter `radius` = 1.3",
-            "cannot fit",
+            "invalid world",
             "the reference leaves the tank",
         ],
     );

@@ -34,5 +34,6 @@ mod bad_wrong_type;
 mod cli_fuzz;
 mod loader_fuzz;
 mod resource_limits;
+mod second_campaign;
 mod silently_accepted;
 mod worlds;

@@ -77,10 +77,21 @@ fn a_rerun_clears_the_stale_outputs_of_the_earlier_run_only() {
 #[test]
 fn a_run_stopped_by_sigterm_ends_as_interrupted_with_its_metrics() {
     let dir = scratch("run_dir_interrupted");
-    // a long straight tow (the bench world's line reference has no end)
+    // a long tow round a circle that stays in the bench world's tank (its line reference has
+    // no end, but leaves the 20 m tank after ~190 s, and such a world is refused)
     let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/bench_star.toml");
+    let circle = "reference={kind=\"circle\",center=[-2.0,0.0],radius=2.0,speed=0.05}";
     let mut child = Command::new(env!("CARGO_BIN_EXE_flotilla"))
-        .args(["run", world, "--no-log", "--duration", "20000", "--out"])
+        .args([
+            "run",
+            world,
+            "--no-log",
+            "--duration",
+            "20000",
+            "--set",
+            circle,
+        ])
+        .arg("--out")
         .arg(&dir)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())

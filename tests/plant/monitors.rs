@@ -9,7 +9,7 @@
 use crate::support;
 
 use flotilla::metrics::{Metrics, Termination};
-use flotilla::world::{load_world, Current, World};
+use flotilla::world::{load_world, Current, MonitorName, World};
 
 fn in_current(speed: f64) -> World {
     let mut w = support::paper();
@@ -49,8 +49,7 @@ fn ten_mps_current_flings_a_vehicle_faster_than_the_water() {
 #[test]
 fn ten_mps_current_puts_a_vehicle_outside_the_walled_tank() {
     let mut w = in_current(10.0);
-    w.monitors.max_speed = 1e3;
-    w.monitors.max_stretch = 1e3;
+    w.monitors.off = vec![MonitorName::MaxSpeed, MonitorName::MaxStretch];
     let m = run(&w);
     assert_eq!(m.termination, Termination::LeftTank, "{m:?}");
     let d = &m.termination_detail;
@@ -157,11 +156,25 @@ fn tank_margin_bounds_a_tank_without_walls() {
     w.tank.size = [2.6, 2.6];
     support::assert_valid(&w);
     assert_eq!(run(&w).termination, Termination::Completed);
+    // a margin the reference's reach (cable + hull beyond the path) does not fit in is refused
+    // before the run
     w.monitors.tank_margin = 0.01;
+    let p = flotilla::world::validate(&w);
+    assert!(
+        p.iter()
+            .any(|(f, r)| f == "reference" && r.contains("its extent plus tank_margin")),
+        "{p:?}"
+    );
+    // one it fits in still ends the run of a team that a current pushes out
+    w.monitors.tank_margin = 0.2;
+    w.water.current = Current::Uniform {
+        velocity: [1.0, 0.0],
+    };
+    support::assert_valid(&w);
     let m = run(&w);
     assert_ended(
         &m,
         Termination::LeftTank,
-        "beyond the tank's extent plus tank_margin, ±1.31 × ±1.31 m",
+        "beyond the tank's extent plus tank_margin, ±1.5 × ±1.5 m",
     );
 }

@@ -131,6 +131,7 @@ impl Plan {
             }
         };
         check_controllers(controllers, reg, &mut rules);
+        check_success(success, &mut rules);
         if seeds == 0 {
             rules.push(rule("seeds", "seeds", "must be ≥ 1".into()));
         }
@@ -232,6 +233,27 @@ impl Plan {
     }
 }
 
+/// Bounds no run can meet (all are strict, `<`, on quantities ≥ 0) count every run a failure.
+fn check_success(s: &super::Success, rules: &mut Vec<Rule>) {
+    for (k, b) in [
+        ("settled_rms_max", Some(s.settled_rms_max)),
+        ("slack_fraction_settled_max", s.slack_fraction_settled_max),
+        ("settled_max_error_max", s.settled_max_error_max),
+        ("peak_tension_max", s.peak_tension_max),
+    ] {
+        if let Some(b) = b.filter(|b| b.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)) {
+            let field = format!("success.{k}");
+            rules.push(rule(
+                &field,
+                &field,
+                format!(
+                    "must be > 0: the bound is strict on a quantity ≥ 0, so no run could meet {b}"
+                ),
+            ));
+        }
+    }
+}
+
 fn check_controllers(controllers: &[String], reg: &Registry, rules: &mut Vec<Rule>) {
     if controllers.is_empty() {
         rules.push(rule(
@@ -269,6 +291,7 @@ fn family(fpath: &str, f: &FamilySpec, at: &Located, rules: &mut Vec<Rule>) -> O
             format!("{fpath}.{p}")
         }
     };
+    check_set(&tpath("set"), &f.set, rules);
     let mut params: Vec<Param> = Vec::new();
     let mut broken = false;
     for (i, p) in f.params.iter().enumerate() {
@@ -321,6 +344,33 @@ fn family(fpath: &str, f: &FamilySpec, at: &Located, rules: &mut Vec<Rule>) -> O
     })
 }
 
+/// Why a key may not be set by a sweep (`set` or a parameter): the sweep itself sets it for
+/// every run, so a value there would be silently replaced.
+fn reserved(key: &str) -> Option<&'static str> {
+    match key.trim() {
+        "simulation.seed" => Some(
+            "is set by the sweep for every run (from `seed` and the run index); use `seeds` for \
+             replicates",
+        ),
+        "controller.kind" => {
+            Some("is set by the sweep for every run; list the controllers in `controllers`")
+        }
+        _ => None,
+    }
+}
+
+/// The `set` overrides of a spec or family (`path`: where they are): none may set a key the
+/// sweep sets itself.
+fn check_set(path: &str, set: &[String], rules: &mut Vec<Rule>) {
+    for (i, o) in set.iter().enumerate() {
+        let key = o.split_once('=').map_or(o.as_str(), |(k, _)| k);
+        if let Some(why) = reserved(key) {
+            let field = format!("{path}[{i}]");
+            rules.push(rule(&field, &field, format!("`{}` {why}", key.trim())));
+        }
+    }
+}
+
 /// The columns a parameter may not be named after: the results' fixed columns.
 const FIXED_COLUMNS: [&str; 7] = [
     "run",
@@ -357,6 +407,9 @@ fn param(
     }
     if let Some(k) = keys.iter().find(|k| k.is_empty() || k.contains('=')) {
         bad.push(format!("`{k}` is not a key path"));
+    }
+    if let Some((k, why)) = keys.iter().find_map(|k| reserved(k).map(|w| (k, w))) {
+        bad.push(format!("`{k}` {why}"));
     }
     if let Some(k) = keys
         .iter()

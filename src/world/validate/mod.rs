@@ -9,12 +9,14 @@
 
 mod fields;
 mod limits;
+mod reach;
 mod stability;
 
 use super::{hull_aabb, hulls_overlap, CableModel, Fault, World};
 use fields::{body_ref, drag, hull, in_run, nonneg, nonneg_as, pos, vehicle_index, whole_steps};
 use limits::limits;
 pub use limits::{DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS, MAX_SAMPLES_IN_FLIGHT};
+pub use reach::reference_leaves_tank;
 pub use stability::stiffest_time_constant;
 use stability::{added_mass, chain_rules};
 
@@ -196,22 +198,11 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         pos(o, format!("controller.belief.{k}"), x);
     }
     events(w, o);
-    let m = &w.monitors;
-    for (k, v) in [
-        ("max_stretch", m.max_stretch),
-        ("max_speed", m.max_speed),
-        ("tank_margin", m.tank_margin),
-    ] {
-        // a world built in code skips the loader's finite-number scan
-        if !(v > 0.0 && v.is_finite()) {
-            o.push((
-                format!("monitors.{k}"),
-                format!("a monitor bound must be > 0 and finite (got {v})"),
-            ));
-        }
-    }
+    monitors(w, o);
 
-    for (k, rule) in w.reference.validate() {
+    let reference = w.reference.validate();
+    let reference_ok = reference.is_empty();
+    for (k, rule) in reference {
         o.push((format!("reference.{k}"), rule));
     }
 
@@ -241,6 +232,17 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
             format!(
                 "must be in [0, duration = {} s) (got {})",
                 sim.duration, sim.settle_time
+            ),
+        ));
+    }
+    if sim.duration < 1.0 / sim.control_rate && sim.duration > 0.0 && sim.control_rate > 0.0 {
+        o.push((
+            "simulation.duration".into(),
+            format!(
+                "must be at least one control period, 1/control_rate = {} s (got {}): a shorter \
+                 run has no control tick and would end `completed` having done nothing",
+                1.0 / sim.control_rate,
+                sim.duration
             ),
         ));
     }
@@ -280,6 +282,16 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         .any(|(p, _)| p.contains("hull") || p.starts_with("reference"))
     {
         geometry(w, o);
+    }
+    // the reference against the tank and the team: judged when the reference, the run's
+    // length and the bodies at t = 0 are valid (a body outside the tank is the first thing)
+    let clean = !o.iter().any(|(p, _)| {
+        ["simulation.duration", "vehicles", "tank", "load"]
+            .iter()
+            .any(|q| p.starts_with(q))
+    });
+    if reference_ok && sim.duration > 0.0 && clean {
+        reach::reference_reach(w, o);
     }
     out
 }
@@ -362,6 +374,58 @@ fn geometry(w: &World, o: &mut Vec<(String, String)>) {
                     format!("the hulls of {ni} and {nj} overlap at t = 0"),
                 ));
             }
+        }
+    }
+}
+
+/// Each monitor bound in (0, its upper limit]: a bound above it would switch the monitor off
+/// without saying so (`max_speed = 1e308`); `off` does that explicitly.
+fn monitors(w: &World, o: &mut Vec<(String, String)>) {
+    let m = &w.monitors;
+    let tank = 10.0 * w.tank.size[0].max(w.tank.size[1]);
+    for (k, v, limit, why) in [
+        (
+            "max_stretch",
+            m.max_stretch,
+            super::MAX_STRETCH_LIMIT,
+            "a cable with its ends twice its length apart is not towing".to_string(),
+        ),
+        (
+            "max_speed",
+            m.max_speed,
+            super::MAX_SPEED_LIMIT,
+            "far above any surface vehicle".to_string(),
+        ),
+        (
+            "tank_margin",
+            m.tank_margin,
+            tank,
+            "ten times the tank's longer side: a body that far beyond its edge has left it"
+                .to_string(),
+        ),
+    ] {
+        // a world built in code skips the loader's finite-number scan
+        if !(v > 0.0 && v.is_finite()) {
+            o.push((
+                format!("monitors.{k}"),
+                format!("a monitor bound must be > 0 and finite (got {v})"),
+            ));
+        } else if v > limit {
+            o.push((
+                format!("monitors.{k}"),
+                format!(
+                    "must be at most {limit} ({why}; got {v}); to run without this monitor, \
+                     say so: `off = [\"{k}\"]`"
+                ),
+            ));
+        }
+    }
+    for (i, n) in m.off.iter().enumerate() {
+        if m.off[..i].contains(n) {
+            o.push((
+                format!("monitors.off[{i}]"),
+                "lists a monitor twice".to_string(),
+            ));
         }
     }
 }
