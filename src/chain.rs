@@ -40,6 +40,9 @@ impl From<String> for ChainError {
     }
 }
 
+/// The largest normal added-mass coefficient of a chain: four times a cylinder's.
+pub const ADDED_MASS_N_MAX: f64 = 4.0;
+
 /// The physical description of one chain cable (checked by [`ChainSpec::check`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChainSpec {
@@ -81,7 +84,9 @@ impl ChainSpec {
         2.0 * (self.ea / (self.node_mass() * self.segment_length())).sqrt()
     }
 
-    /// Checks the values; the messages name the field and the rule.
+    /// Checks the values (every number finite, sizes > 0, coefficients ≥ 0, the normal
+    /// added-mass coefficient at most [`ADDED_MASS_N_MAX`]); the messages name the field and
+    /// the rule.
     pub fn check(&self) -> Result<(), ChainError> {
         if self.segments < 2 {
             return Err(format!("segments must be at least 2 (got {})", self.segments).into());
@@ -105,6 +110,15 @@ impl ChainSpec {
             if !v.is_finite() || v < 0.0 {
                 return Err(format!("{name} must be a finite number >= 0 (got {v})").into());
             }
+        }
+        if self.added_mass_n > ADDED_MASS_N_MAX {
+            // a 1e12 coefficient was accepted and the run ended as a physical speed_exceeded
+            return Err(format!(
+                "added_mass_n must be at most {ADDED_MASS_N_MAX}: a circular cylinder's is 1 \
+                 (DNV-RP-C205), about 2 next to a wall (got {})",
+                self.added_mass_n
+            )
+            .into());
         }
         Ok(())
     }

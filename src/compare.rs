@@ -6,6 +6,8 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 use rayon::prelude::*;
 
@@ -75,16 +77,18 @@ pub fn run_all(
     controllers: &[String],
     seeds: &[u64],
 ) -> Vec<CompareRun> {
-    run_all_with(model, registry, controllers, seeds, false)
+    run_all_with(model, registry, controllers, seeds, false, None)
 }
 
-/// [`run_all`], also keeping each run's [`Track`] (for `compare --replay`) when `tracks`.
+/// [`run_all`], also keeping each run's [`Track`] (for `compare --replay`) when `tracks`, and
+/// ending every run as `interrupted` once `interrupt` is set (a signal, Python's Ctrl-C).
 pub fn run_all_with(
     model: &Model,
     registry: &Registry,
     controllers: &[String],
     seeds: &[u64],
     tracks: bool,
+    interrupt: Option<&Arc<AtomicBool>>,
 ) -> Vec<CompareRun> {
     let jobs: Vec<(&String, u64)> = controllers
         .iter()
@@ -104,7 +108,12 @@ pub fn run_all_with(
             };
             let metrics = match episode.runner(model, registry) {
                 Err(e) => unstarted(model, e).finish(0.0),
-                Ok(r) => r.run_observed(&mut [&mut trace]).expect("no i/o"),
+                Ok(mut r) => {
+                    if let Some(flag) = interrupt {
+                        r.watch_interrupt(flag.clone());
+                    }
+                    r.run_observed(&mut [&mut trace]).expect("no i/o")
+                }
             };
             CompareRun {
                 controller: (*name).clone(),

@@ -14,6 +14,9 @@ pub enum OutDirError {
     /// Another process holds the directory's lock.
     #[error("{}: in use by another flotilla process (it holds {LOCK}); wait for it or choose another --out", .0.display())]
     Busy(PathBuf),
+    /// The path names something that is not a directory (an existing file).
+    #[error("{}: not a directory (--out must name a directory, new or existing)", .0.display())]
+    NotADirectory(PathBuf),
     /// The directory or its lock file could not be created or locked.
     #[error("cannot lock {}: {}", .0.display(), .1)]
     Io(PathBuf, std::io::Error),
@@ -28,6 +31,9 @@ pub struct Held {
 /// Creates `dir` if needed and takes its lock; a second writer gets [`OutDirError::Busy`].
 pub fn hold(dir: &Path) -> Result<Held, OutDirError> {
     let io = |e| OutDirError::Io(dir.to_path_buf(), e);
+    if dir.exists() && !dir.is_dir() {
+        return Err(OutDirError::NotADirectory(dir.to_path_buf()));
+    }
     std::fs::create_dir_all(dir).map_err(io)?;
     let f = File::create(dir.join(LOCK)).map_err(io)?;
     match f.try_lock() {

@@ -57,7 +57,8 @@ pub enum RunError {
     /// The episode cannot start (bad input).
     #[error(transparent)]
     Setup(#[from] SetupError),
-    /// Another process writes into the directory (bad input: choose another).
+    /// Another process writes into the directory, or it is not a directory (bad input:
+    /// choose another).
     #[error("{0}")]
     Busy(String),
     /// The plots, replay and MCAP are drawn from the log.
@@ -166,7 +167,9 @@ pub fn write_run(
     };
     // one writer at a time; then nothing of an earlier run stays beside the new options
     let _held = crate::outdir::hold(dir).map_err(|e| match e {
-        crate::outdir::OutDirError::Busy(_) => RunError::Busy(e.to_string()),
+        crate::outdir::OutDirError::Busy(_) | crate::outdir::OutDirError::NotADirectory(_) => {
+            RunError::Busy(e.to_string())
+        }
         crate::outdir::OutDirError::Io(_, source) => RunError::Io {
             what: "cannot lock",
             path: dir.to_path_buf(),

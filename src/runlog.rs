@@ -315,6 +315,10 @@ impl LogTable {
 
         let mut num: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
         let mut states: Vec<Vec<CableCondition>> = vec![Vec::new(); columns.len()];
+        // the time column: rows go forward in time (a log whose time runs backwards was
+        // replayed without a word)
+        let time = columns.iter().position(|(_, name, _)| name == TIME);
+        let mut last_t = f64::NEG_INFINITY;
         let mut record = csv::StringRecord::new();
         while reader.read_record(&mut record).map_err(csv_error)? {
             let line = record.position().map(|p| p.line()).unwrap_or(0);
@@ -346,6 +350,15 @@ impl LogTable {
                         })?)
                     }
                 }
+            }
+            if let Some(t) = time.and_then(|k| num[k].last().copied()) {
+                if t.partial_cmp(&last_t) != Some(std::cmp::Ordering::Greater) {
+                    return Err(format(format!(
+                        "line {line}: time {t} s does not come after the previous row's {last_t} s \
+                         (rows must go forward in time)"
+                    )));
+                }
+                last_t = t;
             }
         }
         let mut table = LogTable {

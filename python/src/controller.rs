@@ -33,6 +33,17 @@ pub(crate) fn describe(py: Python<'_>, e: &PyErr) -> String {
     }
 }
 
+/// A Python exception raised by a controller's `what` (`reset`, `update`), as the run's
+/// error; a `KeyboardInterrupt` or `SystemExit` is also kept, to be raised once the run has
+/// stopped (see `interrupt`), so that it is not mistaken for a failed controller.
+fn raised(py: Python<'_>, name: &str, what: &str, e: PyErr) -> ControlError {
+    let text = describe(py, &e);
+    if crate::interrupt::is_fatal(py, &e) {
+        crate::interrupt::keep(e);
+    }
+    ControlError(format!("{name}.{what} raised: {text}"))
+}
+
 /// Refuses, with a `TypeError`, an object that is not a controller.
 pub(crate) fn check_controller_object(c: &Bound<'_, PyAny>) -> PyResult<()> {
     for m in ["reset", "update"] {
@@ -62,7 +73,7 @@ pub(crate) fn build_from_factory(
         let obj = factory
             .bind(py)
             .call((), Some(&kwargs))
-            .map_err(|e| describe(py, &e))?;
+            .map_err(|e| raised(py, name, "__init__", e).0)?;
         check_controller_object(&obj).map_err(|e| describe(py, &e))?;
         Ok(
             Box::new(PyController::new(Arc::new(obj.unbind()), name.to_string()))
@@ -319,9 +330,7 @@ impl Controller for PyController {
             self.obj
                 .bind(py)
                 .call_method1(intern!(py, "reset"), (info, seed))
-                .map_err(|e| {
-                    ControlError(format!("{}.reset raised: {}", self.name, describe(py, &e)))
-                })?;
+                .map_err(|e| raised(py, &self.name, "reset", e))?;
             // set by the controller's own reset (or earlier) if it reports diagnostics at all
             self.has_diagnostics = self
                 .obj
@@ -355,9 +364,7 @@ impl Controller for PyController {
                 .obj
                 .bind(py)
                 .call_method1(intern!(py, "update"), (o,))
-                .map_err(|e| {
-                    ControlError(format!("{}.update raised: {}", self.name, describe(py, &e)))
-                })?;
+                .map_err(|e| raised(py, &self.name, "update", e))?;
             let n = cmd.vehicles.len();
             let arr: PyArrayLike2<f64, AllowTypeChange> = out.extract().map_err(|_| {
                 ControlError(format!(

@@ -8,6 +8,7 @@
 
 mod controller;
 mod env;
+mod interrupt;
 mod sweeps;
 
 use std::collections::BTreeMap;
@@ -304,6 +305,8 @@ fn run<'py>(
             )));
         }
         let model = &world.model;
+        // Ctrl-C ends the run at its next step and is raised (see `interrupt`)
+        let flag = Arc::new(std::sync::atomic::AtomicBool::new(false));
         match out {
             Some(dir) => {
                 let options = RunOptions {
@@ -311,36 +314,37 @@ fn run<'py>(
                     plots,
                     replay,
                     mcap,
-                    interrupt: None,
+                    interrupt: Some(flag.clone()),
                 };
                 let provenance = Provenance {
                     world_file: world.path.display().to_string(),
                     overrides: world.overrides.clone(),
                 };
-                let rec = py
-                    .detach(|| write_run(model, &episode, &reg, &dir, &options, &provenance))
-                    .map_err(|e| match &e {
-                        flotilla::rundir::RunError::Setup(flotilla::runner::SetupError::World(
-                            we,
-                        )) => world_error(py, we),
-                        _ if e.is_bad_input() => bad(e.to_string()),
-                        _ => internal(e),
-                    })?;
+                let rec = interrupt::interruptible(py, &flag, || {
+                    write_run(model, &episode, &reg, &dir, &options, &provenance)
+                })?
+                .map_err(|e| match &e {
+                    flotilla::rundir::RunError::Setup(flotilla::runner::SetupError::World(we)) => {
+                        world_error(py, we)
+                    }
+                    _ if e.is_bad_input() => bad(e.to_string()),
+                    _ => internal(e),
+                })?;
                 let d = metrics_dict(py, &rec.metrics)?;
                 d.set_item("run_dir", rec.dir.display().to_string())?;
                 Ok(d)
             }
             None => {
-                let m = py
-                    .detach(|| {
-                        let runner = episode.runner(model, &reg)?;
-                        Ok::<_, flotilla::runner::SetupError>(
-                            runner
-                                .run(None::<std::io::Sink>)
-                                .expect("no output to fail"),
-                        )
-                    })
-                    .map_err(|e| setup_error(py, &e))?;
+                let m = interrupt::interruptible(py, &flag, || {
+                    let mut runner = episode.runner(model, &reg)?;
+                    runner.watch_interrupt(flag.clone());
+                    Ok::<_, flotilla::runner::SetupError>(
+                        runner
+                            .run(None::<std::io::Sink>)
+                            .expect("no output to fail"),
+                    )
+                })?
+                .map_err(|e| setup_error(py, &e))?;
                 metrics_dict(py, &m)
             }
         }
@@ -409,7 +413,10 @@ fn compare<'py>(
             return Err(bad("seeds: the list is empty"));
         }
         let model = &world.model;
-        let runs = py.detach(|| flotilla::compare::run_all(model, &reg, &names, &seeds));
+        let flag = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let runs = interrupt::interruptible(py, &flag, || {
+            flotilla::compare::run_all_with(model, &reg, &names, &seeds, false, Some(&flag))
+        })?;
         if let Some(dir) = &out {
             py.detach(|| flotilla::compare::write_outputs(model.world(), &runs, &names, dir))
                 .map_err(internal)?;

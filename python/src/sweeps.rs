@@ -3,6 +3,8 @@
 //! line), and the outcome as a dict.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 use flotilla::control::registry::Registry;
 use pyo3::prelude::*;
@@ -42,6 +44,7 @@ fn sweep_error(e: flotilla::sweep::SweepError) -> PyErr {
     match e {
         flotilla::sweep::SweepError::Bad(m) => bad(m),
         flotilla::sweep::SweepError::Io(m) => FlotillaError::new_err(m),
+        e @ flotilla::sweep::SweepError::Interrupted => FlotillaError::new_err(e.to_string()),
     }
 }
 
@@ -49,8 +52,7 @@ fn sweep_error(e: flotilla::sweep::SweepError) -> PyErr {
 type PlanRun = fn(
     &Path,
     &Registry,
-    Option<usize>,
-    Option<flotilla::sweep::Shard>,
+    &flotilla::sweep::Options,
     &Path,
 ) -> Result<flotilla::sweep::Outcome, flotilla::sweep::SweepError>;
 
@@ -66,8 +68,14 @@ fn run_plan<'py>(
     guard(|| {
         let shard = shard_arg(shard)?;
         let reg = registry();
-        let o = py
-            .detach(|| run(&file, &reg, jobs, shard, &out))
+        let flag = Arc::new(AtomicBool::new(false));
+        let options = flotilla::sweep::Options {
+            jobs,
+            shard,
+            interrupt: Some(flag.clone()),
+        };
+        // Ctrl-C stops the runs under way; the finished rows stay (see `interrupt`)
+        let o = crate::interrupt::interruptible(py, &flag, || run(&file, &reg, &options, &out))?
             .map_err(sweep_error)?;
         outcome_dict(py, &out, &o)
     })

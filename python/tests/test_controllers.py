@@ -246,3 +246,19 @@ def test_compare_copies_an_instance_so_parallel_runs_never_share_it(short_world)
         assert r["termination"] == "completed"
         for k in ["tracking_rms_m", "thrust_effort_ns", "peak_tension_n"]:
             assert r[k] == alone[k], k
+
+
+def test_compare_runs_two_instances_of_one_class_and_refuses_a_name_twice(short_world):
+    # regression: the second instance was refused as "already registered"
+    runs = flotilla.compare(short_world, [Stateful(), Stateful()], seeds=[1])
+    names = sorted(r["controller"] for r in runs)
+    assert names == ["python:Stateful", "python:Stateful#2"], names
+    assert runs[0]["tracking_rms_m"] == runs[1]["tracking_rms_m"]
+    # a name (or one instance) listed twice would write every row twice
+    with pytest.raises(flotilla.WorldError, match="listed twice"):
+        flotilla.compare(short_world, ["geometric", "geometric"])
+    one = Stateful()
+    with pytest.raises(flotilla.WorldError, match="listed twice"):
+        flotilla.compare(short_world, [one, one])
+    with pytest.raises(flotilla.WorldError, match="unknown controller"):
+        flotilla.compare(short_world, ["nope"])

@@ -84,7 +84,15 @@ pub fn compare(reg: &Registry, a: Args) -> Result<(), CliError> {
     let dir = a
         .out
         .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", w.name)));
-    let runs = crate::compare::run_all_with(&model, reg, &names, &seed_list, a.replay);
+    let interrupt = super::run::interrupt_flag();
+    let runs = crate::compare::run_all_with(
+        &model,
+        reg,
+        &names,
+        &seed_list,
+        a.replay,
+        interrupt.as_ref(),
+    );
     crate::compare::write_outputs(w, &runs, &names, &dir)
         .map_err(|e| CliError::Io(format!("writing {}: {e}", dir.display())))?;
     out!("{}", crate::compare::summary(&runs, &names));

@@ -80,6 +80,8 @@ pub enum CliError {
     Io(String),
     /// A run ended other than `completed` (already reported, outputs written).
     NotCompleted,
+    /// A sweep or suite stopped by SIGINT/SIGTERM (its finished runs kept).
+    Interrupted(String),
     /// The arguments do not parse (clap has printed why).
     Usage,
 }
@@ -89,7 +91,7 @@ impl CliError {
         match self {
             CliError::World(_) | CliError::Bad(_) | CliError::Usage => 2,
             CliError::Io(_) => 1,
-            CliError::NotCompleted => 3,
+            CliError::NotCompleted | CliError::Interrupted(_) => 3,
         }
     }
 
@@ -97,6 +99,7 @@ impl CliError {
         match self {
             CliError::World(e) => eprintln!("{}", render_world_error(e)),
             CliError::Bad(m) | CliError::Io(m) => eprintln!("error: {m}"),
+            CliError::Interrupted(m) => eprintln!("{m}"),
             CliError::NotCompleted | CliError::Usage => {}
         }
     }
@@ -113,6 +116,7 @@ impl From<crate::sweep::SweepError> for CliError {
         match e {
             crate::sweep::SweepError::Bad(m) => CliError::Bad(m),
             crate::sweep::SweepError::Io(m) => CliError::Io(m),
+            e @ crate::sweep::SweepError::Interrupted => CliError::Interrupted(e.to_string()),
         }
     }
 }

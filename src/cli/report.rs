@@ -39,6 +39,16 @@ pub fn plot(a: PlotArgs) -> Result<(), CliError> {
 }
 
 pub fn replay(a: ReplayArgs) -> Result<(), CliError> {
+    for d in &a.run_dirs {
+        // a killed run leaves its log (cut at a line end) but no metrics: replayed, and said
+        if d.join("log.csv").is_file() && !d.join("metrics.json").exists() {
+            eprintln!(
+                "warning: {}: no metrics.json, the run did not finish (killed?): replaying the \
+                 part it logged",
+                d.display()
+            );
+        }
+    }
     let (path, n) =
         crate::report::replay::replay_run_dirs(&a.run_dirs, a.out).map_err(|e| match e {
             e if e.is_write() => CliError::Io(format!("replay: {e}")),

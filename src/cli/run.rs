@@ -49,7 +49,7 @@ pub struct Args {
 
 /// A flag that SIGINT and SIGTERM set, so a run stops as `interrupted` with its metrics
 /// written; a second signal ends the process at once. Registered once per process.
-fn interrupt_flag() -> Option<Arc<AtomicBool>> {
+pub(super) fn interrupt_flag() -> Option<Arc<AtomicBool>> {
     static FLAG: OnceLock<Option<Arc<AtomicBool>>> = OnceLock::new();
     FLAG.get_or_init(|| {
         let flag = Arc::new(AtomicBool::new(false));

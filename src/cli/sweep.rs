@@ -31,23 +31,6 @@ pub struct MergeArgs {
     out: Option<PathBuf>,
 }
 
-/// Worker threads per core: more only add memory (a plant per thread) and contention; the
-/// slack covers a container reporting fewer cores than it may use.
-const JOBS_PER_CORE: usize = 8;
-
-fn check_jobs(jobs: Option<usize>) -> Result<(), CliError> {
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    match jobs {
-        Some(0) => Err(CliError::Bad("--jobs must be ≥ 1".into())),
-        Some(n) if n > JOBS_PER_CORE * cores => Err(CliError::Bad(format!(
-            "--jobs {n} is more than {JOBS_PER_CORE} × the {cores} cores this machine reports \
-             ({}): more threads than cores only add memory and contention",
-            JOBS_PER_CORE * cores
-        ))),
-        _ => Ok(()),
-    }
-}
-
 pub fn sweep(reg: &Registry, a: SweepArgs) -> Result<(), CliError> {
     start(reg, a, "sweep", crate::sweep::sweep)
 }
@@ -59,8 +42,7 @@ pub fn suite(reg: &Registry, a: SweepArgs) -> Result<(), CliError> {
 type Execute = fn(
     &Path,
     &Registry,
-    Option<usize>,
-    Option<Shard>,
+    &crate::sweep::Options,
     &Path,
 ) -> Result<Outcome, crate::sweep::SweepError>;
 
@@ -71,12 +53,18 @@ fn start(reg: &Registry, a: SweepArgs, what: &str, execute: Execute) -> Result<(
         .map(str::parse::<Shard>)
         .transpose()
         .map_err(CliError::Bad)?;
-    check_jobs(a.jobs)?;
+    crate::sweep::check_jobs(a.jobs).map_err(|e| CliError::Bad(format!("--{e}")))?;
     let out = a.out.unwrap_or_else(|| {
         let stem = a.spec.file_stem().unwrap_or_default().to_string_lossy();
         PathBuf::from("runs").join(format!("{stem}-{what}"))
     });
-    let o = execute(&a.spec, reg, a.jobs, shard, &out)?;
+    let options = crate::sweep::Options {
+        jobs: a.jobs,
+        shard,
+        // SIGINT/SIGTERM: the runs under way stop, the finished rows stay (exit 3)
+        interrupt: super::run::interrupt_flag(),
+    };
+    let o = execute(&a.spec, reg, &options, &out)?;
     print_outcome(&o, &out);
     Ok(())
 }

@@ -6,7 +6,7 @@ use super::{
     formation_pd, geometric, geometric_recovery, kinematic, mpc, open_loop, params,
     tension_allocation, Controller, ParamError,
 };
-use crate::world::{ControllerCatalog, ControllerSpec};
+use crate::world::{ControllerCatalog, ControllerSpec, Model};
 use std::sync::Arc;
 use thiserror::Error;
 
@@ -62,6 +62,10 @@ pub struct Registered {
     /// One line on what the controller does, for listings.
     pub summary: String,
     build: Arc<BuildFn>,
+    /// Whether compiling a world resets a built one against the model to check its
+    /// parameters: for plain constructors (the bundled ones), not for closures (a Python
+    /// class's `reset` is the user's code, run only when a run starts).
+    checked_at_compile: bool,
 }
 
 impl Registered {
@@ -77,6 +81,7 @@ impl From<Entry> for Registered {
             name: e.name.into(),
             summary: e.summary.into(),
             build: Arc::new(e.build),
+            checked_at_compile: true,
         }
     }
 }
@@ -162,6 +167,7 @@ impl Registry {
             name: name.into(),
             summary: summary.into(),
             build: Arc::new(move |t: &toml::Table| build(t).map_err(Into::into)),
+            checked_at_compile: false,
         });
         Ok(())
     }
@@ -252,6 +258,46 @@ impl ControllerCatalog for Registry {
                     if let Err(m) = e.build(table) {
                         out.push((format!("controller.params.{name}"), m.0));
                     }
+                }
+            }
+        }
+        out
+    }
+
+    /// The world's controller, and every controller with a parameter table, built and reset
+    /// against the model. The world's own controller refusing the world is a broken rule (the
+    /// run would end `controller_failed` at its first tick); another controller only when its
+    /// table is what it refuses (it accepts the world at its defaults): `cable_angles = [0.1]`
+    /// for two vehicles, not a world that controller cannot tow at all (a comparison or a
+    /// suite records that as a failed run).
+    fn check_model(&self, model: &Model) -> Vec<(String, String)> {
+        let spec = &model.world().controller;
+        let empty = toml::Table::new();
+        let refusal = |name: &str, table: &toml::Table| -> Option<String> {
+            let e = self.find(name).filter(|e| e.checked_at_compile)?;
+            let mut c = e.build(table).ok()?; // a table it cannot build from: `check`'s
+            c.reset(model.plant_info(), model.world().simulation.seed)
+                .err()
+                .map(|m| m.0)
+        };
+        let mut out = Vec::new();
+        let field = |name: &str| format!("controller.params.{name}");
+        let own = spec.params.get(&spec.kind);
+        if let Some(m) = refusal(&spec.kind, own.unwrap_or(&empty)) {
+            let at = if own.is_some() {
+                field(&spec.kind)
+            } else {
+                "controller.kind".to_string()
+            };
+            out.push((at, format!("`{}` refuses this world: {m}", spec.kind)));
+        }
+        for (name, table) in spec.params.iter().filter(|(n, _)| **n != spec.kind) {
+            if let Some(m) = refusal(name, table) {
+                if refusal(name, &empty).is_none() {
+                    out.push((
+                        field(name),
+                        format!("`{name}` refuses these parameters: {m}"),
+                    ));
                 }
             }
         }

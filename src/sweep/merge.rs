@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::manifest::Manifest;
 use super::results::{read_results, Row};
+use super::spec::{csv_text, Judged};
 use super::summary::overall;
 use super::{finish, Outcome, Plan, SweepError};
 use crate::control::registry::Registry;
@@ -25,6 +26,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
             ))
         })?;
         let (header, mine) = read_results(&dir.join("results.csv"))?;
+        let shard = m.shard;
         match &first {
             None => first = Some((m, header, dir.clone())),
             Some((m0, h0, d0)) => {
@@ -47,6 +49,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
             }
         }
         for (i, line) in mine {
+            if let Some(s) = shard.filter(|s| i % s.n != s.k) {
+                return Err(bad(format!(
+                    "{}:{}: run {i} is not one of shard {}/{}'s runs (i % {} == {})",
+                    dir.join("results.csv").display(),
+                    line_of(&line),
+                    s.k,
+                    s.n,
+                    s.n,
+                    s.k
+                )));
+            }
             if let Some(&e) = origin.get(&i) {
                 return Err(bad(format!(
                     "run {i} appears in both {} and {}",
@@ -63,6 +76,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
     };
     let plan = Plan::from_source(m0.spec.clone(), Path::new(&m0.spec_file), reg)?;
     let total = plan.total_runs().expect("checked");
+    // every row must be what the spec makes of its run index: re-derived, not trusted
+    for (i, row) in &rows {
+        if *i >= total {
+            continue; // reported below
+        }
+        if let Err(why) = check_row(&plan, &header, *i, row) {
+            return Err(bad(format!(
+                "{}:{}: run {i}: {why}; the row is not what the spec makes of run {i} (edited, \
+                 or from another flotilla version?)",
+                dirs[origin[i]].join("results.csv").display(),
+                line_of(row)
+            )));
+        }
+    }
     let missing: Vec<u64> = (0..total).filter(|i| !rows.contains_key(i)).collect();
     if !missing.is_empty() {
         return Err(bad(format!(
@@ -74,6 +101,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path, reg: &Registry) -> Result<Outcome, Sw
     if let Some((&i, _)) = rows.range(total..).next() {
         return Err(bad(format!(
             "merge: run {i} is beyond the sweep's {total} runs"
+        )));
+    }
+    if let Some(d) = dirs.iter().find(|d| same_dir(d, out)) {
+        return Err(bad(format!(
+            "--out {} is one of the shards being merged ({}): the merge would overwrite it; \
+             choose another directory",
+            out.display(),
+            d.display()
         )));
     }
     if let Some(m) = Manifest::read(out)? {
@@ -124,4 +159,75 @@ fn ranges(v: &[u64]) -> String {
         parts.push("…".into());
     }
     parts.join(", ")
+}
+
+/// The line of results.csv a row was read from.
+fn line_of(row: &Row) -> u64 {
+    row.position().map_or(0, |p| p.line())
+}
+
+/// Whether two paths name one directory (after links; a path that does not exist is none).
+fn same_dir(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Checks one row against the plan: run `i`'s cell, family, draw, controller, seed and
+/// parameter values are the plan's, and its `success` is what `[success]` makes of its
+/// metrics. The reason when it is not.
+fn check_row(plan: &Plan, header: &Row, i: u64, row: &Row) -> Result<(), String> {
+    let cell = |name: &str| -> Result<&str, String> {
+        let k = header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| format!("results.csv has no `{name}` column"))?;
+        Ok(row.get(k).unwrap_or(""))
+    };
+    let expect = |name: &str, want: String| -> Result<(), String> {
+        let got = cell(name)?;
+        if got == want {
+            Ok(())
+        } else {
+            Err(format!("`{name}` is `{got}`, the spec's is `{want}`"))
+        }
+    };
+    let id = plan.run(i);
+    expect("cell", id.cell.to_string())?;
+    expect("draw", id.draw.to_string())?;
+    expect("controller", plan.controllers[id.controller].clone())?;
+    expect("seed", plan.world_seed(i).to_string())?;
+    let (family, _) = plan.family_of(id.cell);
+    if plan.is_suite() {
+        expect("family", family.name.clone())?;
+    }
+    let values = plan.values(id.cell, id.draw);
+    for (p, v) in family.params.iter().zip(&values) {
+        expect(&p.name, csv_text(v))?;
+    }
+    for other in plan.families.iter().flat_map(|f| &f.params) {
+        if !family.params.iter().any(|p| p.name == other.name) {
+            expect(&other.name, String::new())?;
+        }
+    }
+    let num = |name: &str| -> Result<f64, String> {
+        let t = cell(name)?;
+        t.parse::<f64>()
+            .map_err(|_| format!("`{name}` is `{t}`, not a number"))
+    };
+    let breaks = cell("cable_breaks")?;
+    let figures = Judged {
+        completed: cell("termination")? == "completed",
+        cable_breaks: breaks
+            .parse()
+            .map_err(|_| format!("`cable_breaks` is `{breaks}`, not a count"))?,
+        tracking_rms_settled_m: num("tracking_rms_settled_m")?,
+        slack_fraction_settled: num("slack_fraction_settled")?,
+        tracking_max_settled_m: num("tracking_max_settled_m")?,
+        peak_tension_n: num("peak_tension_n")?,
+    };
+    let judged = plan.success.judge_figures(&figures);
+    expect("success", judged.to_string())
+        .map_err(|e| format!("{e} by `[success]` on the row's own metrics"))
 }

@@ -114,7 +114,8 @@ mod summary;
 use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -143,6 +144,9 @@ pub enum SweepError {
     /// An output could not be written or read back.
     #[error("{0}")]
     Io(String),
+    /// Stopped by its interrupt flag ([`Options::interrupt`]); the finished runs' rows stay.
+    #[error("interrupted: the finished runs are kept; rerun the same command to resume")]
+    Interrupted,
 }
 
 impl SweepError {
@@ -150,6 +154,7 @@ impl SweepError {
         match self {
             SweepError::Bad(_) => 2,
             SweepError::Io(_) => 1,
+            SweepError::Interrupted => 3,
         }
     }
 }
@@ -163,7 +168,9 @@ impl From<SpecError> for SweepError {
 /// Takes `out` for this process (created if needed); another writer is bad input.
 fn hold(out: &Path) -> Result<crate::outdir::Held, SweepError> {
     crate::outdir::hold(out).map_err(|e| match e {
-        crate::outdir::OutDirError::Busy(_) => SweepError::Bad(e.to_string()),
+        crate::outdir::OutDirError::Busy(_) | crate::outdir::OutDirError::NotADirectory(_) => {
+            SweepError::Bad(e.to_string())
+        }
         crate::outdir::OutDirError::Io(..) => SweepError::Io(e.to_string()),
     })
 }
@@ -261,26 +268,58 @@ fn metric_columns(m: &Metrics) -> Vec<(String, String)> {
     out
 }
 
+/// How a sweep or suite runs: its worker threads, its shard, and a flag that stops it.
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// Worker threads (default: all cores); at most [`JOBS_PER_CORE`] × the cores.
+    pub jobs: Option<usize>,
+    /// Only the runs of this shard.
+    pub shard: Option<Shard>,
+    /// Set from outside (a signal handler, Python's Ctrl-C) to stop: the runs under way end,
+    /// are not written, and the sweep returns [`SweepError::Interrupted`]; the rows of
+    /// finished runs stay, so that rerunning it resumes.
+    pub interrupt: Option<Arc<AtomicBool>>,
+}
+
+/// Worker threads per core: more only add memory (a plant per thread) and contention; the
+/// slack covers a container reporting fewer cores than it may use.
+pub const JOBS_PER_CORE: usize = 8;
+
+/// Refuses a number of worker threads that is 0 or more than [`JOBS_PER_CORE`] × the cores
+/// (the command line's `--jobs` and Python's `jobs=` alike).
+pub fn check_jobs(jobs: Option<usize>) -> Result<(), SweepError> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match jobs {
+        Some(0) => Err(SweepError::Bad("jobs must be ≥ 1".into())),
+        Some(n) if n > JOBS_PER_CORE * cores => Err(SweepError::Bad(format!(
+            "jobs {n} is more than {JOBS_PER_CORE} × the {cores} cores this machine reports \
+             ({}): more threads than cores only add memory and contention",
+            JOBS_PER_CORE * cores
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Runs (or resumes) a sweep into `out`, with the controllers of `reg`.
 pub fn sweep(
     spec_path: &Path,
     reg: &Registry,
-    jobs: Option<usize>,
-    shard: Option<Shard>,
+    options: &Options,
     out: &Path,
 ) -> Result<Outcome, SweepError> {
-    execute(Plan::load(spec_path, reg)?, reg, jobs, shard, out)
+    check_jobs(options.jobs)?;
+    execute(Plan::load(spec_path, reg)?, reg, options, out)
 }
 
 /// Runs (or resumes) a suite into `out`: the same machinery as a sweep, over its families.
 pub fn suite(
     suite_path: &Path,
     reg: &Registry,
-    jobs: Option<usize>,
-    shard: Option<Shard>,
+    options: &Options,
     out: &Path,
 ) -> Result<Outcome, SweepError> {
-    execute(Plan::load_suite(suite_path, reg)?, reg, jobs, shard, out)
+    check_jobs(options.jobs)?;
+    execute(Plan::load_suite(suite_path, reg)?, reg, options, out)
 }
 
 /// The progress bar (hidden off a terminal): runs done, elapsed and the estimate of the rest.
@@ -299,10 +338,16 @@ fn progress(len: u64) -> indicatif::ProgressBar {
 fn execute(
     plan: Plan,
     reg: &Registry,
-    jobs: Option<usize>,
-    shard: Option<Shard>,
+    options: &Options,
     out: &Path,
 ) -> Result<Outcome, SweepError> {
+    let (jobs, shard) = (options.jobs, options.shard);
+    let stopped = || {
+        options
+            .interrupt
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+    };
     let p = prepare(plan, reg)?;
     let plan = &p.plan;
     let total = plan.total_runs().expect("checked");
@@ -330,7 +375,14 @@ fn execute(
 
     let bar = progress(todo.len() as u64);
     let run_one = |i: &u64| -> Result<(), SweepError> {
-        let line = run_row(&p, reg, *i);
+        if stopped() {
+            return Err(SweepError::Interrupted);
+        }
+        let line = run_row(&p, reg, *i, options.interrupt.as_ref());
+        if stopped() {
+            // the run was cut short: not a result, not written (a resume runs it again)
+            return Err(SweepError::Interrupted);
+        }
         let mut f = writer.lock().unwrap_or_else(|e| e.into_inner());
         f.write_all(&line)
             .and_then(|_| f.flush())
@@ -372,7 +424,7 @@ fn execute(
 }
 
 /// Simulates run `i` and formats its `results.csv` line.
-fn run_row(p: &Prepared, reg: &Registry, i: u64) -> Vec<u8> {
+fn run_row(p: &Prepared, reg: &Registry, i: u64, interrupt: Option<&Arc<AtomicBool>>) -> Vec<u8> {
     let plan = &p.plan;
     let id = plan.run(i);
     let k = (id.cell * plan.draws + id.draw) as usize;
@@ -383,11 +435,13 @@ fn run_row(p: &Prepared, reg: &Registry, i: u64) -> Vec<u8> {
         controller: name.clone(),
         ..Episode::of(model)
     };
-    let m = episode
+    let mut runner = episode
         .runner(model, reg)
-        .unwrap_or_else(|e| unstarted(model, e))
-        .run(None::<std::io::Sink>)
-        .expect("no log, no i/o");
+        .unwrap_or_else(|e| unstarted(model, e));
+    if let Some(flag) = interrupt {
+        runner.watch_interrupt(flag.clone());
+    }
+    let m = runner.run(None::<std::io::Sink>).expect("no log, no i/o");
     let mut cells = vec![i.to_string(), id.cell.to_string()];
     if plan.is_suite() {
         cells.push(plan.family_of(id.cell).0.name.clone());

@@ -80,14 +80,28 @@ pub(crate) fn resume(
     let results = out.join("results.csv");
     match Manifest::read(out)? {
         Some(m) => {
-            let same_spec = m.spec_hash == hash;
-            let same_shard = m.shard == shard;
-            if !same_spec || !same_shard {
-                return Err(SweepError::Bad(format!(
-                    "{}: written by a different {} (spec hash {hash} here, {:?} there); use another --out or remove it",
-                    out.display(),
-                    if same_spec { "shard" } else { "sweep spec" },
+            let shard_text = |s: Option<Shard>| match s {
+                Some(s) => format!("{}/{}", s.k, s.n),
+                None => "none".to_string(),
+            };
+            let why = if m.spec_hash != hash {
+                Some(format!(
+                    "sweep spec (spec hash {hash} here, {} there)",
                     m.spec_hash
+                ))
+            } else if m.shard != shard {
+                Some(format!(
+                    "shard (--shard {} here, {} there)",
+                    shard_text(shard),
+                    shard_text(m.shard)
+                ))
+            } else {
+                None
+            };
+            if let Some(why) = why {
+                return Err(SweepError::Bad(format!(
+                    "{}: written by a different {why}; use another --out or remove it",
+                    out.display()
                 )));
             }
         }

@@ -13,6 +13,13 @@ use crate::trajectory::ReferenceSpec;
 pub trait ControllerCatalog {
     /// The controller section's broken rules, as (field path, rule) pairs.
     fn check(&self, spec: &ControllerSpec) -> Vec<(String, String)>;
+
+    /// The rules that need the compiled model (a parameter's shape against the team: one
+    /// cable angle per vehicle, ...), as (field path, rule) pairs; asked only of a world that
+    /// breaks no other rule. None by default.
+    fn check_model(&self, _model: &Model) -> Vec<(String, String)> {
+        Vec::new()
+    }
 }
 
 /// A catalogue that accepts any controller section: for plant-only uses (tests, benches of the
@@ -227,7 +234,7 @@ impl Model {
         let w = world;
         let n = w.vehicles.len();
         let sim = &w.simulation;
-        Ok(Model {
+        let model = Model {
             load: load_props(w),
             vehicles: (0..n).map(|i| vehicle_props(w, i)).collect(),
             hitches: (0..n).map(|i| hitch(w, i)).collect(),
@@ -238,7 +245,12 @@ impl Model {
             control_every: sim.control_every(),
             log_every: sim.log_every(),
             world: world.clone(),
-        })
+        };
+        let rules = controllers.check_model(&model);
+        if !rules.is_empty() {
+            return Err(world.source.error(rules));
+        }
+        Ok(model)
     }
 
     /// Reads a world file with `--set` overrides and compiles it.

@@ -4,7 +4,10 @@
 //! leaving the tank or moving at 10^6 m/s was run; monitor bounds of 1e308 switched the
 //! monitors off unsaid; sweep parameters on the seed or the controller were silently replaced;
 //! success bounds no run can meet were accepted; `compare` ran a controller listed twice twice;
-//! `bench` with few steps dumped a Rust debug structure.
+//! `bench` with few steps dumped a Rust debug structure; a controller parameter of the wrong
+//! shape passed `check` and failed every run; a chain's added-mass coefficient had no bound; a
+//! log whose time runs backwards replayed, a killed run's without a word; `--out` naming a file
+//! said "cannot lock"; a huge suite grid was located at 1:1 and worded for sweeps.
 
 use std::path::PathBuf;
 
@@ -188,4 +191,130 @@ fn bench_with_few_steps_and_no_monte_carlo_runs_instead_of_dumping_a_debug_struc
     assert_eq!(code, 0, "{out}{err}");
     assert!(!err.contains("WorldError {"), "{err}");
     assert!(out.contains("fit: needs two or more team sizes"), "{out}");
+}
+
+#[test]
+fn a_cable_angle_list_of_the_wrong_length_is_refused_by_check_not_at_the_first_reset() {
+    for c in [
+        "geometric",
+        "geometric_recovery",
+        "mpc",
+        "formation_pd",
+        "kinematic",
+        "tension_allocation",
+    ] {
+        let (code, msg) = check(&[&format!("controller.params.{c}={{cable_angles=[0.1]}}")]);
+        assert_eq!(code, 2, "{c}: {msg}");
+        assert!(
+            msg.contains(&format!("controller.params.{c}"))
+                && msg.contains("cable_angles has 1 entries for 2 vehicles"),
+            "{c}: {msg}"
+        );
+    }
+}
+
+#[test]
+fn a_chain_added_mass_coefficient_of_1e12_is_refused_not_run_to_speed_exceeded() {
+    let chain = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank_chain.toml");
+    let (code, out, err) = flotilla(&[
+        "check",
+        chain,
+        "--set",
+        "vehicles.0.cable.model.added_mass_n=1e12",
+    ]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("added_mass_n must be at most 4"), "{err}");
+}
+
+#[test]
+fn a_log_whose_time_runs_backwards_is_refused_and_a_killed_run_is_said() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("second_campaign_replay");
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, _, err) = flotilla(&[
+        "run",
+        WORLD,
+        "--set",
+        "simulation.duration=1.0",
+        "--set",
+        "simulation.settle_time=0.5",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // a killed run: no metrics.json, the log cut at a line end
+    std::fs::remove_file(dir.join("metrics.json")).unwrap();
+    let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
+    let lines: Vec<&str> = log.lines().collect();
+    std::fs::write(dir.join("log.csv"), lines[..10].join("\n") + "\n").unwrap();
+    let (code, _, err) = flotilla(&["replay", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("no metrics.json, the run did not finish"),
+        "{err}"
+    );
+    // rows 4 and 5 swapped: time goes back at line 5
+    let mut swapped: Vec<&str> = lines[..10].to_vec();
+    swapped.swap(3, 4);
+    std::fs::write(dir.join("log.csv"), swapped.join("\n") + "\n").unwrap();
+    let (code, _, err) = flotilla(&["replay", dir.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("line 5: time") && err.contains("does not come after"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_out_that_is_a_file_says_not_a_directory() {
+    let file = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("second_campaign_out_file");
+    std::fs::write(&file, "x").unwrap();
+    let (code, _, err) = flotilla(&["run", WORLD, "--out", file.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not a directory"), "{err}");
+    let spec = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/smoke.toml");
+    let (code, _, err) = flotilla(&["sweep", spec, "--out", file.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not a directory"), "{err}");
+}
+
+#[test]
+fn a_huge_suite_grid_is_located_at_its_family_and_worded_for_suites() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("second_campaign");
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("huge_suite.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "controllers = [\"geometric\"]\n[[family]]\nname = \"a\"\nworld = \"{WORLD}\"\n\
+             [[family.param]]\nname = \"m\"\nkey = \"load.mass\"\n\
+             linspace = {{ start = 0.1, stop = 0.2, num = 1000 }}\n\
+             [[family.param]]\nname = \"i\"\nkey = \"load.inertia\"\n\
+             linspace = {{ start = 0.001, stop = 0.002, num = 1000 }}\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.join("huge_suite-out");
+    let (code, _, err) = flotilla(&["suite", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("huge_suite.toml:2:1: family[0] (`a`)")
+            && err.contains("split the suite into several files"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_shard_mismatch_names_both_shards_not_the_same_hash_twice() {
+    let spec = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/smoke.toml");
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("second_campaign_shard");
+    let _ = std::fs::remove_dir_all(&out);
+    let o = out.to_str().unwrap();
+    let (code, _, err) = flotilla(&["sweep", spec, "--out", o, "--shard", "0/2"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = flotilla(&["sweep", spec, "--out", o, "--shard", "1/2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("written by a different shard (--shard 1/2 here, 0/2 there)"),
+        "{err}"
+    );
 }

@@ -80,8 +80,19 @@ fn the_ideal_plant_refuses_a_varying_current_elastic_cables_and_a_lateral_hitch_
             "the hitch must lie on the vehicle's axis (vehicles[0].cable.vehicle_attach[1] = 0.01)",
         ),
     ] {
+        // formation_pd takes a lateral hitch (geometric's hitch model refuses one at check)
         let (code, _, err) = flotilla(&[
-            "run", world, "--plant", "ideal", "--no-log", "--out", out, "--set", set,
+            "run",
+            world,
+            "--plant",
+            "ideal",
+            "--controller",
+            "formation_pd",
+            "--no-log",
+            "--out",
+            out,
+            "--set",
+            set,
         ]);
         assert_eq!(code, 2, "{set}: {err}");
         assert!(

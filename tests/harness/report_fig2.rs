@@ -190,12 +190,15 @@ fn degenerate_logs_give_panels_or_errors_never_panics() {
     let one = write("one.csv", format!("{}\n{}\n", lines[0], lines[1]));
     assert_eq!(write_fig2(&one, &dir.join("one")).unwrap().len(), 6);
 
-    // Non-finite values are skipped.
+    // Non-finite values are skipped; a time that is not after the last one is an error (a
+    // log's rows go forward in time).
+    let timed = lines.clone();
     for line in lines.iter_mut().skip(100).take(20) {
         *line = line
             .split(',')
             .enumerate()
             .map(|(k, f)| match (k % 3, f.parse::<f64>().is_ok()) {
+                _ if k == 0 => f,
                 (0, true) => "NaN",
                 (1, true) => "-inf",
                 _ => f,
@@ -209,6 +212,12 @@ fn degenerate_logs_give_panels_or_errors_never_panics() {
         let svg = std::fs::read_to_string(path).unwrap();
         assert!(!svg.contains("NaN") && !svg.contains("inf"));
     }
+    let mut nan_time = timed;
+    let (_, rest) = nan_time[100].split_once(',').unwrap();
+    nan_time[100] = format!("NaN,{rest}"); // the time is the first column
+    let nan_time = write("nan_time.csv", nan_time.join("\n") + "\n");
+    let e = write_fig2(&nan_time, &dir.join("nan_time")).unwrap_err();
+    assert!(e.to_string().contains("line 101: time NaN s"), "{e}");
 
     // A non-numeric value names its line and column; an empty file is a format error too.
     let mut bad: Vec<String> = full.lines().map(str::to_owned).collect();

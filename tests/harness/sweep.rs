@@ -1,7 +1,9 @@
 //! `flotilla sweep` and `flotilla merge` on `sweeps/smoke.toml` (2 × 2 grid, 2 controllers,
 //! 3 s runs): results.csv is the same bytes at `--jobs 1` and `--jobs 2`, after an interrupted
 //! run is resumed (only the missing runs are simulated), and after shards 0/2 and 1/2 are
-//! merged (summary.md too); a directory of another spec is refused; merge reports missing runs;
+//! merged (summary.md too); a directory of another spec is refused; merge reports missing runs
+//! and refuses rows the spec cannot have produced (controller, seed, parameter value, a
+//! `success` its metrics do not give, a run not in its shard) and an `--out` that is an input;
 //! the heatmaps are SVG with one rect per cell per controller; no wall-clock column.
 
 use std::path::{Path, PathBuf};
@@ -221,4 +223,76 @@ fn bad_shards_and_jobs_are_refused() {
         );
     }
     assert!(!d.join("results.csv").exists());
+}
+
+/// A copy of shard directory `src` at `dst` whose results.csv has `column` of its first data
+/// row replaced by `value(old)`; the run index of that row.
+fn tampered(src: &Path, dst: &Path, column: &str, value: impl Fn(&str) -> String) -> String {
+    let _ = std::fs::remove_dir_all(dst);
+    std::fs::create_dir_all(dst).unwrap();
+    for e in std::fs::read_dir(src).unwrap() {
+        let e = e.unwrap();
+        if e.file_type().unwrap().is_file() {
+            std::fs::copy(e.path(), dst.join(e.file_name())).unwrap();
+        }
+    }
+    let text = read(&dst.join("results.csv"));
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(text.as_bytes());
+    let mut rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    let k = rows[0].iter().position(|h| h == column).unwrap();
+    let mut row: Vec<String> = rows[1].iter().map(str::to_string).collect();
+    row[k] = value(&row[k]);
+    rows[1] = csv::StringRecord::from(row);
+    let mut w = csv::Writer::from_path(dst.join("results.csv")).unwrap();
+    for r in &rows {
+        w.write_record(r).unwrap();
+    }
+    w.flush().unwrap();
+    rows[1][0].to_string()
+}
+
+#[test]
+fn merge_refuses_rows_the_spec_cannot_have_produced_and_an_out_that_is_a_shard() {
+    let root = dir("merge_tamper");
+    let (s0, s1) = (root.join("shard0"), root.join("shard1"));
+    sweep(&s0, &["--shard", "0/2"]);
+    sweep(&s1, &["--shard", "1/2"]);
+    for (column, value, needle) in [
+        (
+            "controller",
+            "mpc",
+            "`controller` is `mpc`, the spec's is `geometric`",
+        ),
+        ("seed", "12345", "`seed` is `12345`, the spec's is"),
+        ("load_mass", "0.5", "`load_mass` is `0.5`, the spec's is"),
+        ("success", "flip", "by `[success]` on the row's own metrics"),
+    ] {
+        let bad = root.join(format!("bad_{column}"));
+        let run = tampered(&s0, &bad, column, |old| match value {
+            "flip" if old == "true" => "false".into(),
+            "flip" => "true".into(),
+            v => v.into(),
+        });
+        let (code, err) = merge(&[&bad, &s1], &root.join("merged"));
+        assert_eq!(code, 2, "{column}: {err}");
+        let at = format!("bad_{column}/results.csv:2: run {run}: ");
+        assert!(err.contains(&at) && err.contains(needle), "{column}: {err}");
+    }
+    // a shard's row that is not the shard's (run 1 in shard 0/2)
+    let foreign = root.join("foreign");
+    tampered(&s0, &foreign, "run", |_| "1".into());
+    let (code, err) = merge(&[&foreign], &root.join("merged"));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("run 1 is not one of shard 0/2's runs"),
+        "{err}"
+    );
+    // --out naming one of the inputs would overwrite it
+    let before = read(&s0.join("results.csv"));
+    let (code, err) = merge(&[&s0, &s1], &s0);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("is one of the shards being merged"), "{err}");
+    assert_eq!(read(&s0.join("results.csv")), before);
 }

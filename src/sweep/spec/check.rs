@@ -189,14 +189,21 @@ impl Plan {
             ));
         }
         let worlds = cells.saturating_mul(draws);
+        let suite = matches!(source, Source::Suite(_));
+        let what = if suite { "suite" } else { "sweep" };
         if worlds > MAX_WORLDS {
+            // a suite's grid is its families': point at the largest
+            let (path, field) = match built.iter().max_by_key(|f| f.cells) {
+                Some(f) if suite => (f.path.clone(), format!("{} (`{}`)", f.path, f.name)),
+                _ => ("param".to_string(), "param".to_string()),
+            };
             rules.push(rule(
-                "param",
-                "param",
+                &path,
+                &field,
                 format!(
                     "{cells} grid cells × {draws} draws = {worlds} worlds, more than the limit of \
-                     {MAX_WORLDS} (each is compiled and kept in memory); split the sweep into \
-                     several specs"
+                     {MAX_WORLDS} (each is compiled and kept in memory); split the {what} into \
+                     several files"
                 ),
             ));
         }
@@ -210,7 +217,7 @@ impl Plan {
                 format!(
                     "{worlds} worlds × {seeds} seeds × {} controllers = {runs} runs, more than the \
                      limit of {MAX_RUNS} (results.csv is sorted in memory at the end); split the \
-                     sweep into several specs",
+                     {what} into several files",
                     controllers.len()
                 ),
             ));

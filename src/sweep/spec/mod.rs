@@ -109,14 +109,39 @@ impl Success {
 
     /// Whether a run's metrics meet the criterion.
     pub fn judge(&self, m: &crate::metrics::Metrics) -> bool {
-        let below = |v: f64, b: Option<f64>| b.is_none_or(|b| v < b);
-        m.termination == crate::metrics::Termination::Completed
-            && m.cable_breaks == 0
-            && m.tracking_rms_settled_m < self.settled_rms_max
-            && below(m.slack_fraction_settled, self.slack_fraction_settled_max)
-            && below(m.tracking_max_settled_m, self.settled_max_error_max)
-            && below(m.peak_tension_n, self.peak_tension_max)
+        self.judge_figures(&Judged {
+            completed: m.termination == crate::metrics::Termination::Completed,
+            cable_breaks: m.cable_breaks,
+            tracking_rms_settled_m: m.tracking_rms_settled_m,
+            slack_fraction_settled: m.slack_fraction_settled,
+            tracking_max_settled_m: m.tracking_max_settled_m,
+            peak_tension_n: m.peak_tension_n,
+        })
     }
+
+    /// Whether a run with these figures meets the criterion (`merge` re-judges the rows of
+    /// results.csv with it).
+    pub fn judge_figures(&self, f: &Judged) -> bool {
+        let below = |v: f64, b: Option<f64>| b.is_none_or(|b| v < b);
+        f.completed
+            && f.cable_breaks == 0
+            && f.tracking_rms_settled_m < self.settled_rms_max
+            && below(f.slack_fraction_settled, self.slack_fraction_settled_max)
+            && below(f.tracking_max_settled_m, self.settled_max_error_max)
+            && below(f.peak_tension_n, self.peak_tension_max)
+    }
+}
+
+/// The figures of a run that [`Success`] judges (the metrics' fields of the same names).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Judged {
+    /// Whether the run's termination is `completed`.
+    pub completed: bool,
+    pub cable_breaks: u64,
+    pub tracking_rms_settled_m: f64,
+    pub slack_fraction_settled: f64,
+    pub tracking_max_settled_m: f64,
+    pub peak_tension_n: f64,
 }
 
 /// One `[[param]]` table: a name, the keys it sets, an optional template, and exactly one of
