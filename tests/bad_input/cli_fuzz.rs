@@ -55,6 +55,13 @@ const KEYS: &[&str] = &[
     "load.mass",
     "vehicles.0.cable.length",
     "vehicles.9.mass",
+    // the second attack campaign's: a whole vehicle, monitor bounds, the reference's speed,
+    // a controller parameter's shape
+    "vehicles.0",
+    "monitors.max_speed",
+    "monitors.tank_margin",
+    "reference.speed_x",
+    "controller.params.geometric.cable_angles",
 ];
 
 fn root() -> &'static PathBuf {
