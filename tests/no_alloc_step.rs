@@ -4,7 +4,7 @@
 //! nothing. (Rapier 0.36's `PhysicsPipeline::step` itself allocates ~4 small buffers per step:
 //! modified-object lists, the island solver's sync, active joint selection, broad-phase pairs;
 //! that is the engine's cost, reported in the bench notes.) Writing a `log.csv` row (through the
-//! `csv` crate) allocates nothing either.
+//! `csv` crate) allocates nothing either, and neither does the implicit chain's step.
 
 mod support;
 
@@ -169,4 +169,41 @@ fn keeping_six_hulls_apart_does_not_allocate() {
         outside, 0,
         "{outside} allocations outside the plant in 2000 steps"
     );
+}
+
+#[test]
+fn the_implicit_chain_step_allocates_nothing() {
+    use flotilla::chain::{Chain, ChainSpec, Integrator};
+    use nalgebra::Vector2;
+    let spec = ChainSpec {
+        segments: 20,
+        length: 0.3,
+        mass_per_length: 0.002,
+        ea: 100.0,
+        damping: 0.002,
+        diameter: 0.0015,
+        cdn: 1.2,
+        cdt: 0.008,
+        added_mass_n: 1.0,
+    };
+    let (a, b) = (Vector2::zeros(), Vector2::new(0.25, 0.0));
+    let mut c = Chain::new(spec, a, b, 5).with_integrator(Integrator::Implicit);
+    let water = |_: Vector2<f64>| Vector2::new(0.0, 0.02);
+    let dt = 1.0 / 240.0;
+    // the ends pull apart through the slack into a snap, then hold: every branch runs
+    let step = |c: &mut Chain, k: usize| {
+        let t = k as f64 * dt;
+        let vb = Vector2::new(if t < 1.0 { 0.1 } else { 0.0 }, 0.0);
+        let pb = b + vb * t.min(1.0);
+        c.step(a, Vector2::zeros(), pb, vb, dt, &water);
+    };
+    for k in 0..100 {
+        step(&mut c, k);
+    }
+    let before = allocations();
+    for k in 100..600 {
+        step(&mut c, k);
+    }
+    assert_eq!(allocations() - before, 0);
+    assert!(c.tensions().iter().any(|&t| t > 0.0), "the chain went taut");
 }

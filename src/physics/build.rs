@@ -7,14 +7,14 @@ use rapier2d_f64::prelude::*;
 
 use super::touches::Touches;
 use super::{v2, Body, Cable, RapierPlant};
-use crate::chain::{Chain, ChainStep};
+use crate::chain::{Chain, ChainStep, Integrator};
 use crate::hydro::to_body;
 use crate::plant::{
     BodyState, CableCondition, CableState, ChainReading, PlantState, PlantTimings,
     CHAIN_SLACK_TOLERANCE,
 };
 use crate::water::CurrentField;
-use crate::world::{AddedMass, CableModel, Drag, Hull, MassProps, Model, Pose2};
+use crate::world::{AddedMass, CableModel, ChainIntegrator, Drag, Hull, MassProps, Model, Pose2};
 
 fn collider(h: &Hull) -> ColliderBuilder {
     match *h {
@@ -139,7 +139,11 @@ impl RapierPlant {
                         .model
                         .chain_substeps(hitch.length, w.simulation.dt)
                         .expect("a chain");
-                    let chain = Chain::new(spec, v2(pv), v2(pl), sub);
+                    let integrator = match v.cable.model.chain_integrator() {
+                        Some(ChainIntegrator::Implicit) => Integrator::Implicit,
+                        _ => Integrator::Explicit,
+                    };
+                    let chain = Chain::new(spec, v2(pv), v2(pl), sub).with_integrator(integrator);
                     match w.tank.walls {
                         true => {
                             chain.with_walls(Vector2::new(w.tank.size[0], w.tank.size[1]) / 2.0)

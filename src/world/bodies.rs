@@ -299,12 +299,39 @@ pub enum CableModel {
         /// Normal added-mass coefficient; 0 by default.
         #[serde(default, skip_serializing_if = "is_zero")]
         added_mass_n: f64,
-        /// Sub-steps of the cable per physics step; by default the fewest that keep
-        /// ω_max·dt/substeps ≤ 1 (ω_max = 2·sqrt(EA/(m·Δl)), the chain's highest axial mode).
+        /// Sub-steps of the cable per physics step; by default, for the explicit integrator
+        /// the fewest that keep ω_max·dt/substeps ≤ 1 (ω_max = 2·sqrt(EA/(m·Δl)), the chain's
+        /// highest axial mode), for the implicit one the fewest of at most 1 ms.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         substeps: Option<usize>,
+        /// How the nodes are stepped: `explicit` (default; semi-implicit Euler, its sub-step
+        /// set by the axial wave) or `implicit` (linearised backward Euler, one
+        /// block-tridiagonal solve per sub-step, stable at any sub-step).
+        #[serde(default, skip_serializing_if = "is_explicit")]
+        integrator: ChainIntegrator,
     },
 }
+
+/// How a chain cable's nodes are stepped (see `crate::chain::Integrator`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ChainIntegrator {
+    /// Semi-implicit Euler with sub-steps set by the axial wave: the reference.
+    #[default]
+    Explicit,
+    /// Backward Euler linearised about each sub-step's start.
+    Implicit,
+}
+
+fn is_explicit(i: &ChainIntegrator) -> bool {
+    *i == ChainIntegrator::Explicit
+}
+
+/// The implicit chain's longest default sub-step (s): what a snap needs resolved, not the
+/// axial wave. Measured on worlds/slack_start_chain.toml (dt = 1/240 s): the run's peak
+/// segment tension 0.751 N at 5 sub-steps against the explicit chain's 0.771 N (91 sub-steps);
+/// one sub-step of 4.2 ms gives 1.93 N, the snap's impulse in one step.
+pub const IMPLICIT_CHAIN_H_MAX: f64 = 0.001;
 
 impl CableModel {
     /// The chain's description, for a chain cable of unstretched length `length`.
@@ -335,14 +362,30 @@ impl CableModel {
         }
     }
 
-    /// Sub-steps a chain cable takes per physics step `dt` (its own, or the fewest stable).
+    /// Sub-steps a chain cable takes per physics step `dt` (its own, or the fewest stable
+    /// for the explicit integrator, of at most [`IMPLICIT_CHAIN_H_MAX`] for the implicit).
     pub fn chain_substeps(&self, length: f64, dt: f64) -> Option<usize> {
         let spec = self.chain_spec(length)?;
-        let own = match *self {
-            CableModel::Chain { substeps, .. } => substeps,
-            _ => None,
+        let (own, integrator) = match *self {
+            CableModel::Chain {
+                substeps,
+                integrator,
+                ..
+            } => (substeps, integrator),
+            _ => (None, ChainIntegrator::Explicit),
         };
-        Some(own.unwrap_or_else(|| crate::chain::Chain::substeps_for(&spec, dt) as usize))
+        Some(own.unwrap_or_else(|| match integrator {
+            ChainIntegrator::Explicit => crate::chain::Chain::substeps_for(&spec, dt) as usize,
+            ChainIntegrator::Implicit => ((dt / IMPLICIT_CHAIN_H_MAX).ceil() as usize).max(1),
+        }))
+    }
+
+    /// The chain's integrator (none for a rope or an elastic cable).
+    pub fn chain_integrator(&self) -> Option<ChainIntegrator> {
+        match *self {
+            CableModel::Chain { integrator, .. } => Some(integrator),
+            _ => None,
+        }
     }
 }
 

@@ -27,8 +27,8 @@ use serde::{Deserialize, Serialize};
 use crate::trajectory::exact;
 pub use crate::trajectory::ReferenceSpec;
 pub use bodies::{
-    AddedMass, Cable, CableModel, Drag, Hull, Load, LoadStart, SpeedLoop, Thrusters, Vehicle,
-    VehicleStart,
+    AddedMass, Cable, CableModel, ChainIntegrator, Drag, Hull, Load, LoadStart, SpeedLoop,
+    Thrusters, Vehicle, VehicleStart, IMPLICIT_CHAIN_H_MAX,
 };
 pub use events::{
     Belief, BodyRef, Disturbances, Fault, GustTargets, LoadName, RandomGusts, ScheduledGust,

@@ -1,14 +1,15 @@
 //! The lumped-mass cable's integrator (`flotilla::chain`) against answers known in closed form:
 //! a longitudinal pulse along a taut cable arrives after L / sqrt(EA/μ); a cable held still
 //! between two fixed points in a uniform cross current takes the bow of a uniformly loaded
-//! string, q·D²/(8H); the work the ends put in equals the kinetic and strain energy gained plus
+//! string, q·D²/(8H) (with either integrator); the work the ends put in equals the kinetic and strain energy gained plus
 //! what damping and drag took out; a slack cable (chord shorter than L) carries nothing; a line
 //! blown against a tank wall stops at it.
 
-use flotilla::chain::{Chain, ChainSpec, RHO_WATER};
+use flotilla::chain::{Chain, ChainSpec, Integrator, RHO_WATER};
 use nalgebra::Vector2;
 
-fn line(segments: usize) -> ChainSpec {
+/// A 0.3 m line of `segments` segments without damping or drag (`chain_implicit` too).
+pub(crate) fn line(segments: usize) -> ChainSpec {
     ChainSpec {
         segments,
         length: 0.3,
@@ -75,32 +76,37 @@ fn a_cable_in_a_cross_current_bows_like_a_uniformly_loaded_string() {
     spec.cdn = 1.2;
     spec.cdt = 0.01;
     spec.damping = 0.05;
-    let dt = 1e-3;
     let eps = 2e-3;
-    let mut c = stretched(spec, eps, dt);
     let span = 0.3 * (1.0 + eps);
     let (a, b) = (Vector2::zeros(), Vector2::new(span, 0.0));
-    let u = 0.05;
-    let current = move |_: Vector2<f64>| Vector2::new(0.0, u);
-    for _ in 0..6000 {
-        c.step(a, Vector2::zeros(), b, Vector2::zeros(), dt, &current);
+    // the explicit chain at its stable sub-step, and the implicit one at one sub-step of
+    // 1/240 s (ω_max·h ≈ 390)
+    let explicit = stretched(spec, eps, 1e-3);
+    let implicit = Chain::new(spec, a, b, 1).with_integrator(Integrator::Implicit);
+    for (mut c, dt, steps) in [(explicit, 1e-3, 6000), (implicit, 1.0 / 240.0, 2400)] {
+        let u = 0.05;
+        let current = move |_: Vector2<f64>| Vector2::new(0.0, u);
+        for _ in 0..steps {
+            c.step(a, Vector2::zeros(), b, Vector2::zeros(), dt, &current);
+        }
+        let speed = c.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
+        assert!(speed < 1e-6, "settled: {speed} m/s");
+        // horizontal tension from the middle segment (its slope is ~0 there)
+        let mid = spec.segments / 2;
+        let r = c.nodes()[mid + 1] - c.nodes()[mid];
+        let h = c.tensions()[mid] * r.x / r.norm();
+        let q = 0.5 * RHO_WATER * spec.cdn * spec.diameter * u * u;
+        let expected = q * span * span / (8.0 * h);
+        let bow = c.bow();
+        let rel = (bow - expected).abs() / expected;
+        // measured: 8.4535e-5 m against 8.4704e-5 m (0.2 %) at K = 40, explicit
+        assert!(
+            rel < 0.01,
+            "{:?}: bow {bow:.4e} m, q·D²/(8H) = {expected:.4e} m ({:.2} %)",
+            c.integrator(),
+            100.0 * rel
+        );
     }
-    let speed = c.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
-    assert!(speed < 1e-6, "settled: {speed} m/s");
-    // horizontal tension from the middle segment (its slope is ~0 there)
-    let mid = spec.segments / 2;
-    let r = c.nodes()[mid + 1] - c.nodes()[mid];
-    let h = c.tensions()[mid] * r.x / r.norm();
-    let q = 0.5 * RHO_WATER * spec.cdn * spec.diameter * u * u;
-    let expected = q * span * span / (8.0 * h);
-    let bow = c.bow();
-    let rel = (bow - expected).abs() / expected;
-    // measured: 8.4535e-5 m against 8.4704e-5 m (0.2 %) at K = 40
-    assert!(
-        rel < 0.01,
-        "bow {bow:.4e} m, q·D²/(8H) = {expected:.4e} m ({:.2} %)",
-        100.0 * rel
-    );
 }
 
 #[test]

@@ -22,6 +22,7 @@ fn chain(cdn: f64, cdt: f64) -> CableModel {
         cdt,
         added_mass_n: 0.0,
         substeps: None,
+        integrator: Default::default(),
     }
 }
 

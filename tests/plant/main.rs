@@ -10,6 +10,7 @@ mod support;
 
 mod actuators;
 mod added_mass;
+mod chain_implicit;
 mod chain_physics;
 mod chain_tow;
 mod contacts;

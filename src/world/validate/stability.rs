@@ -137,6 +137,21 @@ pub(super) fn chain_rules(
     if !dt.is_finite() || dt <= 0.0 {
         return; // the step's own rule reports it
     }
+    if model.chain_integrator() == Some(super::super::ChainIntegrator::Implicit) {
+        // stable at any sub-step: only the count's own bounds
+        if let CableModel::Chain {
+            substeps: Some(n), ..
+        } = model
+        {
+            if *n == 0 || *n > MAX_CHAIN_SUBSTEPS {
+                o.push((
+                    format!("{f}.substeps"),
+                    format!("must be in 1..={MAX_CHAIN_SUBSTEPS} (got {n})"),
+                ));
+            }
+        }
+        return;
+    }
     let w = spec.max_frequency();
     let needed = crate::chain::Chain::substeps_for(spec, dt);
     let rule = format!(

@@ -19,7 +19,9 @@
 //! semi-implicit Euler needs ω_max·h < 2; [`Chain::substeps_for`] keeps ω_max·h ≤ 1 (a factor
 //! 2 of margin), and likewise the highest mode's damping rate 4c/(m·Δl)·h ≤ 1.
 
-use nalgebra::Vector2;
+mod implicit;
+
+use nalgebra::{Matrix2, Vector2};
 
 /// Density of water (kg/m³).
 pub const RHO_WATER: f64 = 1000.0;
@@ -27,7 +29,6 @@ pub const RHO_WATER: f64 = 1000.0;
 /// ω_max·h kept at or below this by [`Chain::substeps_for`].
 pub const STABILITY_MARGIN: f64 = 1.0;
 
-/// The physical description of one chain cable.
 /// A chain line's properties refused by [`ChainSpec::check`]: the message names the field and
 /// the rule.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -163,6 +164,18 @@ pub struct ChainEnd {
     pub force: Vector2<f64>,
 }
 
+/// How a chain's free nodes are stepped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// Semi-implicit Euler, sub-steps set by the axial wave ([`Chain::substeps_for`]): the
+    /// reference.
+    #[default]
+    Explicit,
+    /// Backward Euler linearised about each sub-step's start (`implicit.rs`): stable at any
+    /// sub-step, one block-tridiagonal solve per sub-step.
+    Implicit,
+}
+
 /// One chain cable's nodes (both ends included) and its scratch, allocated once.
 #[derive(Debug, Clone)]
 pub struct Chain {
@@ -180,6 +193,14 @@ pub struct Chain {
     /// The tank's inner half-extents when it has walls: a free node that reaches a wall stops
     /// there (inelastic, frictionless), its velocity into the wall removed.
     walls: Option<Vector2<f64>>,
+    integrator: Integrator,
+    /// The implicit sub-step's blocks and unknowns, one per node (see `implicit.rs`).
+    diag: Vec<Matrix2<f64>>,
+    off: Vec<Matrix2<f64>>,
+    rhs: Vec<Vector2<f64>>,
+    dv: Vec<Vector2<f64>>,
+    /// Per segment: taut at the end of the implicit sub-step (its active-set guess).
+    active: Vec<bool>,
 }
 
 impl Chain {
@@ -213,8 +234,25 @@ impl Chain {
             force: vec![Vector2::zeros(); n + 1],
             tension: vec![0.0; n],
             walls: None,
+            integrator: Integrator::Explicit,
+            diag: vec![Matrix2::zeros(); n + 1],
+            off: vec![Matrix2::zeros(); n],
+            rhs: vec![Vector2::zeros(); n + 1],
+            dv: vec![Vector2::zeros(); n + 1],
+            active: vec![false; n],
             spec,
         }
+    }
+
+    /// Steps the free nodes with `integrator` (explicit by default).
+    pub fn with_integrator(mut self, integrator: Integrator) -> Self {
+        self.integrator = integrator;
+        self
+    }
+
+    /// How the free nodes are stepped.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
     }
 
     /// Keeps the free nodes inside the box |x| ≤ half.x, |y| ≤ half.y (a tank centred on the
@@ -388,46 +426,89 @@ impl Chain {
         self.vel[0] = ends[0].velocity;
         self.pos[n] = ends[1].position;
         self.vel[n] = ends[1].velocity;
+        if self.integrator == Integrator::Implicit {
+            return self.step_implicit(ends, h, water);
+        }
         let inv_m = 1.0 / self.m;
         for _ in 0..self.substeps {
             let p_diss = self.forces(water);
+            self.record(&mut out, h, p_diss);
             let (fa, fb) = (self.force[0], self.force[n]);
-            out.force_a += fa;
-            out.force_b += fb;
-            out.tension_a += self.tension[0];
-            out.tension_b += self.tension[n - 1];
-            out.max_tension = self.tension.iter().copied().fold(out.max_tension, f64::max);
-            out.work_in -= (fa.dot(&self.vel[0]) + fb.dot(&self.vel[n])) * h;
-            out.dissipated += p_diss * h;
             for j in 1..n {
                 self.vel[j] += h * inv_m * self.force[j];
                 self.pos[j] += h * self.vel[j];
             }
-            if let Some(half) = self.walls {
-                for j in 1..n {
-                    for ax in 0..2 {
-                        let (p, v) = (&mut self.pos[j][ax], &mut self.vel[j][ax]);
-                        if p.abs() > half[ax] {
-                            *p = p.clamp(-half[ax], half[ax]);
-                            // only the velocity into the wall goes
-                            if *v * *p > 0.0 {
-                                *v = 0.0;
-                            }
-                        }
-                    }
-                }
-            }
+            self.stop_at_walls();
             for (j, e, f) in [(0, &ends[0], fa), (n, &ends[1], fb)] {
                 let acc = e.acceleration + e.mobility * (f - e.force);
                 self.vel[j] += h * acc;
                 self.pos[j] += h * self.vel[j];
             }
         }
+        self.mean(out)
+    }
+
+    /// The sums over the sub-steps made means.
+    fn mean(&self, mut out: ChainStep) -> ChainStep {
         let k = self.substeps as f64;
         out.force_a /= k;
         out.force_b /= k;
         out.tension_a /= k;
         out.tension_b /= k;
         out
+    }
+
+    /// [`Chain::step_coupled`] with the implicit sub-step: each sub-step's forces on the ends
+    /// are those at its end (backward Euler's), and the wall contact as in the explicit step.
+    fn step_implicit(
+        &mut self,
+        ends: &[ChainEnd; 2],
+        h: f64,
+        water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
+    ) -> ChainStep {
+        let n = self.spec.segments;
+        let mut out = ChainStep::default();
+        self.forces(water);
+        for _ in 0..self.substeps {
+            let (fa, fb) = (self.force[0], self.force[n]);
+            self.advance_implicit(ends, h, fa, fb, water);
+            self.stop_at_walls();
+            let p_diss = self.forces(water);
+            self.record(&mut out, h, p_diss);
+        }
+        self.mean(out)
+    }
+
+    /// Adds the current forces, tensions and power (`p_diss`, from `forces`) to the sums of a
+    /// step over a sub-step `h`.
+    fn record(&self, out: &mut ChainStep, h: f64, p_diss: f64) {
+        let n = self.spec.segments;
+        let (fa, fb) = (self.force[0], self.force[n]);
+        out.force_a += fa;
+        out.force_b += fb;
+        out.tension_a += self.tension[0];
+        out.tension_b += self.tension[n - 1];
+        out.max_tension = self.tension.iter().copied().fold(out.max_tension, f64::max);
+        out.work_in -= (fa.dot(&self.vel[0]) + fb.dot(&self.vel[n])) * h;
+        out.dissipated += p_diss * h;
+    }
+
+    /// A free node beyond a wall is put back on it, its velocity into the wall removed.
+    fn stop_at_walls(&mut self) {
+        let n = self.spec.segments;
+        if let Some(half) = self.walls {
+            for j in 1..n {
+                for ax in 0..2 {
+                    let (p, v) = (&mut self.pos[j][ax], &mut self.vel[j][ax]);
+                    if p.abs() > half[ax] {
+                        *p = p.clamp(-half[ax], half[ax]);
+                        // only the velocity into the wall goes
+                        if *v * *p > 0.0 {
+                            *v = 0.0;
+                        }
+                    }
+                }
+            }
+        }
     }
 }
