@@ -21,6 +21,10 @@ pub struct Args {
     /// The scene's world file (one template vehicle).
     #[arg(long, default_value = "worlds/bench_star.toml")]
     world: PathBuf,
+    /// Override a field of the scene's world (as `run --set`; repeatable), e.g.
+    /// `--set vehicles.0.cable.model.integrator="implicit"`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
     /// Episodes for the Monte-Carlo throughput (0 skips it).
     #[arg(long, default_value_t = 16)]
     mc_runs: usize,
@@ -80,7 +84,7 @@ fn check_size(a: &Args) -> Result<(), CliError> {
 }
 
 pub fn bench(reg: &Registry, a: Args) -> Result<(), CliError> {
-    let base = load(reg, &a.world, &[])?;
+    let base = load(reg, &a.world, &a.set)?;
     let controller = a
         .controller
         .clone()
