@@ -26,6 +26,10 @@ use nalgebra::{Matrix2, Vector2};
 /// Density of water (kg/m³).
 pub const RHO_WATER: f64 = 1000.0;
 
+/// The implicit step keeps its one coarse sub-step when no segment's tension changed by more
+/// than this fraction of the largest tension (see `Chain::step_implicit`).
+pub const COARSE_TENSION_CHANGE: f64 = 0.02;
+
 /// ω_max·h kept at or below this by [`Chain::substeps_for`].
 pub const STABILITY_MARGIN: f64 = 1.0;
 
@@ -201,6 +205,10 @@ pub struct Chain {
     dv: Vec<Vector2<f64>>,
     /// Per segment: taut at the end of the implicit sub-step (its active-set guess).
     active: Vec<bool>,
+    /// The implicit step's state before its coarse try.
+    saved_pos: Vec<Vector2<f64>>,
+    saved_vel: Vec<Vector2<f64>>,
+    saved_tension: Vec<f64>,
 }
 
 impl Chain {
@@ -240,6 +248,9 @@ impl Chain {
             rhs: vec![Vector2::zeros(); n + 1],
             dv: vec![Vector2::zeros(); n + 1],
             active: vec![false; n],
+            saved_pos: vec![Vector2::zeros(); n + 1],
+            saved_vel: vec![Vector2::zeros(); n + 1],
+            saved_tension: vec![0.0; n],
             spec,
         }
     }
@@ -427,7 +438,7 @@ impl Chain {
         self.pos[n] = ends[1].position;
         self.vel[n] = ends[1].velocity;
         if self.integrator == Integrator::Implicit {
-            return self.step_implicit(ends, h, water);
+            return self.step_implicit(ends, dt, water);
         }
         let inv_m = 1.0 / self.m;
         for _ in 0..self.substeps {
@@ -445,12 +456,12 @@ impl Chain {
                 self.pos[j] += h * self.vel[j];
             }
         }
-        self.mean(out)
+        self.mean(out, self.substeps)
     }
 
-    /// The sums over the sub-steps made means.
-    fn mean(&self, mut out: ChainStep) -> ChainStep {
-        let k = self.substeps as f64;
+    /// The sums over `substeps` sub-steps made means.
+    fn mean(&self, mut out: ChainStep, substeps: usize) -> ChainStep {
+        let k = substeps as f64;
         out.force_a /= k;
         out.force_b /= k;
         out.tension_a /= k;
@@ -458,25 +469,67 @@ impl Chain {
         out
     }
 
-    /// [`Chain::step_coupled`] with the implicit sub-step: each sub-step's forces on the ends
-    /// are those at its end (backward Euler's), and the wall contact as in the explicit step.
+    /// [`Chain::step_coupled`] with the implicit sub-step. The step is first tried as one
+    /// sub-step of `dt`, and kept when no segment went taut or slack in it and no segment's
+    /// tension changed by more than [`COARSE_TENSION_CHANGE`] of the largest: a held tow,
+    /// where a coarse step is as good as fine ones. Otherwise (a snap, a line going slack) it
+    /// is undone and taken in the chain's `substeps` (a snap needs its ~1 ms resolved: one
+    /// 4.2 ms step doubled its peak). Each sub-step's forces on the ends are those at its end
+    /// (backward Euler's); the wall contact as in the explicit step.
     fn step_implicit(
         &mut self,
         ends: &[ChainEnd; 2],
-        h: f64,
+        dt: f64,
+        water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
+    ) -> ChainStep {
+        self.forces(water);
+        if self.substeps > 1 {
+            self.saved_pos.copy_from_slice(&self.pos);
+            self.saved_vel.copy_from_slice(&self.vel);
+            self.saved_tension.copy_from_slice(&self.tension);
+            let out = self.implicit_substeps(ends, dt, 1, water);
+            let largest = self
+                .tension
+                .iter()
+                .chain(&self.saved_tension)
+                .copied()
+                .fold(0.0, f64::max);
+            let calm = self
+                .tension
+                .iter()
+                .zip(&self.saved_tension)
+                .all(|(t, was)| {
+                    (*t > 0.0) == (*was > 0.0) && (t - was).abs() <= COARSE_TENSION_CHANGE * largest
+                });
+            if calm {
+                return out;
+            }
+            self.pos.copy_from_slice(&self.saved_pos);
+            self.vel.copy_from_slice(&self.saved_vel);
+            self.forces(water);
+        }
+        self.implicit_substeps(ends, dt, self.substeps, water)
+    }
+
+    /// `count` implicit sub-steps over `dt`, from the forces last computed.
+    fn implicit_substeps(
+        &mut self,
+        ends: &[ChainEnd; 2],
+        dt: f64,
+        count: usize,
         water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
     ) -> ChainStep {
         let n = self.spec.segments;
+        let h = dt / count as f64;
         let mut out = ChainStep::default();
-        self.forces(water);
-        for _ in 0..self.substeps {
+        for _ in 0..count {
             let (fa, fb) = (self.force[0], self.force[n]);
             self.advance_implicit(ends, h, fa, fb, water);
             self.stop_at_walls();
             let p_diss = self.forces(water);
             self.record(&mut out, h, p_diss);
         }
-        self.mean(out)
+        self.mean(out, count)
     }
 
     /// Adds the current forces, tensions and power (`p_diss`, from `forces`) to the sums of a

@@ -328,9 +328,10 @@ fn is_explicit(i: &ChainIntegrator) -> bool {
 }
 
 /// The implicit chain's longest default sub-step (s): what a snap needs resolved, not the
-/// axial wave. Measured on worlds/slack_start_chain.toml (dt = 1/240 s): the run's peak
-/// segment tension 0.751 N at 5 sub-steps against the explicit chain's 0.771 N (91 sub-steps);
-/// one sub-step of 4.2 ms gives 1.93 N, the snap's impulse in one step.
+/// axial wave (a calm step is taken in one sub-step anyway: `crate::chain`). Measured on
+/// worlds/slack_start_chain.toml (dt = 1/240 s): the run's peak segment tension 0.748 N at 5
+/// sub-steps against the explicit chain's 0.771 N (91 sub-steps); every step in one sub-step
+/// of 4.2 ms gives 1.93 N, the snap's impulse in one step.
 pub const IMPLICIT_CHAIN_H_MAX: f64 = 0.001;
 
 impl CableModel {

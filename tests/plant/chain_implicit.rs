@@ -117,7 +117,8 @@ fn a_held_tow_s_mean_tensions_match_the_explicit_chain_and_converge_with_the_sub
         let (im, _) = mean_tensions(world, &refs(&implicit(Some(n))), 6.0);
         let w = worst(&im);
         eprintln!("implicit, {n} sub-steps: {im:?} N against {ex:?} N ({sub_ex} explicit sub-steps), worst {:.4} %", 100.0 * w);
-        // measured: 0.36 %, 0.065 %, 0.013 %, 0.0003 % at 1, 2, 4, 8 sub-steps
+        // measured: 0.36 %, 0.065 %, 0.0035 %, 0.0019 % at 1, 2, 4, 8 sub-steps (a step where
+        // no tension moves by 2 % is taken in one sub-step whatever the count)
         assert!(w < 0.005 && w < last, "{n} sub-steps: {w} after {last}");
         last = w;
     }
@@ -152,7 +153,7 @@ fn the_slack_start_snap_peak_is_within_five_per_cent_of_the_explicit_chain_and_c
         (fine - explicit).abs() / explicit,
     );
     eprintln!("snap peak: explicit {explicit:.4} N, implicit {default:.4} N (5 sub-steps), {fine:.4} N (20)");
-    // measured: 0.7711 N explicit, 0.7505 N (−2.7 %) at 5 sub-steps, 0.7558 N (−2.0 %) at 20
+    // measured: 0.7711 N explicit, 0.7484 N (−2.9 %) at 5 sub-steps, 0.7556 N (−2.0 %) at 20
     assert!(e5 < 0.05, "{:.2} %", 100.0 * e5);
     assert!(
         e20 < e5,
