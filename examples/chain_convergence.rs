@@ -10,14 +10,29 @@
 //!   the largest and mean bow, the peak end and segment tensions, the settled RMS and the load's
 //!   final position.
 //!
-//! `cargo run --release --example chain_convergence` prints both tables (markdown).
+//! `cargo run --release --example chain_convergence [explicit|implicit]` prints both tables
+//! (markdown) for the chain's integrator (default: the world file's default, implicit).
 
 use flotilla::control::registry::Registry;
 use flotilla::control::Wrench;
 use flotilla::physics::RapierPlant;
 use flotilla::plant::Plant;
 use flotilla::runner::Episode;
-use flotilla::world::{load_world, CableModel, Current, LoadStart, Model, VehicleStart, World};
+use flotilla::world::{
+    load_world, CableModel, ChainIntegrator, Current, LoadStart, Model, VehicleStart, World,
+};
+
+/// The integrator named on the command line (`explicit` or `implicit`, default implicit).
+fn integrator() -> ChainIntegrator {
+    match std::env::args().nth(1).as_deref() {
+        Some("explicit") => ChainIntegrator::Explicit,
+        None | Some("implicit") => ChainIntegrator::Implicit,
+        Some(other) => {
+            eprintln!("usage: chain_convergence [explicit|implicit] (got `{other}`)");
+            std::process::exit(2)
+        }
+    }
+}
 
 fn base(k: usize, dt: f64, slack: f64, current: [f64; 2]) -> World {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank_chain.toml");
@@ -36,8 +51,14 @@ fn base(k: usize, dt: f64, slack: f64, current: [f64; 2]) -> World {
         heading: 0.0,
         slack,
     };
-    if let CableModel::Chain { segments, .. } = &mut v.cable.model {
+    if let CableModel::Chain {
+        segments,
+        integrator: i,
+        ..
+    } = &mut v.cable.model
+    {
         *segments = k;
+        *i = integrator();
     }
     w.water.current = Current::Uniform { velocity: current };
     w.simulation.dt = dt;
@@ -101,8 +122,14 @@ fn main() {
             };
             w.simulation.dt = dt;
             for v in &mut w.vehicles {
-                if let CableModel::Chain { segments, .. } = &mut v.cable.model {
+                if let CableModel::Chain {
+                    segments,
+                    integrator: i,
+                    ..
+                } = &mut v.cable.model
+                {
                     *segments = k;
+                    *i = integrator();
                 }
             }
             let m = Model::compile(&w, &registry).expect("a valid world");

@@ -168,7 +168,8 @@ pub struct ChainEnd {
     pub force: Vector2<f64>,
 }
 
-/// How a chain's free nodes are stepped.
+/// How a chain's free nodes are stepped. A [`Chain`] built in code is explicit unless asked;
+/// a world file's chain is implicit unless it asks (`crate::world::ChainIntegrator`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
     /// Semi-implicit Euler, sub-steps set by the axial wave ([`Chain::substeps_for`]): the

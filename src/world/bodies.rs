@@ -299,15 +299,16 @@ pub enum CableModel {
         /// Normal added-mass coefficient; 0 by default.
         #[serde(default, skip_serializing_if = "is_zero")]
         added_mass_n: f64,
-        /// Sub-steps of the cable per physics step; by default, for the explicit integrator
-        /// the fewest that keep ω_max·dt/substeps ≤ 1 (ω_max = 2·sqrt(EA/(m·Δl)), the chain's
-        /// highest axial mode), for the implicit one the fewest of at most 1 ms.
+        /// Sub-steps of the cable per physics step; by default, for the implicit integrator the
+        /// fewest of at most 1 ms (a calm step takes one), for the explicit one the fewest that
+        /// keep ω_max·dt/substeps ≤ 1 (ω_max = 2·sqrt(EA/(m·Δl)), the chain's highest axial
+        /// mode).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         substeps: Option<usize>,
-        /// How the nodes are stepped: `explicit` (default; semi-implicit Euler, its sub-step
-        /// set by the axial wave) or `implicit` (linearised backward Euler, one
-        /// block-tridiagonal solve per sub-step, stable at any sub-step).
-        #[serde(default, skip_serializing_if = "is_explicit")]
+        /// How the nodes are stepped: `implicit` (default; linearised backward Euler, one
+        /// block-tridiagonal solve per sub-step, stable at any sub-step) or `explicit`
+        /// (semi-implicit Euler, its sub-step set by the axial wave: the reference).
+        #[serde(default, skip_serializing_if = "is_implicit")]
         integrator: ChainIntegrator,
     },
 }
@@ -317,14 +318,14 @@ pub enum CableModel {
 #[serde(rename_all = "snake_case")]
 pub enum ChainIntegrator {
     /// Semi-implicit Euler with sub-steps set by the axial wave: the reference.
-    #[default]
     Explicit,
     /// Backward Euler linearised about each sub-step's start.
+    #[default]
     Implicit,
 }
 
-fn is_explicit(i: &ChainIntegrator) -> bool {
-    *i == ChainIntegrator::Explicit
+fn is_implicit(i: &ChainIntegrator) -> bool {
+    *i == ChainIntegrator::Implicit
 }
 
 /// The implicit chain's longest default sub-step (s): what a snap needs resolved, not the

@@ -98,6 +98,13 @@ fn implicit(n: Option<usize>) -> Vec<String> {
     set
 }
 
+/// The reference: both cables on the explicit integrator.
+fn explicit() -> Vec<String> {
+    (0..2)
+        .map(|v| format!("vehicles.{v}.cable.model.integrator=\"explicit\""))
+        .collect()
+}
+
 fn refs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
 }
@@ -105,7 +112,7 @@ fn refs(v: &[String]) -> Vec<&str> {
 #[test]
 fn a_held_tow_s_mean_tensions_match_the_explicit_chain_and_converge_with_the_sub_step() {
     let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank_chain.toml");
-    let (ex, sub_ex) = mean_tensions(world, &[], 6.0);
+    let (ex, sub_ex) = mean_tensions(world, &refs(&explicit()), 6.0);
     let worst = |im: &[f64]| {
         ex.iter()
             .zip(im)
@@ -145,7 +152,7 @@ fn snap_peak(set: &[&str]) -> f64 {
 
 #[test]
 fn the_slack_start_snap_peak_is_within_five_per_cent_of_the_explicit_chain_and_converges() {
-    let explicit = snap_peak(&[]);
+    let explicit = snap_peak(&refs(&explicit()));
     let default = snap_peak(&refs(&implicit(None)));
     let fine = snap_peak(&refs(&implicit(Some(20))));
     let (e5, e20) = (

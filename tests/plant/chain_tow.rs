@@ -9,7 +9,7 @@ use crate::support;
 use flotilla::control::Wrench;
 use flotilla::physics::RapierPlant;
 use flotilla::plant::{CableCondition, Plant};
-use flotilla::world::{CableModel, World};
+use flotilla::world::{CableModel, ChainIntegrator, World};
 
 fn chain(cdn: f64, cdt: f64) -> CableModel {
     CableModel::Chain {
@@ -110,8 +110,12 @@ fn the_ideal_plant_refuses_a_chain_and_the_rules_name_its_fields() {
             "{field}: {problems:?}"
         );
     };
+    // the sub-step rules are the explicit integrator's (the implicit one is stable at any)
     let with = |f: &dyn Fn(&mut CableModel)| {
         let mut m = chain(1.2, 0.008);
+        if let CableModel::Chain { integrator, .. } = &mut m {
+            *integrator = ChainIntegrator::Explicit;
+        }
         f(&mut m);
         m
     };
