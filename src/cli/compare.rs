@@ -84,6 +84,14 @@ pub fn compare(reg: &Registry, a: Args) -> Result<(), CliError> {
     let dir = a
         .out
         .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", w.name)));
+    if dir.exists() && !dir.is_dir() {
+        // refused before the runs, as `run` and `sweep` refuse it (not after them, as a
+        // failure to write)
+        return Err(CliError::Bad(format!(
+            "{}: not a directory (--out must name a directory, new or existing)",
+            dir.display()
+        )));
+    }
     let interrupt = super::run::interrupt_flag();
     let runs = crate::compare::run_all_with(
         &model,

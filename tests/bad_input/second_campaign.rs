@@ -275,6 +275,9 @@ fn an_out_that_is_a_file_says_not_a_directory() {
     let (code, _, err) = flotilla(&["sweep", spec, "--out", file.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("not a directory"), "{err}");
+    let (code, _, err) = flotilla(&["compare", WORLD, "--out", file.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("not a directory"), "{err}");
 }
 
 #[test]
