@@ -39,7 +39,6 @@ impl Chain {
         h: f64,
         fa: Vector2<f64>,
         fb: Vector2<f64>,
-        water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
     ) {
         let n = self.spec.segments;
         // An end on a body (an invertible mobility W) is solved with the free nodes, as a node
@@ -80,7 +79,7 @@ impl Chain {
             self.active[s] = self.tension[s] > 0.0;
         }
         for _ in 0..ACTIVE_SET_PASSES {
-            self.solve(ends, h, &inv_w, &dv_end, &dx_end, (lo, hi), water);
+            self.solve(ends, h, &inv_w, &dv_end, &dx_end, (lo, hi));
             let mut changed = false;
             for s in 0..n {
                 let step = |j: usize| match known(j) {
@@ -120,7 +119,6 @@ impl Chain {
         dv_end: &[Vector2<f64>; 2],
         dx_end: &[Vector2<f64>; 2],
         (lo, hi): (usize, usize),
-        water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
     ) {
         let n = self.spec.segments;
         let known = |j: usize| match j {
@@ -150,13 +148,15 @@ impl Chain {
         }
         for s in 0..n {
             let (a, b) = (s, s + 1);
-            let r = self.pos[b] - self.pos[a];
-            let l = r.norm();
-            let t = if l > 1e-12 { r / l } else { Vector2::zeros() };
+            // the segment as `forces` saw it at this state (the sub-step's start)
+            let super::Segment {
+                t,
+                l,
+                along,
+                across,
+            } = self.seg[s];
             let tt = t * t.transpose();
             // the drag's velocity Jacobian on the segment's mean velocity
-            let u = 0.5 * (self.vel[a] + self.vel[b]) - water(0.5 * (self.pos[a] + self.pos[b]));
-            let (along, across) = (u.dot(&t), u.x * t.y - u.y * t.x);
             let nrm = Vector2::new(t.y, -t.x);
             let g =
                 (2.0 * cn * across.abs()) * (nrm * nrm.transpose()) + (2.0 * ct * along.abs()) * tt;

@@ -181,6 +181,16 @@ pub enum Integrator {
     Implicit,
 }
 
+/// One segment as `Chain::forces` last saw it: unit tangent, length, and the water-relative
+/// mean velocity's components along and across it.
+#[derive(Debug, Clone, Copy, Default)]
+struct Segment {
+    t: Vector2<f64>,
+    l: f64,
+    along: f64,
+    across: f64,
+}
+
 /// One chain cable's nodes (both ends included) and its scratch, allocated once.
 #[derive(Debug, Clone)]
 pub struct Chain {
@@ -206,6 +216,8 @@ pub struct Chain {
     dv: Vec<Vector2<f64>>,
     /// Per segment: taut at the end of the implicit sub-step (its active-set guess).
     active: Vec<bool>,
+    /// Per segment, from the last `forces`: its geometry and relative water velocity.
+    seg: Vec<Segment>,
     /// The implicit step's state before its coarse try.
     saved_pos: Vec<Vector2<f64>>,
     saved_vel: Vec<Vector2<f64>>,
@@ -249,6 +261,7 @@ impl Chain {
             rhs: vec![Vector2::zeros(); n + 1],
             dv: vec![Vector2::zeros(); n + 1],
             active: vec![false; n],
+            seg: vec![Segment::default(); n],
             saved_pos: vec![Vector2::zeros(); n + 1],
             saved_vel: vec![Vector2::zeros(); n + 1],
             saved_tension: vec![0.0; n],
@@ -391,6 +404,13 @@ impl Chain {
             dissipated -= f.dot(&v_mean);
             self.force[j] += 0.5 * f;
             self.force[j + 1] += 0.5 * f;
+            // kept for the implicit sub-step's Jacobians, at this same state
+            self.seg[j] = Segment {
+                t,
+                l,
+                along,
+                across,
+            };
         }
         dissipated
     }
@@ -525,7 +545,7 @@ impl Chain {
         let mut out = ChainStep::default();
         for _ in 0..count {
             let (fa, fb) = (self.force[0], self.force[n]);
-            self.advance_implicit(ends, h, fa, fb, water);
+            self.advance_implicit(ends, h, fa, fb);
             self.stop_at_walls();
             let p_diss = self.forces(water);
             self.record(&mut out, h, p_diss);
