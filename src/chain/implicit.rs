@@ -18,7 +18,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use super::{Chain, ChainEnd, RHO_WATER};
+use super::{Chain, ChainEnd};
 
 /// Most solves of one sub-step's active-set iteration (a snap settles in two or three).
 const ACTIVE_SET_PASSES: usize = 4;
@@ -32,14 +32,18 @@ fn inverse(m: &Matrix2<f64>) -> Matrix2<f64> {
 impl Chain {
     /// One implicit sub-step `h`: the ends from `ends` under the chain's start-of-sub-step pull
     /// `fa`, `fb` (as the explicit step), then the free nodes by one block-tridiagonal solve.
-    /// `self.force` and `self.tension` hold the start-of-sub-step forces (see `forces`).
+    /// `self.force` and `self.tension` hold the start-of-sub-step forces (see `forces`). The
+    /// ends move as a body integrated in sub-steps `h_body` moves (`Chain::with_body_substeps`;
+    /// 0 for a smooth path): by h·v + θ·h·Δv with θ = (h + h_body)/(2h).
     pub(super) fn advance_implicit(
         &mut self,
         ends: &[ChainEnd; 2],
         h: f64,
+        h_body: f64,
         fa: Vector2<f64>,
         fb: Vector2<f64>,
-    ) {
+    ) -> [Option<Vector2<f64>>; 2] {
+        let theta = 0.5 * (h + h_body) / h;
         let n = self.spec.segments;
         // An end on a body (an invertible mobility W) is solved with the free nodes, as a node
         // of mass W⁻¹ pushed by W⁻¹·(its estimated acceleration) less last step's pull: the
@@ -58,7 +62,7 @@ impl Chain {
         for (k, (j, f)) in [(0, fa), (n, fb)].into_iter().enumerate() {
             let e = &ends[k];
             dv_end[k] = h * (e.acceleration + e.mobility * (f - e.force));
-            dx_end[k] = h * (self.vel[j] + dv_end[k]);
+            dx_end[k] = h * (self.vel[j] + theta * dv_end[k]);
         }
         // the prescribed ends (those not solved for)
         let known = |j: usize| match j {
@@ -76,10 +80,10 @@ impl Chain {
         // taut now), predict each segment's length at the end, and solve again with the
         // prediction until it holds (an active-set iteration; one pass when nothing changes).
         for s in 0..n {
-            self.active[s] = self.tension[s] > 0.0;
+            self.active[s] = self.seg[s].l > self.dl;
         }
         for _ in 0..ACTIVE_SET_PASSES {
-            self.solve(ends, h, &inv_w, &dv_end, &dx_end, (lo, hi));
+            self.solve(ends, h, theta, &inv_w, &dv_end, &dx_end, (lo, hi));
             let mut changed = false;
             for s in 0..n {
                 let step = |j: usize| match known(j) {
@@ -87,7 +91,7 @@ impl Chain {
                     None => h * (self.vel[j] + self.dv[j]),
                 };
                 let r = self.pos[s + 1] + step(s + 1) - self.pos[s] - step(s);
-                let taut = r.norm() > self.dl;
+                let taut = r.norm_squared() > self.dl * self.dl;
                 if taut != self.active[s] {
                     self.active[s] = taut;
                     changed = true;
@@ -97,24 +101,58 @@ impl Chain {
                 break;
             }
         }
+        // the tensions the sub-step applied, linearised as the solve took them: what the ends
+        // were moved with, and what the step reports (the segments' lengths after it carry
+        // the linearisation's second-order remainder, k·|Δx⊥|²/(2l): on a turning tow at one
+        // 4.2 ms sub-step, 0.24 % above the explicit chain's tension, while the linearised
+        // ones and the ends' forces were within 0.002 %)
+        for s in 0..n {
+            let step = |j: usize| match known(j) {
+                Some(e) => (dx_end[e], dv_end[e]),
+                None => (h * (self.vel[j] + self.dv[j]), self.dv[j]),
+            };
+            let ((xa, va), (xb, vb)) = (step(s), step(s + 1));
+            let seg = self.seg[s];
+            let ldot = (self.vel[s + 1] - self.vel[s] + vb - va).dot(&seg.t);
+            let stretch = if self.active[s] {
+                self.k * (seg.l - self.dl + (xb - xa).dot(&seg.t))
+            } else {
+                0.0
+            };
+            self.applied[s] = stretch + self.c * ldot;
+        }
+        // a solved end's unknown is θ·Δv, its path's velocity change (see `solve`); the pull
+        // it was moved with is its row's: W⁻¹·(Δv/h − a) + the force `a` includes
+        let mut pull = [None; 2];
         for (k, j) in [0, n].into_iter().enumerate() {
             if known(j).is_some() {
-                self.dv[j] = dv_end[k];
+                self.pos[j] += dx_end[k];
+                self.vel[j] += dv_end[k];
+            } else if let Some(iw) = inv_w[k] {
+                let dv = self.dv[j] / theta;
+                pull[k] = Some(iw * (dv / h - ends[k].acceleration) + ends[k].force);
+                self.pos[j] += h * (self.vel[j] + self.dv[j]);
+                self.vel[j] += dv;
             }
         }
-        for j in 0..=n {
+        for j in 1..n {
             self.vel[j] += self.dv[j];
             self.pos[j] += h * self.vel[j];
         }
+        pull
     }
 
     /// Assembles and solves the sub-step's system with the segments `self.active` taut:
     /// `self.dv` of the nodes `lo..=hi` (the others are prescribed ends, `dv_end`, `dx_end`).
+    /// A solved end moves by h·(v + θ·Δv): its unknown is u = θ·Δv, so that the system stays
+    /// symmetric, its mass block W⁻¹/θ, and the segment's damping and drag see the end's path
+    /// velocity v + u.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &mut self,
         ends: &[ChainEnd; 2],
         h: f64,
+        theta: f64,
         inv_w: &[Option<Matrix2<f64>>; 2],
         dv_end: &[Vector2<f64>; 2],
         dx_end: &[Vector2<f64>; 2],
@@ -128,12 +166,7 @@ impl Chain {
         };
         // the blocks: diag[j], off[j] (between j and j + 1), rhs[j], for the nodes 0..=n (the
         // prescribed ends' rows are assembled too, and not solved)
-        let sp = self.spec;
-        let half_rho_d = 0.5 * RHO_WATER * sp.diameter * self.dl;
-        let (cn, ct) = (
-            half_rho_d * sp.cdn,
-            half_rho_d * sp.cdt * std::f64::consts::PI,
-        );
+        let (cn, ct) = self.drag_coefficients;
         let m = self.m;
         for j in 0..=n {
             self.diag[j] = Matrix2::identity() * m;
@@ -142,7 +175,7 @@ impl Chain {
         for (k, j) in [0, n].into_iter().enumerate() {
             if let Some(iw) = inv_w[k] {
                 let e = &ends[k];
-                self.diag[j] = iw;
+                self.diag[j] = iw / theta;
                 self.rhs[j] += h * (iw * e.acceleration - e.force);
             }
         }
@@ -154,6 +187,7 @@ impl Chain {
                 l,
                 along,
                 across,
+                ..
             } = self.seg[s];
             let tt = t * t.transpose();
             // the drag's velocity Jacobian on the segment's mean velocity
@@ -161,17 +195,19 @@ impl Chain {
             let g =
                 (2.0 * cn * across.abs()) * (nrm * nrm.transpose()) + (2.0 * ct * along.abs()) * tt;
             let q = 0.25 * h * g;
-            // a segment taut at the sub-step's end: the spring and damper linearised about now
-            // (its tension may be negative now if it is slack now: it snaps taut within the
-            // sub-step); one slack at the end carries nothing. `force` holds the tensions of
+            // a segment taut at the sub-step's end: the spring linearised about now (its
+            // elastic force may be negative now if it is slack now: it snaps taut within the
+            // sub-step); one slack at the end has no spring. `force` holds the tensions of
             // now: the difference goes to the right-hand side.
-            let (stiff, damp, tension) = if self.active[s] {
-                let ldot = (self.vel[b] - self.vel[a]).dot(&t);
+            // the internal damping acts taut or slack (the chain's slack rule, `forces`)
+            let ldot = (self.vel[b] - self.vel[a]).dot(&t);
+            let damp = self.c * tt;
+            let (stiff, tension) = if self.active[s] {
                 let tension = self.k * (l - self.dl) + self.c * ldot;
                 let geometric = (tension.max(0.0) / l.max(1e-12)) * (Matrix2::identity() - tt);
-                (self.k * tt + geometric, self.c * tt, tension)
+                (self.k * tt + geometric, tension)
             } else {
-                (Matrix2::zeros(), Matrix2::zeros(), 0.0)
+                (Matrix2::zeros(), self.c * ldot)
             };
             let correction = h * (tension - self.tension[s]) * t;
             self.rhs[a] += correction;

@@ -2,8 +2,8 @@
 //! hulls in `physics`):
 //! K segments between two end points that the caller moves (a vehicle's hitch, a load's tow
 //! point), K − 1 free nodes of mass μ·Δl (plus the normal added mass, lumped), joined by axial
-//! springs that carry tension only — T = EA·ε + c·ε̇ while the segment is longer than its rest
-//! length Δl = L/K, nothing when it is not — with Morison drag on each segment on its velocity
+//! springs that pull only — T = EA·ε⁺ + c·ε̇, the spring while the segment is longer than its
+//! rest length Δl = L/K, the internal damping taut or slack (MoorDyn's rule) — with Morison drag on each segment on its velocity
 //! relative to the water, split into a normal part ½ρ·C_dn·d·Δl·|v_n|v_n and a tangential part
 //! ½ρ·C_dt·π·d·Δl·|v_t|v_t, half to each of its nodes (MoorDyn's lumping).
 //!
@@ -11,7 +11,8 @@
 //! per outer step (the axial wave is far faster than anything a rigid-body step resolves): the
 //! ends start from their positions and velocities at the start of the step and move either on
 //! straight lines ([`Chain::step`]) or as the bodies they hang on will ([`Chain::step_coupled`]:
-//! an estimated acceleration plus the body's mobility times the change of the chain's pull),
+//! the body's acceleration under its other forces plus its mobility times the chain's pull, on
+//! the path of the body's own integrator, [`Chain::with_body_substeps`]),
 //! and the chain hands back the mean force it put on each end over the step
 //! (what the hulls feel, held over the step like every user force), the end tensions, the
 //! largest tension and the energy bookkeeping. Stability of the explicit sub-step: the highest
@@ -28,7 +29,7 @@ pub const RHO_WATER: f64 = 1000.0;
 
 /// The implicit step keeps its one coarse sub-step when no segment's tension changed by more
 /// than this fraction of the largest tension (see `Chain::step_implicit`).
-pub const COARSE_TENSION_CHANGE: f64 = 0.02;
+pub const COARSE_TENSION_CHANGE: f64 = 0.1;
 
 /// ω_max·h kept at or below this by [`Chain::substeps_for`].
 pub const STABILITY_MARGIN: f64 = 1.0;
@@ -87,6 +88,12 @@ impl ChainSpec {
     /// The highest axial frequency of the chain, ω_max = 2·sqrt(EA/(m·Δl)) (rad/s).
     pub fn max_frequency(&self) -> f64 {
         2.0 * (self.ea / (self.node_mass() * self.segment_length())).sqrt()
+    }
+
+    /// The axial wave's transit time along the line, L·sqrt(μ′/EA) with μ′ the node mass per
+    /// unit length (s).
+    pub fn axial_transit(&self) -> f64 {
+        self.length * (self.node_mass() / (self.segment_length() * self.ea)).sqrt()
     }
 
     /// Checks the values (every number finite, sizes > 0, coefficients ≥ 0, the normal
@@ -150,21 +157,21 @@ pub struct ChainStep {
 }
 
 /// One end of a chain as [`Chain::step_coupled`] moves it: the body's attach point now, its
-/// estimated acceleration, its mobility (acceleration per unit force at the point, 2 × 2) and
-/// the chain force on it that the acceleration estimate already includes.
+/// acceleration under a given chain force, its mobility (acceleration per unit force at the
+/// point, 2 × 2) and that chain force.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChainEnd {
     /// The attach point's position at the start of the step (m, world frame).
     pub position: Vector2<f64>,
     /// The attach point's velocity at the start of the step (m/s, world frame).
     pub velocity: Vector2<f64>,
-    /// The body's estimated acceleration at the attach point (m/s², world frame): what it did
-    /// over the last step.
+    /// The attach point's acceleration while the chain pulls on it with `force` (m/s², world
+    /// frame): the plant gives the body's acceleration under every other force this step (its
+    /// drag, thrust, gusts, the other chains) with `force` zero.
     pub acceleration: Vector2<f64>,
     /// Acceleration of the attach point per unit force applied there (1/kg, 2 × 2, world frame).
     pub mobility: nalgebra::Matrix2<f64>,
-    /// The chain's mean force on the body over the last step (N, world frame), which
-    /// `acceleration` already includes.
+    /// The chain force (N, world frame) that `acceleration` includes.
     pub force: Vector2<f64>,
 }
 
@@ -181,14 +188,26 @@ pub enum Integrator {
     Implicit,
 }
 
-/// One segment as `Chain::forces` last saw it: unit tangent, length, and the water-relative
-/// mean velocity's components along and across it.
+/// Which segment tensions a step reports: those at the state (`Chain::forces`), or those the
+/// implicit sub-step applied.
+#[derive(Debug, Clone, Copy)]
+enum Tensions {
+    Current,
+    Applied,
+}
+
+/// One segment as `Chain::forces` last saw it: unit tangent, length, the water-relative mean
+/// velocity's components along and across it, and its forces.
 #[derive(Debug, Clone, Copy, Default)]
 struct Segment {
     t: Vector2<f64>,
     l: f64,
     along: f64,
     across: f64,
+    /// T·t: the segment's pull on its first node (minus it on its second).
+    pull: Vector2<f64>,
+    /// The segment's drag (N), half on each node.
+    drag: Vector2<f64>,
 }
 
 /// One chain cable's nodes (both ends included) and its scratch, allocated once.
@@ -200,7 +219,14 @@ pub struct Chain {
     k: f64,
     /// c / Δl: damping force per unit of elongation rate (N s/m).
     c: f64,
+    /// A segment's normal and tangential drag per squared speed, ½ρ·C_dn·d·Δl and
+    /// ½ρ·C_dt·πd·Δl (N s²/m²).
+    drag_coefficients: (f64, f64),
     substeps: usize,
+    /// The sub-step of the integrator that moves the bodies at the ends, as a fraction of the
+    /// outer step (1/n for Rapier's n solver sub-steps; 0 for a smooth path): see
+    /// [`Chain::with_body_substeps`].
+    body_h: f64,
     pos: Vec<Vector2<f64>>,
     vel: Vec<Vector2<f64>>,
     force: Vec<Vector2<f64>>,
@@ -216,12 +242,19 @@ pub struct Chain {
     dv: Vec<Vector2<f64>>,
     /// Per segment: taut at the end of the implicit sub-step (its active-set guess).
     active: Vec<bool>,
+    /// Per segment: the tension the last implicit sub-step applied (linearised, see
+    /// `advance_implicit`).
+    applied: Vec<f64>,
     /// Per segment, from the last `forces`: its geometry and relative water velocity.
     seg: Vec<Segment>,
     /// The implicit step's state before its coarse try.
     saved_pos: Vec<Vector2<f64>>,
     saved_vel: Vec<Vector2<f64>>,
     saved_tension: Vec<f64>,
+    saved_taut: Vec<bool>,
+    /// `force`, `tension` and `seg` hold the forces of the free nodes' current state (the
+    /// implicit step's last act), so that a step's start re-evaluates only its end segments.
+    fresh: bool,
 }
 
 impl Chain {
@@ -249,7 +282,15 @@ impl Chain {
             m: spec.node_mass(),
             k: spec.ea / dl,
             c: spec.damping / dl,
+            drag_coefficients: {
+                let half_rho_d = 0.5 * RHO_WATER * spec.diameter * dl;
+                (
+                    half_rho_d * spec.cdn,
+                    half_rho_d * spec.cdt * std::f64::consts::PI,
+                )
+            },
             substeps: substeps.max(1),
+            body_h: 0.0,
             pos,
             vel: vec![Vector2::zeros(); n + 1],
             force: vec![Vector2::zeros(); n + 1],
@@ -261,10 +302,13 @@ impl Chain {
             rhs: vec![Vector2::zeros(); n + 1],
             dv: vec![Vector2::zeros(); n + 1],
             active: vec![false; n],
+            applied: vec![0.0; n],
             seg: vec![Segment::default(); n],
             saved_pos: vec![Vector2::zeros(); n + 1],
             saved_vel: vec![Vector2::zeros(); n + 1],
             saved_tension: vec![0.0; n],
+            saved_taut: vec![false; n],
+            fresh: false,
             spec,
         }
     }
@@ -272,6 +316,19 @@ impl Chain {
     /// Steps the free nodes with `integrator` (explicit by default).
     pub fn with_integrator(mut self, integrator: Integrator) -> Self {
         self.integrator = integrator;
+        self
+    }
+
+    /// The ends' bodies are integrated by semi-implicit Euler in `n` sub-steps per outer step
+    /// (Rapier's solver sub-steps): the chain then moves each end as such a body moves its
+    /// attach point. Under a constant acceleration a over a step dt, n sub-steps of
+    /// v += a·h, x += h·v move a point by v·dt + a·dt²·(n + 1)/(2n), not by ½·a·dt² (with
+    /// Rapier's 4, dt·(3/8·v₀ + 5/8·v₁)); an end path that assumed the latter left the end
+    /// node up to a micrometre from the hull at each step's end, and the next step's start
+    /// kicked the end segment's tension by that much stretch. Without this (`n` = 0) the ends
+    /// follow the smooth path x + v·τ + ½·a·τ².
+    pub fn with_body_substeps(mut self, n: usize) -> Self {
+        self.body_h = if n == 0 { 0.0 } else { 1.0 / n as f64 };
         self
     }
 
@@ -306,6 +363,7 @@ impl Chain {
     pub fn set_state(&mut self, pos: &[Vector2<f64>], vel: &[Vector2<f64>]) {
         self.pos.copy_from_slice(pos);
         self.vel.copy_from_slice(vel);
+        self.fresh = false;
     }
 
     /// Segment tensions after the last sub-step (N).
@@ -365,54 +423,86 @@ impl Chain {
     /// Segment forces on the nodes at the current state; returns the power taken out by
     /// damping and drag.
     fn forces(&mut self, water: &dyn Fn(Vector2<f64>) -> Vector2<f64>) -> f64 {
-        let sp = &self.spec;
-        let half_rho_d = 0.5 * RHO_WATER * sp.diameter * self.dl;
-        let (cn, ct) = (
-            half_rho_d * sp.cdn,
-            half_rho_d * sp.cdt * std::f64::consts::PI,
-        );
-        self.force.fill(Vector2::zeros());
         let mut dissipated = 0.0;
-        for j in 0..sp.segments {
-            let r = self.pos[j + 1] - self.pos[j];
-            let l = r.norm();
-            let t = if l > 1e-12 { r / l } else { Vector2::zeros() };
-            let rel_v = self.vel[j + 1] - self.vel[j];
-            let ldot = rel_v.dot(&t);
-            // tension only while longer than the rest length; damping acts only then too
-            let mut tension = 0.0;
-            if l > self.dl {
-                let elastic = self.k * (l - self.dl);
-                tension = (elastic + self.c * ldot).max(0.0);
-                // what is not stored is lost: c·l̇², or the spring's release while clamped at 0
-                dissipated += (tension - elastic) * ldot;
-            }
-            self.tension[j] = tension;
-            self.force[j] += tension * t;
-            self.force[j + 1] -= tension * t;
-            // Morison drag on the segment's mean velocity relative to the water
-            let mid = 0.5 * (self.pos[j] + self.pos[j + 1]);
-            let v_mean = 0.5 * (self.vel[j] + self.vel[j + 1]);
-            let v = v_mean - water(mid);
-            // t is a unit vector (or 0): |v_t| = |v·t| and |v_n| = |v × t|, without the two
-            // square roots of the norms (this loop runs K × hundreds of sub-steps per step)
-            let (along, across) = (v.dot(&t), v.x * t.y - v.y * t.x);
-            let vt = along * t;
-            let vn = v - vt;
-            let f = -cn * across.abs() * vn - ct * along.abs() * vt;
-            // the drag's power on the chain (negative in still water; a current can feed it)
-            dissipated -= f.dot(&v_mean);
-            self.force[j] += 0.5 * f;
-            self.force[j + 1] += 0.5 * f;
-            // kept for the implicit sub-step's Jacobians, at this same state
-            self.seg[j] = Segment {
-                t,
-                l,
-                along,
-                across,
-            };
+        for j in 0..self.spec.segments {
+            dissipated += self.segment(j, water);
         }
+        for j in 0..=self.spec.segments {
+            self.node_force(j);
+        }
+        self.fresh = true;
         dissipated
+    }
+
+    /// [`Chain::forces`] after only the end nodes moved since it last ran (a step's start,
+    /// where the ends are put on the bodies): the two end segments are evaluated again, the
+    /// others kept (their water velocity then the one of the last evaluation, at the last
+    /// step's start: the field moves far slower than a step).
+    fn end_forces(&mut self, water: &dyn Fn(Vector2<f64>) -> Vector2<f64>) {
+        let n = self.spec.segments;
+        self.segment(0, water);
+        self.segment(n - 1, water);
+        for j in [0, 1, n - 1, n] {
+            self.node_force(j);
+        }
+    }
+
+    /// Segment `j`'s tension, geometry and drag at the current state (into `seg[j]` and
+    /// `tension[j]`); returns the power its damping and drag take out.
+    fn segment(&mut self, j: usize, water: &dyn Fn(Vector2<f64>) -> Vector2<f64>) -> f64 {
+        let (cn, ct) = self.drag_coefficients;
+        let r = self.pos[j + 1] - self.pos[j];
+        let l = r.norm();
+        let t = if l > 1e-12 { r / l } else { Vector2::zeros() };
+        let rel_v = self.vel[j + 1] - self.vel[j];
+        let ldot = rel_v.dot(&t);
+        // The spring pulls only while the segment is longer than its rest length; the
+        // internal damping acts taut or slack (MoorDyn's rule, T = EA·ε⁺ + c·ε̇, so a damping
+        // force may push a slack segment apart or together). Without damping on a slack
+        // segment its nodes are undamped between snaps, and the slack-start snap was chaotic:
+        // a 1e-12 m shift of an end path moved the snap peak by ~10 %.
+        let elastic = if l > self.dl {
+            self.k * (l - self.dl)
+        } else {
+            0.0
+        };
+        let tension = elastic + self.c * ldot;
+        self.tension[j] = tension;
+        // Morison drag on the segment's mean velocity relative to the water
+        let mid = 0.5 * (self.pos[j] + self.pos[j + 1]);
+        let v_mean = 0.5 * (self.vel[j] + self.vel[j + 1]);
+        let v = v_mean - water(mid);
+        // t is a unit vector (or 0): |v_t| = |v·t| and |v_n| = |v × t|, without the two
+        // square roots of the norms (this runs K times per sub-step)
+        let (along, across) = (v.dot(&t), v.x * t.y - v.y * t.x);
+        let vt = along * t;
+        let vn = v - vt;
+        let drag = -cn * across.abs() * vn - ct * along.abs() * vt;
+        // kept for the node forces and the implicit sub-step's Jacobians, at this same state
+        self.seg[j] = Segment {
+            t,
+            l,
+            along,
+            across,
+            pull: tension * t,
+            drag,
+        };
+        // what is not stored is lost, c·l̇², and the drag's power on the chain (negative in
+        // still water; a current can feed it)
+        self.c * ldot * ldot - drag.dot(&v_mean)
+    }
+
+    /// Node `j`'s force from its segments' pull and drag (half of each segment's drag to each
+    /// of its nodes).
+    fn node_force(&mut self, j: usize) {
+        let mut f = Vector2::zeros();
+        if j < self.spec.segments {
+            f += self.seg[j].pull + 0.5 * self.seg[j].drag;
+        }
+        if j > 0 {
+            f += 0.5 * self.seg[j - 1].drag - self.seg[j - 1].pull;
+        }
+        self.force[j] = f;
     }
 
     /// One outer step `dt` with prescribed ends: they move on straight lines from `a`, `b`
@@ -438,13 +528,12 @@ impl Chain {
     }
 
     /// One outer step `dt` coupled to the bodies at its ends: each end starts at its
-    /// position and velocity, accelerates at its estimated `acceleration` (what the body did
-    /// over the last step, under last step's mean chain force `force`) plus its `mobility`
-    /// times the change of the chain's force on it since, so that within the step the end
+    /// position and velocity and accelerates at its `acceleration` plus its `mobility` times
+    /// the change of the chain's force on it from `force`, so that within the step the end
     /// answers the chain as the hull will (a snap decelerates the vehicle while it happens, not
-    /// one step later). The body is then stepped with the mean force this returns; the path the
-    /// chain assumed and the body's own then differ by far less than with prescribed ends, and
-    /// that mismatch is what the end segments' strain jumps by at the next step.
+    /// one step later), on the path of the body's sub-steps ([`Chain::with_body_substeps`]).
+    /// The body is then stepped with the mean force this returns, and lands where the chain's
+    /// end did to within the variation of its acceleration over the step.
     pub fn step_coupled(
         &mut self,
         ends: &[ChainEnd; 2],
@@ -464,8 +553,10 @@ impl Chain {
         let inv_m = 1.0 / self.m;
         for _ in 0..self.substeps {
             let p_diss = self.forces(water);
-            self.record(&mut out, h, p_diss);
+            // the nodes move on from the state those forces are of
+            self.fresh = false;
             let (fa, fb) = (self.force[0], self.force[n]);
+            self.record(&mut out, h, p_diss, (fa, fb), Tensions::Current);
             for j in 1..n {
                 self.vel[j] += h * inv_m * self.force[j];
                 self.pos[j] += h * self.vel[j];
@@ -473,8 +564,8 @@ impl Chain {
             self.stop_at_walls();
             for (j, e, f) in [(0, &ends[0], fa), (n, &ends[1], fb)] {
                 let acc = e.acceleration + e.mobility * (f - e.force);
+                self.pos[j] += h * self.vel[j] + 0.5 * h * (h + self.body_h * dt) * acc;
                 self.vel[j] += h * acc;
-                self.pos[j] += h * self.vel[j];
             }
         }
         self.mean(out, self.substeps)
@@ -503,11 +594,18 @@ impl Chain {
         dt: f64,
         water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
     ) -> ChainStep {
-        self.forces(water);
+        if self.fresh {
+            self.end_forces(water);
+        } else {
+            self.forces(water);
+        }
         if self.substeps > 1 {
             self.saved_pos.copy_from_slice(&self.pos);
             self.saved_vel.copy_from_slice(&self.vel);
             self.saved_tension.copy_from_slice(&self.tension);
+            for (was, seg) in self.saved_taut.iter_mut().zip(&self.seg) {
+                *was = seg.l > self.dl;
+            }
             let out = self.implicit_substeps(ends, dt, 1, water);
             let largest = self
                 .tension
@@ -515,13 +613,12 @@ impl Chain {
                 .chain(&self.saved_tension)
                 .copied()
                 .fold(0.0, f64::max);
-            let calm = self
-                .tension
-                .iter()
-                .zip(&self.saved_tension)
-                .all(|(t, was)| {
-                    (*t > 0.0) == (*was > 0.0) && (t - was).abs() <= COARSE_TENSION_CHANGE * largest
-                });
+            let dl = self.dl;
+            let calm = (0..self.spec.segments).all(|s| {
+                (self.seg[s].l > dl) == self.saved_taut[s]
+                    && (self.tension[s] - self.saved_tension[s]).abs()
+                        <= COARSE_TENSION_CHANGE * largest
+            });
             if calm {
                 return out;
             }
@@ -545,24 +642,42 @@ impl Chain {
         let mut out = ChainStep::default();
         for _ in 0..count {
             let (fa, fb) = (self.force[0], self.force[n]);
-            self.advance_implicit(ends, h, fa, fb);
+            let moved_by = self.advance_implicit(ends, h, self.body_h * dt, fa, fb);
             self.stop_at_walls();
             let p_diss = self.forces(water);
-            self.record(&mut out, h, p_diss);
+            // a solved end hands its body the force it was moved with (the sub-step's
+            // linearised pull), so the body's step lands where the chain's end did
+            let pull = (
+                moved_by[0].unwrap_or(self.force[0]),
+                moved_by[1].unwrap_or(self.force[n]),
+            );
+            self.record(&mut out, h, p_diss, pull, Tensions::Applied);
         }
         self.mean(out, count)
     }
 
-    /// Adds the current forces, tensions and power (`p_diss`, from `forces`) to the sums of a
-    /// step over a sub-step `h`.
-    fn record(&self, out: &mut ChainStep, h: f64, p_diss: f64) {
+    /// Adds the end forces `(fa, fb)`, the tensions `which` and the power (`p_diss`, from
+    /// `forces`) to the sums of a step over a sub-step `h`.
+    fn record(
+        &self,
+        out: &mut ChainStep,
+        h: f64,
+        p_diss: f64,
+        (fa, fb): (Vector2<f64>, Vector2<f64>),
+        which: Tensions,
+    ) {
         let n = self.spec.segments;
-        let (fa, fb) = (self.force[0], self.force[n]);
+        let tension = match which {
+            Tensions::Current => &self.tension,
+            Tensions::Applied => &self.applied,
+        };
         out.force_a += fa;
         out.force_b += fb;
-        out.tension_a += self.tension[0];
-        out.tension_b += self.tension[n - 1];
-        out.max_tension = self.tension.iter().copied().fold(out.max_tension, f64::max);
+        // a line carries tension only: the damping's push on a slack segment is in the forces
+        // and not read as a negative tension
+        out.tension_a += tension[0].max(0.0);
+        out.tension_b += tension[n - 1].max(0.0);
+        out.max_tension = tension.iter().copied().fold(out.max_tension, f64::max);
         out.work_in -= (fa.dot(&self.vel[0]) + fb.dot(&self.vel[n])) * h;
         out.dissipated += p_diss * h;
     }

@@ -143,7 +143,9 @@ impl RapierPlant {
                         Some(ChainIntegrator::Implicit) => Integrator::Implicit,
                         _ => Integrator::Explicit,
                     };
-                    let chain = Chain::new(spec, v2(pv), v2(pl), sub).with_integrator(integrator);
+                    let chain = Chain::new(spec, v2(pv), v2(pl), sub)
+                        .with_integrator(integrator)
+                        .with_body_substeps(w.simulation.substeps as usize);
                     match w.tank.walls {
                         true => {
                             chain.with_walls(Vector2::new(w.tank.size[0], w.tank.size[1]) / 2.0)
@@ -166,7 +168,6 @@ impl RapierPlant {
                     joint,
                     chain,
                     chain_step: ChainStep::default(),
-                    chain_end_velocity: None,
                     length: v.cable.length,
                     model: v.cable.model,
                     breaking: v.cable.breaking_load,
@@ -220,6 +221,7 @@ impl RapierPlant {
             v_before: vec![Vector2::zeros(); n],
             spring: vec![0.0; n],
             external: vec![Vector2::zeros(); n + 1],
+            load_pending: (Vector2::zeros(), 0.0),
             profiling: false,
             timings: PlantTimings::default(),
         };

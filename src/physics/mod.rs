@@ -48,9 +48,6 @@ struct Cable {
     chain: Option<Chain>,
     /// The chain's last step.
     chain_step: ChainStep,
-    /// The attach points' velocities at the start of the last step (vehicle, load), from
-    /// which the next step's end accelerations are estimated; `None` before the first.
-    chain_end_velocity: Option<(Vector2<f64>, Vector2<f64>)>,
     length: f64,
     model: CableModel,
     breaking: Option<f64>,
@@ -122,6 +119,9 @@ pub struct RapierPlant {
     spring: Vec<f64>,
     /// External forces (gusts), load first, world frame.
     external: Vec<Vector2<f64>>,
+    /// The chains' pull on the load not yet replaced this step (force, torque about its
+    /// centre), while the chains are stepped one after the other.
+    load_pending: (Vector2<f64>, f64),
     profiling: bool,
     timings: PlantTimings,
 }
@@ -192,6 +192,15 @@ impl RapierPlant {
     /// Node positions of chain cable `i` (vehicle end first), for the replay and tests.
     pub fn chain_nodes(&self, i: usize) -> Option<&[Vector2<f64>]> {
         self.cables.get(i)?.chain.as_ref().map(|c| c.nodes())
+    }
+
+    /// How far chain cable `i`'s end nodes are from the hulls' attach points now (vehicle end,
+    /// load end; m): after a step, the gap between the path the chain moved its ends on and the
+    /// path the bodies took, which the next step closes by moving the ends onto the bodies.
+    pub fn chain_end_gap(&self, i: usize) -> Option<(f64, f64)> {
+        let nodes = self.chain_nodes(i)?;
+        let (pv, pl, _) = self.cable_points(i);
+        Some(((nodes[0] - pv).norm(), (nodes[nodes.len() - 1] - pl).norm()))
     }
 
     /// Number of rigid bodies and joints (for benchmarks and reports).

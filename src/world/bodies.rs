@@ -299,8 +299,9 @@ pub enum CableModel {
         /// Normal added-mass coefficient; 0 by default.
         #[serde(default, skip_serializing_if = "is_zero")]
         added_mass_n: f64,
-        /// Sub-steps of the cable per physics step; by default, for the implicit integrator the
-        /// fewest of at most 1 ms (a calm step takes one), for the explicit one the fewest that
+        /// Sub-steps of the cable per physics step; by default, for the implicit integrator 8
+        /// per axial transit time L·sqrt(μ′/EA) (a calm step takes one), for the explicit one
+        /// the fewest that
         /// keep ω_max·dt/substeps ≤ 1 (ω_max = 2·sqrt(EA/(m·Δl)), the chain's highest axial
         /// mode).
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -328,12 +329,13 @@ fn is_implicit(i: &ChainIntegrator) -> bool {
     *i == ChainIntegrator::Implicit
 }
 
-/// The implicit chain's longest default sub-step (s): what a snap needs resolved, not the
-/// axial wave (a calm step is taken in one sub-step anyway: `crate::chain`). Measured on
-/// worlds/slack_start_chain.toml (dt = 1/240 s): the run's peak segment tension 0.748 N at 5
-/// sub-steps against the explicit chain's 0.771 N (91 sub-steps); every step in one sub-step
-/// of 4.2 ms gives 1.93 N, the snap's impulse in one step.
-pub const IMPLICIT_CHAIN_H_MAX: f64 = 0.001;
+/// The implicit chain's default sub-steps per axial transit time L·sqrt(μ′/EA) (what a snap
+/// needs resolved, not the axial wave's segment time, which is K times shorter; a calm step is
+/// taken in one sub-step anyway: `crate::chain`). Measured on a 30 %-slack line of the bundled
+/// chain worlds snapping taut on prescribed ends (`tests/plant/chain_implicit.rs`, transit
+/// 1.84 ms, dt = 1/240 s): the peak segment tension −15.7 %, −5.7 %, −1.8 %, −1.2 % from the
+/// explicit chain's at 5, 10, 20, 40 sub-steps; 8 per transit is 19.
+pub const IMPLICIT_CHAIN_SUBSTEPS_PER_TRANSIT: f64 = 8.0;
 
 impl CableModel {
     /// The chain's description, for a chain cable of unstretched length `length`.
@@ -365,7 +367,8 @@ impl CableModel {
     }
 
     /// Sub-steps a chain cable takes per physics step `dt` (its own, or the fewest stable
-    /// for the explicit integrator, of at most [`IMPLICIT_CHAIN_H_MAX`] for the implicit).
+    /// for the explicit integrator, [`IMPLICIT_CHAIN_SUBSTEPS_PER_TRANSIT`] per axial transit
+    /// for the implicit).
     pub fn chain_substeps(&self, length: f64, dt: f64) -> Option<usize> {
         let spec = self.chain_spec(length)?;
         let (own, integrator) = match *self {
@@ -378,7 +381,10 @@ impl CableModel {
         };
         Some(own.unwrap_or_else(|| match integrator {
             ChainIntegrator::Explicit => crate::chain::Chain::substeps_for(&spec, dt) as usize,
-            ChainIntegrator::Implicit => ((dt / IMPLICIT_CHAIN_H_MAX).ceil() as usize).max(1),
+            ChainIntegrator::Implicit => {
+                let h = spec.axial_transit() / IMPLICIT_CHAIN_SUBSTEPS_PER_TRANSIT;
+                ((dt / h).ceil() as usize).max(1)
+            }
         }))
     }
 

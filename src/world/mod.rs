@@ -28,7 +28,7 @@ use crate::trajectory::exact;
 pub use crate::trajectory::ReferenceSpec;
 pub use bodies::{
     AddedMass, Cable, CableModel, ChainIntegrator, Drag, Hull, Load, LoadStart, SpeedLoop,
-    Thrusters, Vehicle, VehicleStart, IMPLICIT_CHAIN_H_MAX,
+    Thrusters, Vehicle, VehicleStart, IMPLICIT_CHAIN_SUBSTEPS_PER_TRANSIT,
 };
 pub use events::{
     Belief, BodyRef, Disturbances, Fault, GustTargets, LoadName, RandomGusts, ScheduledGust,

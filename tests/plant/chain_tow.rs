@@ -1,8 +1,10 @@
 //! Chain cables in the Rapier plant: a vehicle pulling the load in line on a chain cable without
 //! drag reaches the rope's steady speed and its end tensions carry the load's drag (the chain's
 //! coupling to the hulls is force-exact in steady state); with drag, the line's own drag adds to
-//! the vehicle's end and slows the tow; the ideal plant refuses chain cables; the world rules
-//! name the chain's fields and its sub-step limit.
+//! the vehicle's end and slows the tow; the chain moves its ends as the hulls move (from the
+//! first step, on the path of Rapier's sub-steps), so that they finish each step on the attach
+//! points; the ideal plant refuses chain cables; the world rules name the chain's fields and
+//! its sub-step limit.
 
 use crate::support;
 
@@ -166,4 +168,51 @@ fn the_ideal_plant_refuses_a_chain_and_the_rules_name_its_fields() {
         "simulation.dt",
         "chain's axial period",
     );
+}
+
+/// The largest gap between a chain's end nodes and the hulls' attach points after a step, over
+/// 6 s of a two-vehicle tow under a constant surge force on `paper_tank_chain`: over the whole
+/// run, and over its second half; `integrator` for both cables.
+fn end_gaps(integrator: &str) -> (f64, f64) {
+    let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank_chain.toml");
+    let set: Vec<String> = (0..2)
+        .map(|v| format!("vehicles.{v}.cable.model.integrator=\"{integrator}\""))
+        .collect();
+    let w = flotilla::world::load_world(world.as_ref(), &set).expect("world");
+    let mut plant = RapierPlant::new(&support::model(&w));
+    let cmd = vec![
+        Wrench {
+            force: 0.02,
+            torque: 0.0
+        };
+        2
+    ];
+    let steps = (6.0 / w.simulation.dt) as usize;
+    let (mut all, mut late) = (0.0f64, 0.0f64);
+    for k in 0..steps {
+        plant.step(&cmd).expect("step");
+        for i in 0..2 {
+            let (a, b) = plant.chain_end_gap(i).expect("a chain");
+            all = all.max(a).max(b);
+            if k >= steps / 2 {
+                late = late.max(a).max(b);
+            }
+        }
+    }
+    (all, late)
+}
+
+#[test]
+fn a_chain_s_ends_finish_each_step_on_the_hulls_attach_points() {
+    for integrator in ["implicit", "explicit"] {
+        let (all, late) = end_gaps(integrator);
+        eprintln!("{integrator}: largest end gap {all:.3e} m, {late:.3e} m over the second half");
+        // measured: 9.7e-7 / 1.1e-8 m implicit, 1.0e-6 / 9.9e-9 m explicit (the largest while
+        // the tow starts, its tension rising 0 → 13 mN in four steps); with the end moved by
+        // the last step's acceleration and ½·a·dt² (before): 4.8e-6 / 8.8e-7 m
+        assert!(
+            all < 1.5e-6 && late < 2e-8,
+            "{integrator}: {all:.3e}, {late:.3e}"
+        );
+    }
 }
