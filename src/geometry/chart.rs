@@ -141,6 +141,18 @@ pub fn force_covector(
     inputs: &Inputs,
 ) -> DVector<f64> {
     let mut f = DVector::zeros(model.dim_q());
+    force_covector_into(model, q, qdot, inputs, &mut f);
+    f
+}
+
+/// [`force_covector`] into a caller's buffer (no allocation: the ideal plant's step).
+pub fn force_covector_into(
+    model: &TowModel,
+    q: &DVector<f64>,
+    qdot: &DVector<f64>,
+    inputs: &Inputs,
+    f: &mut DVector<f64>,
+) {
     let uu = u(q[2]);
     let v = uu.dot(&Vector2::new(qdot[0], qdot[1]));
     let fl = -model.load_surge_drag(v);
@@ -156,7 +168,6 @@ pub fn force_covector(
         f[k + 1] = fi * ui.y;
         f[k + 2] = inputs[i].1 - veh.yaw_drag(qdot[k + 2]);
     }
-    f
 }
 
 /// P(Y) = P G⁻¹ F: the part of the applied force that does work on D (erratum E7: this is not

@@ -3,7 +3,9 @@
 //! solved as the KKT system [G Aᵀ; A 0][q̈; −λ] = [F; −Ȧq̇] with a dense LU, plus a plain RK4
 //! integrator on (q, q̇) with no projection onto the constraints. It shares nothing with
 //! `TowModel::reduced_dynamics` except the chart and the force covector, so agreement between the
-//! two is evidence for both. Oracle only: dense and slow.
+//! two is evidence for both. Oracle only: dense and slow. The ideal plant (`crate::ideal`)
+//! integrates the same DAE with its own solver (the Schur complement by Cholesky, projected onto
+//! the constraints after each step) and shares only Ȧq̇ and F with this one.
 //!
 //! Multipliers, with the row order of `constraint_a`: λ_0 (load no-sway), λ_1..λ_N (vehicle
 //! no-sway), λ_{N+1}..λ_{2N} (cable rows, scaled as dC_i/2). Since the cable row's load part is
@@ -37,8 +39,19 @@ pub fn constraint_a_dot_qdot(
     q: &DVector<f64>,
     qdot: &DVector<f64>,
 ) -> DVector<f64> {
+    let mut out = DVector::zeros(1 + 2 * model.n());
+    constraint_a_dot_qdot_into(model, q, qdot, &mut out);
+    out
+}
+
+/// [`constraint_a_dot_qdot`] into a caller's buffer (no allocation: the ideal plant's step).
+pub fn constraint_a_dot_qdot_into(
+    model: &TowModel,
+    q: &DVector<f64>,
+    qdot: &DVector<f64>,
+    out: &mut DVector<f64>,
+) {
     let nv = model.n();
-    let mut out = DVector::zeros(1 + 2 * nv);
     let th = q[2];
     let pd = Vector2::new(qdot[0], qdot[1]);
     let thd = qdot[2];
@@ -56,7 +69,6 @@ pub fn constraint_a_dot_qdot(
         out[1 + nv + i] = rd.norm_squared() + d * thd * thd * r.dot(&super::u(th))
             - h * thid * thid * r.dot(&super::u(thi));
     }
-    out
 }
 
 /// Solve [G Aᵀ; A 0][q̈; −λ] = [F; −Ȧq̇] at a consistent state (q̇ ∈ D). `None` if the KKT

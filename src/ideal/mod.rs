@@ -1,11 +1,15 @@
 //! The ideal plant: exactly the geometric model (taut inextensible cables meeting at one tow
 //! point, each hitched on its vehicle's axis, perfect no-sway at the hull centres, the world's
-//! surge and yaw drag, linear and quadratic), the reduced ODE of the model
-//! notes §3.3 integrated by RK4 at the world's dt with the inputs held over the step. A cable
+//! surge and yaw drag, linear and quadratic), integrated in full coordinates with the
+//! constraints' multipliers (`dae.rs`: the model notes' §3.3 system before its reduction, which
+//! stays regular where a vehicle's axis is perpendicular to its cable) by RK4 at the world's dt
+//! with the inputs held over the step, projected back onto the constraints after each step. A cable
 //! whose multiplier (tension) goes negative is reported slack: the bilateral model no longer
 //! holds there, and the run says so instead of carrying on silently. A uniform constant current
 //! is exact (the model in the frame moving with the water); the world's initial velocities are
 //! then through the water.
+
+mod dae;
 
 use nalgebra::{DVector, Vector2};
 use thiserror::Error;
@@ -118,16 +122,15 @@ pub struct IdealPlant {
     /// The uniform current (m/s); zero in still water.
     current: Vector2<f64>,
     q: DVector<f64>,
+    /// q̇, the chart velocities.
+    qd: DVector<f64>,
+    /// ν = (v, ω, ω_i) of q̇ (published for tests and oracles).
     nu: DVector<f64>,
     dt: f64,
     state: PlantState,
     inputs: Vec<(f64, f64)>,
     tensions: Vec<f64>,
-    // RK4 workspace (no allocation per step)
-    k_q: [DVector<f64>; 4],
-    k_nu: [DVector<f64>; 4],
-    q_tmp: DVector<f64>,
-    nu_tmp: DVector<f64>,
+    dae: dae::Dae,
 }
 
 impl IdealPlant {
@@ -169,8 +172,6 @@ impl IdealPlant {
                 )));
             }
         }
-        let dq = model.dim_q();
-        let dn = model.dim_nu();
         let current = match w.water.current {
             crate::world::Current::Uniform { velocity } => Vector2::from(velocity),
             _ => Vector2::zeros(),
@@ -186,14 +187,26 @@ impl IdealPlant {
             },
             inputs: vec![(0.0, 0.0); n],
             tensions: vec![0.0; n],
-            k_q: std::array::from_fn(|_| DVector::zeros(dq)),
-            k_nu: std::array::from_fn(|_| DVector::zeros(dn)),
-            q_tmp: DVector::zeros(dq),
-            nu_tmp: DVector::zeros(dn),
+            dae: dae::Dae::new(&model),
+            qd: model.qdot(&q, &nu),
             model,
             q,
             nu,
         };
+        if let Some(i) = (0..n).find(|&i| {
+            let t = p.model.cable_terms(&p.q, &p.nu, i);
+            !t.v_i.is_finite() || t.b.abs() < 1e-9 * t.len
+        }) {
+            return Err(IdealError(format!(
+                "vehicles[{i}] starts with its axis perpendicular to its cable: its surge speed \
+                 is not set by the start velocities"
+            )));
+        }
+        if !p.dae.project(&p.model, &mut p.q, &mut p.qd) {
+            return Err(IdealError(
+                "its constraints are degenerate at the start".into(),
+            ));
+        }
         p.publish();
         // the cables were checked taut above; with no input yet their tension is zero
         for c in &mut p.state.cables {
@@ -202,9 +215,15 @@ impl IdealPlant {
         Ok(p)
     }
 
-    /// The chart coordinates q and generalized velocities ν (for tests and oracles).
+    /// The chart coordinates q and generalized velocities ν = (v, ω, ω_i) (for tests and
+    /// oracles).
     pub fn coordinates(&self) -> (&DVector<f64>, &DVector<f64>) {
         (&self.q, &self.nu)
+    }
+
+    /// The chart velocities q̇.
+    pub fn velocities(&self) -> &DVector<f64> {
+        &self.qd
     }
 
     /// The reduced towing model the plant integrates.
@@ -214,29 +233,40 @@ impl IdealPlant {
 
     fn publish(&mut self) {
         let m = &self.model;
-        let (q, nu) = (&self.q, &self.nu);
+        let (q, qd) = (&self.q, &self.qd);
         let th = q[2];
         // the water frame's origin is the ground's at t = 0
         let (drift, c) = (self.current * self.state.t, self.current);
+        self.nu[0] = crate::geometry::u(th).dot(&Vector2::new(qd[0], qd[1]));
+        self.nu[1] = qd[2];
         self.state.load = BodyState {
             position: Vector2::new(q[0], q[1]) + drift,
             heading: th,
-            velocity: nu[0] * crate::geometry::u(th) + c,
-            yaw_rate: nu[1],
+            velocity: Vector2::new(qd[0], qd[1]) + c,
+            yaw_rate: qd[2],
         };
-        m.reduced_dynamics(q, nu, &self.inputs, &mut self.nu_tmp, &mut self.tensions);
+        // the tensions at the new state under the held inputs (NaN if the KKT system is
+        // singular: the step reports it)
+        if !self
+            .dae
+            .tensions_at(m, q, qd, &self.inputs, &mut self.tensions)
+        {
+            self.tensions.fill(f64::NAN);
+        }
+        let pa = m.attach_point(q);
         for i in 0..m.n() {
-            let t = m.cable_terms(q, nu, i);
             let (pi, thi) = TowModel::vehicle_pose(q, i);
+            let k = 3 + 3 * i;
+            self.nu[2 + i] = qd[k + 2];
             self.state.vehicles[i] = BodyState {
                 position: pi + drift,
                 heading: thi,
-                velocity: t.v_i * crate::geometry::u(thi) + c,
-                yaw_rate: nu[2 + i],
+                velocity: Vector2::new(qd[k], qd[k + 1]) + c,
+                yaw_rate: qd[k + 2],
             };
             let tension = self.tensions[i];
             self.state.cables[i] = CableState {
-                length: t.len,
+                length: (m.hitch_point(q, i) - pa).norm(),
                 tension: tension.max(0.0),
                 condition: if tension > crate::plant::TAUT_THRESHOLD {
                     CableCondition::Taut
@@ -247,20 +277,6 @@ impl IdealPlant {
                 chain: None,
             };
         }
-    }
-
-    fn deriv(&mut self, stage: usize) {
-        let m = &self.model;
-        m.qdot_into(&self.q_tmp, &self.nu_tmp, &mut self.k_q[stage]);
-        let mut nd = std::mem::take(&mut self.k_nu[stage]);
-        m.reduced_dynamics(
-            &self.q_tmp,
-            &self.nu_tmp,
-            &self.inputs,
-            &mut nd,
-            &mut self.tensions,
-        );
-        self.k_nu[stage] = nd;
     }
 }
 
@@ -274,24 +290,12 @@ impl Plant for IdealPlant {
             *inp = (w.force, w.torque);
         }
         let h = self.dt;
-        self.q_tmp.copy_from(&self.q);
-        self.nu_tmp.copy_from(&self.nu);
-        self.deriv(0);
-        for (stage, frac) in [(1usize, 0.5), (2, 0.5), (3, 1.0)] {
-            self.q_tmp.copy_from(&self.q);
-            self.q_tmp.axpy(frac * h, &self.k_q[stage - 1], 1.0);
-            self.nu_tmp.copy_from(&self.nu);
-            self.nu_tmp.axpy(frac * h, &self.k_nu[stage - 1], 1.0);
-            self.deriv(stage);
-        }
-        for s in 0..4 {
-            let wgt = h / 6.0 * if s == 1 || s == 2 { 2.0 } else { 1.0 };
-            self.q.axpy(wgt, &self.k_q[s], 1.0);
-            self.nu.axpy(wgt, &self.k_nu[s], 1.0);
-        }
-        if self.q.iter().chain(self.nu.iter()).any(|x| !x.is_finite()) {
+        let ok = self
+            .dae
+            .step(&self.model, &mut self.q, &mut self.qd, &self.inputs, h);
+        if !ok || self.q.iter().chain(self.qd.iter()).any(|x| !x.is_finite()) {
             return Err(PlantFault::NonFinite(
-                "the reduced model's state (a vehicle nearly perpendicular to its cable?)".into(),
+                "the constrained model's state (its constraints lost rank)".into(),
             ));
         }
         self.state.t += h;

@@ -1,8 +1,11 @@
 //! The ideal plant itself (not just the reduced model): stepped through the `Plant` interface
 //! with constant thrusts from the paper tank's start (cables at the vehicles' centres), its
 //! trajectory agrees with the independently integrated KKT DAE to ≤ 1e-8 m over 3 s at
-//! dt = 1/120 s (a step the world's rules accept; plants are built only for valid worlds), its cable constraints drift ≤ 1e-10 m² without projection, and a cable whose
-//! multiplier goes negative is reported slack (and counted) instead of being carried on silently.
+//! dt = 1/120 s (a step the world's rules accept; plants are built only for valid worlds), its
+//! cable constraints drift ≤ 1e-10 m², it converges at fourth order through the pose where a
+//! stern-hitched vehicle's axis is perpendicular to its taut cable (where the reduced ODE it
+//! replaced divided by zero), and a cable whose multiplier goes negative is reported slack (and
+//! counted) instead of being carried on silently.
 
 use crate::support;
 
@@ -98,4 +101,82 @@ fn negative_multiplier_is_reported_as_slack() {
         metrics.slack_events >= 1 && metrics.slack_fraction > 0.5,
         "{metrics:?}"
     );
+}
+
+/// The stern-hitched paper pair with vehicle 0 turned by a steady torque through the pose where
+/// its axis is perpendicular to its (taut) cable, both thrusting ahead: the ideal plant's load
+/// and vehicle positions after `seconds` s at step `dt`, the time the crossing happened, and
+/// the smallest cable-0 tension within 0.1 s of it.
+fn through_the_perpendicular(dt: f64, seconds: f64) -> (DVector<f64>, f64, f64) {
+    let mut w = support::paper();
+    for v in &mut w.vehicles {
+        v.cable.vehicle_attach = [-0.06, 0.0];
+    }
+    w.simulation.dt = dt;
+    let mut p = IdealPlant::new(&support::model(&w)).expect("ideal");
+    let model = p.model().clone();
+    // the torque beats the stern hitch's weathervane moment (T·|h| ≈ 1.2e-3 N m)
+    let cmd = [
+        Wrench {
+            force: 0.02,
+            torque: 1.5e-3,
+        },
+        Wrench {
+            force: 0.02,
+            torque: 0.0,
+        },
+    ];
+    let b0 = |q: &DVector<f64>| {
+        let r = model.hitch_point(q, 0) - model.attach_point(q);
+        r.dot(&flotilla::geometry::u(q[5]))
+    };
+    let (mut crossed, mut t_min) = (f64::NAN, f64::INFINITY);
+    let mut tensions = Vec::new();
+    let mut last = b0(p.coordinates().0);
+    let steps = (seconds / dt).round() as usize;
+    for k in 1..=steps {
+        p.step(&cmd).expect("step");
+        let b = b0(p.coordinates().0);
+        if crossed.is_nan() && b.signum() != last.signum() {
+            crossed = k as f64 * dt;
+        }
+        last = b;
+        tensions.push((k as f64 * dt, p.state().cables[0].tension));
+    }
+    for (t, tension) in tensions {
+        if (t - crossed).abs() <= 0.1 {
+            t_min = t_min.min(tension);
+        }
+    }
+    (p.coordinates().0.clone(), crossed, t_min)
+}
+
+#[test]
+fn the_ideal_plant_converges_through_a_vehicle_perpendicular_to_its_cable() {
+    let seconds = 3.0;
+    let (fine, crossed, tension) = through_the_perpendicular(DT / 32.0, seconds);
+    assert!(
+        crossed > 0.2 && crossed < seconds - 0.5 && tension > 1e-3,
+        "the run must cross the perpendicular pose under a taut cable: at {crossed} s, {tension} N"
+    );
+    let errors: Vec<f64> = [1.0, 2.0, 4.0]
+        .iter()
+        .map(|k| {
+            let (q, _, _) = through_the_perpendicular(DT / k, seconds);
+            (0..3)
+                .map(|b| {
+                    ((q[3 * b] - fine[3 * b]).powi(2) + (q[3 * b + 1] - fine[3 * b + 1]).powi(2))
+                        .sqrt()
+                })
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    eprintln!("crossed at {crossed:.3} s (cable-0 tension ≥ {tension:.4} N within 0.1 s); errors against dt/32 at dt, dt/2, dt/4: {errors:?} m");
+    // measured: 2.24e-8, 1.23e-9, 7.5e-11 m (ratios 18.2, 16.4: fourth order); the reduced-ODE
+    // plant this replaced, which divides by the cable's component along the vehicle's axis:
+    // 5.4e-2, 1.2e-2, 2.2e-3 m, and 0.2 / 0.01 / 0.05 m with twice the torque (no convergence)
+    assert!(errors[0] < 3e-8, "{errors:?}");
+    for w in errors.windows(2) {
+        assert!(w[1] < w[0] / 10.0, "fourth order expected: {errors:?}");
+    }
 }
