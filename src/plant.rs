@@ -44,8 +44,9 @@ impl BodyState {
 /// Whether a cable carries load.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CableCondition {
-    /// The cable carries load (a rope's tension is above [`TAUT_THRESHOLD`]; a chain's chord
-    /// is within [`CHAIN_SLACK_TOLERANCE`] of its length).
+    /// The cable carries load (a rope's tension is above [`TAUT_THRESHOLD`]; so is every
+    /// segment's of a chain, at the end of the step; before the first step a chain's chord is
+    /// within [`CHAIN_SLACK_TOLERANCE`] of its length).
     #[default]
     Taut,
     /// The cable has gone slack and carries no load.
@@ -93,8 +94,8 @@ pub struct ChainReading {
     pub bow: f64,
 }
 
-/// A chain cable is slack when its chord is shorter than its length by more than this
-/// fraction of the length.
+/// A chain cable starts slack when its chord is shorter than its length by more than this
+/// fraction of the length (after a step, a chain is slack while a segment carries no tension).
 pub const CHAIN_SLACK_TOLERANCE: f64 = 0.01;
 
 /// The true state of the whole plant.

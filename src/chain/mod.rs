@@ -149,6 +149,8 @@ pub struct ChainStep {
     pub tension_b: f64,
     /// Largest segment tension at any sub-step (N).
     pub max_tension: f64,
+    /// Smallest segment tension at the step's end (N; ≤ 0 where a segment is slack).
+    pub min_tension: f64,
     /// Work done on the chain by the two ends during the step (J).
     pub work_in: f64,
     /// Energy taken out of the chain during the step by internal damping and drag (J): a loss
@@ -678,6 +680,8 @@ impl Chain {
         out.tension_a += tension[0].max(0.0);
         out.tension_b += tension[n - 1].max(0.0);
         out.max_tension = tension.iter().copied().fold(out.max_tension, f64::max);
+        // the last sub-step's is the step's end
+        out.min_tension = tension.iter().copied().fold(f64::INFINITY, f64::min);
         out.work_in -= (fa.dot(&self.vel[0]) + fb.dot(&self.vel[n])) * h;
         out.dissipated += p_diss * h;
     }

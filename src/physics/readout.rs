@@ -6,9 +6,7 @@
 use rapier2d_f64::prelude::*;
 
 use super::RapierPlant;
-use crate::plant::{
-    CableCondition, CableState, ChainReading, PlantFault, CHAIN_SLACK_TOLERANCE, TAUT_THRESHOLD,
-};
+use crate::plant::{CableCondition, CableState, ChainReading, PlantFault, TAUT_THRESHOLD};
 
 impl RapierPlant {
     pub(super) fn read_out(&mut self) -> Result<(), PlantFault> {
@@ -49,7 +47,9 @@ impl RapierPlant {
             let c = &self.cables[i];
             if let Some(chain) = &c.chain {
                 let s = c.chain_step;
-                let mut condition = if d < (1.0 - CHAIN_SLACK_TOLERANCE) * c.length {
+                // slack while a segment carries nothing: a line bowed by its drag but pulling
+                // end to end is taut (its chord can be well short of its length)
+                let mut condition = if s.min_tension <= TAUT_THRESHOLD {
                     CableCondition::Slack
                 } else {
                     CableCondition::Taut

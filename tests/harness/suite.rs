@@ -199,8 +199,8 @@ fn the_team_size_axis_gives_n_vehicles() {
 fn the_standard_suite_has_at_least_48_valid_scenarios() {
     let reg = Registry::builtin();
     let plan = Plan::load_suite(Path::new(STANDARD), &reg).unwrap_or_else(|e| panic!("{e}"));
-    // 94 scenarios (50 reference × N × hitch, 6 circle sizes, 38 perturbed)
-    assert!(plan.cells >= 48, "{} scenarios", plan.cells);
+    // 118 scenarios (50 reference × N × hitch, 6 circle sizes, 38 perturbed, 24 on chains)
+    assert_eq!(plan.cells, 118, "{} scenarios", plan.cells);
     assert!(plan.seeds >= 3);
     let names: Vec<String> = reg.names().split(", ").map(String::from).collect();
     assert_eq!(
@@ -226,12 +226,25 @@ fn the_standard_suite_has_at_least_48_valid_scenarios() {
 }
 
 #[test]
-fn the_chain_suite_plans_24_scenarios_with_every_line_set() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/chain.toml");
+fn the_standard_suite_plans_24_chain_scenarios_with_every_line_set() {
     let reg = Registry::builtin();
-    let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(plan.cells, 24);
-    assert_eq!(plan.success.settled_rms_max, 0.02);
+    let plan = Plan::load_suite(Path::new(STANDARD), &reg).unwrap_or_else(|e| panic!("{e}"));
+    let chain: Vec<_> = plan
+        .families
+        .iter()
+        .filter(|f| f.world.ends_with("paper_tank_chain.toml"))
+        .collect();
+    let names: Vec<&str> = chain.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "chain_light_tan",
+            "chain_heavy_tan",
+            "chain_light_circle",
+            "chain_light_line"
+        ]
+    );
+    assert_eq!(chain.iter().map(|f| f.cells).sum::<u64>(), 24);
     // the heavy family's line is every vehicle's, not only the replicated first one's
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -263,12 +276,6 @@ fn the_chain_suite_plans_24_scenarios_with_every_line_set() {
             other => panic!("{other:?}"),
         }
     }
-    let out = dir("chain_one");
-    let stdout = suite(Path::new(path), &out, &["--shard", "0/192"]);
-    assert!(
-        stdout.contains("192 runs in the suite, 1 in this shard"),
-        "{stdout}"
-    );
 }
 
 #[test]

@@ -3,7 +3,8 @@
 //! coupling to the hulls is force-exact in steady state); with drag, the line's own drag adds to
 //! the vehicle's end and slows the tow; the chain moves its ends as the hulls move (from the
 //! first step, on the path of Rapier's sub-steps), so that they finish each step on the attach
-//! points; the ideal plant refuses chain cables; the world rules name the chain's fields and
+//! points; a line bowed by a cross current but pulling end to end reads taut; the ideal plant
+//! refuses chain cables; the world rules name the chain's fields and
 //! its sub-step limit.
 
 use crate::support;
@@ -215,4 +216,44 @@ fn a_chain_s_ends_finish_each_step_on_the_hulls_attach_points() {
             "{integrator}: {all:.3e}, {late:.3e}"
         );
     }
+}
+
+/// paper_tank_chain under `formation_pd` held on its path in a 2 cm/s current from −y (the lines
+/// bow: a free tow would drift with the water), the log's rows after 15 s: how many have a chord
+/// more than 1 % short of the line's length, and how many of those read taut.
+#[test]
+fn a_chain_bowed_by_a_cross_current_but_pulling_end_to_end_reads_taut() {
+    let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank_chain.toml");
+    let set = [
+        "water.current={kind=\"uniform\",velocity=[0.0,0.02]}".to_string(),
+        "controller.kind=\"formation_pd\"".to_string(),
+    ];
+    let reg = flotilla::control::registry::Registry::builtin();
+    let model = flotilla::world::Model::load(world.as_ref(), &set, &reg).expect("world");
+    let mut log = Vec::new();
+    let m = flotilla::runner::Episode::of(&model)
+        .runner(&model, &reg)
+        .expect("runner")
+        .run(Some(&mut log))
+        .expect("no i/o");
+    let mut rd = csv::Reader::from_reader(log.as_slice());
+    let head = rd.headers().expect("header").clone();
+    let col = |name: &str| head.iter().position(|h| h == name).expect(name);
+    let (t, len, state) = (col("t"), col("c0_length"), col("c0_state"));
+    let (mut bowed, mut taut) = (0, 0);
+    for row in rd.records() {
+        let row = row.expect("row");
+        let short = 1.0 - row[len].parse::<f64>().unwrap() / 0.30;
+        if row[t].parse::<f64>().unwrap() >= 15.0 && short > 0.01 {
+            bowed += 1;
+            taut += (&row[state] == "taut") as usize;
+        }
+    }
+    eprintln!(
+        "{bowed} settled rows with the chord > 1 % short, {taut} of them taut; settled slack {:.3}",
+        m.slack_fraction_settled
+    );
+    // measured: 181 such rows, all taut, settled slack 0 (by the chord rule before: all 181
+    // slack)
+    assert!(bowed > 50 && taut == bowed, "{taut} of {bowed}");
 }
