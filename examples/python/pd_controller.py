@@ -10,13 +10,15 @@ in the order of ``src/control/formation_pd.rs``, so the run matches the Rust con
 """
 
 import math
+from typing import Any, List, Optional, Tuple
 
 import numpy as np
+import numpy.typing as npt
 
 import flotilla
 
 
-def wrap_angle(a):
+def wrap_angle(a: float) -> float:
     """(-pi, pi], as the Rust code computes it."""
     r = math.fmod(a + math.pi, math.tau)
     if r < 0.0:
@@ -25,7 +27,7 @@ def wrap_angle(a):
     return r + math.tau if r <= -math.pi else r
 
 
-def default_cable_angles(n):
+def default_cable_angles(n: int) -> List[float]:
     spread = math.radians(30.0 if n <= 2 else 35.0)
     if n == 1:
         return [0.0]
@@ -35,16 +37,23 @@ def default_cable_angles(n):
 class FormationPd:
     """``formation_pd`` with its default gains; ``update`` returns (N, 2) force/torque."""
 
-    def __init__(self, omega_n=1.2, zeta=1.0, heading_omega_n=4.0, heading_zeta=1.0, cable_angles=None):
+    def __init__(
+        self,
+        omega_n: float = 1.2,
+        zeta: float = 1.0,
+        heading_omega_n: float = 4.0,
+        heading_zeta: float = 1.0,
+        cable_angles: Optional[List[float]] = None,
+    ) -> None:
         self.wn, self.z = omega_n, zeta
         self.hwn, self.hz = heading_omega_n, heading_zeta
         self.cable_angles = cable_angles
 
-    def reset(self, plant, seed):
+    def reset(self, plant: Any, seed: int) -> None:
         self.plant = plant
         n = len(plant.vehicles)
         angles = self.cable_angles or default_cable_angles(n)
-        self.slots = []
+        self.slots: List[Tuple[float, float, float]] = []
         for v, phi in zip(plant.vehicles, angles):
             c, s = math.cos(phi), math.sin(phi)
             ax, ay = v.vehicle_attach
@@ -53,10 +62,10 @@ class FormationPd:
             wx = (lx + v.cable_length * c) - (c * ax + -s * ay)
             wy = (ly + v.cable_length * s) - (s * ax + c * ay)
             self.slots.append((wx, wy, phi))
-        self.held = [None] * n
+        self.held: List[Any] = [None] * n
         self.out = np.zeros((n, 2))
 
-    def update(self, obs):
+    def update(self, obs: Any) -> npt.NDArray[np.float64]:
         for i, m in enumerate(obs.vehicles):
             if m is not None:
                 self.held[i] = m
@@ -65,7 +74,7 @@ class FormationPd:
             self.out[i] = (0.0, 0.0) if m is None else self.command(i, m, r)
         return self.out
 
-    def command(self, i, m, r):
+    def command(self, i: int, m: Any, r: Any) -> Tuple[float, float]:
         p = self.plant
         n = float(max(len(p.vehicles), 1))
         ld = p.load.drag
@@ -107,13 +116,13 @@ class FormationPd:
 KEYS = ["tracking_rms_settled_m", "tracking_rms_m", "tracking_max_m", "heading_rms_rad", "peak_tension_n", "mean_tension_n", "thrust_effort_ns"]
 
 
-def main():
+def main() -> None:
     world = flotilla.load_world("paper_tank")
     ours = flotilla.run(world, FormationPd())
     theirs = flotilla.run(world, "formation_pd")
     for k in KEYS:
         a, b = ours.get(k), theirs.get(k)
-        rel = abs(a - b) / max(abs(b), 1e-300) if isinstance(b, float) else None
+        rel = abs(a - b) / max(abs(b), 1e-300) if isinstance(a, float) and isinstance(b, float) else None
         print(f"{k:28s} python {a!r:>24}  rust {b!r:>24}  relative difference {rel}")
     print("termination", ours["termination"], theirs["termination"])
 

@@ -12,11 +12,11 @@ import numpy as np
 import flotilla
 
 
-def main(controller="geometric", out="paper_tank.png"):
-    import matplotlib
+def main(controller: str = "geometric", out: str = "paper_tank.png") -> str:
+    import matplotlib  # type: ignore[import-not-found, unused-ignore]
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # type: ignore[import-not-found, unused-ignore]
 
     metrics, log = flotilla.run_with_log("paper_tank", controller)
     err = np.hypot(log["load_x"] - log["ref_x"], log["load_y"] - log["ref_y"])

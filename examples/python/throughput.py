@@ -12,39 +12,41 @@ threads = rayon's default, one per core). Build the extension with
 import statistics
 import sys
 import time
+from typing import Any, Callable
 
 import numpy as np
+import numpy.typing as npt
 
 import flotilla
 from flotilla.gym import TowEnv, TowVectorEnv
 
 
 class Trivial:
-    def reset(self, plant, seed):
+    def reset(self, plant: Any, seed: int) -> None:
         self.out = np.zeros((len(plant.vehicles), 2))
 
-    def update(self, obs):
+    def update(self, obs: Any) -> npt.NDArray[np.float64]:
         return self.out
 
 
-def best(f, repeats):
+def best(f: Callable[[], float], repeats: int) -> float:
     """The median rate of `repeats` runs (the host has slow spells; see docs/results.md, Performance)."""
     return statistics.median(f() for _ in range(repeats))
 
 
-def main(repeats=5):
+def main(repeats: int = 5) -> None:
     world = flotilla.load_world("paper_tank")
     ticks = round(world.duration / world.control_period)
 
-    def rust():
+    def rust() -> float:
         m = flotilla.run(world, "open_loop")
-        return ticks / m["wall_time_s"]
+        return float(ticks / m["wall_time_s"])
 
-    def python_ctrl():
+    def python_ctrl() -> float:
         m = flotilla.run(world, Trivial())
-        return ticks / m["wall_time_s"]
+        return float(ticks / m["wall_time_s"])
 
-    def gym_env():
+    def gym_env() -> float:
         env = TowEnv(world)
         env.reset(seed=1)
         a = np.zeros((2, 2))
@@ -53,8 +55,8 @@ def main(repeats=5):
             env.step(a)
         return ticks / (time.perf_counter() - t0)
 
-    def vec(k):
-        def f():
+    def vec(k: int) -> Callable[[], float]:
+        def f() -> float:
             env = TowVectorEnv(world, num_envs=k)
             env.reset(seed=1)
             a = np.zeros((k, 2, 2))

@@ -78,7 +78,7 @@ from ._flotilla import World
 __all__ = ["TowEnv", "TowVectorEnv"]
 
 
-def _world(world, set):
+def _world(world: Any, set: Optional[Sequence[str]]) -> World:
     if isinstance(world, World):
         if set:
             raise ValueError("set= applies to a world path, not to a loaded World")
@@ -86,16 +86,16 @@ def _world(world, set):
     return load_world(world, set=set)
 
 
-def _spaces(n: int):
+def _spaces(n: int) -> "tuple[spaces.Box, spaces.Box]":
     obs = spaces.Box(-np.inf, np.inf, shape=(10 + 13 * n,), dtype=np.float64)
     act = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=np.float64)
     return obs, act
 
 
-class TowEnv(gym.Env):
+class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
     """One world as a ``gymnasium.Env`` (see the module docs for spaces, reward, termination)."""
 
-    metadata = {"render_modes": []}
+    metadata: Dict[str, Any] = {"render_modes": []}
 
     def __init__(
         self,
@@ -105,13 +105,15 @@ class TowEnv(gym.Env):
         duration: Optional[float] = None,
         reward_weights: Optional[Dict[str, float]] = None,
         terminate_on_collision: bool = True,
-    ):
+    ) -> None:
         self.world = _world(world, set)
         self._env = _flotilla.Env(self.world, plant, duration, reward_weights, terminate_on_collision)
         self.observation_space, self.action_space = _spaces(self._env.vehicles)
         self._next_seed = self.world.seed
 
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+    def reset(
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> "tuple[Any, Dict[str, Any]]":
         super().reset(seed=seed)
         if seed is not None:
             self._next_seed = int(seed)
@@ -119,10 +121,10 @@ class TowEnv(gym.Env):
         self._next_seed += 1
         return obs, {"t": self._env.t, "seed": self._env.seed}
 
-    def step(self, action):
+    def step(self, action: Any) -> "tuple[Any, float, bool, bool, Dict[str, Any]]":
         a = np.asarray(action, dtype=np.float64).reshape(self.action_space.shape)
         obs, reward, terminated, truncated, error = self._env.step(a)
-        info = {"t": self._env.t, "tracking_error": error}
+        info: Dict[str, Any] = {"t": self._env.t, "tracking_error": error}
         if terminated:
             term, detail = self._env.termination()
             info["termination"] = term or "terminated"
@@ -134,11 +136,11 @@ class TowEnv(gym.Env):
         return self._env.metrics()
 
 
-class TowVectorEnv(gym.vector.VectorEnv):
+class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused-ignore]
     """K copies of one world stepped in Rust across threads (gymnasium's vector API,
     next-step autoreset)."""
 
-    metadata = {"autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP}
+    metadata: Dict[str, Any] = {"autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP}
 
     def __init__(
         self,
@@ -149,7 +151,7 @@ class TowVectorEnv(gym.vector.VectorEnv):
         duration: Optional[float] = None,
         reward_weights: Optional[Dict[str, float]] = None,
         terminate_on_collision: bool = True,
-    ):
+    ) -> None:
         self.world = _world(world, set)
         self._env = _flotilla.VecEnv(
             self.world, int(num_envs), plant, duration, reward_weights, terminate_on_collision
@@ -160,7 +162,9 @@ class TowVectorEnv(gym.vector.VectorEnv):
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._next_seed = self.world.seed
 
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+    def reset(
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> "tuple[Any, Dict[str, Any]]":
         super().reset(seed=seed)
         if seed is not None:
             self._next_seed = int(seed)
@@ -168,7 +172,7 @@ class TowVectorEnv(gym.vector.VectorEnv):
         self._next_seed += self.num_envs
         return obs, {}
 
-    def step(self, actions):
+    def step(self, actions: Any) -> "tuple[Any, Any, Any, Any, Dict[str, Any]]":
         a = np.asarray(actions, dtype=np.float64).reshape(self.action_space.shape)
         obs, rewards, terminated, truncated, errors = self._env.step(a)
         return obs, rewards, terminated, truncated, {"tracking_error": errors}

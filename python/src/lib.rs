@@ -251,6 +251,14 @@ fn controller_arg(
         None => Ok((world.model.world().controller.kind.clone(), None)),
         Some(c) => {
             if let Ok(name) = c.extract::<String>() {
+                // blame the argument, not the world file's `controller.kind` it would land in
+                let reg = registry();
+                if reg.find(&name).is_none() {
+                    return Err(bad(format!(
+                        "controller (argument): unknown controller `{name}`; registered: {}",
+                        reg.names()
+                    )));
+                }
                 return Ok((name, None));
             }
             controller::check_controller_object(c)?;
@@ -461,13 +469,21 @@ fn register_controller(name: &str, factory: Bound<'_, PyAny>, summary: &str) -> 
     })
 }
 
-/// Removes a controller registered from Python (no error when it is not registered).
+/// Removes a controller registered from Python; `KeyError` when no Python controller of that
+/// name is registered (a bundled one cannot be removed).
 #[pyfunction]
-fn unregister_controller(name: &str) {
-    PY_CONTROLLERS
+fn unregister_controller(name: &str) -> PyResult<()> {
+    let removed = PY_CONTROLLERS
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .remove(name);
+    match removed {
+        Some(_) => Ok(()),
+        None => Err(pyo3::exceptions::PyKeyError::new_err(format!(
+            "name: no controller `{name}` was registered from Python (registered: {})",
+            registry().names()
+        ))),
+    }
 }
 
 /// Registered controllers: a list of (name, summary), bundled first.
@@ -550,6 +566,7 @@ fn run_log<'py>(
 #[pymodule]
 fn _flotilla(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("WorldError", py.get_type::<WorldError>())?;
     m.add("FlotillaError", py.get_type::<FlotillaError>())?;
     m.add_class::<World>()?;

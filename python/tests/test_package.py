@@ -1,0 +1,111 @@
+"""The package a researcher installs (issue 32): the bundled worlds, suites and sweeps load by
+name from any directory and ship in the wheel; ``import flotilla`` exposes ``flotilla.gym``,
+``__version__`` and a clean namespace; the typing marker ships; arguments are blamed as
+arguments, with the standard exception types (``ValueError``, ``TypeError``,
+``FileNotFoundError``, ``KeyError``) inside the ``flotilla`` hierarchy where one applies."""
+
+import glob
+import importlib.metadata
+import os
+import subprocess
+import sys
+import zipfile
+
+import pytest
+
+import flotilla
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def test_bundled_worlds_suites_and_sweeps_load_by_name_from_any_directory(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    names = flotilla.worlds()
+    assert {"paper_tank", "paper_tank_chain", "slack_start", "bench_star"} <= set(names), names
+    for name in names:
+        w = flotilla.load_world(name)
+        assert w.vehicles >= 1
+    assert "standard" in flotilla.suites() and "smoke" in flotilla.sweeps()
+    out = flotilla.sweep("smoke", tmp_path / "smoke", shard="0/100000")
+    assert out is not None
+
+
+def test_import_flotilla_exposes_gym_version_and_a_clean_namespace():
+    # a fresh interpreter: nothing imported flotilla.gym before
+    code = (
+        "import flotilla, json; "
+        "print(json.dumps([flotilla.gym.TowEnv.__name__, flotilla.__version__, dir(flotilla)]))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    import json
+
+    env, version, names = json.loads(out.stdout)
+    assert env == "TowEnv"
+    assert version == importlib.metadata.version("flotilla") == flotilla.__version__
+    for leaked in ("os", "Any", "Dict", "Optional", "annotations", "operator"):
+        assert leaked not in names, names
+    assert set(flotilla.__all__) <= set(names)
+
+
+def test_the_typing_marker_ships_with_the_package():
+    assert os.path.isfile(os.path.join(os.path.dirname(flotilla.__file__), "py.typed"))
+
+
+def test_a_bad_seed_is_a_value_or_type_error_naming_the_argument():
+    w = flotilla.load_world("paper_tank", set=["simulation.duration=0.1", "simulation.settle_time=0.0"])
+    with pytest.raises(ValueError, match="seed must be in"):
+        flotilla.run(w, seed=-1)
+    with pytest.raises(ValueError, match="seed must be in"):
+        flotilla.run(w, seed=2**64)
+    with pytest.raises(TypeError, match="seed must be an int"):
+        flotilla.run(w, seed="7")
+    with pytest.raises(TypeError, match="seed must be an int"):
+        flotilla.run_with_log(w, seed=1.5)
+    with pytest.raises(ValueError, match=r"seeds\[\] must be in"):
+        flotilla.compare(w, ["geometric"], seeds=[1, -2])
+
+
+def test_an_unknown_controller_name_blames_the_argument_not_the_world_file():
+    w = flotilla.load_world("paper_tank")
+    with pytest.raises(flotilla.WorldError) as e:
+        flotilla.run(w, "geometrc")
+    msg = str(e.value)
+    assert msg.startswith("controller (argument): unknown controller `geometrc`"), msg
+    assert "paper_tank.toml" not in msg
+    assert isinstance(e.value, ValueError)
+
+
+def test_a_missing_world_is_a_file_not_found_error_and_a_world_error(tmp_path):
+    with pytest.raises(FileNotFoundError) as e:
+        flotilla.load_world(tmp_path / "nope.toml")
+    assert isinstance(e.value, flotilla.WorldError)
+    with pytest.raises(FileNotFoundError, match="bundled worlds"):
+        flotilla.load_world("paper_tnak")
+
+
+def test_unregistering_an_unknown_controller_is_a_key_error():
+    with pytest.raises(KeyError, match="nope"):
+        flotilla.unregister_controller("nope")
+
+
+def test_the_wheel_carries_the_worlds_suites_sweeps_and_typing_marker(tmp_path):
+    # maturin is in the test venv (run-tests installs it); a dev-profile wheel builds in seconds
+    # from the already compiled crate
+    maturin = os.path.join(os.path.dirname(sys.executable), "maturin")
+    if not os.path.exists(maturin):
+        pytest.skip("maturin is not installed next to this interpreter")
+    subprocess.run(
+        [maturin, "build", "--profile", "dev", "-q", "-o", str(tmp_path)],
+        cwd=os.path.dirname(HERE),
+        check=True,
+        capture_output=True,
+    )
+    (wheel,) = glob.glob(str(tmp_path / "*.whl"))
+    names = set(zipfile.ZipFile(wheel).namelist())
+    root = os.path.dirname(os.path.dirname(HERE))
+    for kind in ("worlds", "suites", "sweeps"):
+        for f in os.listdir(os.path.join(root, kind)):
+            if f.endswith(".toml"):
+                assert f"flotilla/{kind}/{f}" in names, (kind, f)
+    assert "flotilla/py.typed" in names
+    assert "flotilla/gym.py" in names and "flotilla/_api.py" in names
