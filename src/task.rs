@@ -15,8 +15,9 @@
 //! tank (`min = −0.02`, `max = 0.04` N) it asks each thruster for 0.01 N forward. The pair
 //! becomes the vehicle's command (surge force `f = T_left + T_right`, yaw torque
 //! `(T_right − T_left) · separation / 2`), held over the control period; the thrusters' lag,
-//! deadband and reverse efficiency act downstream, as for every controller. A NaN action (not
-//! clipped) makes a non-finite command, which ends the episode as `controller_failed`.
+//! deadband and reverse efficiency act downstream, as for every controller. A non-finite action
+//! (NaN or ±inf: not clipped) makes a non-finite command, which ends the episode as
+//! `controller_failed`.
 //!
 //! # Observation
 //!
@@ -382,7 +383,14 @@ impl Task {
         let mut effort = 0.0;
         for (i, (w, &(lo, hi, sep))) in self.cmd.iter_mut().zip(&self.limits).enumerate() {
             let t = |x: f64| {
-                let x = if x.is_nan() { x } else { x.clamp(-1.0, 1.0) };
+                // a non-finite action (NaN or ±inf) is not clipped: it makes a non-finite
+                // command, which ends the episode (an infinite action clipped to ±1 hid a
+                // policy that had diverged)
+                let x = if x.is_finite() {
+                    x.clamp(-1.0, 1.0)
+                } else {
+                    f64::NAN
+                };
                 lo + 0.5 * (x + 1.0) * (hi - lo)
             };
             let (l, r) = (t(a[2 * i]), t(a[2 * i + 1]));

@@ -86,6 +86,11 @@ def _world(world: Any, set: Optional[Sequence[str]]) -> World:
     return load_world(world, set=set)
 
 
+def _rebuild(cls: Any, kwargs: Dict[str, Any]) -> Any:
+    """Unpickles an env (see ``TowEnv.__reduce__``)."""
+    return cls(**kwargs)
+
+
 def _spaces(n: int) -> "tuple[spaces.Box, spaces.Box]":
     obs = spaces.Box(-np.inf, np.inf, shape=(10 + 13 * n,), dtype=np.float64)
     act = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=np.float64)
@@ -110,6 +115,19 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         self._env = _flotilla.Env(self.world, plant, duration, reward_weights, terminate_on_collision)
         self.observation_space, self.action_space = _spaces(self._env.vehicles)
         self._next_seed = self.world.seed
+        self._started = False
+        self._init: Dict[str, Any] = dict(
+            world=self.world,
+            plant=plant,
+            duration=duration,
+            reward_weights=reward_weights,
+            terminate_on_collision=terminate_on_collision,
+        )
+
+    def __reduce__(self) -> Any:
+        # a fresh env of the same world and arguments (the episode in progress is not kept):
+        # what SubprocVecEnv and Ray need to build copies in other processes
+        return (_rebuild, (type(self), self._init))
 
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
@@ -119,9 +137,12 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
             self._next_seed = int(seed)
         obs = self._env.reset(self._next_seed)
         self._next_seed += 1
+        self._started = True
         return obs, {"t": self._env.t, "seed": self._env.seed}
 
     def step(self, action: Any) -> "tuple[Any, float, bool, bool, Dict[str, Any]]":
+        if not self._started:
+            raise gym.error.ResetNeeded("TowEnv.step() before reset(): call reset() first")
         a = np.asarray(action, dtype=np.float64).reshape(self.action_space.shape)
         obs, reward, terminated, truncated, error = self._env.step(a)
         info: Dict[str, Any] = {"t": self._env.t, "tracking_error": error}
@@ -161,6 +182,19 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._next_seed = self.world.seed
+        self._started = False
+        self._init: Dict[str, Any] = dict(
+            world=self.world,
+            num_envs=self.num_envs,
+            plant=plant,
+            duration=duration,
+            reward_weights=reward_weights,
+            terminate_on_collision=terminate_on_collision,
+        )
+
+    def __reduce__(self) -> Any:
+        # fresh envs of the same world and arguments, as TowEnv's
+        return (_rebuild, (type(self), self._init))
 
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
@@ -170,9 +204,24 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
             self._next_seed = int(seed)
         obs = self._env.reset(self._next_seed)
         self._next_seed += self.num_envs
+        self._started = True
         return obs, {}
 
     def step(self, actions: Any) -> "tuple[Any, Any, Any, Any, Dict[str, Any]]":
+        if not self._started:
+            raise gym.error.ResetNeeded("TowVectorEnv.step() before reset(): call reset() first")
         a = np.asarray(actions, dtype=np.float64).reshape(self.action_space.shape)
         obs, rewards, terminated, truncated, errors = self._env.step(a)
-        return obs, rewards, terminated, truncated, {"tracking_error": errors}
+        info: Dict[str, Any] = {"tracking_error": errors}
+        if terminated.any():
+            # why each ended environment ended, in gymnasium's vector-info layout (a value array
+            # and its "_" mask)
+            causes = self._env.terminations()
+            info["termination"] = np.array(
+                [c[0] or "terminated" if t else "" for c, t in zip(causes, terminated)], dtype=object
+            )
+            info["termination_detail"] = np.array(
+                [c[1] if t else "" for c, t in zip(causes, terminated)], dtype=object
+            )
+            info["_termination"] = info["_termination_detail"] = terminated.copy()
+        return obs, rewards, terminated, truncated, info

@@ -12,6 +12,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArra
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
+use std::sync::{Mutex, MutexGuard};
 
 use crate::{bad, guard, metrics_dict, registry, world_error, World};
 
@@ -73,9 +74,17 @@ fn plant_arg(plant: &str) -> PyResult<PlantKind> {
 
 /// One world as a stepping environment (the core of `flotilla.gym.TowEnv`).
 /// Unsendable: an environment lives on the Python thread that made it.
-#[pyclass(module = "flotilla", unsendable)]
+/// The value of a mutex only this object holds (see `Env::task`).
+fn exclusive<T>(m: &mut Mutex<T>) -> &mut T {
+    m.get_mut().unwrap_or_else(|e| e.into_inner())
+}
+
+#[pyclass(module = "flotilla")]
 pub struct Env {
-    task: Task,
+    /// In a mutex only so that the class is `Sync` (an env used from another thread is then a
+    /// Python error, not a panic); PyO3's borrow flag already makes every access exclusive, so
+    /// the lock is never contended.
+    task: Mutex<Task>,
     obs: Vec<f64>,
 }
 
@@ -103,7 +112,7 @@ impl Env {
             )?;
             let n = task.vehicles();
             Ok(Env {
-                task,
+                task: Mutex::new(task),
                 obs: vec![0.0; Task::obs_dim(n)],
             })
         })
@@ -112,28 +121,28 @@ impl Env {
     /// Number of vehicles.
     #[getter]
     fn vehicles(&self) -> usize {
-        self.task.vehicles()
+        self.task().vehicles()
     }
     /// Length of the observation vector.
     #[getter]
     fn obs_dim(&self) -> usize {
-        Task::obs_dim(self.task.vehicles())
+        Task::obs_dim(self.task().vehicles())
     }
     /// Control period (s): the time one step advances.
     #[getter]
     fn control_period(&self) -> f64 {
-        self.task.control_period()
+        self.task().control_period()
     }
     /// Seed of the current episode.
     #[getter]
     fn seed(&self) -> u64 {
-        self.task.seed()
+        self.task().seed()
     }
 
     /// Starts an episode with world seed `seed`; returns the first observation.
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
-            let (task, obs) = (&mut self.task, &mut self.obs);
+            let (task, obs) = (exclusive(&mut self.task), &mut self.obs);
             py.detach(|| task.reset(seed, obs))
                 .map_err(|e| task_error(py, e))?;
             Ok(PyArray1::from_slice(py, &self.obs))
@@ -149,7 +158,7 @@ impl Env {
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool, f64)> {
         guard(|| {
             let a = action.as_array();
-            let n = self.task.vehicles();
+            let n = self.task().vehicles();
             if a.shape() != [n, 2] {
                 return Err(bad(format!(
                     "action has shape {:?}; expected ({n}, 2)",
@@ -157,7 +166,7 @@ impl Env {
                 )));
             }
             let flat: Vec<f64> = a.iter().copied().collect();
-            let (task, obs) = (&mut self.task, &mut self.obs);
+            let (task, obs) = (exclusive(&mut self.task), &mut self.obs);
             let s = py.detach(|| task.step(&flat, obs));
             Ok((
                 PyArray1::from_slice(py, &self.obs),
@@ -172,18 +181,18 @@ impl Env {
     /// Simulation time (s).
     #[getter]
     fn t(&self) -> f64 {
-        self.task.t()
+        self.task().t()
     }
 
     /// (termination, detail) once the episode ended other than by its duration, else
     /// (None, "").
     fn termination(&self) -> (Option<&'static str>, String) {
-        termination(&self.task)
+        termination(&self.task())
     }
 
     /// The metrics of the episode so far (the keys of `metrics.json`).
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        guard(|| match self.task.metrics() {
+        guard(|| match self.task().metrics() {
             Some(m) => metrics_dict(py, &m),
             None => Err(bad("metrics before reset")),
         })
@@ -194,9 +203,10 @@ impl Env {
 /// `flotilla.gym.TowVectorEnv`). Next-step autoreset: an environment whose episode ended at
 /// a step is reset at its next step (that step's action ignored, reward 0, the reset
 /// observation returned), with the seed `base + k + K·e` (episode e since the last `reset`).
-#[pyclass(module = "flotilla", unsendable)]
+#[pyclass(module = "flotilla")]
 pub struct VecEnv {
-    tasks: Vec<Task>,
+    /// In a mutex for `Sync`, as `Env::task`.
+    tasks: Mutex<Vec<Task>>,
     needs_reset: Vec<bool>,
     episode: Vec<u64>,
     base: u64,
@@ -246,31 +256,31 @@ impl VecEnv {
                 base: world.model.world().simulation.seed,
                 obs: vec![0.0; dim * num_envs],
                 out: vec![StepOutcome::default(); num_envs],
-                tasks,
+                tasks: Mutex::new(tasks),
             })
         })
     }
 
     #[getter]
     fn num_envs(&self) -> usize {
-        self.tasks.len()
+        self.tasks().len()
     }
     #[getter]
     fn vehicles(&self) -> usize {
-        self.tasks[0].vehicles()
+        self.tasks()[0].vehicles()
     }
     #[getter]
     fn obs_dim(&self) -> usize {
-        Task::obs_dim(self.tasks[0].vehicles())
+        Task::obs_dim(self.tasks()[0].vehicles())
     }
 
     /// Resets every environment (env k with seed `seed + k`); returns observations (K, D).
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
             self.base = seed;
-            let k = self.tasks.len();
+            let k = self.tasks().len();
             let dim = self.obs.len() / k;
-            let (tasks, obs) = (&mut self.tasks, &mut self.obs);
+            let (tasks, obs) = (exclusive(&mut self.tasks), &mut self.obs);
             py.detach(|| {
                 tasks
                     .par_iter_mut()
@@ -300,8 +310,8 @@ impl VecEnv {
         Bound<'py, PyArray1<f64>>,
     )> {
         guard(|| {
-            let k = self.tasks.len();
-            let n = self.tasks[0].vehicles();
+            let k = self.tasks().len();
+            let n = self.tasks()[0].vehicles();
             let a = actions.as_array();
             if a.shape() != [k, n, 2] {
                 return Err(bad(format!(
@@ -314,7 +324,7 @@ impl VecEnv {
             let dim = self.obs.len() / k;
             let (base, kk) = (self.base, k as u64);
             let (tasks, obs, out, needs, episode) = (
-                &mut self.tasks,
+                exclusive(&mut self.tasks),
                 &mut self.obs,
                 &mut self.out,
                 &mut self.needs_reset,
@@ -360,13 +370,23 @@ impl VecEnv {
     /// Per environment: (termination, detail) of an episode that ended other than by its
     /// duration, else (None, "").
     fn terminations(&self) -> Vec<(Option<&'static str>, String)> {
-        self.tasks.iter().map(termination).collect()
+        self.tasks().iter().map(termination).collect()
+    }
+}
+
+impl Env {
+    fn task(&self) -> MutexGuard<'_, Task> {
+        self.task.lock().unwrap_or_else(|e| e.into_inner())
     }
 }
 
 impl VecEnv {
+    fn tasks(&self) -> MutexGuard<'_, Vec<Task>> {
+        self.tasks.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
     fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let k = self.tasks.len();
+        let k = self.tasks().len();
         let dim = self.obs.len() / k;
         PyArray1::from_slice(py, &self.obs).reshape([k, dim])
     }

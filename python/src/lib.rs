@@ -150,6 +150,40 @@ pub struct World {
     pub(crate) model: Model,
     pub(crate) path: PathBuf,
     pub(crate) overrides: Vec<String>,
+    /// The text the world was read from (before the overrides): what a pickle carries, so
+    /// that the unpickled world is this one even where the file is not (another process, a
+    /// Ray worker) or has changed since.
+    pub(crate) text: Arc<str>,
+}
+
+/// A world from its `text` (named `name` in messages) after `overrides`.
+fn world_from_text(
+    py: Python<'_>,
+    text: &str,
+    name: &str,
+    overrides: Vec<String>,
+) -> PyResult<World> {
+    let reg = registry();
+    let spec =
+        flotilla::world::load_str_with(text, name, &overrides).map_err(|e| world_error(py, &e))?;
+    let model = Model::compile(&spec, &reg).map_err(|e| world_error(py, &e))?;
+    Ok(World {
+        model,
+        path: PathBuf::from(name),
+        overrides,
+        text: Arc::from(text),
+    })
+}
+
+/// Unpickles a `World` (see `World.__reduce__`).
+#[pyfunction]
+fn _world_from_pickle(
+    py: Python<'_>,
+    text: &str,
+    name: &str,
+    overrides: Vec<String>,
+) -> PyResult<World> {
+    guard(|| world_from_text(py, text, name, overrides))
 }
 
 #[pymethods]
@@ -199,6 +233,34 @@ impl World {
     fn plant_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         controller::plant_info(py, self.model.plant_info())
     }
+    /// A world from TOML text (a world file's content); `name` stands for the file in
+    /// messages; `set` as `load_world`'s. Raises `WorldError` on bad input.
+    #[staticmethod]
+    #[pyo3(signature = (text, name = "<string>", set = None))]
+    fn from_toml(
+        py: Python<'_>,
+        text: &str,
+        name: &str,
+        set: Option<Vec<String>>,
+    ) -> PyResult<World> {
+        guard(|| world_from_text(py, text, name, set.unwrap_or_default()))
+    }
+
+    /// Pickles as its text, name and overrides (compiled again on unpickling).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let f = py
+            .import("flotilla._flotilla")?
+            .getattr("_world_from_pickle")?;
+        let args = (
+            self.text.to_string(),
+            self.path.display().to_string(),
+            self.overrides.clone(),
+        )
+            .into_pyobject(py)?
+            .into_any();
+        Ok((f, args))
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "World('{}', vehicles={}, dt={}, duration={})",
@@ -219,10 +281,13 @@ fn load_world(py: Python<'_>, path: PathBuf, set: Option<Vec<String>>) -> PyResu
         let overrides = set.unwrap_or_default();
         let reg = registry();
         let model = Model::load(&path, &overrides, &reg).map_err(|e| world_error(py, &e))?;
+        // read again for pickling (the loader checked it is a readable regular file)
+        let text = std::fs::read_to_string(&path).map_err(internal)?;
         Ok(World {
             model,
             path,
             overrides,
+            text: Arc::from(text),
         })
     })
 }
@@ -584,5 +649,6 @@ fn _flotilla(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(unregister_controller, m)?)?;
     m.add_function(wrap_pyfunction!(controllers, m)?)?;
     m.add_function(wrap_pyfunction!(read_log, m)?)?;
+    m.add_function(wrap_pyfunction!(_world_from_pickle, m)?)?;
     Ok(())
 }

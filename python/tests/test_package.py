@@ -109,3 +109,55 @@ def test_the_wheel_carries_the_worlds_suites_sweeps_and_typing_marker(tmp_path):
                 assert f"flotilla/{kind}/{f}" in names, (kind, f)
     assert "flotilla/py.typed" in names
     assert "flotilla/gym.py" in names and "flotilla/_api.py" in names
+
+
+def test_a_world_pickles_as_its_text_and_runs_the_same_elsewhere(tmp_path):
+    import pickle
+
+    src = tmp_path / "w.toml"
+    text = open(os.path.join(flotilla.worlds_dir(), "paper_tank.toml")).read()
+    src.write_text(text)
+    w = flotilla.load_world(src, set=["simulation.duration=1.0", "simulation.settle_time=0.5"])
+    blob = pickle.dumps(w)
+    src.unlink()  # the unpickled world does not need the file
+    w2 = pickle.loads(blob)
+    assert (w2.path, w2.overrides, w2.duration) == (w.path, w.overrides, 1.0)
+    a, b = flotilla.run(w, seed=3), flotilla.run(w2, seed=3)
+    assert a["tracking_rms_m"] == b["tracking_rms_m"] and a["steps"] == b["steps"]
+
+
+def test_a_world_from_toml_text_names_its_source_in_errors():
+    text = open(os.path.join(flotilla.worlds_dir(), "paper_tank.toml")).read()
+    w = flotilla.World.from_toml(text, name="mine.toml", set=["load.mass=0.3"])
+    assert w.vehicles == 2 and w.overrides == ["load.mass=0.3"]
+    with pytest.raises(flotilla.WorldError, match=r"mine\.toml:\d+:\d+: load\.mass"):
+        flotilla.World.from_toml(text.replace("mass = 0.1", "mass = -0.1", 1), name="mine.toml")
+
+
+def test_envs_pickle_step_from_another_thread_and_refuse_a_step_before_reset():
+    import pickle
+    import threading
+
+    gym = pytest.importorskip("gymnasium")
+    import numpy as np
+
+    env = flotilla.gym.TowEnv("paper_tank")
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(np.zeros((2, 2)))
+    env2 = pickle.loads(pickle.dumps(env))
+    obs, _ = env2.reset(seed=1)
+    assert obs.shape == env.observation_space.shape
+    # another thread may step it (it raised PanicException "Env is unsendable" before)
+    out = {}
+    t = threading.Thread(target=lambda: out.update(r=env2.step(np.zeros((2, 2)))))
+    t.start()
+    t.join()
+    assert out["r"][0].shape == obs.shape
+    venv = pickle.loads(pickle.dumps(flotilla.gym.TowVectorEnv("paper_tank", num_envs=2)))
+    with pytest.raises(gym.error.ResetNeeded):
+        venv.step(np.zeros((2, 2, 2)))
+    venv.reset(seed=0)
+    # an infinite action ends the episode as NaN does (it was clipped and the episode went on)
+    _, _, term, _, info = venv.step(np.stack([np.full((2, 2), np.inf), np.zeros((2, 2))]))
+    assert list(term) == [True, False]
+    assert info["termination"][0] == "controller_failed" and list(info["_termination"]) == [True, False]

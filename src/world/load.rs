@@ -108,12 +108,19 @@ pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError
     let text = crate::input::read_text(path, "world file").map_err(|e| {
         WorldError::single(&file, "-", format!("cannot read the file: {}", e.reason()))
     })?;
+    load_str_with(&text, &file, overrides)
+}
+
+/// A world file's `text` (named `file` in messages) after the `--set` `overrides`, as
+/// [`load_world`] reads a file (for a world held as text: Python's `World.from_toml`, a
+/// pickled `World`).
+pub fn load_str_with(text: &str, file: &str, overrides: &[String]) -> Result<World, WorldError> {
     let text = if overrides.is_empty() {
-        text
+        text.to_string()
     } else {
         let mut doc: DocumentMut = match text.parse() {
             Ok(d) => d,
-            Err(_) => return load_str(&text, &file), // report the syntax error itself
+            Err(_) => return load_str(text, file), // report the syntax error itself
         };
         for o in overrides {
             apply_override(&mut doc, o).map_err(|rule| {
@@ -123,7 +130,7 @@ pub fn load_world(path: &Path, overrides: &[String]) -> Result<World, WorldError
         }
         doc.to_string()
     };
-    load_text(&text, &file, overrides)
+    load_text(&text, file, overrides)
 }
 
 /// A `--set` override that cannot be applied (not `key=value`, a key that does not reach

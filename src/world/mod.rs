@@ -35,7 +35,9 @@ pub use events::{
     ThrusterSide,
 };
 pub use hull::{hull_aabb, hull_distance, hull_radius, hulls_overlap};
-pub use load::{apply_override, load_str, load_world, OverrideError, Problem, Source, WorldError};
+pub use load::{
+    apply_override, load_str, load_str_with, load_world, OverrideError, Problem, Source, WorldError,
+};
 pub use model::{
     BodyInfo, ControllerCatalog, Hitch, HullOutline, MassProps, Model, NoControllers, PlantInfo,
     VehicleInfo,
