@@ -86,6 +86,23 @@ def _world(world: Any, set: Optional[Sequence[str]]) -> World:
     return load_world(world, set=set)
 
 
+def _arguments(
+    world: World,
+    plant: str,
+    duration: Optional[float],
+    reward_weights: Optional[Dict[str, float]],
+    terminate_on_collision: bool,
+) -> Dict[str, Any]:
+    """An env's constructor arguments, kept for pickling."""
+    return dict(
+        world=world,
+        plant=plant,
+        duration=duration,
+        reward_weights=reward_weights,
+        terminate_on_collision=terminate_on_collision,
+    )
+
+
 def _rebuild(cls: Any, kwargs: Dict[str, Any]) -> Any:
     """Unpickles an env (see ``TowEnv.__reduce__``)."""
     return cls(**kwargs)
@@ -116,13 +133,7 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         self.observation_space, self.action_space = _spaces(self._env.vehicles)
         self._next_seed = self.world.seed
         self._started = False
-        self._init: Dict[str, Any] = dict(
-            world=self.world,
-            plant=plant,
-            duration=duration,
-            reward_weights=reward_weights,
-            terminate_on_collision=terminate_on_collision,
-        )
+        self._init = _arguments(self.world, plant, duration, reward_weights, terminate_on_collision)
 
     def __reduce__(self) -> Any:
         # a fresh env of the same world and arguments (the episode in progress is not kept):
@@ -183,14 +194,8 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._next_seed = self.world.seed
         self._started = False
-        self._init: Dict[str, Any] = dict(
-            world=self.world,
-            num_envs=self.num_envs,
-            plant=plant,
-            duration=duration,
-            reward_weights=reward_weights,
-            terminate_on_collision=terminate_on_collision,
-        )
+        self._init = _arguments(self.world, plant, duration, reward_weights, terminate_on_collision)
+        self._init["num_envs"] = self.num_envs
 
     def __reduce__(self) -> Any:
         # fresh envs of the same world and arguments, as TowEnv's
