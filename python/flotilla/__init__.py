@@ -72,6 +72,18 @@ __all__ = [
 ]
 
 
+def _register_envs_if_gymnasium_is_loaded() -> None:
+    # ``import gymnasium; import flotilla; gymnasium.make("flotilla/Tow-v0")`` works without
+    # importing flotilla.gym by hand; gymnasium is not imported for a user who does not use it
+    import sys
+
+    if "gymnasium" in sys.modules:
+        from . import gym as _gym  # noqa: F401  (registers the env ids)
+
+
+_register_envs_if_gymnasium_is_loaded()
+
+
 def __getattr__(name: str) -> _Any:
     # ``flotilla.gym`` on first use: it needs gymnasium, which plain runs do not
     if name == "gym":

@@ -230,3 +230,23 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
             )
             info["_termination"] = info["_termination_detail"] = terminated.copy()
         return obs, rewards, terminated, truncated, info
+
+
+def _register() -> None:
+    """Registers ``flotilla/Tow-v0`` (the paper tank) and ``flotilla/Tow-<world>-v0`` for every
+    bundled world, with the Rust vector env as their vector entry point (``gym.make_vec``)."""
+    from . import _api
+
+    ids = [("flotilla/Tow-v0", "paper_tank")] + [(f"flotilla/Tow-{w}-v0", w) for w in _api.worlds()]
+    for env_id, name in ids:
+        if env_id in gym.registry:
+            continue
+        gym.register(
+            id=env_id,
+            entry_point="flotilla.gym:TowEnv",
+            vector_entry_point="flotilla.gym:TowVectorEnv",
+            kwargs={"world": name},
+        )
+
+
+_register()

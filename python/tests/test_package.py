@@ -161,3 +161,22 @@ def test_envs_pickle_step_from_another_thread_and_refuse_a_step_before_reset():
     _, _, term, _, info = venv.step(np.stack([np.full((2, 2), np.inf), np.zeros((2, 2))]))
     assert list(term) == [True, False]
     assert info["termination"][0] == "controller_failed" and list(info["_termination"]) == [True, False]
+
+
+def test_gym_make_and_make_vec_know_the_bundled_worlds():
+    code = (
+        "import gymnasium as gym, flotilla, json; "
+        "e = gym.make('flotilla/Tow-v0'); o, _ = e.reset(seed=1); "
+        "v = gym.make_vec('flotilla/Tow-paper_tank_chain-v0', num_envs=3, "
+        "vectorization_mode='vector_entry_point'); ov, _ = v.reset(seed=0); "
+        "print(json.dumps([e.spec.id, list(o.shape), type(v).__name__, list(ov.shape), "
+        "sorted(k for k in gym.registry if k.startswith('flotilla/'))]))"
+    )
+    pytest.importorskip("gymnasium")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    import json
+
+    env_id, shape, vec, vshape, ids = json.loads(out.stdout)
+    assert (env_id, vec) == ("flotilla/Tow-v0", "TowVectorEnv")
+    assert vshape == [3, shape[0]]
+    assert {f"flotilla/Tow-{w}-v0" for w in flotilla.worlds()} | {"flotilla/Tow-v0"} == set(ids)
