@@ -32,6 +32,8 @@ from ._flotilla import (
 )
 from ._api import (
     Log,
+    SweepResult,
+    WorldNotFoundError,
     compare,
     load_world,
     merge,
@@ -50,8 +52,10 @@ __all__ = [
     "FlotillaError",
     "Log",
     "Observation",
+    "SweepResult",
     "World",
     "WorldError",
+    "WorldNotFoundError",
     "__version__",
     "compare",
     "controllers",

@@ -186,23 +186,65 @@ def compare(
     )
 
 
+def _cell(text: str) -> Any:
+    """A results.csv cell as a Python value: bool, int, float, or the text itself."""
+    if text in ("true", "false"):
+        return text == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+class SweepResult(Dict[str, Any]):
+    """What ``sweep``, ``suite`` and ``merge`` return: the counts and paths (``out``,
+    ``total``, ``in_shard``, ``skipped``, ``executed``, ``controllers``, ``files``), and the
+    rows of ``<out>/results.csv`` — one dict per run, numbers as numbers — as ``rows``,
+    ``to_pandas()`` and ``to_polars()``."""
+
+    @property
+    def rows(self) -> List[Dict[str, Any]]:
+        """Every run's row of ``results.csv`` (those of every shard written there so far)."""
+        import csv
+
+        path = os.path.join(self["out"], "results.csv")
+        if not os.path.exists(path):
+            return []
+        with open(path, newline="") as f:
+            return [{k: _cell(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+    def to_pandas(self) -> Any:
+        """The rows as a ``pandas.DataFrame`` (pandas must be installed)."""
+        import pandas as pd  # type: ignore[import-untyped, import-not-found, unused-ignore]
+
+        return pd.DataFrame(self.rows)
+
+    def to_polars(self) -> Any:
+        """The rows as a ``polars.DataFrame`` (polars must be installed)."""
+        import polars as pl  # type: ignore[import-untyped, import-not-found, unused-ignore]
+
+        return pl.DataFrame(self.rows)
+
+
 def sweep(
     spec: PathLike, out: PathLike, jobs: Optional[int] = None, shard: Optional[str] = None
-) -> Dict[str, Any]:
+) -> SweepResult:
     """Runs (or resumes) a sweep spec (a path, or a bundled spec's name: ``sweeps()``) into
-    ``out``, as ``flotilla sweep`` does."""
-    return _flotilla.sweep(_resolve(spec, "sweeps"), os.fspath(out), jobs, shard)
+    ``out``, as ``flotilla sweep`` does; the result's ``rows`` are the runs'."""
+    return SweepResult(_flotilla.sweep(_resolve(spec, "sweeps"), os.fspath(out), jobs, shard))
 
 
 def suite(
     suite: PathLike, out: PathLike, jobs: Optional[int] = None, shard: Optional[str] = None
-) -> Dict[str, Any]:
+) -> SweepResult:
     """Runs (or resumes) a scenario suite (a path, or a bundled suite's name: ``suites()``) into
-    ``out``, as ``flotilla suite`` does."""
-    return _flotilla.suite(_resolve(suite, "suites"), os.fspath(out), jobs, shard)
+    ``out``, as ``flotilla suite`` does; the result's ``rows`` are the runs'."""
+    return SweepResult(_flotilla.suite(_resolve(suite, "suites"), os.fspath(out), jobs, shard))
 
 
-def merge(dirs: Sequence[PathLike], out: PathLike) -> Dict[str, Any]:
+def merge(dirs: Sequence[PathLike], out: PathLike) -> SweepResult:
     """Joins the outputs of ``sweep(..., shard="k/n")`` or ``suite(..., shard=...)`` runs into
     what one unsharded run writes, as ``flotilla merge`` does."""
-    return _flotilla.merge([os.fspath(d) for d in dirs], os.fspath(out))
+    return SweepResult(_flotilla.merge([os.fspath(d) for d in dirs], os.fspath(out)))

@@ -180,3 +180,13 @@ def test_gym_make_and_make_vec_know_the_bundled_worlds():
     assert (env_id, vec) == ("flotilla/Tow-v0", "TowVectorEnv")
     assert vshape == [3, shape[0]]
     assert {f"flotilla/Tow-{w}-v0" for w in flotilla.worlds()} | {"flotilla/Tow-v0"} == set(ids)
+
+
+def test_a_sweep_returns_its_rows_with_numbers_as_numbers(tmp_path):
+    out = flotilla.sweep("smoke", tmp_path / "s", jobs=1)
+    rows = out.rows
+    assert len(rows) == out["total"] > 0
+    r = rows[0]
+    assert isinstance(r["success"], bool) and isinstance(r["tracking_rms_settled_m"], float)
+    assert isinstance(r["seed"], int) and isinstance(r["controller"], str)
+    assert out["executed"] == out["total"]  # the counts are still there
