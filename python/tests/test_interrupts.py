@@ -118,3 +118,18 @@ def test_jobs_beyond_eight_per_core_are_refused_before_any_work(tmp_path):
     with pytest.raises(ValueError, match="jobs must be"):
         flotilla.sweep(spec, tmp_path / "s", jobs=0)
     assert not (tmp_path / "s").exists()
+
+
+def test_ctrl_c_reaches_a_loop_stepping_the_vector_env():
+    pytest.importorskip("gymnasium")
+    env = flotilla.gym.TowVectorEnv("paper_tank", num_envs=256)
+    env.reset(seed=0)
+    a = np.zeros((256, 2, 2))
+    sigint_in(0.5)
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        while time.monotonic() - start < 30.0:
+            env.step(a)
+    # measured 0.506 s (a 256-env tick took 15 ms): one vector step is one control period, and
+    # the signal is raised when it returns
+    assert time.monotonic() - start < 1.5
