@@ -15,10 +15,10 @@ values outside are clipped). Action 0 is the midpoint of the thrust range, not z
 (on the paper tank, min -0.02 N and max 0.04 N, it asks 0.01 N of each thruster). The pair
 becomes the vehicle's command (surge force f = T_left + T_right, yaw torque =
 (T_right - T_left) * separation / 2), held over the control period; the thrusters' lag,
-deadband and reverse efficiency act downstream, as for every controller. A NaN action (NaN is not clipped; an infinite one is) ends the episode as
-``controller_failed``.
+deadband and reverse efficiency act downstream, as for every controller. A non-finite action
+(NaN or +-inf, not clipped) ends the episode as ``controller_failed``.
 
-Observation, float64, length 10 + 13 N, from the *measured* state (sensor noise, latency and
+Observation, float64 (``dtype=np.float32`` for both spaces in float32), length 10 + 13 N, from the *measured* state (sensor noise, latency and
 dropout as the world sets them; the last delivered measurement is held through a dropout),
 world frame, SI units:
 
@@ -108,9 +108,18 @@ def _rebuild(cls: Any, kwargs: Dict[str, Any]) -> Any:
     return cls(**kwargs)
 
 
-def _spaces(n: int) -> "tuple[spaces.Box, spaces.Box]":
-    obs = spaces.Box(-np.inf, np.inf, shape=(10 + 13 * n,), dtype=np.float64)
-    act = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=np.float64)
+def _dtype(dtype: Any) -> Any:
+    """The spaces' dtype: float64 (the plant's own numbers) or float32 (what most learning
+    libraries feed their networks)."""
+    d = np.dtype(dtype)
+    if d not in (np.dtype(np.float64), np.dtype(np.float32)):
+        raise TypeError(f"dtype must be float64 or float32, not {d}")
+    return d
+
+
+def _spaces(n: int, dtype: Any) -> "tuple[spaces.Box, spaces.Box]":
+    obs = spaces.Box(-np.inf, np.inf, shape=(10 + 13 * n,), dtype=dtype)
+    act = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=dtype)
     return obs, act
 
 
@@ -127,13 +136,16 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         duration: Optional[float] = None,
         reward_weights: Optional[Dict[str, float]] = None,
         terminate_on_collision: bool = True,
+        dtype: Any = np.float64,
     ) -> None:
         self.world = _world(world, set)
+        self._dtype = _dtype(dtype)
         self._env = _flotilla.Env(self.world, plant, duration, reward_weights, terminate_on_collision)
-        self.observation_space, self.action_space = _spaces(self._env.vehicles)
+        self.observation_space, self.action_space = _spaces(self._env.vehicles, self._dtype)
         self._next_seed = self.world.seed
         self._started = False
         self._init = _arguments(self.world, plant, duration, reward_weights, terminate_on_collision)
+        self._init["dtype"] = self._dtype
 
     def __reduce__(self) -> Any:
         # a fresh env of the same world and arguments (the episode in progress is not kept):
@@ -149,7 +161,7 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         obs = self._env.reset(self._next_seed)
         self._next_seed += 1
         self._started = True
-        return obs, {"t": self._env.t, "seed": self._env.seed}
+        return obs.astype(self._dtype, copy=False), {"t": self._env.t, "seed": self._env.seed}
 
     def step(self, action: Any) -> "tuple[Any, float, bool, bool, Dict[str, Any]]":
         if not self._started:
@@ -161,7 +173,7 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
             term, detail = self._env.termination()
             info["termination"] = term or "terminated"
             info["termination_detail"] = detail
-        return obs, reward, terminated, truncated, info
+        return obs.astype(self._dtype, copy=False), reward, terminated, truncated, info
 
     def metrics(self) -> Dict[str, Any]:
         """The metrics of the current episode so far (the keys of ``metrics.json``)."""
@@ -183,19 +195,24 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
         duration: Optional[float] = None,
         reward_weights: Optional[Dict[str, float]] = None,
         terminate_on_collision: bool = True,
+        dtype: Any = np.float64,
     ) -> None:
         self.world = _world(world, set)
+        self._dtype = _dtype(dtype)
         self._env = _flotilla.VecEnv(
             self.world, int(num_envs), plant, duration, reward_weights, terminate_on_collision
         )
         self.num_envs = self._env.num_envs
-        self.single_observation_space, self.single_action_space = _spaces(self._env.vehicles)
+        self.single_observation_space, self.single_action_space = _spaces(
+            self._env.vehicles, self._dtype
+        )
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._next_seed = self.world.seed
         self._started = False
         self._init = _arguments(self.world, plant, duration, reward_weights, terminate_on_collision)
         self._init["num_envs"] = self.num_envs
+        self._init["dtype"] = self._dtype
 
     def __reduce__(self) -> Any:
         # fresh envs of the same world and arguments, as TowEnv's
@@ -210,7 +227,7 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
         obs = self._env.reset(self._next_seed)
         self._next_seed += self.num_envs
         self._started = True
-        return obs, {}
+        return obs.astype(self._dtype, copy=False), {}
 
     def step(self, actions: Any) -> "tuple[Any, Any, Any, Any, Dict[str, Any]]":
         if not self._started:
@@ -229,7 +246,7 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
                 [c[1] if t else "" for c, t in zip(causes, terminated)], dtype=object
             )
             info["_termination"] = info["_termination_detail"] = terminated.copy()
-        return obs, rewards, terminated, truncated, info
+        return obs.astype(self._dtype, copy=False), rewards, terminated, truncated, info
 
 
 def _register() -> None:

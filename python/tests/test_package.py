@@ -190,3 +190,20 @@ def test_a_sweep_returns_its_rows_with_numbers_as_numbers(tmp_path):
     assert isinstance(r["success"], bool) and isinstance(r["tracking_rms_settled_m"], float)
     assert isinstance(r["seed"], int) and isinstance(r["controller"], str)
     assert out["executed"] == out["total"]  # the counts are still there
+
+
+def test_float32_spaces_on_request():
+    pytest.importorskip("gymnasium")
+    import numpy as np
+
+    env = flotilla.gym.TowEnv("paper_tank", dtype=np.float32)
+    obs, _ = env.reset(seed=2)
+    assert obs.dtype == np.float32 and env.observation_space.dtype == np.float32
+    assert env.observation_space.contains(obs)
+    obs64, _ = flotilla.gym.TowEnv("paper_tank").reset(seed=2)
+    assert np.array_equal(obs, obs64.astype(np.float32))
+    venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=2, dtype="float32")
+    o, _ = venv.reset(seed=0)
+    assert o.dtype == np.float32 and venv.single_action_space.dtype == np.float32
+    with pytest.raises(TypeError, match="float64 or float32"):
+        flotilla.gym.TowEnv("paper_tank", dtype=np.int32)
