@@ -168,6 +168,24 @@ pub struct StepOutcome {
     /// Ground-truth distance of the load from its reference at the new tick (m;
     /// `√f64::MAX` when not finite).
     pub error: f64,
+    /// The reward's terms before their weights (the reward is −Σ weight × term).
+    pub terms: RewardTerms,
+}
+
+/// The terms of a step's reward, unweighted (see the [module docs](self#reward)): what a
+/// learner's logs show beside the reward, and what a reward of one's own is built from.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RewardTerms {
+    /// e²: the load's squared distance from its reference (m²).
+    pub tracking: f64,
+    /// u: the mean over thrusters of (set point / largest |limit|)² (1 when not finite).
+    pub effort: f64,
+    /// s: the fraction of cables slack.
+    pub slack: f64,
+    /// k: the snaps during the step.
+    pub snap: f64,
+    /// c: the contact onsets during the step.
+    pub collision: f64,
 }
 
 /// One world driven tick by tick as a reinforcement-learning task (see the [module
@@ -417,11 +435,18 @@ impl Task {
         } else {
             f64::MAX.sqrt()
         };
-        let reward = -(self.w.tracking * error * error
-            + self.w.effort * if effort.is_finite() { effort } else { 1.0 }
-            + self.w.slack * slack
-            + self.w.snap * snaps
-            + self.w.collision * collisions);
+        let terms = RewardTerms {
+            tracking: error * error,
+            effort: if effort.is_finite() { effort } else { 1.0 },
+            slack,
+            snap: snaps,
+            collision: collisions,
+        };
+        let reward = -(self.w.tracking * terms.tracking
+            + self.w.effort * terms.effort
+            + self.w.slack * terms.slack
+            + self.w.snap * terms.snap
+            + self.w.collision * terms.collision);
         let terminated = failed || broken || (self.terminate_on_collision && collisions > 0.0);
         let truncated = !alive && !terminated;
         self.done = terminated || truncated;
@@ -431,6 +456,7 @@ impl Task {
             terminated,
             truncated,
             error,
+            terms,
         }
     }
 

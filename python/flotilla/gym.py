@@ -168,7 +168,11 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
             raise gym.error.ResetNeeded("TowEnv.step() before reset(): call reset() first")
         a = np.asarray(action, dtype=np.float64).reshape(self.action_space.shape)
         obs, reward, terminated, truncated, error = self._env.step(a)
-        info: Dict[str, Any] = {"t": self._env.t, "tracking_error": error}
+        info: Dict[str, Any] = {
+            "t": self._env.t,
+            "tracking_error": error,
+            "reward_terms": self._env.reward_terms(),
+        }
         if terminated:
             term, detail = self._env.termination()
             info["termination"] = term or "terminated"
@@ -234,7 +238,7 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
             raise gym.error.ResetNeeded("TowVectorEnv.step() before reset(): call reset() first")
         a = np.asarray(actions, dtype=np.float64).reshape(self.action_space.shape)
         obs, rewards, terminated, truncated, errors = self._env.step(a)
-        info: Dict[str, Any] = {"tracking_error": errors}
+        info: Dict[str, Any] = {"tracking_error": errors, "reward_terms": self._env.reward_terms()}
         if terminated.any():
             # why each ended environment ended, in gymnasium's vector-info layout (a value array
             # and its "_" mask)

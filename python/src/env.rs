@@ -7,7 +7,7 @@
 
 use flotilla::control::registry::Registry;
 use flotilla::runner::PlantKind;
-use flotilla::task::{StepOutcome, Task, TaskError, Weights};
+use flotilla::task::{RewardTerms, StepOutcome, Task, TaskError, Weights};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -74,6 +74,22 @@ fn plant_arg(plant: &str) -> PyResult<PlantKind> {
 
 /// One world as a stepping environment (the core of `flotilla.gym.TowEnv`).
 /// Unsendable: an environment lives on the Python thread that made it.
+/// The reward terms of `terms` as a dict of `value(the term's values)`.
+fn terms_dict<'py>(
+    py: Python<'py>,
+    terms: &[RewardTerms],
+    value: impl Fn(&[f64]) -> PyResult<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let pick = |f: fn(&RewardTerms) -> f64| terms.iter().map(f).collect::<Vec<f64>>();
+    d.set_item("tracking", value(&pick(|t| t.tracking))?)?;
+    d.set_item("effort", value(&pick(|t| t.effort))?)?;
+    d.set_item("slack", value(&pick(|t| t.slack))?)?;
+    d.set_item("snap", value(&pick(|t| t.snap))?)?;
+    d.set_item("collision", value(&pick(|t| t.collision))?)?;
+    Ok(d)
+}
+
 /// The value of a mutex only this object holds (see `Env::task`).
 fn exclusive<T>(m: &mut Mutex<T>) -> &mut T {
     m.get_mut().unwrap_or_else(|e| e.into_inner())
@@ -86,6 +102,8 @@ pub struct Env {
     /// the lock is never contended.
     task: Mutex<Task>,
     obs: Vec<f64>,
+    /// The last step's reward terms.
+    terms: RewardTerms,
 }
 
 #[pymethods]
@@ -112,6 +130,7 @@ impl Env {
             )?;
             let n = task.vehicles();
             Ok(Env {
+                terms: RewardTerms::default(),
                 task: Mutex::new(task),
                 obs: vec![0.0; Task::obs_dim(n)],
             })
@@ -168,6 +187,7 @@ impl Env {
             let flat: Vec<f64> = a.iter().copied().collect();
             let (task, obs) = (exclusive(&mut self.task), &mut self.obs);
             let s = py.detach(|| task.step(&flat, obs));
+            self.terms = s.terms;
             Ok((
                 PyArray1::from_slice(py, &self.obs),
                 s.reward,
@@ -182,6 +202,14 @@ impl Env {
     #[getter]
     fn t(&self) -> f64 {
         self.task().t()
+    }
+
+    /// The last step's reward terms, unweighted: `tracking` (e², m²), `effort`, `slack`,
+    /// `snap`, `collision` (the reward is −Σ weight × term).
+    fn reward_terms<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        terms_dict(py, std::slice::from_ref(&self.terms), |v| {
+            Ok(pyo3::types::PyFloat::new(py, v[0]).into_any())
+        })
     }
 
     /// (termination, detail) once the episode ended other than by its duration, else
@@ -371,6 +399,13 @@ impl VecEnv {
     /// duration, else (None, "").
     fn terminations(&self) -> Vec<(Option<&'static str>, String)> {
         self.tasks().iter().map(termination).collect()
+    }
+
+    /// The last step's reward terms per environment, unweighted: a dict of arrays (K) with
+    /// the keys of `Env.reward_terms` (zeros for an environment that was reset in the step).
+    fn reward_terms<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let terms: Vec<RewardTerms> = self.out.iter().map(|o| o.terms).collect();
+        terms_dict(py, &terms, |v| Ok(PyArray1::from_slice(py, v).into_any()))
     }
 }
 

@@ -207,3 +207,24 @@ def test_float32_spaces_on_request():
     assert o.dtype == np.float32 and venv.single_action_space.dtype == np.float32
     with pytest.raises(TypeError, match="float64 or float32"):
         flotilla.gym.TowEnv("paper_tank", dtype=np.int32)
+
+
+def test_info_carries_the_unweighted_reward_terms_that_make_the_reward():
+    pytest.importorskip("gymnasium")
+    import numpy as np
+
+    weights = {"tracking": 100.0, "effort": 0.01, "slack": 1.0, "snap": 1.0, "collision": 10.0}
+    env = flotilla.gym.TowEnv("paper_tank")
+    env.reset(seed=4)
+    for _ in range(20):
+        _, reward, _, _, info = env.step(np.full((2, 2), 0.3))
+    terms = info["reward_terms"]
+    assert set(terms) == set(weights)
+    assert reward == pytest.approx(-sum(weights[k] * terms[k] for k in weights), rel=1e-12)
+    assert terms["tracking"] == pytest.approx(info["tracking_error"] ** 2, rel=1e-12)
+    venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=3)
+    venv.reset(seed=0)
+    _, rewards, _, _, vinfo = venv.step(np.zeros((3, 2, 2)))
+    vt = vinfo["reward_terms"]
+    assert vt["tracking"].shape == (3,)
+    assert np.allclose(rewards, -sum(weights[k] * vt[k] for k in weights), rtol=1e-12)
