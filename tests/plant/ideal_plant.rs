@@ -3,7 +3,8 @@
 //! trajectory agrees with the independently integrated KKT DAE to ≤ 1e-8 m over 3 s at
 //! dt = 1/120 s (a step the world's rules accept; plants are built only for valid worlds), its
 //! cable constraints drift ≤ 1e-10 m², it converges at fourth order through the pose where a
-//! stern-hitched vehicle's axis is perpendicular to its taut cable (where the reduced ODE it
+//! vehicle's axis is perpendicular to its taut cable (two, three and four vehicles, stern,
+//! halfway and centre hitches) (where the reduced ODE it
 //! replaced divided by zero), and a cable whose multiplier goes negative is reported slack (and
 //! counted) instead of being carried on silently.
 
@@ -103,29 +104,38 @@ fn negative_multiplier_is_reported_as_slack() {
     );
 }
 
-/// The stern-hitched paper pair with vehicle 0 turned by a steady torque through the pose where
-/// its axis is perpendicular to its (taut) cable, both thrusting ahead: the ideal plant's load
-/// and vehicle positions after `seconds` s at step `dt`, the time the crossing happened, and
-/// the smallest cable-0 tension within 0.1 s of it.
-fn through_the_perpendicular(dt: f64, seconds: f64) -> (DVector<f64>, f64, f64) {
-    let mut w = support::paper();
-    for v in &mut w.vehicles {
-        v.cable.vehicle_attach = [-0.06, 0.0];
+/// A team of `team` vehicles on the paper tank's default fan (the first vehicle replicated, as
+/// the suite's `team.size`), hitched at `hitch` m, vehicle 0 turned by a steady `torque` N m
+/// through the pose where its axis is perpendicular to its cable, all thrusting ahead: the ideal
+/// plant's load and vehicle positions after `seconds` s at step `dt`, the time the crossing
+/// happened, and the smallest cable-0 tension within 0.1 s of it.
+fn through_the_perpendicular_with(
+    team: usize,
+    hitch: f64,
+    torque: f64,
+    dt: f64,
+    seconds: f64,
+) -> (DVector<f64>, f64, f64) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
+    let text = std::fs::read_to_string(path).expect("paper_tank");
+    let mut set = flotilla::sweep::scenario::expand(&[format!("team.size={team}")], &text)
+        .expect("team size");
+    set.push(format!("simulation.dt={dt}"));
+    for i in 0..team {
+        set.push(format!("vehicles.{i}.cable.vehicle_attach=[{hitch}, 0.0]"));
     }
-    w.simulation.dt = dt;
+    let w = flotilla::world::load_world(path.as_ref(), &set).expect("world");
     let mut p = IdealPlant::new(&support::model(&w)).expect("ideal");
     let model = p.model().clone();
     // the torque beats the stern hitch's weathervane moment (T·|h| ≈ 1.2e-3 N m)
-    let cmd = [
-        Wrench {
-            force: 0.02,
-            torque: 1.5e-3,
-        },
+    let mut cmd = vec![
         Wrench {
             force: 0.02,
             torque: 0.0,
-        },
+        };
+        team
     ];
+    cmd[0].torque = torque;
     let b0 = |q: &DVector<f64>| {
         let r = model.hitch_point(q, 0) - model.attach_point(q);
         r.dot(&flotilla::geometry::u(q[5]))
@@ -154,29 +164,42 @@ fn through_the_perpendicular(dt: f64, seconds: f64) -> (DVector<f64>, f64, f64) 
 #[test]
 fn the_ideal_plant_converges_through_a_vehicle_perpendicular_to_its_cable() {
     let seconds = 3.0;
-    let (fine, crossed, tension) = through_the_perpendicular(DT / 32.0, seconds);
-    assert!(
-        crossed > 0.2 && crossed < seconds - 0.5 && tension > 1e-3,
-        "the run must cross the perpendicular pose under a taut cable: at {crossed} s, {tension} N"
-    );
-    let errors: Vec<f64> = [1.0, 2.0, 4.0]
-        .iter()
-        .map(|k| {
-            let (q, _, _) = through_the_perpendicular(DT / k, seconds);
-            (0..3)
-                .map(|b| {
-                    ((q[3 * b] - fine[3 * b]).powi(2) + (q[3 * b + 1] - fine[3 * b + 1]).powi(2))
+    // the stern-hitched pair, three vehicles hitched halfway, four at their centres (the
+    // paper's model, no weathervane moment)
+    // each torque beats its hitch's weathervane moment (T·|h|) without slackening the cable
+    let cases = [(2, -0.06, 1.5e-3), (3, -0.03, 8e-4), (4, 0.0, 2e-4)];
+    for (k, (team, hitch, torque)) in cases.into_iter().enumerate() {
+        let run = |dt: f64| through_the_perpendicular_with(team, hitch, torque, dt, seconds);
+        let (fine, crossed, tension) = run(DT / 32.0);
+        assert!(
+            crossed > 0.2 && crossed < seconds - 0.5 && tension > 1e-3,
+            "N = {team}: the run must cross the perpendicular pose under a taut cable: at {crossed} s, {tension} N"
+        );
+        let errors: Vec<f64> = [1.0, 2.0, 4.0]
+            .iter()
+            .map(|k| {
+                let (q, _, _) = run(DT / k);
+                (0..=team)
+                    .map(|b| {
+                        ((q[3 * b] - fine[3 * b]).powi(2)
+                            + (q[3 * b + 1] - fine[3 * b + 1]).powi(2))
                         .sqrt()
-                })
-                .fold(0.0, f64::max)
-        })
-        .collect();
-    eprintln!("crossed at {crossed:.3} s (cable-0 tension ≥ {tension:.4} N within 0.1 s); errors against dt/32 at dt, dt/2, dt/4: {errors:?} m");
-    // measured: 2.24e-8, 1.23e-9, 7.5e-11 m (ratios 18.2, 16.4: fourth order); the reduced-ODE
-    // plant this replaced, which divides by the cable's component along the vehicle's axis:
-    // 5.4e-2, 1.2e-2, 2.2e-3 m, and 0.2 / 0.01 / 0.05 m with twice the torque (no convergence)
-    assert!(errors[0] < 3e-8, "{errors:?}");
-    for w in errors.windows(2) {
-        assert!(w[1] < w[0] / 10.0, "fourth order expected: {errors:?}");
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        eprintln!("N = {team}, hitch {hitch}: crossed at {crossed:.3} s (cable-0 tension ≥ {tension:.4} N within 0.1 s); errors against dt/32 at dt, dt/2, dt/4: {errors:?} m");
+        // measured (N = 2, stern): 2.24e-8, 1.23e-9, 7.5e-11 m (ratios 18.2, 16.4: fourth
+        // order); the reduced-ODE plant this replaced, which divides by the cable's component
+        // along the vehicle's axis: 5.4e-2, 1.2e-2, 2.2e-3 m, and 0.2 / 0.01 / 0.05 m with twice
+        // the torque (no convergence). N = 3: 6.75e-8, 4.42e-9, 3.34e-10 m (crossing under
+        // 1.5 mN); N = 4 at the centres: 3.19e-9, 2.32e-10, 1.53e-11 m (under 103 mN)
+        assert!(errors[0] < [3e-8, 1e-7, 5e-9][k], "N = {team}: {errors:?}");
+        for w in errors.windows(2) {
+            assert!(
+                w[1] < w[0] / 10.0,
+                "N = {team}: fourth order expected: {errors:?}"
+            );
+        }
     }
 }
