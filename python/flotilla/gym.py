@@ -61,7 +61,7 @@ autoresets it at the step after its episode ended (gymnasium's next-step mode) w
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -103,6 +103,45 @@ def _arguments(
     )
 
 
+_RANDOMIZE = ("load_lateral", "load_heading", "slack", "current")
+
+
+def _episode_overrides(options: Optional[Dict[str, Any]], seed: int, vehicles: int) -> List[str]:
+    """The world overrides ``reset(options=...)`` asks for: ``options["set"]`` as given, then
+    each ``options["randomize"]`` key drawn from a generator seeded by the episode's seed (so
+    an episode is reproduced by its seed): ``load_lateral`` and ``load_heading`` uniform in
+    ±range, replacing ``load.start``'s; ``slack`` each vehicle's ``start.slack`` uniform in
+    [0, range]; ``current`` a uniform current of speed uniform in [0, range] from a uniform
+    direction. Unknown keys are refused."""
+    if not options:
+        return []
+    unknown = set(options) - {"set", "randomize"}
+    if unknown:
+        raise ValueError(f"options: unknown key(s) {sorted(unknown)}; known: 'set', 'randomize'")
+    out = [str(o) for o in options.get("set", [])]
+    rand = options.get("randomize") or {}
+    bad = set(rand) - set(_RANDOMIZE)
+    if bad:
+        raise ValueError(f"options['randomize']: unknown key(s) {sorted(bad)}; known: {list(_RANDOMIZE)}")
+    for k, r in rand.items():
+        if not (isinstance(r, (int, float)) and np.isfinite(r) and r >= 0):
+            raise ValueError(f"options['randomize']['{k}'] must be a finite range >= 0 (got {r!r})")
+    rng = np.random.default_rng(seed)
+    if "load_lateral" in rand:
+        out.append(f"load.start.lateral={float(rng.uniform(-1, 1)) * rand['load_lateral']!r}")
+    if "load_heading" in rand:
+        out.append(f"load.start.heading={float(rng.uniform(-1, 1)) * rand['load_heading']!r}")
+    if "slack" in rand:
+        for i in range(vehicles):
+            out.append(f"vehicles.{i}.start.slack={float(rng.uniform(0, 1)) * rand['slack']!r}")
+    if "current" in rand:
+        speed = float(rng.uniform(0, 1)) * rand["current"]
+        angle = float(rng.uniform(-np.pi, np.pi))
+        vx, vy = speed * float(np.cos(angle)), speed * float(np.sin(angle))
+        out.append(f'water.current={{kind="uniform",velocity=[{vx!r},{vy!r}]}}')
+    return out
+
+
 def _rebuild(cls: Any, kwargs: Dict[str, Any]) -> Any:
     """Unpickles an env (see ``TowEnv.__reduce__``)."""
     return cls(**kwargs)
@@ -141,6 +180,7 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         self.world = _world(world, set)
         self._dtype = _dtype(dtype)
         self._env = _flotilla.Env(self.world, plant, duration, reward_weights, terminate_on_collision)
+        self._base_env = self._env
         self.observation_space, self.action_space = _spaces(self._env.vehicles, self._dtype)
         self._next_seed = self.world.seed
         self._started = False
@@ -155,13 +195,32 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
     ) -> "tuple[Any, Dict[str, Any]]":
+        """Starts an episode. ``options`` (see the module docs) sets or randomises the start for
+        this episode: ``{"set": [overrides]}`` and ``{"randomize": {key: range}}`` with keys
+        ``load_lateral`` (m), ``load_heading`` (rad), ``slack`` (fraction) and ``current``
+        (m/s), drawn from the episode's seed; any other key is a ``ValueError``."""
         super().reset(seed=seed)
         if seed is not None:
             self._next_seed = int(seed)
-        obs = self._env.reset(self._next_seed)
+        episode_seed = self._next_seed
+        overrides = _episode_overrides(options, episode_seed, self.world.vehicles)
+        if overrides:
+            world = World.from_toml(
+                self.world.text, name=self.world.path, set=list(self.world.overrides) + overrides
+            )
+            i = self._init
+            self._env = _flotilla.Env(
+                world, i["plant"], i["duration"], i["reward_weights"], i["terminate_on_collision"]
+            )
+        elif self._env is not self._base_env:
+            self._env = self._base_env
+        obs = self._env.reset(episode_seed)
         self._next_seed += 1
         self._started = True
-        return obs.astype(self._dtype, copy=False), {"t": self._env.t, "seed": self._env.seed}
+        info: Dict[str, Any] = {"t": self._env.t, "seed": self._env.seed}
+        if overrides:
+            info["overrides"] = overrides
+        return obs.astype(self._dtype, copy=False), info
 
     def step(self, action: Any) -> "tuple[Any, float, bool, bool, Dict[str, Any]]":
         if not self._started:
@@ -226,6 +285,11 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
     ) -> "tuple[Any, Dict[str, Any]]":
         super().reset(seed=seed)
+        if options:
+            raise ValueError(
+                "TowVectorEnv.reset: options are not supported yet (every environment runs the "
+                "world as built); use TowEnv, or build the vector env on the world you want"
+            )
         if seed is not None:
             self._next_seed = int(seed)
         obs = self._env.reset(self._next_seed)

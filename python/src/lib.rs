@@ -198,6 +198,11 @@ impl World {
     fn overrides(&self) -> Vec<String> {
         self.overrides.clone()
     }
+    /// The text the world was read from, before the overrides.
+    #[getter]
+    fn text(&self) -> String {
+        self.text.to_string()
+    }
     /// Number of vehicles.
     #[getter]
     fn vehicles(&self) -> usize {

@@ -228,3 +228,35 @@ def test_info_carries_the_unweighted_reward_terms_that_make_the_reward():
     vt = vinfo["reward_terms"]
     assert vt["tracking"].shape == (3,)
     assert np.allclose(rewards, -sum(weights[k] * vt[k] for k in weights), rtol=1e-12)
+
+
+def test_reset_options_set_and_randomize_the_start_from_the_episode_seed():
+    pytest.importorskip("gymnasium")
+    import numpy as np
+
+    env = flotilla.gym.TowEnv("paper_tank")
+    r = {"load_lateral": 0.05, "load_heading": 0.3, "slack": 0.2, "current": 0.02}
+    o1, i1 = env.reset(seed=5, options={"randomize": r})
+    o2, i2 = env.reset(seed=5, options={"randomize": r})
+    assert np.array_equal(o1, o2) and i1["overrides"] == i2["overrides"]
+    assert len(i1["overrides"]) == 5  # lateral, heading, two slacks, current
+    o3, i3 = env.reset(seed=6, options={"randomize": r})
+    assert i3["overrides"] != i1["overrides"]
+    plain, info = env.reset(seed=5)
+    assert "overrides" not in info and not np.array_equal(plain, o1)
+    # an explicit override for one episode, then the world as built again
+    _, i4 = env.reset(seed=5, options={"set": ["load.mass=0.3"]})
+    assert i4["overrides"] == ["load.mass=0.3"]
+    again, _ = env.reset(seed=5)
+    assert np.array_equal(again, plain)
+    with pytest.raises(ValueError, match="unknown key"):
+        env.reset(options={"randomise": {"slack": 0.1}})
+    with pytest.raises(ValueError, match="unknown key"):
+        env.reset(options={"randomize": {"mass": 0.1}})
+    with pytest.raises(ValueError, match="finite range"):
+        env.reset(options={"randomize": {"slack": float("inf")}})
+    with pytest.raises(flotilla.WorldError, match="load.mass"):
+        env.reset(options={"set": ["load.mass=-1"]})
+    venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=2)
+    with pytest.raises(ValueError, match="not supported"):
+        venv.reset(options={"randomize": r})
