@@ -62,6 +62,7 @@ __all__ = [
     "gym",
     "load_world",
     "merge",
+    "pettingzoo",
     "read_log",
     "register_controller",
     "run",
@@ -89,11 +90,12 @@ _register_envs_if_gymnasium_is_loaded()
 
 
 def __getattr__(name: str) -> _Any:
-    # ``flotilla.gym`` on first use: it needs gymnasium, which plain runs do not
-    if name == "gym":
+    # ``flotilla.gym`` and ``flotilla.pettingzoo`` on first use: they need gymnasium (and
+    # pettingzoo), which plain runs do not
+    if name in ("gym", "pettingzoo"):
         import importlib
 
-        return importlib.import_module(".gym", __name__)
+        return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'flotilla' has no attribute {name!r}")
 
 
