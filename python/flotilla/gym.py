@@ -165,7 +165,7 @@ def _spaces(n: int, dtype: Any) -> "tuple[spaces.Box, spaces.Box]":
 class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
     """One world as a ``gymnasium.Env`` (see the module docs for spaces, reward, termination)."""
 
-    metadata: Dict[str, Any] = {"render_modes": []}
+    metadata: Dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 60}
 
     def __init__(
         self,
@@ -176,8 +176,21 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         reward_weights: Optional[Dict[str, float]] = None,
         terminate_on_collision: bool = True,
         dtype: Any = np.float64,
+        render_mode: Optional[str] = None,
+        render_width: int = 480,
     ) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(
+                f"render_mode must be None or 'rgb_array' (got {render_mode!r}): draw frames "
+                "with render() and show them yourself, or record them with RecordVideo"
+            )
+        if isinstance(render_width, bool) or not isinstance(render_width, int) or not 16 <= render_width <= 4096:
+            raise ValueError(f"render_width must be an int in [16, 4096] (got {render_width!r})")
+        self.render_mode = render_mode
+        self._render_width = render_width
         self.world = _world(world, set)
+        # one frame per control tick, in real time
+        self.metadata = dict(self.metadata, render_fps=round(1.0 / self.world.control_period))
         self._dtype = _dtype(dtype)
         self._env = _flotilla.Env(self.world, plant, duration, reward_weights, terminate_on_collision)
         self._base_env = self._env
@@ -186,6 +199,21 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         self._started = False
         self._init = _arguments(self.world, plant, duration, reward_weights, terminate_on_collision)
         self._init["dtype"] = self._dtype
+        self._init["render_mode"] = render_mode
+        self._init["render_width"] = render_width
+
+    def render(self) -> Any:
+        """The scene now as an (H, W, 3) uint8 array (``render_mode="rgb_array"``): the tank,
+        the reference point, the load, the hulls and the cables (chains through their nodes);
+        ``None`` without a render mode (before the first ``reset``, the world's start)."""
+        if self.render_mode is None:
+            return None
+        scene = self._env.scene()
+        if scene is None:
+            return None
+        from ._render import draw
+
+        return draw(scene, self._render_width)
 
     def __reduce__(self) -> Any:
         # a fresh env of the same world and arguments (the episode in progress is not kept):

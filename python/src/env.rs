@@ -204,6 +204,59 @@ impl Env {
         self.task().t()
     }
 
+    /// The scene as the ground truth has it now, for drawing: `t`, `tank` [x, y] size (m),
+    /// `reference` [x, y, heading], `load` [x, y, heading] and `load_size` [length, width],
+    /// `vehicles` [[x, y, heading], ...] and `vehicle_sizes`, `cables` (per cable its polyline
+    /// from the vehicle's hitch through a chain's nodes to the load's attach point; empty once
+    /// broken). `None` if the task has no episode.
+    fn scene<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let task = self.task();
+        let Some(r) = task.runner() else {
+            return Ok(None);
+        };
+        let model = r.model();
+        let w = model.world();
+        let s = r.plant().state();
+        let size = |h: &flotilla::world::Hull| match *h {
+            flotilla::world::Hull::Box { length, width }
+            | flotilla::world::Hull::Capsule { length, width } => [length, width],
+            flotilla::world::Hull::Circle { radius } => [2.0 * radius, 2.0 * radius],
+        };
+        let pose = |b: &flotilla::plant::BodyState| [b.position.x, b.position.y, b.heading];
+        let at = |b: &flotilla::plant::BodyState, p: [f64; 2]| {
+            let (sn, cs) = b.heading.sin_cos();
+            [
+                b.position.x + cs * p[0] - sn * p[1],
+                b.position.y + sn * p[0] + cs * p[1],
+            ]
+        };
+        let d = PyDict::new(py);
+        d.set_item("t", s.t)?;
+        d.set_item("tank", w.tank.size.to_vec())?;
+        let rf = w.reference.sample(s.t);
+        d.set_item("reference", vec![rf.position.x, rf.position.y, rf.heading])?;
+        d.set_item("load", pose(&s.load).to_vec())?;
+        d.set_item("load_size", size(&w.load.hull).to_vec())?;
+        let vehicles: Vec<Vec<f64>> = s.vehicles.iter().map(|v| pose(v).to_vec()).collect();
+        d.set_item("vehicles", vehicles)?;
+        let sizes: Vec<Vec<f64>> = w.vehicles.iter().map(|v| size(&v.hull).to_vec()).collect();
+        d.set_item("vehicle_sizes", sizes)?;
+        let cables: Vec<Vec<[f64; 2]>> = (0..s.vehicles.len())
+            .map(|i| {
+                if s.cables[i].condition == flotilla::plant::CableCondition::Broken {
+                    return Vec::new();
+                }
+                let h = model.hitch(i);
+                let mut line = vec![at(&s.vehicles[i], h.vehicle)];
+                line.extend(s.cable_nodes[i].iter().map(|p| [p.x, p.y]));
+                line.push(at(&s.load, h.load));
+                line
+            })
+            .collect();
+        d.set_item("cables", cables)?;
+        Ok(Some(d))
+    }
+
     /// The last step's reward terms, unweighted: `tracking` (e², m²), `effort`, `slack`,
     /// `snap`, `collision` (the reward is −Σ weight × term).
     fn reward_terms<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

@@ -260,3 +260,30 @@ def test_reset_options_set_and_randomize_the_start_from_the_episode_seed():
     venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=2)
     with pytest.raises(ValueError, match="not supported"):
         venv.reset(options={"randomize": r})
+
+
+def test_rgb_array_frames_draw_the_load_hulls_and_cables_where_they_are():
+    pytest.importorskip("gymnasium")
+    import pickle
+
+    import numpy as np
+
+    env = flotilla.gym.TowEnv("paper_tank_chain", render_mode="rgb_array", render_width=300)
+    assert env.metadata["render_fps"] == 60
+    env.reset(seed=1)
+    f = env.render()
+    assert f.dtype == np.uint8 and f.shape == (300, 300, 3)  # the 3 m × 3 m tank
+    scene = env._env.scene()
+    x, y, _ = scene["load"]
+    col, row = int((x + 1.5) * 100), int((1.5 - y) * 100)
+    assert tuple(f[row, col]) == (235, 150, 40), "the load's colour at the load's centre"
+    for vx, vy, _ in scene["vehicles"]:
+        assert tuple(f[int((1.5 - vy) * 100), int((vx + 1.5) * 100)]) == (245, 245, 245)
+    assert all(len(c) == 21 for c in scene["cables"])  # hitch, 19 nodes, tow point
+    for _ in range(60):
+        env.step(np.zeros((2, 2)))
+    assert (env.render() != f).any(), "the scene moved"
+    assert pickle.loads(pickle.dumps(env)).render_mode == "rgb_array"
+    assert flotilla.gym.TowEnv("paper_tank").render() is None
+    with pytest.raises(ValueError, match="render_mode"):
+        flotilla.gym.TowEnv("paper_tank", render_mode="human")
