@@ -18,6 +18,17 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 CIRCLE = 'reference={kind="circle",center=[-2.0,0.0],radius=2.0,speed=0.05}'
 
 
+@pytest.fixture(autouse=True)
+def _sigint_raises_keyboard_interrupt():
+    # A process started with SIGINT ignored (a background job of a shell without job control,
+    # as some CI runners start their steps) leaves Python without its default handler, and
+    # these tests would pass the signal to nothing: install it for each test, as an
+    # interactive interpreter has it.
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, old)
+
+
 def long_world(duration):
     """The bench star towing round a circle that stays in its tank, for `duration` s."""
     return flotilla.load_world(
