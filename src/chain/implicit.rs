@@ -23,12 +23,6 @@ use super::{Chain, ChainEnd};
 /// Most solves of one sub-step's active-set iteration (a snap settles in two or three).
 const ACTIVE_SET_PASSES: usize = 4;
 
-/// A 2 × 2 block's inverse; the identity for a singular block (cannot happen: the diagonal
-/// blocks hold the node mass, positive).
-fn inverse(m: &Matrix2<f64>) -> Matrix2<f64> {
-    m.try_inverse().unwrap_or_else(Matrix2::identity)
-}
-
 impl Chain {
     /// One implicit sub-step `h`: the ends from `ends` under the chain's start-of-sub-step pull
     /// `fa`, `fb` (as the explicit step), then the free nodes by one block-tridiagonal solve.
@@ -55,6 +49,7 @@ impl Chain {
             (w.determinant().abs() > 1e-300)
                 .then(|| w.try_inverse())
                 .flatten()
+                .map(|iw| Sym2::symmetric_part(&iw))
         };
         let inv_w = [coupled(0), coupled(1)];
         let mut dv_end = [Vector2::zeros(); 2];
@@ -82,44 +77,44 @@ impl Chain {
         for s in 0..n {
             self.active[s] = self.seg[s].l > self.dl;
         }
+        // a node's displacement and velocity change over the sub-step as solved
+        let moved = |chain: &Chain, j: usize| match known(j) {
+            Some(e) => (dx_end[e], dv_end[e]),
+            None => (h * (chain.vel[j] + chain.dv[j]), chain.dv[j]),
+        };
+        let dl2 = self.dl * self.dl;
         for _ in 0..ACTIVE_SET_PASSES {
             self.solve(ends, h, theta, &inv_w, &dv_end, &dx_end, (lo, hi));
+            // per segment, in one pass: the tension the sub-step applied, linearised as the
+            // solve took it (what the ends were moved with, and what the step reports: the
+            // segments' lengths after it carry the linearisation's second-order remainder,
+            // k·|Δx⊥|²/(2l): on a turning tow at one 4.2 ms sub-step, 0.24 % above the
+            // explicit chain's tension, while the linearised ones and the ends' forces were
+            // within 0.002 %), and whether its predicted length at the end agrees with the
+            // guess it was solved with
             let mut changed = false;
+            let (mut xa, mut va) = moved(self, 0);
             for s in 0..n {
-                let step = |j: usize| match known(j) {
-                    Some(e) => dx_end[e],
-                    None => h * (self.vel[j] + self.dv[j]),
+                let (xb, vb) = moved(self, s + 1);
+                let seg = self.seg[s];
+                let ldot = (self.vel[s + 1] - self.vel[s] + vb - va).dot(&seg.t);
+                let stretch = if self.active[s] {
+                    self.k * (seg.l - self.dl + (xb - xa).dot(&seg.t))
+                } else {
+                    0.0
                 };
-                let r = self.pos[s + 1] + step(s + 1) - self.pos[s] - step(s);
-                let taut = r.norm_squared() > self.dl * self.dl;
+                self.applied[s] = stretch + self.c * ldot;
+                let r = self.pos[s + 1] + xb - self.pos[s] - xa;
+                let taut = r.norm_squared() > dl2;
                 if taut != self.active[s] {
                     self.active[s] = taut;
                     changed = true;
                 }
+                (xa, va) = (xb, vb);
             }
             if !changed {
                 break;
             }
-        }
-        // the tensions the sub-step applied, linearised as the solve took them: what the ends
-        // were moved with, and what the step reports (the segments' lengths after it carry
-        // the linearisation's second-order remainder, k·|Δx⊥|²/(2l): on a turning tow at one
-        // 4.2 ms sub-step, 0.24 % above the explicit chain's tension, while the linearised
-        // ones and the ends' forces were within 0.002 %)
-        for s in 0..n {
-            let step = |j: usize| match known(j) {
-                Some(e) => (dx_end[e], dv_end[e]),
-                None => (h * (self.vel[j] + self.dv[j]), self.dv[j]),
-            };
-            let ((xa, va), (xb, vb)) = (step(s), step(s + 1));
-            let seg = self.seg[s];
-            let ldot = (self.vel[s + 1] - self.vel[s] + vb - va).dot(&seg.t);
-            let stretch = if self.active[s] {
-                self.k * (seg.l - self.dl + (xb - xa).dot(&seg.t))
-            } else {
-                0.0
-            };
-            self.applied[s] = stretch + self.c * ldot;
         }
         // a solved end's unknown is θ·Δv, its path's velocity change (see `solve`); the pull
         // it was moved with is its row's: W⁻¹·(Δv/h − a) + the force `a` includes
@@ -130,7 +125,7 @@ impl Chain {
                 self.vel[j] += dv_end[k];
             } else if let Some(iw) = inv_w[k] {
                 let dv = self.dv[j] / theta;
-                pull[k] = Some(iw * (dv / h - ends[k].acceleration) + ends[k].force);
+                pull[k] = Some(iw.apply(&(dv / h - ends[k].acceleration)) + ends[k].force);
                 self.pos[j] += h * (self.vel[j] + self.dv[j]);
                 self.vel[j] += dv;
             }
@@ -147,13 +142,19 @@ impl Chain {
     /// A solved end moves by h·(v + θ·Δv): its unknown is u = θ·Δv, so that the system stays
     /// symmetric, its mass block W⁻¹/θ, and the segment's damping and drag see the end's path
     /// velocity v + u.
+    ///
+    /// One pass assembles segment s and eliminates node s (block Thomas: node s is complete
+    /// once segment s is in), so that the assembly's independent arithmetic overlaps the
+    /// elimination's chain of dependent inverses; a second pass substitutes back. The blocks
+    /// are symmetric (mass, stiffness, damping and drag Jacobians, a body's inverse mobility)
+    /// and kept as three numbers.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &mut self,
         ends: &[ChainEnd; 2],
         h: f64,
         theta: f64,
-        inv_w: &[Option<Matrix2<f64>>; 2],
+        inv_w: &[Option<Sym2>; 2],
         dv_end: &[Vector2<f64>; 2],
         dx_end: &[Vector2<f64>; 2],
         (lo, hi): (usize, usize),
@@ -164,98 +165,217 @@ impl Chain {
             j if j == n && inv_w[1].is_none() => Some(1),
             _ => None,
         };
-        // the blocks: diag[j], off[j] (between j and j + 1), rhs[j], for the nodes 0..=n (the
-        // prescribed ends' rows are assembled too, and not solved)
         let (cn, ct) = self.drag_coefficients;
-        let m = self.m;
-        for j in 0..=n {
-            self.diag[j] = Matrix2::identity() * m;
-            self.rhs[j] = h * self.force[j];
-        }
-        for (k, j) in [0, n].into_iter().enumerate() {
-            if let Some(iw) = inv_w[k] {
-                let e = &ends[k];
-                self.diag[j] = iw / theta;
-                self.rhs[j] += h * (iw * e.acceleration - e.force);
+        // node j's own block and right-hand side: its mass and h·force, or a solved end's
+        // body (the prescribed ends' rows are assembled too, and not solved)
+        let own = |chain: &Chain, j: usize| {
+            let end = if j == 0 { Some(0) } else { (j == n).then_some(1) };
+            match end.and_then(|k| inv_w[k].map(|iw| (k, iw))) {
+                Some((k, iw)) => {
+                    let e = &ends[k];
+                    (
+                        iw * (1.0 / theta),
+                        h * (chain.force[j] + iw.apply(&e.acceleration) - e.force),
+                    )
+                }
+                None => (Sym2::scalar(chain.m), h * chain.force[j]),
             }
-        }
+        };
+        let (mut block, mut rhs) = own(self, 0);
+        // the last eliminated node's coupling to the next, B, and its A⁻¹·B and A⁻¹·r
+        let mut b_prev = Sym2::default();
         for s in 0..n {
             let (a, b) = (s, s + 1);
+            let (mut next_block, mut next_rhs) = own(self, b);
             // the segment as `forces` saw it at this state (the sub-step's start)
             let super::Segment {
                 t,
+                inv_l,
                 l,
                 along,
                 across,
                 ..
             } = self.seg[s];
-            let tt = t * t.transpose();
-            // the drag's velocity Jacobian on the segment's mean velocity
-            let nrm = Vector2::new(t.y, -t.x);
-            let g =
-                (2.0 * cn * across.abs()) * (nrm * nrm.transpose()) + (2.0 * ct * along.abs()) * tt;
-            let q = 0.25 * h * g;
+            let tt = Sym2::outer(&t);
+            // the drag's velocity Jacobian on the segment's mean velocity: n nᵀ = I − t tᵀ
+            // for a unit t (for t = 0 both speeds are 0)
+            let q = (Sym2::scalar(1.0) - tt) * (0.5 * h * cn * across.abs())
+                + tt * (0.5 * h * ct * along.abs());
             // a segment taut at the sub-step's end: the spring linearised about now (its
             // elastic force may be negative now if it is slack now: it snaps taut within the
             // sub-step); one slack at the end has no spring. `force` holds the tensions of
             // now: the difference goes to the right-hand side.
             // the internal damping acts taut or slack (the chain's slack rule, `forces`)
             let ldot = (self.vel[b] - self.vel[a]).dot(&t);
-            let damp = self.c * tt;
             let (stiff, tension) = if self.active[s] {
                 let tension = self.k * (l - self.dl) + self.c * ldot;
-                let geometric = (tension.max(0.0) / l.max(1e-12)) * (Matrix2::identity() - tt);
-                (self.k * tt + geometric, tension)
+                let geometric = tension.max(0.0) * inv_l;
+                (
+                    tt * (self.k - geometric) + Sym2::scalar(geometric),
+                    tension,
+                )
             } else {
-                (Matrix2::zeros(), self.c * ldot)
+                (Sym2::default(), self.c * ldot)
             };
-            let correction = h * (tension - self.tension[s]) * t;
-            self.rhs[a] += correction;
-            self.rhs[b] -= correction;
-            let coupling = h * h * stiff + h * damp;
-            self.diag[a] += coupling + q;
-            self.diag[b] += coupling + q;
-            self.off[s] = q - coupling;
+            let coupling = stiff * (h * h) + tt * (h * self.c);
+            let shared = coupling + q;
+            block = block + shared;
+            next_block = next_block + shared;
+            let off = q - coupling;
             // the known parts of the increments: δx = h·v for a node solved for, the end's
             // own displacement (and its velocity change) for a prescribed end
-            let delta = |j: usize, v: &Vector2<f64>| match known(j) {
+            let delta = |j: usize| match known(j) {
                 Some(e) => dx_end[e],
-                None => h * v,
+                None => h * self.vel[j],
             };
-            let (da, db) = (delta(a, &self.vel[a]), delta(b, &self.vel[b]));
-            self.rhs[a] += h * (stiff * (db - da));
-            self.rhs[b] += h * (stiff * (da - db));
+            let pull = h * ((tension - self.tension[s]) * t + stiff.apply(&(delta(b) - delta(a))));
+            rhs += pull;
+            next_rhs -= pull;
             // a prescribed end's velocity change enters its neighbour's row as a known term
             // (through the damping and the drag: its displacement, above, holds the
             // stiffness's part)
-            let given = h * damp - q;
+            let given = tt * (h * self.c) - q;
             if let Some(e) = known(b) {
-                self.rhs[a] += given * dv_end[e];
+                rhs += given.apply(&dv_end[e]);
             }
             if let Some(e) = known(a) {
-                self.rhs[b] += given * dv_end[e];
+                next_rhs += given.apply(&dv_end[e]);
             }
+            // node a is complete: eliminate it (A ← A − B·A⁻¹·B, r ← r − B·A⁻¹·r of the
+            // node before), keeping A⁻¹·B and A⁻¹·r for the back substitution
+            if a >= lo {
+                if a > lo {
+                    block = block - b_prev.times_sym(&self.elim[a - 1]);
+                    rhs -= b_prev.apply(&self.dv[a - 1]);
+                }
+                let inv = block.inverse();
+                self.elim[a] = inv.times(&off);
+                self.dv[a] = inv.apply(&rhs);
+                b_prev = off;
+            }
+            (block, rhs) = (next_block, next_rhs);
         }
+        if hi == n {
+            if n > lo {
+                block = block - b_prev.times_sym(&self.elim[n - 1]);
+                rhs -= b_prev.apply(&self.dv[n - 1]);
+            }
+            self.dv[n] = block.inverse().apply(&rhs);
+        }
+        // back substitution: Δv_j = A⁻¹·r − A⁻¹·B·Δv_{j+1} (`dv` holds A⁻¹·r)
+        for j in (lo..hi).rev() {
+            let next = self.dv[j + 1];
+            self.dv[j] -= self.elim[j] * next;
+        }
+    }
+}
 
-        // block Thomas over the nodes lo..=hi: forward elimination (diag[j] becomes the
-        // inverse of the eliminated block, rhs[j] the eliminated right-hand side), then back
-        // substitution into dv
-        for j in lo..=hi {
-            if j > lo {
-                let w = self.off[j - 1] * self.diag[j - 1]; // off is symmetric
-                self.diag[j] -= w * self.off[j - 1];
-                let r = self.rhs[j - 1];
-                self.rhs[j] -= w * r;
-            }
-            self.diag[j] = inverse(&self.diag[j]);
+/// A symmetric 2 × 2 block [[xx, xy], [xy, yy]]: every block of the implicit sub-step's
+/// system is one, and three numbers carry it at about half the arithmetic of a `Matrix2`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(super) struct Sym2 {
+    xx: f64,
+    xy: f64,
+    yy: f64,
+}
+
+impl Sym2 {
+    /// s·I.
+    fn scalar(s: f64) -> Self {
+        Sym2 {
+            xx: s,
+            xy: 0.0,
+            yy: s,
         }
-        for j in (lo..=hi).rev() {
-            let next = if j < hi {
-                self.off[j] * self.dv[j + 1]
-            } else {
-                Vector2::zeros()
-            };
-            self.dv[j] = self.diag[j] * (self.rhs[j] - next);
+    }
+
+    /// t tᵀ.
+    fn outer(t: &Vector2<f64>) -> Self {
+        Sym2 {
+            xx: t.x * t.x,
+            xy: t.x * t.y,
+            yy: t.y * t.y,
+        }
+    }
+
+    /// The symmetric part of `m` (a body's mobility is symmetric: Maxwell–Betti reciprocity).
+    pub(super) fn symmetric_part(m: &Matrix2<f64>) -> Self {
+        Sym2 {
+            xx: m[(0, 0)],
+            xy: 0.5 * (m[(0, 1)] + m[(1, 0)]),
+            yy: m[(1, 1)],
+        }
+    }
+
+    /// S·v.
+    fn apply(&self, v: &Vector2<f64>) -> Vector2<f64> {
+        Vector2::new(self.xx * v.x + self.xy * v.y, self.xy * v.x + self.yy * v.y)
+    }
+
+    /// The inverse; the identity for a singular block (cannot happen: the diagonal blocks
+    /// hold the node mass, positive).
+    fn inverse(&self) -> Self {
+        let det = self.xx * self.yy - self.xy * self.xy;
+        if det == 0.0 {
+            return Sym2::scalar(1.0);
+        }
+        let r = 1.0 / det;
+        Sym2 {
+            xx: self.yy * r,
+            xy: -self.xy * r,
+            yy: self.xx * r,
+        }
+    }
+
+    /// S·B for a symmetric B (not symmetric in general).
+    fn times(&self, b: &Sym2) -> Matrix2<f64> {
+        Matrix2::new(
+            self.xx * b.xx + self.xy * b.xy,
+            self.xx * b.xy + self.xy * b.yy,
+            self.xy * b.xx + self.yy * b.xy,
+            self.xy * b.xy + self.yy * b.yy,
+        )
+    }
+
+    /// S·M where S·M is known to be symmetric (B·A⁻¹·B with M = A⁻¹·B).
+    fn times_sym(&self, m: &Matrix2<f64>) -> Sym2 {
+        Sym2 {
+            xx: self.xx * m[(0, 0)] + self.xy * m[(1, 0)],
+            xy: self.xx * m[(0, 1)] + self.xy * m[(1, 1)],
+            yy: self.xy * m[(0, 1)] + self.yy * m[(1, 1)],
+        }
+    }
+}
+
+impl std::ops::Add for Sym2 {
+    type Output = Sym2;
+    fn add(self, o: Sym2) -> Sym2 {
+        Sym2 {
+            xx: self.xx + o.xx,
+            xy: self.xy + o.xy,
+            yy: self.yy + o.yy,
+        }
+    }
+}
+
+impl std::ops::Sub for Sym2 {
+    type Output = Sym2;
+    fn sub(self, o: Sym2) -> Sym2 {
+        Sym2 {
+            xx: self.xx - o.xx,
+            xy: self.xy - o.xy,
+            yy: self.yy - o.yy,
+        }
+    }
+}
+
+impl std::ops::Mul<f64> for Sym2 {
+    type Output = Sym2;
+    fn mul(self, s: f64) -> Sym2 {
+        Sym2 {
+            xx: self.xx * s,
+            xy: self.xy * s,
+            yy: self.yy * s,
         }
     }
 }

@@ -204,6 +204,8 @@ enum Tensions {
 struct Segment {
     t: Vector2<f64>,
     l: f64,
+    /// 1/l (1e12 for a segment of no length).
+    inv_l: f64,
     along: f64,
     across: f64,
     /// T·t: the segment's pull on its first node (minus it on its second).
@@ -237,10 +239,8 @@ pub struct Chain {
     /// there (inelastic, frictionless), its velocity into the wall removed.
     walls: Option<Vector2<f64>>,
     integrator: Integrator,
-    /// The implicit sub-step's blocks and unknowns, one per node (see `implicit.rs`).
-    diag: Vec<Matrix2<f64>>,
-    off: Vec<Matrix2<f64>>,
-    rhs: Vec<Vector2<f64>>,
+    /// The implicit sub-step's elimination A⁻¹·B and unknowns, one per node (`implicit.rs`).
+    elim: Vec<Matrix2<f64>>,
     dv: Vec<Vector2<f64>>,
     /// Per segment: taut at the end of the implicit sub-step (its active-set guess).
     active: Vec<bool>,
@@ -299,9 +299,7 @@ impl Chain {
             tension: vec![0.0; n],
             walls: None,
             integrator: Integrator::Explicit,
-            diag: vec![Matrix2::zeros(); n + 1],
-            off: vec![Matrix2::zeros(); n],
-            rhs: vec![Vector2::zeros(); n + 1],
+            elim: vec![Matrix2::zeros(); n + 1],
             dv: vec![Vector2::zeros(); n + 1],
             active: vec![false; n],
             applied: vec![0.0; n],
@@ -428,10 +426,10 @@ impl Chain {
         let mut dissipated = 0.0;
         for j in 0..self.spec.segments {
             dissipated += self.segment(j, water);
-        }
-        for j in 0..=self.spec.segments {
+            // node j's two segments are in
             self.node_force(j);
         }
+        self.node_force(self.spec.segments);
         self.fresh = true;
         dissipated
     }
@@ -455,7 +453,8 @@ impl Chain {
         let (cn, ct) = self.drag_coefficients;
         let r = self.pos[j + 1] - self.pos[j];
         let l = r.norm();
-        let t = if l > 1e-12 { r / l } else { Vector2::zeros() };
+        let inv_l = 1.0 / l.max(1e-12);
+        let t = if l > 1e-12 { r * inv_l } else { Vector2::zeros() };
         let rel_v = self.vel[j + 1] - self.vel[j];
         let ldot = rel_v.dot(&t);
         // The spring pulls only while the segment is longer than its rest length; the
@@ -484,6 +483,7 @@ impl Chain {
         self.seg[j] = Segment {
             t,
             l,
+            inv_l,
             along,
             across,
             pull: tension * t,
