@@ -169,7 +169,11 @@ impl Chain {
         // node j's own block and right-hand side: its mass and h·force, or a solved end's
         // body (the prescribed ends' rows are assembled too, and not solved)
         let own = |chain: &Chain, j: usize| {
-            let end = if j == 0 { Some(0) } else { (j == n).then_some(1) };
+            let end = if j == 0 {
+                Some(0)
+            } else {
+                (j == n).then_some(1)
+            };
             match end.and_then(|k| inv_w[k].map(|iw| (k, iw))) {
                 Some((k, iw)) => {
                     let e = &ends[k];
@@ -210,10 +214,7 @@ impl Chain {
             let (stiff, tension) = if self.active[s] {
                 let tension = self.k * (l - self.dl) + self.c * ldot;
                 let geometric = tension.max(0.0) * inv_l;
-                (
-                    tt * (self.k - geometric) + Sym2::scalar(geometric),
-                    tension,
-                )
+                (tt * (self.k - geometric) + Sym2::scalar(geometric), tension)
             } else {
                 (Sym2::default(), self.c * ldot)
             };

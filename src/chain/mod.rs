@@ -454,7 +454,11 @@ impl Chain {
         let r = self.pos[j + 1] - self.pos[j];
         let l = r.norm();
         let inv_l = 1.0 / l.max(1e-12);
-        let t = if l > 1e-12 { r * inv_l } else { Vector2::zeros() };
+        let t = if l > 1e-12 {
+            r * inv_l
+        } else {
+            Vector2::zeros()
+        };
         let rel_v = self.vel[j + 1] - self.vel[j];
         let ldot = rel_v.dot(&t);
         // The spring pulls only while the segment is longer than its rest length; the

@@ -9,6 +9,8 @@
 use nalgebra::Vector2;
 use serde::Deserialize;
 
+use super::scale::{carried, Carried, Scales, Stated};
+
 use super::{
     after_reset, check_positive, formation_angles, nominal_tow_force, unit, wrap_angle, Command,
     ControlError, Controller, Diagnostics, Observation, PlantInfo,
@@ -29,6 +31,10 @@ pub struct Params {
     pub heading_zeta: f64,
     /// Cable angle of each vehicle in the load frame (rad); symmetric defaults when omitted.
     pub cable_angles: Option<Vec<f64>>,
+    /// Which values the user stated: the others are the tank's defaults, carried to the world
+    /// at reset (`crate::control::scale`). Not a table key.
+    #[serde(skip)]
+    pub stated: Stated,
 }
 
 impl Default for Params {
@@ -39,13 +45,22 @@ impl Default for Params {
             heading_omega_n: 4.0,
             heading_zeta: 1.0,
             cable_angles: None,
+            stated: Stated::All,
         }
     }
 }
 
+// None: its loops are per unit of the vehicle's mass and inertia, and hold at the tank's
+// values on a field-scale tow (harbour_tow: 75 mm settled), where carrying them made it
+// worse (by the formation's time L/V, 1.18 m; by the hull's yaw time, 0.49 m): a loop on
+// the vehicle's own motion is limited by its actuators, not by the formation's pace.
+carried!(Params {});
+
 /// The `formation_pd` controller: each vehicle tracks a slot fixed in the load's reference frame,
 /// never looking at the load's measured state.
 pub struct FormationPd {
+    /// The parameters as built; `p`, those of the run (carried to the world at reset).
+    given: Params,
     p: Params,
     plant: Option<PlantInfo>,
     /// Slot offsets in the reference frame and nominal cable angles.
@@ -68,6 +83,7 @@ impl FormationPd {
             }
         }
         Ok(FormationPd {
+            given: p.clone(),
             p,
             plant: None,
             slots: Vec::new(),
@@ -129,6 +145,10 @@ impl FormationPd {
 
 impl Controller for FormationPd {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+        self.p = self
+            .given
+            .carried(Scales::of(plant))
+            .map_err(ControlError)?;
         let n = plant.vehicles.len();
         let angles: Vec<f64> = formation_angles(&self.p.cable_angles, n)?;
         self.slots = plant

@@ -32,7 +32,7 @@ use serde::Deserialize;
 
 use super::formation_pd::{FormationPd, Params as SlotParams};
 use super::geometric::{heading_torque, Geometric, Params as LawParams};
-use super::params;
+use super::scale::{carried, from_table, Carried, Scales, Stated};
 use super::{
     check_positive, perp, rot, wrap_angle, BodyMeasurement, Command, ControlError, Controller,
     Diagnostics, HeldMeasurements, Observation, PlantInfo, Wrench,
@@ -62,7 +62,18 @@ pub struct RecoveryParams {
     pub angle_enter: f64,
     /// Cable-angle error (rad) below which every cable must be for the team to hand back.
     pub angle_exit: f64,
+    /// Which values the user stated: the others are the tank's defaults, carried to the world
+    /// at reset (`crate::control::scale`). Not a table key.
+    #[serde(skip)]
+    pub stated: Stated,
 }
+
+carried!(RecoveryParams {
+    speed: Speed,
+    gain: Rate,
+    speed_gain: Rate,
+    return_time: Time,
+});
 
 impl Default for RecoveryParams {
     fn default() -> Self {
@@ -75,6 +86,7 @@ impl Default for RecoveryParams {
             return_time: 4.0,
             angle_enter: 0.8,
             angle_exit: 0.3,
+            stated: Stated::All,
         }
     }
 }
@@ -118,6 +130,8 @@ pub struct GeometricRecovery {
     law: Geometric,
     /// The virtual structure the team falls back on while it regroups.
     fallback: FormationPd,
+    /// The parameters as built; `rp`, those of the run (carried to the world at reset).
+    given_rp: RecoveryParams,
     rp: RecoveryParams,
     omega_n: f64,
     zeta: f64,
@@ -144,7 +158,14 @@ impl GeometricRecovery {
                 rec.insert(k.to_string(), v);
             }
         }
-        Self::new(params(&law)?, params(&rec)?)
+        let mut made = Self::new(from_table(&law)?, from_table(&rec)?)?;
+        // the virtual structure it falls back on is formation_pd at its defaults: carried
+        made.fallback = FormationPd::new(SlotParams {
+            cable_angles: made.law.params().cable_angles.clone(),
+            stated: Stated::Keys(Vec::new()),
+            ..SlotParams::default()
+        })?;
+        Ok(made)
     }
 
     /// The controller with the law's parameters `lp` and the recovery's `rp`; refuses values out of
@@ -184,6 +205,7 @@ impl GeometricRecovery {
         Ok(GeometricRecovery {
             law,
             fallback,
+            given_rp: rp.clone(),
             rp,
             omega_n,
             zeta,
@@ -234,6 +256,12 @@ impl GeometricRecovery {
 impl Controller for GeometricRecovery {
     fn reset(&mut self, plant: &PlantInfo, seed: u64) -> Result<(), ControlError> {
         self.law.reset(plant, seed)?;
+        self.rp = self
+            .given_rp
+            .carried(Scales::of(plant))
+            .map_err(ControlError)?;
+        // the heading loops run at the law's (carried) frequency
+        self.omega_n = self.law.params().heading_omega_n;
         self.fallback.reset(plant, seed)?;
         let n = plant.vehicles.len();
         self.tow = plant

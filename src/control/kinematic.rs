@@ -9,6 +9,8 @@
 use nalgebra::Vector2;
 use serde::Deserialize;
 
+use super::scale::{carried, Carried, Scales, Stated};
+
 use super::geometric::{heading_torque, CableAngleLaw};
 use super::HeldMeasurements;
 use super::{
@@ -44,6 +46,10 @@ pub struct Params {
     pub v_min: f64,
     /// Nominal cable angles φ_i* in the load frame (rad); symmetric defaults when omitted.
     pub cable_angles: Option<Vec<f64>>,
+    /// Which values the user stated: the others are the tank's defaults, carried to the world
+    /// at reset (`crate::control::scale`). Not a table key.
+    #[serde(skip)]
+    pub stated: Stated,
 }
 
 impl Default for Params {
@@ -60,13 +66,27 @@ impl Default for Params {
             eps_max: 70f64.to_radians(),
             v_min: 0.02,
             cable_angles: None,
+            stated: Stated::All,
         }
     }
 }
 
+carried!(Params {
+    k1: Rate,
+    k2: PerLength2,
+    k3: PerLength,
+    speed_kp: Rate,
+    speed_ki: Rate2,
+    heading_omega_n: YawRate,
+    k_phi: Rate,
+    v_min: Speed,
+});
+
 /// The `kinematic` controller: a velocity-level tracking law with PI loops on each vehicle's speed
 /// and heading.
 pub struct Kinematic {
+    /// The parameters as built; `p`, those of the run (carried to the world at reset).
+    given: Params,
     p: Params,
     plant: Option<PlantInfo>,
     phi_star: Vec<f64>,
@@ -89,6 +109,7 @@ impl Kinematic {
         ])?;
         check_non_negative(&[("speed_ki", p.speed_ki), ("k_phi", p.k_phi)])?;
         Ok(Kinematic {
+            given: p.clone(),
             p,
             plant: None,
             phi_star: Vec::new(),
@@ -100,6 +121,10 @@ impl Kinematic {
 
 impl Controller for Kinematic {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+        self.p = self
+            .given
+            .carried(Scales::of(plant))
+            .map_err(ControlError)?;
         let n = plant.vehicles.len();
         self.phi_star = formation_angles(&self.p.cable_angles, n)?;
         self.integral = vec![0.0; n];

@@ -14,6 +14,7 @@ pub mod kinematic;
 pub mod mpc;
 pub mod open_loop;
 pub mod registry;
+pub mod scale;
 pub mod tension_allocation;
 
 use nalgebra::Vector2;

@@ -2,6 +2,7 @@
 //! constructors that read the controller's own parameter table. Bundled and user controllers
 //! are chosen the same way.
 
+use super::scale::from_table;
 use super::{
     formation_pd, geometric, geometric_recovery, kinematic, mpc, open_loop, params,
     tension_allocation, Controller, ParamError,
@@ -90,7 +91,7 @@ const BUILTIN: &[Entry] = &[
     Entry {
         name: "geometric",
         summary: "the reference paper's geometric controller, corrected and extended (hitch, full drag, tension loop)",
-        build: |t| Ok(Box::new(geometric::Geometric::new(params(t)?)?)),
+        build: |t| Ok(Box::new(geometric::Geometric::new(from_table(t)?)?)),
     },
     Entry {
         name: "geometric_paper",
@@ -105,22 +106,22 @@ const BUILTIN: &[Entry] = &[
     Entry {
         name: "kinematic",
         summary: "velocity-level geometric controller (Hajieghrary et al., IROS 2017) with PI loops",
-        build: |t| Ok(Box::new(kinematic::Kinematic::new(params(t)?)?)),
+        build: |t| Ok(Box::new(kinematic::Kinematic::new(from_table(t)?)?)),
     },
     Entry {
         name: "tension_allocation",
         summary: "PD on the load, QP tension distribution, vehicles hold their cable directions",
-        build: |t| Ok(Box::new(tension_allocation::TensionAllocation::new(params(t)?)?)),
+        build: |t| Ok(Box::new(tension_allocation::TensionAllocation::new(from_table(t)?)?)),
     },
     Entry {
         name: "mpc",
         summary: "linear time-varying MPC on the reduced towing model: hard thruster and tension limits (clarabel QP)",
-        build: |t| Ok(Box::new(mpc::Mpc::new(params(t)?)?)),
+        build: |t| Ok(Box::new(mpc::Mpc::new(from_table(t)?)?)),
     },
     Entry {
         name: "formation_pd",
         summary: "virtual structure: PD on slots fixed to the load reference",
-        build: |t| Ok(Box::new(formation_pd::FormationPd::new(params(t)?)?)),
+        build: |t| Ok(Box::new(formation_pd::FormationPd::new(from_table(t)?)?)),
     },
     Entry {
         name: "open_loop",

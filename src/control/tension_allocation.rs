@@ -9,6 +9,8 @@
 use nalgebra::{Matrix2, Vector2};
 use serde::Deserialize;
 
+use super::scale::{carried, check_box, Carried, Scales, Stated};
+
 use super::allocation::{distribute, AllocStatus};
 use super::geometric::heading_torque;
 use super::{
@@ -47,6 +49,10 @@ pub struct Params {
     pub t_max: f64,
     /// Nominal cable angles in the load frame (rad); symmetric defaults when omitted.
     pub cable_angles: Option<Vec<f64>>,
+    /// Which values the user stated: the others are the tank's defaults, carried to the world
+    /// at reset (`crate::control::scale`). Not a table key.
+    #[serde(skip)]
+    pub stated: Stated,
 }
 
 impl Default for Params {
@@ -64,13 +70,28 @@ impl Default for Params {
             t_min: 2e-4,
             t_max: 0.05,
             cable_angles: None,
+            stated: Stated::All,
         }
     }
 }
 
+carried!(Params {
+    kp: Rate2,
+    kd: Rate,
+    k_theta: Rate2,
+    k_omega: Rate,
+    k_lateral: PerLength,
+    omega_n: Rate,
+    heading_omega_n: YawRate,
+    t_min: Force,
+    t_max: Force,
+});
+
 /// The `tension_allocation` controller: a PD on the load, a QP distributing its force into cable
 /// tensions, each vehicle holding its cable's direction and tension.
 pub struct TensionAllocation {
+    /// The parameters as built; `p`, those of the run (carried to the world at reset).
+    given: Params,
     p: Params,
     plant: Option<PlantInfo>,
     phi_star: Vec<f64>,
@@ -112,6 +133,7 @@ impl TensionAllocation {
             return Err(format!("t_min must be in [0, t_max] (got {})", p.t_min).into());
         }
         Ok(TensionAllocation {
+            given: p.clone(),
             p,
             plant: None,
             phi_star: Vec::new(),
@@ -125,6 +147,11 @@ impl TensionAllocation {
 
 impl Controller for TensionAllocation {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+        self.p = self
+            .given
+            .carried(Scales::of(plant))
+            .map_err(ControlError)?;
+        check_box(self.p.t_min, self.p.t_max)?;
         let nv = plant.vehicles.len();
         self.phi_star = formation_angles(&self.p.cable_angles, nv)?;
         self.rho = vec![Vector2::zeros(); nv];

@@ -294,6 +294,27 @@ impl ReferenceSpec {
         }
     }
 
+    /// The reference's mean speed over one pass (m/s): its duration for `paper_tan`, one
+    /// period for a lemniscate or a spline, the stated speed for a line or a circle. The speed
+    /// scale the controllers' defaults are carried by (`crate::control::scale`).
+    pub fn nominal_speed(&self) -> f64 {
+        let span = match *self {
+            ReferenceSpec::Line { speed, .. } | ReferenceSpec::Circle { speed, .. } => {
+                return speed.abs()
+            }
+            ReferenceSpec::PaperTan { .. } => self.duration().unwrap_or(0.0),
+            ReferenceSpec::Lemniscate { period, .. } | ReferenceSpec::Spline { period, .. } => {
+                period
+            }
+        };
+        // the midpoint rule on 256 samples: a mean to well under 0.1 %, once per reset
+        const SAMPLES: usize = 256;
+        (0..SAMPLES)
+            .map(|k| self.sample(span * (k as f64 + 0.5) / SAMPLES as f64).speed)
+            .sum::<f64>()
+            / SAMPLES as f64
+    }
+
     /// Short name of the kind ("paper_tan", "line", "circle", "lemniscate", "spline").
     pub fn kind_name(&self) -> &'static str {
         match self {

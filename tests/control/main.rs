@@ -21,6 +21,7 @@ mod late_diagnostics;
 mod load_drift;
 mod mpc;
 mod run_paper_tank;
+mod scale_free_defaults;
 mod slack_recovery;
 mod slack_start;
 mod thrust_lag;

@@ -63,6 +63,8 @@ pub use params::{paper_params, CurrentModel, DragModel, HeadingLaw, Hitch, Param
 /// The `geometric` controller (and `geometric_paper`, the published law): backstepping on the load,
 /// tension allocation, each vehicle's surge force and heading.
 pub struct Geometric {
+    /// The parameters as built; `p`, those of the run: `given` carried to the world at reset.
+    given: Params,
     p: Params,
     model: Option<TowModel>,
     attach: Vec<Vector2<f64>>,
@@ -165,8 +167,26 @@ impl LawReport {
     };
 }
 
+impl Geometric {
+    /// The parameters of the run (after `reset`: carried to the world).
+    pub fn params(&self) -> &Params {
+        &self.p
+    }
+}
+
 impl Controller for Geometric {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+        use crate::control::scale::{Carried, Scales};
+        self.p = self
+            .given
+            .carried(Scales::of(plant))
+            .map_err(ControlError)?;
+        Geometric::check(&self.p).map_err(|e| {
+            ControlError(format!(
+                "{}, once the values not stated are carried to this world's scales: state them",
+                e.0
+            ))
+        })?;
         let nv = plant.vehicles.len();
         let tow = plant
             .vehicles

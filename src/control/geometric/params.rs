@@ -6,6 +6,7 @@ use nalgebra::{DVector, Vector2};
 use serde::Deserialize;
 
 use super::Geometric;
+use crate::control::scale::{carried, Stated};
 use crate::control::{check_non_negative, check_positive, HeldMeasurements};
 
 /// Which heading each vehicle steers to.
@@ -133,6 +134,11 @@ pub struct Params {
     pub slack_swing: f64,
     /// Largest surge speed of that swing (m/s).
     pub swing_speed: f64,
+    /// Which values the user stated: the others are the tank's defaults, carried to the world
+    /// at reset ([`Params::carried`]). Not a table key: a world file's table states what it
+    /// sets; a `Params` built in code states everything.
+    #[serde(skip)]
+    pub stated: Stated,
 }
 
 impl Default for Params {
@@ -167,9 +173,30 @@ impl Default for Params {
             slot_margin: 0.02,
             slack_swing: 0.02,
             swing_speed: 0.25,
+            stated: Stated::All,
         }
     }
 }
+
+carried!(Params {
+    k1: Rate,
+    k2: PerLength2,
+    k3: PerLength,
+    lambda1: Rate2,
+    lambda2: Rate2,
+    k4: Rate,
+    k5: Rate,
+    turn_max: Rate,
+    current_time: Time,
+    heading_omega_n: YawRate,
+    k_phi: Rate,
+    v_min: Speed,
+    t_min: Force,
+    t_max: Force,
+    clearance: Hull,
+    slot_margin: Hull,
+    swing_speed: Speed,
+});
 
 impl Params {
     /// The published law, as corrected in docs/model.md: the cable at the no-sway point,
@@ -220,6 +247,43 @@ impl Geometric {
     /// The controller with parameters `p`; refuses gains and limits that are out of range (not
     /// finite, not > 0, or negative where 0 means off).
     pub fn new(p: Params) -> Result<Self, crate::control::ParamError> {
+        Geometric::check(&p)?;
+        let consistent = p.tension_aware;
+        Ok(Geometric {
+            given: p.clone(),
+            p,
+            model: None,
+            attach: Vec::new(),
+            phi_star: Vec::new(),
+            held: HeldMeasurements::default(),
+            meas: Vec::new(),
+            q: DVector::zeros(0),
+            nu: DVector::zeros(0),
+            rho: Vec::new(),
+            terms: Vec::new(),
+            tensions: Vec::new(),
+            names: Vec::new(),
+            active: Vec::new(),
+            consistent,
+            reference_offset: (Vector2::zeros(), 0.0),
+            rho_active: Vec::new(),
+            t_active: Vec::new(),
+            measured: Vec::new(),
+            observer: None,
+            hulls: Vec::new(),
+            hitch_x: Vec::new(),
+            placed: Vec::new(),
+            near: Vec::new(),
+            omega_n: Vec::new(),
+            fan_order: Vec::new(),
+            fan_mid: 0.0,
+            cable_len: Vec::new(),
+        })
+    }
+
+    /// Refuses values out of range (at construction, and at reset once the defaults are
+    /// carried to the world).
+    pub(super) fn check(p: &Params) -> Result<(), crate::control::ParamError> {
         check_positive(&[
             ("k1", p.k1),
             ("k2", p.k2),
@@ -269,35 +333,6 @@ impl Geometric {
                 return Err("cable_angles must be finite".into());
             }
         }
-        let consistent = p.tension_aware;
-        Ok(Geometric {
-            p,
-            model: None,
-            attach: Vec::new(),
-            phi_star: Vec::new(),
-            held: HeldMeasurements::default(),
-            meas: Vec::new(),
-            q: DVector::zeros(0),
-            nu: DVector::zeros(0),
-            rho: Vec::new(),
-            terms: Vec::new(),
-            tensions: Vec::new(),
-            names: Vec::new(),
-            active: Vec::new(),
-            consistent,
-            reference_offset: (Vector2::zeros(), 0.0),
-            rho_active: Vec::new(),
-            t_active: Vec::new(),
-            measured: Vec::new(),
-            observer: None,
-            hulls: Vec::new(),
-            hitch_x: Vec::new(),
-            placed: Vec::new(),
-            near: Vec::new(),
-            omega_n: Vec::new(),
-            fan_order: Vec::new(),
-            fan_mid: 0.0,
-            cable_len: Vec::new(),
-        })
+        Ok(())
     }
 }

@@ -139,12 +139,20 @@ struct Work {
 /// The `mpc` controller: a linear time-varying MPC on the reduced towing model, one QP per tick
 /// within the input and tension limits.
 pub struct Mpc {
+    /// The parameters as built; `p`, those of the run (carried to the world at reset).
+    given: Params,
     p: Params,
     work: Option<Box<Work>>,
 }
 
 impl Controller for Mpc {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+        use crate::control::scale::{check_box, Carried, Scales};
+        self.p = self
+            .given
+            .carried(Scales::of(plant))
+            .map_err(ControlError)?;
+        check_box(self.p.t_min, self.p.t_max)?;
         let tow = plant
             .vehicles
             .first()

@@ -6,6 +6,7 @@ use serde::Deserialize;
 
 use super::Mpc;
 use crate::control::geometric::CurrentModel;
+use crate::control::scale::{carried, Stated};
 use crate::control::{check_non_negative, check_positive};
 
 /// Parameters of `mpc` (`[controller.params.mpc]`); every field has a default.
@@ -64,6 +65,11 @@ pub struct Params {
     pub first_passes: usize,
     /// Report each tick's solve wall time as `d_solve_time` (makes logs differ run to run).
     pub timing: bool,
+    /// Which values the user stated: the others are the tank's defaults, carried to the world
+    /// at reset (`crate::control::scale`; `step` too, which may then exceed the 1 s a stated
+    /// one is held to). Not a table key.
+    #[serde(skip)]
+    pub stated: Stated,
 }
 
 impl Default for Params {
@@ -94,9 +100,21 @@ impl Default for Params {
             max_iter: 50,
             first_passes: 1,
             timing: false,
+            stated: Stated::All,
         }
     }
 }
+
+carried!(Params {
+    step: Time,
+    q_position: PerLength2,
+    q_speed: PerSpeed2,
+    q_yaw_rate: Time2,
+    q_vehicle_yaw_rate: Time2,
+    t_min: Force,
+    t_max: Force,
+    current_time: Time,
+});
 
 /// Most prediction steps (the QP's size grows with its square).
 pub const MAX_HORIZON: usize = 40;
@@ -172,6 +190,10 @@ impl Mpc {
                 return Err("cable_angles must be finite".into());
             }
         }
-        Ok(Mpc { p, work: None })
+        Ok(Mpc {
+            given: p.clone(),
+            p,
+            work: None,
+        })
     }
 }

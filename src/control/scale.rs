@@ -1,0 +1,308 @@
+//! The scales of a compiled world, and the carrying of a controller's dimensional defaults to
+//! them. The bundled controllers were tuned on the paper's tank (`worlds/paper_tank.toml`: a
+//! 0.30 m cable, 12 cm hulls (a 16 cm stadium), 0.08 N of forward thrust per vehicle, the tan curve at ~0.09 m/s);
+//! a default stated in tank units (t_max = 0.05 N, a 4 rad/s heading loop) is meaningless on a
+//! 300 kg barge. So a parameter the user did not state is its tank value carried to the world by
+//! its dimension: a tension by the force scale, a gain in 1/s by the time scale, a gap by the
+//! hull's length, and so on ([`Dim`]); on the tank every default is what it was. A value the
+//! user states is used as stated ([`Stated`]).
+//!
+//! The scales ([`Scales::of`]): length L, the mean cable length; hull H, the mean hull length
+//! (of the stadium covering it); speed V, the reference's mean speed ([`ReferenceSpec::nominal_speed`]); time T = L/V, the
+//! time the formation takes to travel its own cable length; force F, the mean forward thrust
+//! of a vehicle (both thrusters at their maximum); yaw time, sqrt(I/τ_max) of a vehicle, for its
+//! heading loop (a hull turns on its own inertia and torque, not at the formation's pace:
+//! carried by T instead, the harbour tow's heading loops were 0.66 rad/s and the load ended
+//! 47 m off; by the yaw time, 1.6 rad/s, and 5 cm). On the tank T = 3.3 s, close to the load's
+//! own time constant M/x_u = 3.3 s; on a harbour barge tow (10 m lines at 0.5 m/s) T = 20 s.
+//!
+//! [`ReferenceSpec::nominal_speed`]: crate::trajectory::ReferenceSpec::nominal_speed
+
+use crate::trajectory::ReferenceSpec;
+use crate::world::PlantInfo;
+
+/// A world's scales (SI units); see the module's documentation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scales {
+    /// Mean cable length L (m).
+    pub length: f64,
+    /// Mean length H of the stadium covering a hull (m; 0.16 m on the tank's 12 × 4 cm box).
+    pub hull: f64,
+    /// The reference's mean speed V (m/s).
+    pub speed: f64,
+    /// L/V (s).
+    pub time: f64,
+    /// Mean forward thrust of a vehicle F (N).
+    pub force: f64,
+    /// A vehicle's yaw time, sqrt(I/τ_max) with τ_max = (max − min)·separation/2 its largest
+    /// thruster torque (s; mean over the vehicles): the time its hull takes to turn by a
+    /// radian from rest at full torque, which sets how fast a heading loop can be.
+    pub yaw_time: f64,
+}
+
+impl Scales {
+    /// The scales of a plant description (mean over its vehicles).
+    pub fn of(plant: &PlantInfo) -> Scales {
+        let n = plant.vehicles.len().max(1) as f64;
+        let mean = |f: &dyn Fn(&crate::world::VehicleInfo) -> f64| {
+            plant.vehicles.iter().map(f).sum::<f64>() / n
+        };
+        let length = mean(&|v| v.cable_length);
+        let speed = plant.reference.nominal_speed();
+        Scales {
+            length,
+            hull: mean(&|v| 2.0 * (v.hull.half_length + v.hull.radius)),
+            speed,
+            time: length / speed,
+            force: mean(&|v| 2.0 * v.thrusters.max),
+            yaw_time: mean(&|v| {
+                let t = &v.thrusters;
+                yaw_time(v.body.inertia, (t.max - t.min) * t.separation / 2.0)
+            }),
+        }
+    }
+
+    /// The scales of the paper's tank (`worlds/paper_tank.toml`), where the defaults were tuned.
+    pub fn tank() -> Scales {
+        let reference = ReferenceSpec::PaperTan {
+            x_start: -1.0,
+            x_end: 1.0,
+            speed_x: 0.07,
+            k: 2.0 / std::f64::consts::PI,
+        };
+        let (length, speed) = (0.30, reference.nominal_speed());
+        // the same arithmetic as `of` on the tank's description, so that each factor is 1 to
+        // the bit there and every tank run is what it was
+        let hull = crate::world::HullOutline::of(&crate::world::Hull::Box {
+            length: 0.12,
+            width: 0.04,
+        });
+        Scales {
+            length,
+            hull: 2.0 * (hull.half_length + hull.radius),
+            speed,
+            time: length / speed,
+            force: 2.0 * 0.04,
+            yaw_time: yaw_time(5.4e-5, (0.04 + 0.02) * 0.04 / 2.0),
+        }
+    }
+
+    /// The factor that carries a tank value of dimension `dim` to these scales.
+    pub fn factor(&self, dim: Dim) -> f64 {
+        let tank = Scales::tank();
+        let (l, t, h, f, y) = (
+            self.length / tank.length,
+            self.time / tank.time,
+            self.hull / tank.hull,
+            self.force / tank.force,
+            self.yaw_time / tank.yaw_time,
+        );
+        match dim {
+            Dim::YawRate => 1.0 / y,
+            Dim::Rate => 1.0 / t,
+            Dim::Rate2 => 1.0 / (t * t),
+            Dim::Time => t,
+            Dim::PerLength => 1.0 / l,
+            Dim::PerLength2 => 1.0 / (l * l),
+            Dim::Speed => l / t,
+            Dim::Force => f,
+            Dim::Hull => h,
+            Dim::Time2 => t * t,
+            Dim::PerSpeed2 => (t / l) * (t / l),
+        }
+    }
+
+    /// Every scale finite and positive (a world the checks admitted has them; a hand-built
+    /// plant description may not).
+    pub fn check(&self) -> Result<(), String> {
+        for (name, v) in [
+            ("cable length", self.length),
+            ("hull length", self.hull),
+            ("reference speed", self.speed),
+            ("time (cable length / speed)", self.time),
+            ("forward thrust", self.force),
+            ("yaw time (inertia / torque)", self.yaw_time),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!(
+                    "the controller's defaults are carried by the world's scales, and its {name} \
+                     scale is {v}: state every dimensional parameter, or describe a plant with \
+                     a positive one"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// sqrt(I/τ) (s).
+fn yaw_time(inertia: f64, torque: f64) -> f64 {
+    (inertia / torque).sqrt()
+}
+
+/// The dimension of a controller parameter, by which its tank default is carried.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dim {
+    /// 1/s of a vehicle's own yaw (a heading loop's natural frequency): by the yaw time.
+    YawRate,
+    /// 1/s (a rate, a loop's natural frequency, a gain on a speed error).
+    Rate,
+    /// 1/s² (a gain on a position error giving an acceleration).
+    Rate2,
+    /// s (a time constant).
+    Time,
+    /// 1/m.
+    PerLength,
+    /// 1/m².
+    PerLength2,
+    /// m/s.
+    Speed,
+    /// N.
+    Force,
+    /// m, a gap between hulls (by the hull's length).
+    Hull,
+    /// s² (a weight on a squared rate error).
+    Time2,
+    /// (s/m)² (a weight on a squared speed error).
+    PerSpeed2,
+}
+
+/// Which of a controller's parameters the user stated; the others are tank defaults to carry.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum Stated {
+    /// Every value as it is (a controller built in code: its values are taken as meant).
+    #[default]
+    All,
+    /// Only these keys (a world file's parameter table): the others are carried.
+    Keys(Vec<String>),
+}
+
+impl Stated {
+    /// The keys a parameter table states.
+    pub fn from_table(t: &toml::Table) -> Stated {
+        Stated::Keys(t.keys().cloned().collect())
+    }
+
+    fn has(&self, key: &str) -> bool {
+        match self {
+            Stated::All => true,
+            Stated::Keys(k) => k.iter().any(|s| s == key),
+        }
+    }
+}
+
+/// Parameters whose dimensional defaults are carried to a world.
+pub trait Carried: Clone {
+    /// Which values the user stated.
+    fn stated(&self) -> &Stated;
+
+    /// The same, to set.
+    fn stated_mut(&mut self) -> &mut Stated;
+
+    /// The dimensional fields, each with its key and dimension.
+    fn dimensional(&mut self) -> Vec<(&'static str, &mut f64, Dim)>;
+
+    /// These parameters on a world of `scales`: every dimensional value the user did not state
+    /// carried from the tank by its dimension.
+    fn carried(&self, scales: Scales) -> Result<Self, String> {
+        let stated = self.stated().clone();
+        let mut p = self.clone();
+        let c = Carry::new(&stated, scales);
+        for (key, value, dim) in p.dimensional() {
+            c.apply(key, value, dim)?;
+        }
+        Ok(p)
+    }
+}
+
+/// `impl Carried` for a parameter struct with a `stated: Stated` field and the dimensional
+/// fields listed: `carried!(Params { k1: Rate, t_max: Force });`.
+macro_rules! carried {
+    ($ty:ty { $($key:ident: $dim:ident),* $(,)? }) => {
+        impl $crate::control::scale::Carried for $ty {
+            fn stated(&self) -> &$crate::control::scale::Stated {
+                &self.stated
+            }
+
+            fn stated_mut(&mut self) -> &mut $crate::control::scale::Stated {
+                &mut self.stated
+            }
+
+            fn dimensional(
+                &mut self,
+            ) -> Vec<(&'static str, &mut f64, $crate::control::scale::Dim)> {
+                vec![$((stringify!($key), &mut self.$key, $crate::control::scale::Dim::$dim)),*]
+            }
+        }
+    };
+}
+pub(crate) use carried;
+
+/// Parameters read from a world file's table: what the table does not state is carried.
+pub fn from_table<P>(t: &toml::Table) -> Result<P, crate::control::ParamError>
+where
+    P: Carried + serde::de::DeserializeOwned,
+{
+    let mut p: P = crate::control::params(t)?;
+    *p.stated_mut() = Stated::from_table(t);
+    Ok(p)
+}
+
+/// Carries the unstated parameters to a world's scales: `carry.apply("k1", &mut p.k1, Dim::Rate)`.
+pub struct Carry<'a> {
+    stated: &'a Stated,
+    scales: Scales,
+}
+
+impl<'a> Carry<'a> {
+    /// For `stated` on a world of `scales` (checked: a scale that is not finite and positive
+    /// is refused when some parameter needs it).
+    pub fn new(stated: &'a Stated, scales: Scales) -> Self {
+        Carry { stated, scales }
+    }
+
+    /// `value` carried by its dimension, unless the user stated `key`.
+    pub fn apply(&self, key: &str, value: &mut f64, dim: Dim) -> Result<(), String> {
+        if !self.stated.has(key) {
+            self.scales.check()?;
+            *value *= self.scales.factor(dim);
+        }
+        Ok(())
+    }
+}
+
+/// A tension box after carrying: t_min may have been carried above a stated t_max.
+pub(crate) fn check_box(t_min: f64, t_max: f64) -> Result<(), crate::control::ControlError> {
+    if t_min > t_max {
+        return Err(crate::control::ControlError(format!(
+            "t_min ({t_min} N) above t_max ({t_max} N) once the unstated one is carried to the \
+             world's force scale: state both"
+        )));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tank_carries_every_default_to_itself() {
+        let tank = Scales::tank();
+        for dim in [
+            Dim::Time2,
+            Dim::PerSpeed2,
+            Dim::YawRate,
+            Dim::Rate,
+            Dim::Rate2,
+            Dim::Time,
+            Dim::PerLength,
+            Dim::PerLength2,
+            Dim::Speed,
+            Dim::Force,
+            Dim::Hull,
+        ] {
+            assert_eq!(tank.factor(dim), 1.0, "{dim:?}");
+        }
+    }
+}

@@ -1,0 +1,104 @@
+//! A controller's dimensional defaults carry no tank units (`flotilla::control::scale`): a
+//! parameter the world file does not state is its tank value carried by its dimension to the
+//! world's scales, so a field-scale tow (Heron-class boats, a 300 kg barge, 10 m lines, 0.5 m/s:
+//! `worlds/harbour_tow.toml`, and variants of it) runs with the defaults and no retuning, while
+//! a value the user states, or a controller built in code, is used as it is.
+
+use crate::support;
+
+use flotilla::control::geometric::{Geometric, Params};
+use flotilla::control::registry;
+use flotilla::metrics::Metrics;
+use flotilla::world::{load_world, World};
+
+fn harbour(overrides: &[&str]) -> World {
+    let sets: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/harbour_tow.toml").as_ref(),
+        &sets,
+    )
+    .expect("bundled world")
+}
+
+fn settled(w: &World, controller: &str) -> f64 {
+    let m: Metrics = support::run_logged(w, false, controller).0;
+    m.tracking_rms_settled_m
+}
+
+#[test]
+fn a_field_scale_barge_tow_settles_with_every_default() {
+    // measured: geometric and geometric_recovery 53.5 mm settled (tank units: 58.1 m and
+    // 8.7 m), tension_allocation 0.232 m (69.5 m) on 10 m lines
+    let w = harbour(&[]);
+    for (c, bound) in [
+        ("geometric", 0.06),
+        ("geometric_recovery", 0.06),
+        ("tension_allocation", 0.26),
+    ] {
+        let e = settled(&w, c);
+        assert!(e < bound, "{c}: settled RMS {e} m");
+    }
+}
+
+#[test]
+fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
+    // measured (geometric): a 1000 kg barge on 15 m lines at 0.4 m/s round r = 60 m, 80.2 mm;
+    // a 200 kg one on 5 m lines at 0.6 m/s round r = 25 m, 16.1 mm
+    let heavy = harbour(&[
+        "load.mass=1000",
+        "load.inertia=1700",
+        "vehicles.0.cable.length=15",
+        "vehicles.1.cable.length=15",
+        "reference.speed=0.4",
+        "reference.radius=60",
+    ]);
+    let e = settled(&heavy, "geometric");
+    assert!(e < 0.09, "heavy: settled RMS {e} m");
+    let light = harbour(&[
+        "load.mass=200",
+        "vehicles.0.cable.length=5",
+        "vehicles.1.cable.length=5",
+        "reference.speed=0.6",
+        "reference.radius=25",
+    ]);
+    let e = settled(&light, "geometric");
+    assert!(e < 0.02, "light: settled RMS {e} m");
+}
+
+#[test]
+fn a_controller_built_in_code_takes_its_tank_values_as_meant_and_loses_the_barge() {
+    // measured: Params::default() stated whole (t_max = 0.05 N against 34 N of barge drag, a
+    // 4 rad/s heading loop): the load ends tens of metres off (58 m settled)
+    let w = harbour(&[]);
+    let m = support::model(&w);
+    let ctrl = Box::new(Geometric::new(Params::default()).expect("defaults"));
+    let runner = flotilla::runner::Runner::new(&m, flotilla::runner::PlantKind::Rapier, ctrl)
+        .expect("runner");
+    let metrics = runner.run(None::<std::io::Sink>).expect("run");
+    assert!(
+        metrics.tracking_rms_settled_m > 30.0,
+        "{}",
+        metrics.tracking_rms_settled_m
+    );
+}
+
+#[test]
+fn a_stated_t_max_is_kept_and_a_carried_t_min_above_it_is_refused_by_name() {
+    // t_max = 0.05 N stated, t_min carried to 0.2 N on the barge: the world is refused at
+    // compile, naming the table
+    let mut w = harbour(&[]);
+    w.controller
+        .params
+        .entry("geometric".to_string())
+        .or_default()
+        .insert("t_max".into(), toml::Value::Float(0.05));
+    let err = flotilla::world::Model::compile(&w, &registry::Registry::builtin())
+        .expect_err("a t_min above t_max");
+    let text = format!("{err:?}");
+    assert!(
+        text.contains("controller.params.geometric")
+            && text.contains("t_min must be in [0, t_max = 0.05] (got 0.2")
+            && text.contains("state them"),
+        "{text}"
+    );
+}
