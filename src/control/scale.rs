@@ -1,25 +1,33 @@
 //! The scales of a compiled world, and the carrying of a controller's dimensional defaults to
 //! them. The bundled controllers were tuned on the paper's tank (`worlds/paper_tank.toml`: a
-//! 0.30 m cable, 12 cm hulls (a 16 cm stadium), 0.08 N of forward thrust per vehicle, the tan curve at ~0.09 m/s);
-//! a default stated in tank units (t_max = 0.05 N, a 4 rad/s heading loop) is meaningless on a
-//! 300 kg barge. So a parameter the user did not state is its tank value carried to the world by
-//! its dimension: a tension by the force scale, a gain in 1/s by the time scale, a gap by the
-//! hull's length, and so on ([`Dim`]); on the tank every default is what it was. A value the
-//! user states is used as stated ([`Stated`]).
+//! 0.30 m cable, 12 cm hulls (a 16 cm stadium), 0.08 N of forward thrust per vehicle, a 0.1 kg
+//! load, the tan curve at ~0.09 m/s); a default stated in tank units (t_max = 0.05 N, a 4 rad/s
+//! heading loop) is meaningless on a 300 kg barge. So a parameter the user did not state is its
+//! tank value carried to the world by its dimension: a tension by the force scale, a gain in 1/s
+//! by the time scale, a gap by the hull's length, and so on ([`Dim`]); on the tank every factor
+//! is 1 to the bit, so every tank run is what it was. A value the user states is used as stated
+//! ([`Stated`]).
 //!
-//! The scales ([`Scales::of`]): length L, the mean cable length; hull H, the mean hull length
-//! (of the stadium covering it); speed V, the reference's mean speed ([`ReferenceSpec::nominal_speed`]); time T = L/V, the
-//! time the formation takes to travel its own cable length; force F, the mean forward thrust
-//! of a vehicle (both thrusters at their maximum); yaw time, sqrt(I/τ_max) of a vehicle, for its
-//! heading loop (a hull turns on its own inertia and torque, not at the formation's pace:
-//! carried by T instead, the harbour tow's heading loops were 0.66 rad/s and the load ended
-//! 47 m off; by the yaw time, 1.6 rad/s, and 5 cm). On the tank T = 3.3 s, close to the load's
-//! own time constant M/x_u = 3.3 s; on a harbour barge tow (10 m lines at 0.5 m/s) T = 20 s.
+//! The scales ([`Scales::of`]): length L, the mean cable length; hull H, the mean length of the
+//! stadium covering a hull; speed V, the reference's mean speed
+//! ([`ReferenceSpec::nominal_speed`]); force F, a vehicle's mean forward thrust (both thrusters
+//! at their maximum); time T, the surge time constant at V of the load and a pair of its boats:
+//! their mass over their drag's secant at V, (M + 2m̄) / (D(V) + 2D̄(V)) · V — how long the tow,
+//! coasting at its pace, takes to shed its speed (1.95 s on the tank, 3.33 s on
+//! `harbour_tow`; a pair, not the whole team, so that it does not move with the team's size;
+//! without any surge drag, L/V);
+//! and yaw time, sqrt(I/τ_max) of a vehicle, for heading loops (a hull turns on
+//! its own inertia and torque, not at the tow's pace).
+//!
+//! How T was chosen (docs/results.md, "Defaults that carry no units"): L/V lost scenarios of the
+//! standard suite where the reference is slower than the tank's curve and the law slowed with
+//! it; the load's M/x_u lost the light loads; L over a boat's top speed kept the suite but lost
+//! `tension_allocation` and `kinematic` at field scale; the team's time constant kept both.
 //!
 //! [`ReferenceSpec::nominal_speed`]: crate::trajectory::ReferenceSpec::nominal_speed
 
 use crate::trajectory::ReferenceSpec;
-use crate::world::PlantInfo;
+use crate::world::{Drag, PlantInfo};
 
 /// A world's scales (SI units); see the module's documentation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,7 +38,7 @@ pub struct Scales {
     pub hull: f64,
     /// The reference's mean speed V (m/s).
     pub speed: f64,
-    /// L/V (s).
+    /// The surge time constant at V of the load and a pair of its boats (s).
     pub time: f64,
     /// Mean forward thrust of a vehicle F (N).
     pub force: f64,
@@ -40,26 +48,63 @@ pub struct Scales {
     pub yaw_time: f64,
 }
 
+/// One vehicle's part of the scales: cable length, hull length, forward thrust, yaw time, mass
+/// and drag.
+type Boat = (f64, f64, f64, f64, f64, Drag);
+
+/// The scales of one team, from its parts (so that the tank's and a world's are computed by
+/// the same arithmetic).
+fn team(load: (f64, &Drag), vehicles: &[Boat], speed: f64) -> Scales {
+    let n = vehicles.len().max(1) as f64;
+    let mean = |f: &dyn Fn(&Boat) -> f64| {
+        vehicles.iter().map(f).sum::<f64>() / n
+    };
+    // the drag's secant at V: D(V)/V = x_u + x_uu·V
+    let secant = |d: &Drag| d.xu + d.xuu * speed;
+    // the load and a pair of its boats (the tank's team), so that the scale does not move with
+    // the team's size: summed over the whole team, six boats ran a 13 % faster law than two,
+    // and measured behaviour of the tank's larger teams changed with it
+    let mass = load.0 + 2.0 * mean(&|v| v.4);
+    let damping = secant(load.1) + 2.0 * mean(&|v| secant(&v.5));
+    let length = mean(&|v| v.0);
+    Scales {
+        length,
+        hull: mean(&|v| v.1),
+        speed,
+        // a tow without surge drag has no such time: the time it takes to travel a cable length
+        time: if damping > 0.0 {
+            mass / damping
+        } else {
+            length / speed
+        },
+        force: mean(&|v| v.2),
+        yaw_time: mean(&|v| v.3),
+    }
+}
+
 impl Scales {
-    /// The scales of a plant description (mean over its vehicles).
+    /// The scales of a plant description.
     pub fn of(plant: &PlantInfo) -> Scales {
-        let n = plant.vehicles.len().max(1) as f64;
-        let mean = |f: &dyn Fn(&crate::world::VehicleInfo) -> f64| {
-            plant.vehicles.iter().map(f).sum::<f64>() / n
-        };
-        let length = mean(&|v| v.cable_length);
-        let speed = plant.reference.nominal_speed();
-        Scales {
-            length,
-            hull: mean(&|v| 2.0 * (v.hull.half_length + v.hull.radius)),
-            speed,
-            time: length / speed,
-            force: mean(&|v| 2.0 * v.thrusters.max),
-            yaw_time: mean(&|v| {
+        let vehicles: Vec<_> = plant
+            .vehicles
+            .iter()
+            .map(|v| {
                 let t = &v.thrusters;
-                yaw_time(v.body.inertia, (t.max - t.min) * t.separation / 2.0)
-            }),
-        }
+                (
+                    v.cable_length,
+                    2.0 * (v.hull.half_length + v.hull.radius),
+                    2.0 * t.max,
+                    yaw_time(v.body.inertia, (t.max - t.min) * t.separation / 2.0),
+                    v.body.mass,
+                    v.body.drag,
+                )
+            })
+            .collect();
+        team(
+            (plant.load.mass, &plant.load.drag),
+            &vehicles,
+            plant.reference.nominal_speed(),
+        )
     }
 
     /// The scales of the paper's tank (`worlds/paper_tank.toml`), where the defaults were tuned.
@@ -70,21 +115,31 @@ impl Scales {
             speed_x: 0.07,
             k: 2.0 / std::f64::consts::PI,
         };
-        let (length, speed) = (0.30, reference.nominal_speed());
-        // the same arithmetic as `of` on the tank's description, so that each factor is 1 to
-        // the bit there and every tank run is what it was
         let hull = crate::world::HullOutline::of(&crate::world::Hull::Box {
             length: 0.12,
             width: 0.04,
         });
-        Scales {
-            length,
-            hull: 2.0 * (hull.half_length + hull.radius),
-            speed,
-            time: length / speed,
-            force: 2.0 * 0.04,
-            yaw_time: yaw_time(5.4e-5, (0.04 + 0.02) * 0.04 / 2.0),
-        }
+        let drag = |xu, xuu, yv, yvv, nr, nrr| Drag {
+            xu,
+            xuu,
+            yv,
+            yvv,
+            nr,
+            nrr,
+        };
+        let boat = (
+            0.30,
+            2.0 * (hull.half_length + hull.radius),
+            2.0 * 0.04,
+            yaw_time(5.4e-5, (0.04 + 0.02) * 0.04 / 2.0),
+            0.045,
+            drag(0.02, 0.1, 0.4, 2.0, 1.0e-5, 1.0e-4),
+        );
+        team(
+            (0.10, &drag(0.03, 0.1, 0.4, 1.6, 2.0e-5, 5.0e-5)),
+            &[boat, boat],
+            reference.nominal_speed(),
+        )
     }
 
     /// The factor that carries a tank value of dimension `dim` to these scales.
@@ -119,7 +174,7 @@ impl Scales {
             ("cable length", self.length),
             ("hull length", self.hull),
             ("reference speed", self.speed),
-            ("time (cable length / speed)", self.time),
+            ("time (mass over drag)", self.time),
             ("forward thrust", self.force),
             ("yaw time (inertia / torque)", self.yaw_time),
         ] {

@@ -74,10 +74,10 @@ fn the_planned_slots_alone_keep_six_hulls_apart_on_the_circle() {
 #[test]
 fn without_hull_awareness_six_hulls_collide_and_lose_the_load() {
     // measured with clearance = 0 and slot_margin = 0 at the tank's gains (a controller built
-    // in code takes its values as meant): 24 collisions, 71 % settled slack, settled RMS
-    // 0.26 m. The world file's defaults, carried to this circle's 6 cm/s (the tank's curve
-    // averages 9), are 1.5× slower, and with them the hulls clear each other even without:
-    // no collision (measured); the next test pins that.
+    // in code takes its values as meant, so the figures do not move with the carrying of the
+    // world file's defaults, `control::scale`): 24 collisions, 71 % settled slack, settled
+    // RMS 0.26 m (with the world file's defaults carried to this circle's pace: 8 collisions,
+    // 69 %, 76 mm)
     let p = Params {
         clearance: 0.0,
         slot_margin: 0.0,
@@ -95,22 +95,6 @@ fn without_hull_awareness_six_hulls_collide_and_lose_the_load() {
     );
     assert!(
         m.tracking_rms_settled_m > 0.1,
-        "{}",
-        m.tracking_rms_settled_m
-    );
-}
-
-#[test]
-fn with_gains_carried_to_a_slower_circle_six_hulls_clear_each_other_unaided() {
-    // measured with clearance = 0 and slot_margin = 0, the rest at the world file's defaults
-    // (carried to 6 cm/s): no collision, hulls at least 1.2 mm apart, settled RMS 1.4 mm, no
-    // settled slack
-    let m = run(&without(&["clearance", "slot_margin"]));
-    assert_eq!(m.collisions, 0, "{m:?}");
-    assert!(m.min_separation_m > 5e-4, "{}", m.min_separation_m);
-    assert_eq!(m.slack_fraction_settled, 0.0);
-    assert!(
-        m.tracking_rms_settled_m < 2e-3,
         "{}",
         m.tracking_rms_settled_m
     );

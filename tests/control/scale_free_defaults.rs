@@ -27,13 +27,13 @@ fn settled(w: &World, controller: &str) -> f64 {
 
 #[test]
 fn a_field_scale_barge_tow_settles_with_every_default() {
-    // measured: geometric and geometric_recovery 53.5 mm settled (tank units: 58.1 m and
-    // 8.7 m), tension_allocation 0.232 m (69.5 m) on 10 m lines
+    // measured: geometric and geometric_recovery 72.4 mm settled (tank units: 58.1 m and
+    // 8.7 m), tension_allocation 70.0 mm (69.5 m) on 10 m lines
     let w = harbour(&[]);
     for (c, bound) in [
-        ("geometric", 0.06),
-        ("geometric_recovery", 0.06),
-        ("tension_allocation", 0.26),
+        ("geometric", 0.08),
+        ("geometric_recovery", 0.08),
+        ("tension_allocation", 0.08),
     ] {
         let e = settled(&w, c);
         assert!(e < bound, "{c}: settled RMS {e} m");
@@ -42,8 +42,8 @@ fn a_field_scale_barge_tow_settles_with_every_default() {
 
 #[test]
 fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
-    // measured (geometric): a 1000 kg barge on 15 m lines at 0.4 m/s round r = 60 m, 80.2 mm;
-    // a 200 kg one on 5 m lines at 0.6 m/s round r = 25 m, 16.1 mm
+    // measured (geometric): a 1000 kg barge on 15 m lines at 0.4 m/s round r = 60 m, 146 mm;
+    // a 200 kg one on 5 m lines at 0.6 m/s round r = 25 m, 27.3 mm
     let heavy = harbour(&[
         "load.mass=1000",
         "load.inertia=1700",
@@ -53,7 +53,7 @@ fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
         "reference.radius=60",
     ]);
     let e = settled(&heavy, "geometric");
-    assert!(e < 0.09, "heavy: settled RMS {e} m");
+    assert!(e < 0.16, "heavy: settled RMS {e} m");
     let light = harbour(&[
         "load.mass=200",
         "vehicles.0.cable.length=5",
@@ -62,7 +62,20 @@ fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
         "reference.radius=25",
     ]);
     let e = settled(&light, "geometric");
-    assert!(e < 0.02, "light: settled RMS {e} m");
+    assert!(e < 0.03, "light: settled RMS {e} m");
+}
+
+#[test]
+fn three_boats_tow_a_pontoon_round_a_marina_with_slack_recovery_at_its_defaults() {
+    // measured: geometric_recovery 33.3 mm settled on worlds/harbour_tow_three.toml (plain
+    // geometric fails there: an infeasible first plan turns the pontoon round, 53 m)
+    let w = load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/harbour_tow_three.toml").as_ref(),
+        &[],
+    )
+    .expect("bundled world");
+    let e = settled(&w, "geometric_recovery");
+    assert!(e < 0.04, "settled RMS {e} m");
 }
 
 #[test]
