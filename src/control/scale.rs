@@ -56,9 +56,7 @@ type Boat = (f64, f64, f64, f64, f64, Drag);
 /// the same arithmetic).
 fn team(load: (f64, &Drag), vehicles: &[Boat], speed: f64) -> Scales {
     let n = vehicles.len().max(1) as f64;
-    let mean = |f: &dyn Fn(&Boat) -> f64| {
-        vehicles.iter().map(f).sum::<f64>() / n
-    };
+    let mean = |f: &dyn Fn(&Boat) -> f64| vehicles.iter().map(f).sum::<f64>() / n;
     // the drag's secant at V: D(V)/V = x_u + x_uu·V
     let secant = |d: &Drag| d.xu + d.xuu * speed;
     // the load and a pair of its boats (the tank's team), so that the scale does not move with
