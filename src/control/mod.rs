@@ -47,6 +47,38 @@ pub struct BodyMeasurement {
     pub stamp: f64,
 }
 
+impl BodyMeasurement {
+    /// The state this sample predicts at `t` (≥ its stamp): the body carried on at its measured
+    /// velocity and yaw rate, its velocity turning with it (a latency or a held sample is then
+    /// acted on where the body is now, not where it was). At `t` = the stamp, the sample itself.
+    pub fn predicted(&self, t: f64) -> BodyMeasurement {
+        let dt = t - self.stamp;
+        if dt <= 0.0 {
+            return *self;
+        }
+        let turn = self.yaw_rate * dt;
+        let (s, c) = turn.sin_cos();
+        let v = self.velocity;
+        // the mean velocity over the interval of a constant-speed turn: v rotated by turn/2,
+        // scaled by sinc(turn/2)
+        let half = 0.5 * turn;
+        let sinc = if half.abs() > 1e-9 {
+            half.sin() / half
+        } else {
+            1.0
+        };
+        let (hs, hc) = half.sin_cos();
+        let mean = sinc * Vector2::new(hc * v.x - hs * v.y, hs * v.x + hc * v.y);
+        BodyMeasurement {
+            position: self.position + mean * dt,
+            heading: crate::geometry::wrap_angle(self.heading + turn),
+            velocity: Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y),
+            yaw_rate: self.yaw_rate,
+            stamp: t,
+        }
+    }
+}
+
 /// The latest delivered measurement of the load and of each vehicle, held through dropouts
 /// (what every bundled controller acts on).
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -18,6 +18,7 @@ mod geometric_ideal;
 mod geometric_rapier;
 mod hull_clearance;
 mod late_diagnostics;
+mod latency;
 mod load_drift;
 mod mpc;
 mod run_paper_tank;

@@ -27,7 +27,7 @@ fn settled(w: &World, controller: &str) -> f64 {
 
 #[test]
 fn a_field_scale_barge_tow_settles_with_every_default() {
-    // measured: geometric and geometric_recovery 72.4 mm settled (tank units: 58.1 m and
+    // measured: geometric and geometric_recovery 70.9 mm settled (tank units: 58.1 m and
     // 8.7 m), tension_allocation 70.0 mm (69.5 m) on 10 m lines
     let w = harbour(&[]);
     for (c, bound) in [
@@ -67,7 +67,7 @@ fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
 
 #[test]
 fn three_boats_tow_a_pontoon_round_a_marina_with_slack_recovery_at_its_defaults() {
-    // measured: geometric_recovery 33.3 mm settled on worlds/harbour_tow_three.toml (plain
+    // measured: geometric_recovery 31.4 mm settled on worlds/harbour_tow_three.toml (plain
     // geometric fails there: an infeasible first plan turns the pontoon round, 53 m)
     let w = load_world(
         concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/harbour_tow_three.toml").as_ref(),

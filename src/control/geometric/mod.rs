@@ -287,7 +287,14 @@ impl Controller for Geometric {
             );
         }
         let mut meas = std::mem::take(&mut self.meas);
-        let rep = match self.held.complete(&mut meas) {
+        let mut held = self.held.complete(&mut meas);
+        if self.p.predict {
+            held = held.map(|l| l.predicted(obs.t));
+            for m in meas.iter_mut() {
+                *m = m.predicted(obs.t);
+            }
+        }
+        let rep = match held {
             Some(mut load) => match self.observer.as_mut() {
                 // the law runs in the frame moving with the estimated water: velocities and
                 // the reference's velocity through it (positions and errors are the same)

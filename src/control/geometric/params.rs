@@ -134,6 +134,12 @@ pub struct Params {
     pub slack_swing: f64,
     /// Largest surge speed of that swing (m/s).
     pub swing_speed: f64,
+    /// Act on each measurement predicted to the tick from its stamp (sensing latency, a held
+    /// sample across a dropout or a slower sensor: [`BodyMeasurement::predicted`]); false:
+    /// act on the samples as they are (the published law).
+    ///
+    /// [`BodyMeasurement::predicted`]: crate::control::BodyMeasurement::predicted
+    pub predict: bool,
     /// Which values the user stated: the others are the tank's defaults, carried to the world
     /// at reset ([`Params::carried`]). Not a table key: a world file's table states what it
     /// sets; a `Params` built in code states everything.
@@ -173,6 +179,7 @@ impl Default for Params {
             slot_margin: 0.02,
             slack_swing: 0.02,
             swing_speed: 0.25,
+            predict: true,
             stated: Stated::All,
         }
     }
@@ -214,6 +221,7 @@ impl Params {
             lag_bandwidth: 0.0,
             slot_margin: 0.0,
             slack_swing: 0.0,
+            predict: false,
             ..Params::default()
         }
     }
@@ -236,6 +244,7 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, crate::control::ParamErro
         ("lag_bandwidth", Value::Float(0.0)),
         ("slot_margin", Value::Float(0.0)),
         ("slack_swing", Value::Float(0.0)),
+        ("predict", Value::Boolean(false)),
     ];
     for (k, v) in published {
         t.entry(k).or_insert(v);
