@@ -142,7 +142,9 @@ impl Scales {
 
     /// The factor that carries a tank value of dimension `dim` to these scales.
     pub fn factor(&self, dim: Dim) -> f64 {
-        let tank = Scales::tank();
+        // the tank's scales, computed once (its mean speed takes 256 samples of the curve)
+        static TANK: std::sync::OnceLock<Scales> = std::sync::OnceLock::new();
+        let tank = TANK.get_or_init(Scales::tank);
         let (l, t, h, f, y) = (
             self.length / tank.length,
             self.time / tank.time,
