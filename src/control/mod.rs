@@ -11,6 +11,7 @@ pub mod formation_pd;
 pub mod geometric;
 pub mod geometric_recovery;
 pub mod kinematic;
+pub mod line;
 pub mod mpc;
 pub mod open_loop;
 pub mod registry;

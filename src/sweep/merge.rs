@@ -227,7 +227,7 @@ fn check_row(plan: &Plan, header: &Row, i: u64, row: &Row) -> Result<(), String>
         tracking_max_settled_m: num("tracking_max_settled_m")?,
         peak_tension_n: num("peak_tension_n")?,
     };
-    let judged = plan.success.judge_figures(&figures);
+    let judged = plan.success_of(id.cell).judge_figures(&figures);
     expect("success", judged.to_string())
         .map_err(|e| format!("{e} by `[success]` on the row's own metrics"))
 }

@@ -448,7 +448,7 @@ fn run_row(p: &Prepared, reg: &Registry, i: u64, interrupt: Option<&Arc<AtomicBo
     }
     cells.extend([id.draw.to_string(), name.clone(), episode.seed.to_string()]);
     cells.extend(p.values[k].iter().cloned());
-    cells.push(plan.success.judge(&m).to_string());
+    cells.push(plan.success_of(id.cell).judge(&m).to_string());
     let metrics = metric_columns(&m);
     let first_metric = cells.len();
     for h in &p.header[first_metric..] {

@@ -49,6 +49,14 @@ fn markdown(plan: &Plan, t: &Table) -> String {
         plan.total_runs().unwrap_or(0),
         plan.success.describe()
     );
+    for f in &plan.families {
+        if let Some(s) = &f.success {
+            let _ = writeln!(md, "- family `{}`: {}", f.name, s.describe());
+        }
+    }
+    if plan.families.iter().any(|f| f.success.is_some()) {
+        md.push('\n');
+    }
     for c in &plan.controllers {
         let (n, ok, v) = t.stats(c, None);
         let worst = v[0].iter().copied().fold(f64::NAN, f64::max);

@@ -39,8 +39,8 @@ pub use load::{
     apply_override, load_str, load_str_with, load_world, OverrideError, Problem, Source, WorldError,
 };
 pub use model::{
-    BodyInfo, ControllerCatalog, Hitch, HullOutline, MassProps, Model, NoControllers, PlantInfo,
-    VehicleInfo,
+    BodyInfo, ControllerCatalog, Hitch, HullOutline, LineInfo, MassProps, Model, NoControllers,
+    PlantInfo, VehicleInfo,
 };
 pub use validate::{
     reference_leaves_tank, stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS,

@@ -79,6 +79,52 @@ pub struct VehicleInfo {
     pub load_attach: Vector2<f64>,
     /// The hull's outline, as a stadium that covers it.
     pub hull: HullOutline,
+    /// The drag the water puts on the cable itself (zero for a rope or an elastic cable, which
+    /// the plant keeps out of the water's reach; a chain's Morison drag).
+    pub line: LineInfo,
+}
+
+/// A cable's own drag, per unit length of line, as the plant description states it: the force
+/// per metre is `normal`·|w_n| w_n + `tangential`·|w_t| w_t on the water's velocity relative to
+/// the line, split into its parts across and along the line (`crate::chain`'s Morison drag).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LineInfo {
+    /// ½ ρ c_dn d (N s²/m³).
+    pub normal: f64,
+    /// ½ ρ c_dt π d (N s²/m³).
+    pub tangential: f64,
+    /// Mass per metre with the water it carries across itself, μ + ρ C_a π d²/4 (kg/m).
+    pub mass: f64,
+}
+
+impl LineInfo {
+    /// The line's drag as the world's cable model states it.
+    pub fn of(model: &super::CableModel) -> Self {
+        match *model {
+            super::CableModel::Chain {
+                diameter,
+                cdn,
+                cdt,
+                mass_per_length,
+                added_mass_n,
+                ..
+            } => {
+                use std::f64::consts::PI;
+                let rho = crate::chain::RHO_WATER;
+                LineInfo {
+                    normal: 0.5 * rho * diameter * cdn,
+                    tangential: 0.5 * rho * diameter * cdt * PI,
+                    mass: mass_per_length + rho * added_mass_n * 0.25 * PI * diameter * diameter,
+                }
+            }
+            _ => LineInfo::default(),
+        }
+    }
+
+    /// The line has neither drag nor mass (a rope, an elastic cable).
+    pub fn is_dry(&self) -> bool {
+        self.normal == 0.0 && self.tangential == 0.0 && self.mass == 0.0
+    }
 }
 
 /// A hull as a controller sees it: the stadium (a segment along the vehicle's axis, centred on
@@ -169,6 +215,7 @@ impl PlantInfo {
                         vehicle_attach: Vector2::from(h.vehicle),
                         load_attach: Vector2::from(h.load),
                         hull: HullOutline::of(&v.hull),
+                        line: LineInfo::of(&v.cable.model),
                     }
                 })
                 .collect(),

@@ -19,20 +19,11 @@ fn late(latency: f64, extra: &[&str]) -> World {
         "water.current={ kind = \"uniform\", velocity = [0.00707, 0.00707] }".to_string(),
     ];
     sets.extend(extra.iter().map(|s| s.to_string()));
-    flotilla::world::load_world(
-        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
-        &sets,
-    )
-    .expect("world")
+    support::bundled("paper_tank", &sets)
 }
 
 fn run(w: &World, predict: bool) -> Metrics {
-    let mut w = w.clone();
-    w.controller
-        .params
-        .entry("geometric".to_string())
-        .or_default()
-        .insert("predict".into(), toml::Value::Boolean(predict));
+    let w = support::with_param(w, "geometric", "predict", predict.into());
     support::run_logged(&w, false, "geometric").0
 }
 

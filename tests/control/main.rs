@@ -10,9 +10,11 @@ mod counting_alloc;
 #[path = "../support/mod.rs"]
 mod support;
 
+mod chain_lines;
 mod controller_contract;
 mod controller_failure;
 mod current_rejection;
+mod current_snaps;
 mod determinism;
 mod geometric_ideal;
 mod geometric_rapier;
@@ -21,6 +23,7 @@ mod late_diagnostics;
 mod latency;
 mod load_drift;
 mod mpc;
+mod reference_governor;
 mod run_paper_tank;
 mod scale_free_defaults;
 mod slack_recovery;

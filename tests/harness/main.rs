@@ -16,6 +16,7 @@ mod bench_scene;
 mod chain_outputs;
 mod compare_and_example;
 mod external_stepping;
+mod family_success;
 mod mcap_export;
 mod replay;
 mod report_fig2;

@@ -5,8 +5,8 @@
 //! team-size axis gives N vehicles on the default fan, cable length unchanged (N cables in
 //! the results), and `vehicles.*` keys set every vehicle; and the standard suite parses,
 //! has at least 48 scenarios over every registered controller and 3 seeds, and every one of its
-//! scenarios passes the checks before any run; so does the chain suite's 24 (`suites/chain.toml`,
-//! its heavy line set on every vehicle of a team).
+//! scenarios passes the checks before any run, its 24 chain scenarios with the heavy line set on
+//! every vehicle of a team, its field families judged by their own `[family.success]`.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -199,8 +199,9 @@ fn the_team_size_axis_gives_n_vehicles() {
 fn the_standard_suite_has_at_least_48_valid_scenarios() {
     let reg = Registry::builtin();
     let plan = Plan::load_suite(Path::new(STANDARD), &reg).unwrap_or_else(|e| panic!("{e}"));
-    // 118 scenarios (50 reference × N × hitch, 6 circle sizes, 38 perturbed, 24 on chains)
-    assert_eq!(plan.cells, 118, "{} scenarios", plan.cells);
+    // 137 scenarios (50 reference × N × hitch, 6 circle sizes, 38 perturbed, 24 on chains,
+    // 19 at field scale)
+    assert_eq!(plan.cells, 137, "{} scenarios", plan.cells);
     assert!(plan.seeds >= 3);
     let names: Vec<String> = reg.names().split(", ").map(String::from).collect();
     assert_eq!(
@@ -210,6 +211,16 @@ fn the_standard_suite_has_at_least_48_valid_scenarios() {
     );
     assert_eq!(plan.success.settled_rms_max, 0.02);
     assert_eq!(plan.success.slack_fraction_settled_max, Some(0.05));
+    // the field families judge at their own scale
+    let field: Vec<_> = plan
+        .families
+        .iter()
+        .filter(|f| f.name.starts_with("field_"))
+        .collect();
+    assert_eq!(field.len(), 3);
+    assert!(field
+        .iter()
+        .all(|f| f.success.as_ref().map(|s| s.settled_rms_max) == Some(0.5)));
     // every scenario is a valid world whose reference fits the tank: checked before the one
     // run of this shard
     let out = dir("standard_one");

@@ -5,7 +5,9 @@
 //! tensions within 0.5 % of the explicit chain's on the bundled chain world from one sub-step
 //! per step on, converging to it as the sub-step shrinks (the default, 5 sub-steps, against the
 //! explicit chain's 91); the slack-start snap's peak tension within 5 % of the explicit
-//! chain's, closer at a finer step.
+//! chain's, closer at a finer step, with the vehicles driven open loop (the same thrust for
+//! both integrators: a controller feeding back on the line makes the two runs part before the
+//! peak).
 
 use super::chain_physics::line;
 use flotilla::chain::{Chain, Integrator};
@@ -134,13 +136,21 @@ fn a_held_tow_s_mean_tensions_match_the_explicit_chain_and_converge_with_the_sub
     assert!(worst(&im) < 3e-5, "{:.4} %", 100.0 * worst(&im));
 }
 
-/// The run's peak segment tension on the slack-start chain world under its own controller.
+/// The run's peak segment tension on the slack-start chain world with the vehicles driven open
+/// loop (`open_loop`: the reference's nominal thrust, whatever the line does). Under a
+/// feedback controller the two integrators' runs part before the peak and the comparison is
+/// the controller's: `geometric` 0.5723 N explicit, −5.9 % implicit at 19 sub-steps, +0.12 % at
+/// 76; `geometric_paper` −34 % at both.
 fn snap_peak(set: &[&str]) -> f64 {
     let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/slack_start_chain.toml");
     let overrides: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     let reg = flotilla::control::registry::Registry::builtin();
     let model = Model::load(world.as_ref(), &overrides, &reg).unwrap_or_else(|e| panic!("{e:?}"));
-    let m = flotilla::runner::Episode::of(&model)
+    let episode = flotilla::runner::Episode {
+        controller: "open_loop".into(),
+        ..flotilla::runner::Episode::of(&model)
+    };
+    let m = episode
         .runner(&model, &reg)
         .expect("runner")
         .run(None::<std::io::Sink>)
@@ -159,7 +169,7 @@ fn the_slack_start_snap_peak_is_within_five_per_cent_of_the_explicit_chain_and_c
         (fine - explicit).abs() / explicit,
     );
     eprintln!("snap peak: explicit {explicit:.4} N, implicit {default:.4} N (19 sub-steps), {fine:.4} N (76)");
-    // measured: 0.7242 N explicit, 0.7151 N (−1.26 %) at 19 sub-steps, 0.7212 N (−0.41 %) at 76
+    // measured: 0.2355 N explicit, 0.2302 N (−2.25 %) at 19 sub-steps, 0.2320 N (−1.49 %) at 76
     assert!(e5 < 0.05, "{:.2} %", 100.0 * e5);
     assert!(
         e20 < e5,

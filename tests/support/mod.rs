@@ -9,6 +9,23 @@ use flotilla::control::Controller;
 use flotilla::runner::{PlantKind, Runner};
 use flotilla::world::{load_world, validate, Model, VehicleStart, World};
 
+/// The bundled world `worlds/<name>.toml` with `sets` overrides.
+pub fn bundled(name: &str, sets: &[String]) -> World {
+    let path = format!("{}/worlds/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    flotilla::world::load_world(path.as_ref(), sets).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// `w` with `[controller.params.<controller>] key = value`.
+pub fn with_param(w: &World, controller: &str, key: &str, value: toml::Value) -> World {
+    let mut w = w.clone();
+    w.controller
+        .params
+        .entry(controller.to_string())
+        .or_default()
+        .insert(key.into(), value);
+    w
+}
+
 pub fn paper() -> World {
     load_world(
         concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),

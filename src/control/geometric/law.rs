@@ -8,10 +8,17 @@ use nalgebra::Vector2;
 use super::{formation_turn, heading_torque, CableAngleLaw, Geometric, HeadingLaw, LawReport};
 use crate::control::allocation::{distribute, AllocStatus};
 use crate::control::clearance::{within_reach, Placed, Turning};
+use crate::control::line::LineLoad;
 use crate::control::{
     after_reset, wrap_angle, BodyMeasurement, ControlError, ReferenceSample, Wrench,
 };
 use crate::geometry::{n, u, TowModel, VehicleModel};
+
+/// `a` rotated by the heading `th` (body frame → world frame).
+fn rotate(th: f64, a: Vector2<f64>) -> Vector2<f64> {
+    let (s, c) = th.sin_cos();
+    Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y)
+}
 
 /// The angular step of the clearance check's sweep (rad).
 const CLEARANCE_STEP: f64 = 0.035;
@@ -108,6 +115,7 @@ impl Geometric {
             (model.load_inertia * alpha + model.load_yaw_drag(w)) / dd
         };
         let fc = fu * uu + fn_ * nn;
+        let fc_full = fc;
         let (mut b_small, mut b_singular) = (false, false);
         let mut clear_clipped = false;
         let fan = self.fan_scale(r, dd);
@@ -118,6 +126,29 @@ impl Geometric {
             self.rho[i] = t.r / t.len;
             self.terms[i] = t;
         }
+        // a line in the water pulls the load and its vehicle besides its tension (dry ropes:
+        // nothing)
+        let fc = if self.lines.iter().all(|l| l.is_dry()) {
+            fc
+        } else {
+            let v_tow = load.velocity + (w * dd) * nn;
+            let mut fc = fc;
+            for (i, m) in vehicles.iter().enumerate() {
+                let arm = rotate(m.heading, self.line_attach[i]);
+                let v_hitch = m.velocity + m.yaw_rate * Vector2::new(-arm.y, arm.x);
+                let l = LineLoad::of(
+                    &self.lines[i],
+                    self.cable_len[i],
+                    self.rho[i],
+                    v_tow,
+                    v_hitch,
+                );
+                fc -= l.at_load;
+                self.line_loads[i] = l;
+                self.chord_rate[i] = self.rho[i].dot(&(v_hitch - v_tow));
+            }
+            fc
+        };
         let status = if self.active.iter().all(|a| *a) {
             distribute(&self.rho, fc, p.t_min, p.t_max, &mut self.tensions)
         } else {
@@ -142,10 +173,20 @@ impl Geometric {
             }
             st
         };
+        let shortfall = if status == AllocStatus::Soft {
+            let mut got = -fc;
+            for (t, r) in self.tensions.iter().zip(&self.rho) {
+                got += *t * r;
+            }
+            got.norm()
+        } else {
+            0.0
+        };
         // tension-aware: an unreachable demand would have the vehicles brake (or push) for a load
         // acceleration the cables cannot give; plan for the one the allocated tensions give
         let (a, alpha) = if self.consistent && status == AllocStatus::Soft {
-            let mut fa = Vector2::zeros();
+            // fc is the part the tensions are to give (the lines' own pull taken out)
+            let mut fa = fc_full - fc;
             for (t, r) in self.tensions.iter().zip(&self.rho) {
                 fa += *t * r;
             }
@@ -262,6 +303,34 @@ impl Geometric {
             };
             let force = force + fb;
             let torque = torque + self.tensions[i] * veh.hitch * t.e / t.len;
+            // the line's own pull on the vehicle, at its hitch, cancelled like the tension's
+            let (force, torque) = if self.lines[i].is_dry() || ratio.abs() < B_SINGULAR {
+                (force, torque)
+            } else {
+                let l = self.line_loads[i];
+                let g = l.at_vehicle;
+                let arm = rotate(vehicles[i].heading, self.line_attach[i]);
+                // the chord the line has at its planned tension (a circular arc whose ends
+                // leave the chord at φ = |R|/T, capped at bow_max), held by a loop on the
+                // measured chord: the rigid-cable plan keeps a chord, it does not restore one
+                let wc = p.chord_omega_n;
+                let chord = if wc > 0.0 {
+                    let phi = (l.across / self.tensions[i].max(1e-12)).min(p.bow_max);
+                    let target = if phi > 0.0 {
+                        self.cable_len[i] * phi.sin() / phi
+                    } else {
+                        self.cable_len[i]
+                    };
+                    veh.mass * (wc * wc * (target - t.len) - 2.0 * wc * self.chord_rate[i])
+                        / ratio.abs().max(B_SMALL).copysign(ratio)
+                } else {
+                    0.0
+                };
+                (
+                    force - g.dot(&u(vehicles[i].heading)) + chord,
+                    torque - (arm.x * g.y - arm.y * g.x),
+                )
+            };
             out[i] = Wrench { force, torque };
         }
         Ok(LawReport {
@@ -272,6 +341,7 @@ impl Geometric {
             a,
             alpha,
             infeasible: status == AllocStatus::Soft,
+            shortfall,
             b_small,
             b_singular,
             no_yaw_authority,

@@ -23,9 +23,12 @@
 //! turns each vehicle only as far as keeps its hull clear of the others' (`super::clearance`),
 //! `slot_margin` widens the fan where a turn would bring the hulls together, `slack_swing`
 //! carries a vehicle the cable law cannot steer across its cable by its surge while that cable
-//! is measured slack (the taut-cable surge plan does not hold there), and
+//! is measured slack (the taut-cable surge plan does not hold there),
 //! `current = "estimate"` runs the law in the frame of the estimated water
-//! (`super::current`).
+//! (`super::current`), `line_drag` feeds forward the drag and mass of a cable that lies in the
+//! water (a chain: `super::line`) and holds each such line at the chord its planned tension
+//! gives it (`chord_omega_n`, `bow_max`), and `governor` retimes the reference where the
+//! demand is out of what the cables and thrusters give (`governor`).
 //!
 //! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle
 //! nearly perpendicular to its cable), `flag_b_singular` (< 0.1: its thrust no longer acts on the
@@ -37,9 +40,11 @@
 //! The parts: `params` (the parameters, the published law's values and their validation),
 //! `heading` (the cable-angle law and the heading loop), `fan` (the formation's turn and the
 //! fan's widening), `law` (one evaluation of the law: backstepping, allocation, each vehicle's
-//! heading, torque and surge force); this file holds the controller's state and its tick.
+//! heading, torque and surge force), `governor` (the reference's retiming); this file holds
+//! the controller's state and its tick.
 
 mod fan;
+mod governor;
 mod heading;
 mod law;
 mod params;
@@ -48,6 +53,7 @@ use nalgebra::{DVector, Vector2};
 
 use super::clearance::Placed;
 use super::current::CurrentObserver;
+use super::line::LineLoad;
 use super::tow_model;
 use super::HeldMeasurements;
 use super::{
@@ -55,6 +61,7 @@ use super::{
     Observation, PlantInfo, ReferenceSample,
 };
 use crate::geometry::{CableTerms, TowModel};
+use crate::world::LineInfo;
 
 pub use fan::formation_turn;
 pub use heading::{heading_torque, CableAngleLaw, CableHeading};
@@ -105,6 +112,18 @@ pub struct Geometric {
     fan_order: Vec<usize>,
     fan_mid: f64,
     cable_len: Vec<f64>,
+    /// Each cable's own drag (`line_drag`; all dry on ropes), its attach point on its vehicle
+    /// (m, vehicle frame) and the drag's load on its ends this tick.
+    lines: Vec<LineInfo>,
+    line_attach: Vec<Vector2<f64>>,
+    line_loads: Vec<LineLoad>,
+    /// Each line's chord rate this tick (m/s, the hitch's velocity along the chord).
+    chord_rate: Vec<f64>,
+    /// The reference governor's time and rate, the reference it retimes, and each vehicle's
+    /// thrusters (whose limits the governor keeps the demand within).
+    governor: governor::Governor,
+    spec: Option<crate::trajectory::ReferenceSpec>,
+    thrusters: Vec<crate::world::Thrusters>,
 }
 
 /// What one evaluation of the law produced (also logged as diagnostics).
@@ -128,6 +147,9 @@ pub struct LawReport {
     /// No tensions in [t_min, t_max] give the net cable force the load needs: the allocation was
     /// soft.
     pub infeasible: bool,
+    /// How far the allocated tensions' net force falls short of the one asked, |Σ T_i ρ_i − F_c|
+    /// (N; 0 when feasible).
+    pub shortfall: f64,
     /// Some vehicle has |b_i|/l_i < 0.3: it is nearly perpendicular to its cable.
     pub b_small: bool,
     /// Some vehicle has |b_i|/l_i < 0.1: its thrust no longer acts on its cable, and its
@@ -158,6 +180,7 @@ impl LawReport {
         a: 0.0,
         alpha: 0.0,
         infeasible: false,
+        shortfall: 0.0,
         b_small: false,
         b_singular: false,
         no_yaw_authority: false,
@@ -171,6 +194,87 @@ impl Geometric {
     /// The parameters of the run (after `reset`: carried to the world).
     pub fn params(&self) -> &Params {
         &self.p
+    }
+}
+
+impl Geometric {
+    /// One evaluation of the law on the tick's reference, or with the governor on, on the
+    /// reference retimed to the largest feasible rate of its band (`governor`); `current`:
+    /// the estimated water's velocity the measurements were moved into.
+    fn governed(
+        &mut self,
+        load: &BodyMeasurement,
+        meas: &[BodyMeasurement],
+        obs: &Observation,
+        current: Option<Vector2<f64>>,
+        out: &mut [crate::control::Wrench],
+    ) -> Result<LawReport, ControlError> {
+        let in_water = |r: &ReferenceSample| match current {
+            Some(c) => ReferenceSample::from_derivatives(
+                r.t,
+                r.position,
+                r.velocity - c,
+                r.acceleration,
+                r.jerk,
+            ),
+            None => *r,
+        };
+        if !self.p.governor {
+            return self.law(load, meas, &in_water(&obs.reference), out);
+        }
+        let spec = self
+            .spec
+            .clone()
+            .ok_or_else(|| ControlError("update before reset".into()))?;
+        let set = governor::Settings {
+            govern_time: self.p.govern_time,
+            catch_time: self.p.catch_time,
+            speed_min: self.p.speed_min,
+            speed_max: self.p.speed_max,
+        };
+        let band = self.governor.advance(obs.t, &set);
+        // the largest rate in the band whose demand is within reach, else the one nearest to
+        // it (the least `reach`: cables short of t_max, thrusters beyond their range)
+        let mut best = (f64::INFINITY, band.1);
+        for s in governor::Governor::tries(band) {
+            let r = self.governor.sample(&spec, obs.t, s);
+            let rep = self.law(load, meas, &in_water(&r), out)?;
+            let excess = self.reach(&rep, out);
+            if excess <= governor::REACH_TOLERANCE {
+                self.governor.rate = s;
+                return Ok(rep);
+            }
+            if excess < best.0 {
+                best = (excess, s);
+            }
+            if band.0 == band.1 {
+                break;
+            }
+        }
+        let s = best.1;
+        self.governor.rate = s;
+        let r = self.governor.sample(&spec, obs.t, s);
+        self.law(load, meas, &in_water(&r), out)
+    }
+}
+
+impl Geometric {
+    /// How far the last evaluation's demand is beyond what a slower reference would bring
+    /// within reach: the allocation's shortfall over `t_max` when a cable is at `t_max` (a
+    /// pull too strong; a shortfall with every cable below it is a push, which a slower
+    /// reference does not remove, nor does measurement noise), plus each vehicle's thruster
+    /// excess over its range. 0: within reach.
+    fn reach(&self, rep: &LawReport, out: &[crate::control::Wrench]) -> f64 {
+        let pulled = rep.infeasible && self.tensions.iter().any(|t| *t >= self.p.t_max);
+        let mut excess = if pulled {
+            rep.shortfall / self.p.t_max
+        } else {
+            0.0
+        };
+        for (w, th) in out.iter().zip(&self.thrusters) {
+            excess += governor::thrust_excess(th, w);
+        }
+        excess
     }
 }
 
@@ -216,7 +320,7 @@ impl Controller for Geometric {
             DragModel::Full => 1.0,
             DragModel::Linear => 0.0,
         };
-        self.model = Some(tow_model(plant, quad, self.p.hitch == Hitch::Model));
+        let model = tow_model(plant, quad, self.p.hitch == Hitch::Model);
         // the offset from the measured hull centre to the model's vehicle point
         self.attach = plant
             .vehicles
@@ -264,6 +368,28 @@ impl Controller for Geometric {
             _ => 0.0,
         };
         self.cable_len = plant.vehicles.iter().map(|v| v.cable_length).collect();
+        self.lines = plant
+            .vehicles
+            .iter()
+            .map(|v| {
+                if self.p.line_drag {
+                    v.line
+                } else {
+                    LineInfo::default()
+                }
+            })
+            .collect();
+        self.line_attach = plant.vehicles.iter().map(|v| v.vehicle_attach).collect();
+        self.model = Some(if self.lines.iter().all(|l| l.is_dry()) {
+            model
+        } else {
+            super::line::with_line_mass(model, &self.lines, &self.cable_len)
+        });
+        self.line_loads = vec![LineLoad::default(); nv];
+        self.chord_rate = vec![0.0; nv];
+        self.governor = governor::Governor::default();
+        self.spec = Some(plant.reference.clone());
+        self.thrusters = plant.vehicles.iter().map(|v| v.thrusters).collect();
         self.held = HeldMeasurements::new(nv);
         self.meas = vec![BodyMeasurement::default(); nv];
         self.names = (0..nv).map(|i| format!("T{i}_plan")).collect();
@@ -295,27 +421,22 @@ impl Controller for Geometric {
             }
         }
         let rep = match held {
-            Some(mut load) => match self.observer.as_mut() {
+            Some(mut load) => {
                 // the law runs in the frame moving with the estimated water: velocities and
                 // the reference's velocity through it (positions and errors are the same)
-                Some(ob) => {
-                    let c = ob.update(&load, &meas, &obs.cables);
-                    load.velocity -= c;
-                    for m in meas.iter_mut() {
-                        m.velocity -= c;
+                let c = match self.observer.as_mut() {
+                    Some(ob) => {
+                        let c = ob.update(&load, &meas, &obs.cables);
+                        load.velocity -= c;
+                        for m in meas.iter_mut() {
+                            m.velocity -= c;
+                        }
+                        Some(c)
                     }
-                    let r = &obs.reference;
-                    let rw = ReferenceSample::from_derivatives(
-                        r.t,
-                        r.position,
-                        r.velocity - c,
-                        r.acceleration,
-                        r.jerk,
-                    );
-                    self.law(&load, &meas, &rw, &mut cmd.vehicles)
-                }
-                None => self.law(&load, &meas, &obs.reference, &mut cmd.vehicles),
-            },
+                    None => None,
+                };
+                self.governed(&load, &meas, obs, c, &mut cmd.vehicles)
+            }
             None => {
                 cmd.idle(); // nothing measured yet: hold still
                 Ok(LawReport::IDLE)
@@ -345,6 +466,10 @@ impl Controller for Geometric {
         }
         if self.p.clearance > 0.0 {
             diag.set("flag_clearance", rep.clearance as u8 as f64);
+        }
+        if self.p.governor {
+            diag.set("governor_rate", self.governor.rate);
+            diag.set("governor_delay", self.governor.delay);
         }
         if let Some(ob) = &self.observer {
             let c = ob.estimate();

@@ -5,6 +5,7 @@
 use nalgebra::{DVector, Vector2};
 use serde::Deserialize;
 
+use super::governor::Governor;
 use super::Geometric;
 use crate::control::scale::{carried, Stated};
 use crate::control::{check_non_negative, check_positive, HeldMeasurements};
@@ -140,6 +141,31 @@ pub struct Params {
     ///
     /// [`BodyMeasurement::predicted`]: crate::control::BodyMeasurement::predicted
     pub predict: bool,
+    /// Feed forward the drag the water puts on each cable that lies in it (a chain: its plant
+    /// description's line drag, [`LineLoad`]): on the load besides the tensions, on each vehicle
+    /// besides its cable's pull (default true; false: the cables are dry, the published law).
+    ///
+    /// [`LineLoad`]: crate::control::line::LineLoad
+    pub line_drag: bool,
+    /// Natural frequency (rad/s) of the loop that holds a line in the water at the chord its
+    /// planned tension gives it (`line_drag` only; critically damped; 0: none).
+    pub chord_omega_n: f64,
+    /// Largest bow (rad: the angle |R|/T at which a line in the water leaves its chord at its
+    /// ends) the chord loop's target allows for (`line_drag` only). Not a floor on the planned
+    /// tension: per-cable floors of |R|/φ (φ = 0.5–3 rad) lost paper_tank_chain (1 mm → 0.15–1.2 m).
+    pub bow_max: f64,
+    /// Retime the reference where the demand is out of what the cables and thrusters give
+    /// (default true; false: follow it on time and saturate, the published law): the
+    /// reference governor of `super::governor`.
+    pub governor: bool,
+    /// Time (s) over which the governor's rate may rise by 1 (and fall by 4).
+    pub govern_time: f64,
+    /// Time (s) over which the governor makes up a delay: the rate aims at 1 + delay/catch_time.
+    pub catch_time: f64,
+    /// Smallest rate of the governed reference (× the reference's own speed).
+    pub speed_min: f64,
+    /// Largest rate of the governed reference while it catches up (× the reference's own).
+    pub speed_max: f64,
     /// Which values the user stated: the others are the tank's defaults, carried to the world
     /// at reset ([`Params::carried`]). Not a table key: a world file's table states what it
     /// sets; a `Params` built in code states everything.
@@ -180,6 +206,14 @@ impl Default for Params {
             slack_swing: 0.02,
             swing_speed: 0.25,
             predict: true,
+            line_drag: true,
+            chord_omega_n: 2.0,
+            bow_max: 0.3,
+            governor: true,
+            govern_time: 1.0,
+            catch_time: 4.0,
+            speed_min: 0.2,
+            speed_max: 1.5,
             stated: Stated::All,
         }
     }
@@ -203,6 +237,9 @@ carried!(Params {
     clearance: Hull,
     slot_margin: Hull,
     swing_speed: Speed,
+    chord_omega_n: Rate,
+    govern_time: Time,
+    catch_time: Time,
 });
 
 impl Params {
@@ -222,6 +259,8 @@ impl Params {
             slot_margin: 0.0,
             slack_swing: 0.0,
             predict: false,
+            line_drag: false,
+            governor: false,
             ..Params::default()
         }
     }
@@ -245,6 +284,8 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, crate::control::ParamErro
         ("slot_margin", Value::Float(0.0)),
         ("slack_swing", Value::Float(0.0)),
         ("predict", Value::Boolean(false)),
+        ("line_drag", Value::Boolean(false)),
+        ("governor", Value::Boolean(false)),
     ];
     for (k, v) in published {
         t.entry(k).or_insert(v);
@@ -287,6 +328,13 @@ impl Geometric {
             fan_order: Vec::new(),
             fan_mid: 0.0,
             cable_len: Vec::new(),
+            lines: Vec::new(),
+            line_attach: Vec::new(),
+            line_loads: Vec::new(),
+            chord_rate: Vec::new(),
+            governor: Governor::default(),
+            spec: None,
+            thrusters: Vec::new(),
         })
     }
 
@@ -308,7 +356,16 @@ impl Geometric {
             ("t_max", p.t_max),
             ("current_time", p.current_time),
             ("swing_speed", p.swing_speed),
+            ("bow_max", p.bow_max),
+            ("govern_time", p.govern_time),
+            ("catch_time", p.catch_time),
         ])?;
+        if !p.speed_max.is_finite() || p.speed_max < 1.0 {
+            return Err(format!("speed_max must be ≥ 1 (got {})", p.speed_max).into());
+        }
+        if !p.speed_min.is_finite() || !(0.0..=1.0).contains(&p.speed_min) {
+            return Err(format!("speed_min must be in [0, 1] (got {})", p.speed_min).into());
+        }
         if !p.formation_turn.is_finite() || !(0.0..=1.0).contains(&p.formation_turn) {
             return Err(format!(
                 "formation_turn must be in [0, 1] (got {})",
@@ -323,6 +380,7 @@ impl Geometric {
             ("clearance", p.clearance),
             ("lag_bandwidth", p.lag_bandwidth),
             ("slot_margin", p.slot_margin),
+            ("chord_omega_n", p.chord_omega_n),
         ])?;
         if !p.slack_swing.is_finite() || !(0.0..1.0).contains(&p.slack_swing) {
             return Err(format!("slack_swing must be in [0, 1) (got {})", p.slack_swing).into());

@@ -93,6 +93,7 @@ impl Plan {
                     world: s.world.clone(),
                     set: s.set.clone(),
                     params: s.params.clone(),
+                    success: None,
                 };
                 (
                     name,
@@ -131,7 +132,12 @@ impl Plan {
             }
         };
         check_controllers(controllers, reg, &mut rules);
-        check_success(success, &mut rules);
+        check_success("success", success, &mut rules);
+        for (fpath, f) in &families {
+            if let Some(s) = &f.success {
+                check_success(&format!("{fpath}.success"), s, &mut rules);
+            }
+        }
         if seeds == 0 {
             rules.push(rule("seeds", "seeds", "must be ≥ 1".into()));
         }
@@ -241,7 +247,7 @@ impl Plan {
 }
 
 /// Bounds no run can meet (all are strict, `<`, on quantities ≥ 0) count every run a failure.
-fn check_success(s: &super::Success, rules: &mut Vec<Rule>) {
+fn check_success(path: &str, s: &super::Success, rules: &mut Vec<Rule>) {
     for (k, b) in [
         ("settled_rms_max", Some(s.settled_rms_max)),
         ("slack_fraction_settled_max", s.slack_fraction_settled_max),
@@ -249,7 +255,7 @@ fn check_success(s: &super::Success, rules: &mut Vec<Rule>) {
         ("peak_tension_max", s.peak_tension_max),
     ] {
         if let Some(b) = b.filter(|b| b.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)) {
-            let field = format!("success.{k}");
+            let field = format!("{path}.{k}");
             rules.push(rule(
                 &field,
                 &field,
@@ -346,6 +352,7 @@ fn family(fpath: &str, f: &FamilySpec, at: &Located, rules: &mut Vec<Rule>) -> O
         cells,
         first_cell: 0,
         path: fpath.to_string(),
+        success: f.success.clone(),
         // a sweep's world errors point at its `world`, a suite's at the `[[family]]`
         at: at.at(if fpath.is_empty() { "world" } else { fpath }),
     })

@@ -8,7 +8,7 @@ use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::Distribution;
 
-use super::{Axis, Family, Param, Plan, RunId};
+use super::{Axis, Family, Param, Plan, RunId, Success};
 
 /// Streams with this bit set give the random draws; the others the world seeds.
 const DRAW_STREAM: u64 = 1 << 63;
@@ -50,6 +50,16 @@ impl Plan {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(index / self.controllers.len() as u64);
         rng.next_u64() >> 1
+    }
+
+    /// What counts as success in plan-wide `cell`: its family's `[family.success]`, or the
+    /// plan's `[success]`.
+    pub fn success_of(&self, cell: u64) -> &Success {
+        self.family_of(cell)
+            .0
+            .success
+            .as_ref()
+            .unwrap_or(&self.success)
     }
 
     /// The family of plan-wide `cell` and the cell's number within it.

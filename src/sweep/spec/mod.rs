@@ -298,6 +298,11 @@ pub struct FamilySpec {
     pub set: Vec<String>,
     #[serde(default, rename = "param")]
     pub params: Vec<ParamSpec>,
+    /// What counts as success in this family (`[family.success]`), in place of the suite's
+    /// `[success]`: a family at another scale than the others (a harbour beside a tank) needs
+    /// its own bounds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub success: Option<Success>,
 }
 
 /// What a plan was read from, as kept in the manifest (`sweep.json` or `suite.json`).
@@ -354,6 +359,8 @@ pub struct Family {
     /// (`file:line:col`, or the file when not parsed from text).
     pub path: String,
     pub at: String,
+    /// The family's own success criterion, if it states one (else the plan's).
+    pub success: Option<Success>,
 }
 
 /// A sweep spec or suite the sweep refuses: every problem of the file at once, each with its
