@@ -5,7 +5,7 @@ terminate_on_collision=True)`` and ``TowVectorEnv(world, num_envs, ...)`` (K cop
 inside Rust across threads, numpy in and out, no per-environment Python loop).
 
 The task itself (action, observation, reward, termination and truncation, as below) lives in
-the Rust core as ``flotilla::task::Task`` (its rustdoc, ``src/task.rs``, holds the same
+the Rust core as ``flotilla::task::Task`` (its rustdoc, ``src/task/mod.rs``, holds the same
 tables); these environments only convert numpy arrays, so a Rust program runs the same task
 bit for bit (``tests/packages.rs`` checks it against ``TowEnv``).
 
@@ -38,6 +38,15 @@ index                 count  content
                              delivered at this tick, 0 when held or never measured
 ====================  =====  ====================================================
 
+Every entry lies within finite bounds derived from the world (the observation space's
+``low`` and ``high``): the arena's extent (the tank and its walls or the ``left_tank``
+monitor's margin, joined with the reference's path) for positions, the ``speed_exceeded``
+monitor's bound for velocities (over the smallest hull's half-length for yaw rates), the
+reference's own largest velocity and turn rate at the control ticks, ``1 + max_stretch`` for a
+cable's relative length, 100 × the team's whole forward thrust for a tension, the thrusters'
+ranges for the applied command; sensor noise adds 6 sigma. An entry beyond is clipped to its
+bound and counted (``info["clipped"]``, per episode): noise beyond 6 sigma, a snap's impulse.
+
 Reward per step (ground truth, at the new tick):
 ``-(100 e^2 + 0.01 u + 1 s + 1 k + 10 c)`` with e the load's distance from its reference
 (m), u the mean over thrusters of (set point / largest |limit|)^2, s the fraction of cables
@@ -49,8 +58,8 @@ Termination: the run ended other than by its duration (``diverged``, a monitor's
 ``left_tank``, ``rope_overstretched`` or ``speed_exceeded``, ``controller_failed``), a cable
 broke (the load is lost to that vehicle), or a collision (unless
 ``terminate_on_collision=False``). Truncation: the world's duration (or ``duration``) is
-reached. ``info`` carries ``t``, ``tracking_error`` and, once terminated, ``termination`` and
-``termination_detail``.
+reached. ``info`` carries ``t``, ``tracking_error``, ``reward_terms``, ``clipped`` and, once
+terminated, ``termination`` and ``termination_detail``.
 
 Reproducibility: ``reset(seed=s)`` runs the world with seed ``s`` (its sensor noise, gusts
 and random currents), bit for bit; ``reset()`` without a seed uses the world's own seed on the
@@ -156,9 +165,12 @@ def _dtype(dtype: Any) -> Any:
     return d
 
 
-def _spaces(n: int, dtype: Any) -> "tuple[spaces.Box, spaces.Box]":
-    obs = spaces.Box(-np.inf, np.inf, shape=(10 + 13 * n,), dtype=dtype)
-    act = spaces.Box(-1.0, 1.0, shape=(n, 2), dtype=dtype)
+def _spaces(env: Any, dtype: Any) -> "tuple[spaces.Box, spaces.Box]":
+    """The observation space, bounded as the task bounds (and clips) each entry, and the
+    action space."""
+    low, high = env.obs_bounds()
+    obs = spaces.Box(low.astype(dtype), high.astype(dtype), dtype=dtype)
+    act = spaces.Box(-1.0, 1.0, shape=(env.vehicles, 2), dtype=dtype)
     return obs, act
 
 
@@ -194,7 +206,7 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         self._dtype = _dtype(dtype)
         self._env = _flotilla.Env(self.world, plant, duration, reward_weights, terminate_on_collision)
         self._base_env = self._env
-        self.observation_space, self.action_space = _spaces(self._env.vehicles, self._dtype)
+        self.observation_space, self.action_space = _spaces(self._env, self._dtype)
         self._next_seed = self.world.seed
         self._started = False
         self._init = _arguments(self.world, plant, duration, reward_weights, terminate_on_collision)
@@ -259,6 +271,7 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
             "t": self._env.t,
             "tracking_error": error,
             "reward_terms": self._env.reward_terms(),
+            "clipped": self._env.clipped,
         }
         if terminated:
             term, detail = self._env.termination()
@@ -294,9 +307,7 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
             self.world, int(num_envs), plant, duration, reward_weights, terminate_on_collision
         )
         self.num_envs = self._env.num_envs
-        self.single_observation_space, self.single_action_space = _spaces(
-            self._env.vehicles, self._dtype
-        )
+        self.single_observation_space, self.single_action_space = _spaces(self._env, self._dtype)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._next_seed = self.world.seed

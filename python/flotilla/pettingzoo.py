@@ -57,8 +57,13 @@ class TowParallelEnv(ParallelEnv):  # type: ignore[misc, type-arg, unused-ignore
         self._individual = float(individual_effort)
         self.possible_agents: List[str] = [f"vehicle_{i}" for i in range(n)]
         self.agents: List[str] = []
-        dim = 10 + 13 * n + n  # the task's observation, then the agent's one-hot
-        self._obs_space = spaces.Box(-np.inf, np.inf, shape=(dim,), dtype=np.float64)
+        # the task's observation (its bounds), then the agent's one-hot
+        task_space = self._env.observation_space
+        assert isinstance(task_space, spaces.Box)
+        low, high = task_space.low, task_space.high
+        self._obs_space = spaces.Box(
+            np.concatenate([low, np.zeros(n)]), np.concatenate([high, np.ones(n)]), dtype=np.float64
+        )
         self._act_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float64)
         self.render_mode = None
         self._limits = np.array(

@@ -147,6 +147,20 @@ impl Env {
     fn obs_dim(&self) -> usize {
         Task::obs_dim(self.task().vehicles())
     }
+    /// Each observation entry's finite (low, high) bounds, what observations are clipped to.
+    fn obs_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        let t = self.task();
+        let (lo, hi) = t.observation_bounds();
+        (PyArray1::from_slice(py, lo), PyArray1::from_slice(py, hi))
+    }
+    /// Observation entries clipped to their bounds this episode.
+    #[getter]
+    fn clipped(&self) -> u64 {
+        self.task().clipped()
+    }
     /// Control period (s): the time one step advances.
     #[getter]
     fn control_period(&self) -> f64 {
@@ -353,6 +367,15 @@ impl VecEnv {
     #[getter]
     fn obs_dim(&self) -> usize {
         Task::obs_dim(self.tasks()[0].vehicles())
+    }
+    /// Each observation entry's finite (low, high) bounds (every env's: the same world).
+    fn obs_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        let tasks = self.tasks();
+        let (lo, hi) = tasks[0].observation_bounds();
+        (PyArray1::from_slice(py, lo), PyArray1::from_slice(py, hi))
     }
 
     /// Resets every environment (env k with seed `seed + k`); returns observations (K, D).

@@ -7,6 +7,7 @@
 //! and raises `flotilla.FlotillaError`; the GIL is released while Rust runs.
 
 mod controller;
+mod dict;
 mod env;
 mod interrupt;
 mod sweeps;
@@ -249,6 +250,25 @@ impl World {
         set: Option<Vec<String>>,
     ) -> PyResult<World> {
         guard(|| world_from_text(py, text, name, set.unwrap_or_default()))
+    }
+
+    /// A world from a dict of a world file's tables (what `tomllib.loads` of a world file
+    /// gives); `name` stands for the file in messages, `set` as `load_world`'s. Raises
+    /// `TypeError` for a key that is not a `str` or a value a world file cannot hold (naming
+    /// its key path), `WorldError` for a world that breaks a rule.
+    #[staticmethod]
+    #[pyo3(signature = (d, name = "<dict>", set = None))]
+    fn from_dict(
+        py: Python<'_>,
+        d: &Bound<'_, PyDict>,
+        name: &str,
+        set: Option<Vec<String>>,
+    ) -> PyResult<World> {
+        guard(|| {
+            let table = dict::table(d)?;
+            let text = toml::to_string(&table).map_err(|e| bad(format!("world dict: {e}")))?;
+            world_from_text(py, &text, name, set.unwrap_or_default())
+        })
     }
 
     /// Pickles as its text, name and overrides (compiled again on unpickling).

@@ -31,6 +31,28 @@ def test_spaces_are_as_documented():
     assert obs[-3:].tolist() == [1.0, 1.0, 1.0]
 
 
+def test_the_observation_space_is_finite_and_random_thrust_stays_inside_it():
+    for world in ["paper_tank", "harbour_tow"]:
+        env = TowEnv(world)
+        space = env.observation_space
+        assert np.all(np.isfinite(space.low)) and np.all(np.isfinite(space.high))
+        # the applied command's bounds are the thrusters' ranges, exactly
+        n = env.world.vehicles
+        lim = env.world.plant_info().vehicles[0].thrusters
+        assert space.low[9 + 10 * n] == 2 * lim.min and space.high[9 + 10 * n] == 2 * lim.max
+        obs, _ = env.reset(seed=1)
+        rng = np.random.default_rng(1)
+        for _ in range(300):
+            obs, _, term, trunc, info = env.step(rng.uniform(-1, 1, size=(n, 2)))
+            assert space.contains(obs), world
+            if term or trunc:
+                break
+        assert info["clipped"] == 0
+    f32 = TowEnv("paper_tank", dtype=np.float32)
+    assert f32.observation_space.low.dtype == np.float32
+    assert f32.observation_space.contains(f32.reset(seed=2)[0])
+
+
 def test_a_chain_world_keeps_the_observation_shape_and_passes_check_env():
     # chain cables add log columns, not observation entries: the controller still gets each
     # cable's end tension and chord

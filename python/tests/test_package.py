@@ -134,6 +134,29 @@ def test_a_world_from_toml_text_names_its_source_in_errors():
         flotilla.World.from_toml(text.replace("mass = 0.1", "mass = -0.1", 1), name="mine.toml")
 
 
+def test_a_world_from_a_dict_runs_as_its_file_and_refuses_what_toml_cannot_hold():
+    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
+
+    path = os.path.join(flotilla.worlds_dir(), "paper_tank.toml")
+    with open(path, "rb") as f:
+        d = tomllib.load(f)
+    short = ["simulation.duration=2.0", "simulation.settle_time=1.0"]
+    a = flotilla.run(flotilla.World.from_dict(d, set=short), "geometric")
+    b = flotilla.run(flotilla.load_world(path, set=short), "geometric")
+    assert a["tracking_rms_m"] == b["tracking_rms_m"] and a["steps"] == b["steps"]
+    d["load"]["mass"] = -0.1
+    with pytest.raises(flotilla.WorldError, match=r"mine:\d+:\d+: load\.mass"):
+        flotilla.World.from_dict(d, name="mine")
+    d["load"]["mass"] = 0.1
+    d["vehicles"][1]["mass"] = object()
+    with pytest.raises(TypeError, match=r"`vehicles\[1\]\.mass` is a object"):
+        flotilla.World.from_dict(d)
+    with pytest.raises(TypeError, match="not a str"):
+        flotilla.World.from_dict({1: "x"})
+    with pytest.raises(ValueError, match="beyond 64 bits"):
+        flotilla.World.from_dict({"simulation": {"seed": 2**70}})
+
+
 def test_envs_pickle_step_from_another_thread_and_refuse_a_step_before_reset():
     import pickle
     import threading

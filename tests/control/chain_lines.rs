@@ -21,12 +21,13 @@ fn run(w: &World, line_drag: bool) -> Metrics {
 
 #[test]
 fn geometric_settles_on_the_paper_tanks_chain_lines() {
-    // measured: 1.0 mm settled and no settled slack with the lines' drag and chord held; as
-    // dry ropes the chord of one line shrinks to 0.14 m and the load is lost, 0.473 m settled
+    // measured: 0.3 mm settled and no settled slack with the lines' drag and chord held (and
+    // the chain's drag in the current estimate's balance); as dry ropes the chord of one line
+    // shrinks to a half of the line and the load is lost, 0.842 m settled
     let w = chain_world(&[]);
     let (on, off) = (run(&w, true), run(&w, false));
     assert!(
-        on.tracking_rms_settled_m < 1.5e-3,
+        on.tracking_rms_settled_m < 5e-4,
         "{}",
         on.tracking_rms_settled_m
     );
@@ -41,11 +42,11 @@ fn geometric_settles_on_the_paper_tanks_chain_lines() {
 #[test]
 fn geometric_settles_on_chain_lines_round_a_circle() {
     // another path and speed than the tan curve (r = 0.8 m at 6 cm/s, stern hitch): measured
-    // 3.5 mm settled with the lines' drag; 0.350 m as dry ropes
+    // 0.5 mm settled with the lines' drag; 0.512 m as dry ropes
     let w = chain_world(&["reference={kind=\"circle\",center=[0.0,0.0],radius=0.8,speed=0.06}"]);
     let (on, off) = (run(&w, true), run(&w, false));
     assert!(
-        on.tracking_rms_settled_m < 5e-3,
+        on.tracking_rms_settled_m < 8e-4,
         "{}",
         on.tracking_rms_settled_m
     );

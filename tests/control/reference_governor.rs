@@ -16,7 +16,7 @@ fn barge(governor: bool) -> (Metrics, flotilla::runlog::RunLog) {
 
 #[test]
 fn a_heavy_barge_started_behind_its_reference_is_caught_up_not_lost() {
-    // measured: governed, 60.5 mm settled, the reference up to 5.19 s late and 26 ms late at
+    // measured: governed, 68.0 mm settled, the reference up to 4.35 s late and 1.6 ms late at
     // the end of the 240 s run; on time, the load is lost, 65.0 m settled
     let (on, log) = barge(true);
     let (off, _) = barge(false);
@@ -36,7 +36,7 @@ fn a_heavy_barge_started_behind_its_reference_is_caught_up_not_lost() {
         .find(|(n, _)| n == "governor_delay")
         .expect("the governor logs its delay");
     let max = delay.iter().copied().fold(0.0, f64::max);
-    assert!((4.0..6.5).contains(&max), "largest delay {max} s");
+    assert!((3.5..5.5).contains(&max), "largest delay {max} s");
     assert!(
         *delay.last().unwrap() < 0.1,
         "final delay {:?}",

@@ -42,8 +42,9 @@ fn a_field_scale_barge_tow_settles_with_every_default() {
 
 #[test]
 fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
-    // measured (geometric): a 1000 kg barge on 15 m lines at 0.4 m/s round r = 60 m, 146 mm;
-    // a 200 kg one on 5 m lines at 0.6 m/s round r = 25 m, 27.3 mm
+    // measured (geometric): a 1000 kg barge on 15 m lines at 0.4 m/s round r = 60 m, 85.4 mm
+    // (146 mm before the reference governor); a 200 kg one on 5 m lines at 0.6 m/s round
+    // r = 25 m, 27.7 mm (27.3 mm before: the governor's cost under RTK noise, results.md)
     let heavy = harbour(&[
         "load.mass=1000",
         "load.inertia=1700",
@@ -53,7 +54,7 @@ fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
         "reference.radius=60",
     ]);
     let e = settled(&heavy, "geometric");
-    assert!(e < 0.16, "heavy: settled RMS {e} m");
+    assert!(e < 0.1, "heavy: settled RMS {e} m");
     let light = harbour(&[
         "load.mass=200",
         "vehicles.0.cable.length=5",
@@ -67,7 +68,7 @@ fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
 
 #[test]
 fn three_boats_tow_a_pontoon_round_a_marina_with_slack_recovery_at_its_defaults() {
-    // measured: geometric_recovery 31.4 mm settled on worlds/harbour_tow_three.toml (plain
+    // measured: geometric_recovery 33.1 mm settled on worlds/harbour_tow_three.toml (plain
     // geometric fails there: an infeasible first plan turns the pontoon round, 53 m)
     let w = load_world(
         concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/harbour_tow_three.toml").as_ref(),

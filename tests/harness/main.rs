@@ -26,3 +26,4 @@ mod suite;
 mod sweep;
 mod sweep_spec;
 mod task;
+mod task_bounds;

@@ -44,9 +44,15 @@ pub struct Rollout {
 
 /// [`WORLD`] with [`SET`] as a [`Task`] with the default plant, duration and weights.
 pub fn task() -> Task {
+    task_of(WORLD, SET)
+}
+
+/// The world file `world` with `set` as a [`Task`] with the default plant, duration and
+/// weights.
+pub fn task_of(world: &str, set: &[&str]) -> Task {
     let reg = Registry::builtin();
-    let set: Vec<String> = SET.iter().map(|s| s.to_string()).collect();
-    let model = Model::load(WORLD.as_ref(), &set, &reg).expect("bundled world");
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let model = Model::load(world.as_ref(), &set, &reg).expect("bundled world");
     Task::new(
         &model,
         PlantKind::Rapier,

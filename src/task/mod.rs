@@ -38,6 +38,12 @@
 //! While the load has never been measured its error, heading error and velocities are 0 and
 //! the vehicles are placed relative to the reference; a vehicle never measured gives 7 zeros.
 //!
+//! Every entry has finite bounds from the world ([`Task::observation_bounds`]; how each is
+//! derived: the `bounds` module), and is clipped to them: the arena's extent for positions,
+//! the speed monitor's bound for velocities, the reference's own largest velocity and turn
+//! rate, the stretch monitor's for a cable's length, 100 × the team's thrust for a tension,
+//! the thrusters' ranges for the applied command. A clip is counted ([`Task::clipped`]).
+//!
 //! # Reward
 //!
 //! Per step, from the ground truth at the new tick:
@@ -62,6 +68,8 @@
 //! [`Task::reset`] with seed `s` compiles the world again with seed `s` (its sensor noise,
 //! gusts and random currents) and runs it bit for bit: the same seed and actions give the same
 //! observations and rewards, in Rust and through Python.
+
+mod bounds;
 
 use thiserror::Error;
 
@@ -211,6 +219,10 @@ pub struct Task {
     /// The episode's seed.
     seed: u64,
     done: bool,
+    /// Each observation entry's bounds, and the entries clipped to them this episode.
+    low: Vec<f64>,
+    high: Vec<f64>,
+    clipped: u64,
 }
 
 impl Task {
@@ -234,6 +246,7 @@ impl Task {
         }
         let info = m.plant_info();
         let n = m.vehicle_count();
+        let (low, high) = bounds::bounds(m, duration);
         let mut task = Task {
             base: m.clone(),
             plant,
@@ -255,6 +268,9 @@ impl Task {
             slack_before: vec![false; n],
             seed: m.world().simulation.seed,
             done: true,
+            low,
+            high,
+            clipped: 0,
         };
         // the episode must be valid (the ideal plant refuses some worlds): fail at creation
         task.build(task.seed)?;
@@ -264,6 +280,17 @@ impl Task {
     /// Length of the observation vector for `n` vehicles: `10 + 13 n`.
     pub const fn obs_dim(n: usize) -> usize {
         10 + 13 * n
+    }
+
+    /// Each observation entry's lower and upper bound (finite; see the [module
+    /// docs](self#observation)).
+    pub fn observation_bounds(&self) -> (&[f64], &[f64]) {
+        (&self.low, &self.high)
+    }
+
+    /// How many observation entries were clipped to their bounds this episode.
+    pub fn clipped(&self) -> u64 {
+        self.clipped
     }
 
     /// Number of vehicles N (the action has `2 N` entries).
@@ -316,6 +343,7 @@ impl Task {
         self.held = HeldMeasurements::new(self.n);
         self.cmd.fill(Wrench::default());
         self.counts = LiveCounts::default();
+        self.clipped = 0;
         let r = self.runner.as_mut().expect("built");
         self.done = !r.advance_to_tick();
         self.slack_before = r.observation().cables.iter().map(|c| !c.taut).collect();
@@ -380,6 +408,13 @@ impl Task {
         put(f64::from(u8::from(o.load.is_some())));
         for v in &o.vehicles {
             put(f64::from(u8::from(v.is_some())));
+        }
+        for ((x, lo), hi) in out.iter_mut().zip(&self.low).zip(&self.high) {
+            // NaN stays NaN (a diverged state ends the episode)
+            if *x < *lo || *x > *hi {
+                *x = x.clamp(*lo, *hi);
+                self.clipped += 1;
+            }
         }
     }
 
