@@ -70,6 +70,8 @@ autoresets it at the step after its episode ended (gymnasium's next-step mode) w
 
 from __future__ import annotations
 
+import os
+import sys
 from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
@@ -165,6 +167,24 @@ def _dtype(dtype: Any) -> Any:
     return d
 
 
+def _check_display() -> None:
+    """``render_mode="human"`` needs matplotlib and a display (on Linux: ``DISPLAY`` or
+    ``WAYLAND_DISPLAY``); without them, say so now rather than at the first frame."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError as e:
+        raise gym.error.DependencyNotInstalled(
+            "render_mode='human' draws in a matplotlib window: pip install matplotlib"
+        ) from e
+    if sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    ):
+        raise ValueError(
+            "render_mode='human' needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set): "
+            "use render_mode='rgb_array', and gymnasium.wrappers.RecordVideo for a video"
+        )
+
+
 def _spaces(env: Any, dtype: Any) -> "tuple[spaces.Box, spaces.Box]":
     """The observation space, bounded as the task bounds (and clips) each entry, and the
     action space."""
@@ -177,7 +197,7 @@ def _spaces(env: Any, dtype: Any) -> "tuple[spaces.Box, spaces.Box]":
 class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
     """One world as a ``gymnasium.Env`` (see the module docs for spaces, reward, termination)."""
 
-    metadata: Dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 60}
+    metadata: Dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 60}
 
     def __init__(
         self,
@@ -191,11 +211,12 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         render_mode: Optional[str] = None,
         render_width: int = 480,
     ) -> None:
-        if render_mode not in (None, "rgb_array"):
+        if render_mode not in (None, "rgb_array", "human"):
             raise ValueError(
-                f"render_mode must be None or 'rgb_array' (got {render_mode!r}): draw frames "
-                "with render() and show them yourself, or record them with RecordVideo"
+                f"render_mode must be None, 'rgb_array' or 'human' (got {render_mode!r})"
             )
+        if render_mode == "human":
+            _check_display()
         if isinstance(render_width, bool) or not isinstance(render_width, int) or not 16 <= render_width <= 4096:
             raise ValueError(f"render_width must be an int in [16, 4096] (got {render_width!r})")
         self.render_mode = render_mode
@@ -225,7 +246,36 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
             return None
         from ._render import draw
 
-        return draw(scene, self._render_width)
+        frame = draw(scene, self._render_width)
+        if self.render_mode == "rgb_array":
+            return frame
+        self._show(frame)
+        return None
+
+    def _show(self, frame: Any) -> None:
+        """``render_mode="human"``: the frame in a matplotlib window, paced at ``render_fps``."""
+        import matplotlib.pyplot as plt
+
+        if getattr(self, "_window", None) is None:
+            fig, ax = plt.subplots()
+            ax.set_axis_off()
+            self._window: Optional[Any] = (fig, ax.imshow(frame))
+            plt.ion()
+            plt.show(block=False)
+        else:
+            assert self._window is not None
+            self._window[1].set_data(frame)
+        plt.pause(1.0 / self.metadata["render_fps"])
+
+    def close(self) -> None:
+        """Closes the ``render_mode="human"`` window, if one is open."""
+        window = getattr(self, "_window", None)
+        if window is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(window[0])
+            self._window = None
+        super().close()
 
     def __reduce__(self) -> Any:
         # a fresh env of the same world and arguments (the episode in progress is not kept):
@@ -260,6 +310,8 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         info: Dict[str, Any] = {"t": self._env.t, "seed": self._env.seed}
         if overrides:
             info["overrides"] = overrides
+        if self.render_mode == "human":
+            self.render()
         return obs.astype(self._dtype, copy=False), info
 
     def step(self, action: Any) -> "tuple[Any, float, bool, bool, Dict[str, Any]]":
@@ -277,6 +329,8 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
             term, detail = self._env.termination()
             info["termination"] = term or "terminated"
             info["termination_detail"] = detail
+        if self.render_mode == "human":
+            self.render()
         return obs.astype(self._dtype, copy=False), reward, terminated, truncated, info
 
     def metrics(self) -> Dict[str, Any]:

@@ -198,3 +198,33 @@ def test_the_env_is_the_rust_task_bit_for_bit():
         assert _bits(r) == int(ref["rewards"][k], 16), (k, r, _float(ref["rewards"][k]))
         assert _bits(info["tracking_error"]) == int(ref["errors"][k], 16), k
         assert (term, trunc) == (ref["terminated"][k], ref["truncated"][k]), k
+
+
+@pytest.mark.filterwarnings("ignore:FigureCanvasAgg is non-interactive")
+def test_human_rendering_needs_a_display_and_draws_into_a_window(monkeypatch):
+    pytest.importorskip("matplotlib")
+    import sys
+
+    if sys.platform.startswith("linux"):
+        monkeypatch.delenv("DISPLAY", raising=False)
+        monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+        with pytest.raises(ValueError, match="needs a display"):
+            TowEnv("paper_tank", render_mode="human")
+    # with a display (here a stand-in, and matplotlib's non-interactive backend) each step
+    # draws the frame into one window
+    monkeypatch.setenv("DISPLAY", ":99")
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    env = TowEnv("paper_tank", render_mode="human", render_width=64)
+    assert env.render_mode == "human" and "human" in env.metadata["render_modes"]
+    env.reset(seed=1)
+    env.step(np.zeros((2, 2)))
+    fig, image = env._window
+    assert image.get_array().shape[2] == 3 and image.get_array().shape[1] == 64
+    assert env.render() is None
+    env.close()
+    assert not plt.fignum_exists(fig.number)
