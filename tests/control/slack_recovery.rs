@@ -49,7 +49,7 @@ fn max_snap(m: &Metrics) -> f64 {
 
 #[test]
 fn recovery_tracks_from_a_slack_start_where_the_plain_law_loses_the_load() {
-    // measured: published 0.39 m, recovery 7.9e-3 m with one snap per cable of ≤ 3.0e-4 N s; the
+    // measured: published 0.39 m, recovery 8.1e-3 m with one snap per cable of ≤ 3.0e-4 N s; the
     // extended plain law, whose tension loop stays off while a cable reads slack, 3.9e-4 m
     let plain = run("slack_start", "geometric_paper", &[]);
     let rec = run("slack_start", "geometric_recovery", &[]);
