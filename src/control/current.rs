@@ -105,26 +105,16 @@ impl CurrentObserver {
         let last_surge = std::mem::replace(&mut self.last_surge, surge);
         // first measurement: assume still water, the observer's error then decays
         let v = *self.vw.get_or_insert(surge);
-        let (s, c) = load.heading.sin_cos();
-        let tow_of =
-            |a: Vector2<f64>| load.position + Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y);
         let mut force = 0.0;
         for (i, m) in vehicles.iter().enumerate() {
-            let (si, ci) = m.heading.sin_cos();
-            let h = self.hitch[i];
-            let r = m.position + Vector2::new(ci * h.x - si * h.y, si * h.x + ci * h.y)
-                - tow_of(self.tow[i]);
+            let r = m.point(self.hitch[i]) - load.point(self.tow[i]);
             let t = cables.get(i).map_or(0.0, |c| c.tension);
             if r.norm() > 0.0 {
                 force += t * r.dot(&ul) / r.norm();
                 if !self.lines[i].is_dry() {
                     // the ends' velocities through the estimated water
-                    let ta = self.tow[i];
-                    let arm_l = Vector2::new(c * ta.x - s * ta.y, s * ta.x + c * ta.y);
-                    let arm_v = Vector2::new(ci * h.x - si * h.y, si * h.x + ci * h.y);
-                    let perp = |a: Vector2<f64>, w: f64| w * Vector2::new(-a.y, a.x);
-                    let v_tow = load.velocity + perp(arm_l, load.yaw_rate) - self.estimate;
-                    let v_hitch = m.velocity + perp(arm_v, m.yaw_rate) - self.estimate;
+                    let v_tow = load.point_velocity(self.tow[i]) - self.estimate;
+                    let v_hitch = m.point_velocity(self.hitch[i]) - self.estimate;
                     let l = LineLoad::of(
                         &self.lines[i],
                         self.lengths[i],

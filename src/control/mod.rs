@@ -49,6 +49,23 @@ pub struct BodyMeasurement {
 }
 
 impl BodyMeasurement {
+    /// Where the body-frame point `a` (m) is, in the world frame.
+    pub fn point(&self, a: Vector2<f64>) -> Vector2<f64> {
+        self.position + self.arm(a)
+    }
+
+    /// The velocity over ground of the body-frame point `a` (m/s).
+    pub fn point_velocity(&self, a: Vector2<f64>) -> Vector2<f64> {
+        let r = self.arm(a);
+        self.velocity + self.yaw_rate * Vector2::new(-r.y, r.x)
+    }
+
+    /// The body-frame offset `a` turned into the world frame.
+    pub fn arm(&self, a: Vector2<f64>) -> Vector2<f64> {
+        let (s, c) = self.heading.sin_cos();
+        Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y)
+    }
+
     /// The state this sample predicts at `t` (≥ its stamp): the body carried on at its measured
     /// velocity and yaw rate, its velocity turning with it (a latency or a held sample is then
     /// acted on where the body is now, not where it was). At `t` = the stamp, the sample itself.

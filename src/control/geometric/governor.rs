@@ -18,7 +18,6 @@
 //! `governor_delay` (t − τ, s).
 
 use crate::control::{ReferenceSample, Wrench};
-use crate::trajectory::ReferenceSpec;
 use crate::world::Thrusters;
 
 /// The excess (of the allocation over `t_max`, of the thrusters over their surge range) that
@@ -34,10 +33,9 @@ const TRIES: [f64; 4] = [0.75, 0.5, 0.25, 0.0];
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Governor {
     /// The delay t − τ (s), kept rather than τ so that a reference on time is sampled at t
-    /// itself, to the bit; s of the last tick; τ of this tick; the last tick's time.
+    /// itself, to the bit; s of the last tick; the last tick's time.
     pub delay: f64,
     pub rate: f64,
-    pub tau: f64,
     pub last: Option<f64>,
 }
 
@@ -46,7 +44,6 @@ impl Default for Governor {
         Governor {
             delay: 0.0,
             rate: 1.0,
-            tau: 0.0,
             last: None,
         }
     }
@@ -67,7 +64,6 @@ impl Governor {
         let Some(last) = self.last else {
             // the first tick: any rate up to the reference's own
             self.last = Some(t);
-            self.tau = t;
             return (set.speed_min, 1.0);
         };
         let h = (t - last).max(0.0);
@@ -75,7 +71,6 @@ impl Governor {
         if self.rate != 1.0 {
             self.delay = (self.delay + (1.0 - self.rate) * h).max(0.0);
         }
-        self.tau = t - self.delay;
         let target = (1.0 + self.delay / set.catch_time).clamp(set.speed_min, set.speed_max);
         let up = h / set.govern_time;
         let top = if target > self.rate {
@@ -93,9 +88,9 @@ impl Governor {
         std::iter::once(top).chain(TRIES.iter().map(move |f| bottom + f * (top - bottom)))
     }
 
-    /// The reference at the governed time τ followed at rate `s`, stamped at tick time `t`.
-    pub fn sample(&self, spec: &ReferenceSpec, t: f64, s: f64) -> ReferenceSample {
-        retimed(&spec.sample(self.tau), t, s)
+    /// τ, the governed time of the last [`Governor::advance`]'s tick (s).
+    pub fn tau(&self) -> f64 {
+        self.last.unwrap_or(0.0) - self.delay
     }
 }
 
@@ -129,6 +124,7 @@ pub(super) fn thrust_excess(th: &Thrusters, w: &Wrench) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trajectory::ReferenceSpec;
     use nalgebra::Vector2;
 
     #[test]

@@ -3,8 +3,6 @@
 //! clearance check), torque and surge force (the taut-cable surge plan, the tension loop, the
 //! slack swing), with the guards' thresholds.
 
-use nalgebra::Vector2;
-
 use super::{formation_turn, heading_torque, CableAngleLaw, Geometric, HeadingLaw, LawReport};
 use crate::control::allocation::{distribute, AllocStatus};
 use crate::control::clearance::{within_reach, Placed, Turning};
@@ -13,12 +11,6 @@ use crate::control::{
     after_reset, wrap_angle, BodyMeasurement, ControlError, ReferenceSample, Wrench,
 };
 use crate::geometry::{n, u, TowModel, VehicleModel};
-
-/// `a` rotated by the heading `th` (body frame → world frame).
-fn rotate(th: f64, a: Vector2<f64>) -> Vector2<f64> {
-    let (s, c) = th.sin_cos();
-    Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y)
-}
 
 /// The angular step of the clearance check's sweep (rad).
 const CLEARANCE_STEP: f64 = 0.035;
@@ -134,8 +126,7 @@ impl Geometric {
             let v_tow = load.velocity + (w * dd) * nn;
             let mut fc = fc;
             for (i, m) in vehicles.iter().enumerate() {
-                let arm = rotate(m.heading, self.line_attach[i]);
-                let v_hitch = m.velocity + m.yaw_rate * Vector2::new(-arm.y, arm.x);
+                let v_hitch = m.point_velocity(self.line_attach[i]);
                 let l = LineLoad::of(
                     &self.lines[i],
                     self.cable_len[i],
@@ -309,7 +300,7 @@ impl Geometric {
             } else {
                 let l = self.line_loads[i];
                 let g = l.at_vehicle;
-                let arm = rotate(vehicles[i].heading, self.line_attach[i]);
+                let arm = vehicles[i].arm(self.line_attach[i]);
                 // the chord the line has at its planned tension (a circular arc whose ends
                 // leave the chord at φ = |R|/T, capped at bow_max), held by a loop on the
                 // measured chord: the rigid-cable plan keeps a chord, it does not restore one

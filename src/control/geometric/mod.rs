@@ -60,6 +60,7 @@ use super::{
     formation_angles, BodyMeasurement, Command, ControlError, Controller, Diagnostics, HullOutline,
     Observation, PlantInfo, ReferenceSample,
 };
+use crate::control::after_reset;
 use crate::geometry::{CableTerms, TowModel};
 use crate::world::LineInfo;
 
@@ -222,10 +223,6 @@ impl Geometric {
         if !self.p.governor {
             return self.law(load, meas, &in_water(&obs.reference), out);
         }
-        let spec = self
-            .spec
-            .clone()
-            .ok_or_else(|| ControlError("update before reset".into()))?;
         let set = governor::Settings {
             govern_time: self.p.govern_time,
             catch_time: self.p.catch_time,
@@ -233,11 +230,14 @@ impl Geometric {
             speed_max: self.p.speed_max,
         };
         let band = self.governor.advance(obs.t, &set);
+        // the reference at the governed time, sampled once: the rates only scale it (and a
+        // spline's spec is not cloned per tick)
+        let base = after_reset(&self.spec)?.sample(self.governor.tau());
         // the largest rate in the band whose demand is within reach, else the one nearest to
-        // it (the least `reach`: cables short of t_max, thrusters beyond their range)
+        // it (the least `reach`: cables asked past t_max, surges beyond the thrusters)
         let mut best = (f64::INFINITY, band.1);
         for s in governor::Governor::tries(band) {
-            let r = self.governor.sample(&spec, obs.t, s);
+            let r = governor::retimed(&base, obs.t, s);
             let rep = self.law(load, meas, &in_water(&r), out)?;
             let excess = self.reach(&rep, out);
             if excess <= governor::REACH_TOLERANCE {
@@ -253,17 +253,15 @@ impl Geometric {
         }
         let s = best.1;
         self.governor.rate = s;
-        let r = self.governor.sample(&spec, obs.t, s);
+        let r = governor::retimed(&base, obs.t, s);
         self.law(load, meas, &in_water(&r), out)
     }
-}
 
-impl Geometric {
     /// How far the last evaluation's demand is beyond what a slower reference would bring
     /// within reach: the allocation's shortfall over `t_max` when a cable is at `t_max` (a
     /// pull too strong; a shortfall with every cable below it is a push, which a slower
     /// reference does not remove, nor does measurement noise), plus each vehicle's thruster
-    /// excess over its range. 0: within reach.
+    /// surge excess over its range. Up to [`governor::REACH_TOLERANCE`]: within reach.
     fn reach(&self, rep: &LawReport, out: &[crate::control::Wrench]) -> f64 {
         let pulled = rep.infeasible && self.tensions.iter().any(|t| *t >= self.p.t_max);
         let mut excess = if pulled {
