@@ -48,15 +48,21 @@ ranges for the applied command; sensor noise adds 6 sigma. An entry beyond is cl
 bound and counted (``info["clipped"]``, per episode): noise beyond 6 sigma, a snap's impulse.
 
 Reward per step (ground truth, at the new tick):
-``-(100 e^2 + 0.01 u + 1 s + 1 k + 10 c)`` with e the load's distance from its reference
-(m), u the mean over thrusters of (set point / largest |limit|)^2, s the fraction of cables
-slack, k the number of snaps (a slack cable coming taut) and c the number of contact onsets
-(hull-hull, hull-wall) during the step. ``reward_weights={"tracking", "effort", "slack",
-"snap", "collision"}`` replaces any of the five weights.
+``w_tracking b - (w_effort u + w_slack s + w_snap k + w_collision c)`` with the tracking bonus
+``b = 1 / (1 + (e / l)^2)`` in (0, 1] of e the load's distance from its reference (m) at the
+world's tracking scale l (``env.tracking_scale``: a tenth of the mean cable length, 3 cm on the
+paper tank, 1 m on the harbour tow), u the mean over thrusters of (set point / largest
+|limit|)^2, s the fraction of cables slack, k the number of snaps (a slack cable coming taut)
+and c the number of contact onsets (hull-hull, hull-wall) during the step. The default weights
+are 1, 0.05, 0.1, 0.1 and 1: a step is worth at most 1 and an episode at most its number of
+steps, at every scale of world, and an episode that ends early forfeits the steps it did not
+run (a reward <= 0 everywhere would pay a policy for leaving the tank at once).
+``reward_weights={"tracking", "effort", "slack", "snap", "collision"}`` replaces any of the
+five weights; ``info["reward_terms"]`` holds the unweighted terms.
 
 Termination: the run ended other than by its duration (``diverged``, a monitor's
 ``left_tank``, ``rope_overstretched`` or ``speed_exceeded``, ``controller_failed``), a cable
-broke (the load is lost to that vehicle), or a collision (unless
+broke (``cable_broke``: the load is lost to that vehicle), or a collision (``collision``, unless
 ``terminate_on_collision=False``). Truncation: the world's duration (or ``duration``) is
 reached. ``info`` carries ``t``, ``tracking_error``, ``reward_terms``, ``clipped`` and, once
 terminated, ``termination`` and ``termination_detail``.
@@ -83,7 +89,7 @@ try:
 except ImportError as e:  # pragma: no cover - a clear message instead of an AttributeError
     raise ImportError("flotilla.gym needs gymnasium: pip install gymnasium") from e
 
-from . import _flotilla, load_world
+from . import _api, _flotilla, load_world
 from ._flotilla import World
 
 __all__ = ["TowEnv", "TowVectorEnv"]
@@ -103,54 +109,63 @@ def _arguments(
     duration: Optional[float],
     reward_weights: Optional[Dict[str, float]],
     terminate_on_collision: bool,
+    randomize: Optional[Dict[str, float]],
+    tracking_scale: Optional[float],
 ) -> Dict[str, Any]:
     """An env's constructor arguments, kept for pickling."""
+    if tracking_scale is not None and (
+        isinstance(tracking_scale, bool) or not isinstance(tracking_scale, (int, float))
+    ):
+        raise TypeError(f"tracking_scale must be a number (got {tracking_scale!r})")
     return dict(
         world=world,
         plant=plant,
         duration=duration,
         reward_weights=reward_weights,
         terminate_on_collision=terminate_on_collision,
+        randomize=randomize,
+        tracking_scale=None if tracking_scale is None else float(tracking_scale),
     )
 
 
 _RANDOMIZE = ("load_lateral", "load_heading", "slack", "current")
 
 
-def _episode_overrides(options: Optional[Dict[str, Any]], seed: int, vehicles: int) -> List[str]:
-    """The world overrides ``reset(options=...)`` asks for: ``options["set"]`` as given, then
-    each ``options["randomize"]`` key drawn from a generator seeded by the episode's seed (so
-    an episode is reproduced by its seed): ``load_lateral`` and ``load_heading`` uniform in
-    ±range, replacing ``load.start``'s; ``slack`` each vehicle's ``start.slack`` uniform in
-    [0, range]; ``current`` a uniform current of speed uniform in [0, range] from a uniform
-    direction. Unknown keys are refused."""
+def _check_randomize(name: str, r: Any) -> Optional[Dict[str, float]]:
+    """``randomize`` as the core takes it: a dict of ranges with known keys (their rules are
+    the core's, ``flotilla::task::Randomize``)."""
+    if r is None:
+        return None
+    if not isinstance(r, dict):
+        raise TypeError(f"{name} must be a dict of ranges (got {type(r).__name__})")
+    bad = set(r) - set(_RANDOMIZE)
+    if bad:
+        raise ValueError(f"{name}: unknown key(s) {sorted(bad)}; known: {list(_RANDOMIZE)}")
+    out: Dict[str, float] = {}
+    for k, v in r.items():
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise TypeError(f"{name}['{k}'] must be a number (got {v!r})")
+        out[k] = float(v)
+    return out
+
+
+def _options(options: Optional[Dict[str, Any]]) -> "tuple[List[str], Optional[Dict[str, float]]]":
+    """``reset(options=...)``: the world overrides ``options["set"]`` and the start-state ranges
+    ``options["randomize"]`` for the episodes this reset begins; unknown keys are refused."""
     if not options:
-        return []
+        return [], None
     unknown = set(options) - {"set", "randomize"}
     if unknown:
         raise ValueError(f"options: unknown key(s) {sorted(unknown)}; known: 'set', 'randomize'")
-    out = [str(o) for o in options.get("set", [])]
-    rand = options.get("randomize") or {}
-    bad = set(rand) - set(_RANDOMIZE)
-    if bad:
-        raise ValueError(f"options['randomize']: unknown key(s) {sorted(bad)}; known: {list(_RANDOMIZE)}")
-    for k, r in rand.items():
-        if not (isinstance(r, (int, float)) and np.isfinite(r) and r >= 0):
-            raise ValueError(f"options['randomize']['{k}'] must be a finite range >= 0 (got {r!r})")
-    rng = np.random.default_rng(seed)
-    if "load_lateral" in rand:
-        out.append(f"load.start.lateral={float(rng.uniform(-1, 1)) * rand['load_lateral']!r}")
-    if "load_heading" in rand:
-        out.append(f"load.start.heading={float(rng.uniform(-1, 1)) * rand['load_heading']!r}")
-    if "slack" in rand:
-        for i in range(vehicles):
-            out.append(f"vehicles.{i}.start.slack={float(rng.uniform(0, 1)) * rand['slack']!r}")
-    if "current" in rand:
-        speed = float(rng.uniform(0, 1)) * rand["current"]
-        angle = float(rng.uniform(-np.pi, np.pi))
-        vx, vy = speed * float(np.cos(angle)), speed * float(np.sin(angle))
-        out.append(f'water.current={{kind="uniform",velocity=[{vx!r},{vy!r}]}}')
-    return out
+    overrides = options.get("set") or []
+    if isinstance(overrides, str) or not all(isinstance(o, str) for o in overrides):
+        raise TypeError("options['set'] must be a list of 'field=value' strings")
+    return list(overrides), _check_randomize("options['randomize']", options.get("randomize"))
+
+
+def _overridden(world: World, overrides: List[str]) -> World:
+    """``world`` with the episode's overrides after its own."""
+    return World.from_toml(world.text, name=world.path, set=list(world.overrides) + overrides)
 
 
 def _rebuild(cls: Any, kwargs: Dict[str, Any]) -> Any:
@@ -210,6 +225,8 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         dtype: Any = np.float64,
         render_mode: Optional[str] = None,
         render_width: int = 480,
+        randomize: Optional[Dict[str, float]] = None,
+        tracking_scale: Optional[float] = None,
     ) -> None:
         if render_mode not in (None, "rgb_array", "human"):
             raise ValueError(
@@ -225,15 +242,32 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
         # one frame per control tick, in real time
         self.metadata = dict(self.metadata, render_fps=round(1.0 / self.world.control_period))
         self._dtype = _dtype(dtype)
-        self._env = _flotilla.Env(self.world, plant, duration, reward_weights, terminate_on_collision)
+        randomize = _check_randomize("randomize", randomize)
+        self._init = _arguments(
+            self.world, plant, duration, reward_weights, terminate_on_collision, randomize,
+            tracking_scale,
+        )
+        self._env = self._make(self.world)
         self._base_env = self._env
+        self.tracking_scale = self._env.tracking_scale
         self.observation_space, self.action_space = _spaces(self._env, self._dtype)
         self._next_seed = self.world.seed
         self._started = False
-        self._init = _arguments(self.world, plant, duration, reward_weights, terminate_on_collision)
         self._init["dtype"] = self._dtype
         self._init["render_mode"] = render_mode
         self._init["render_width"] = render_width
+
+    def _make(self, world: World) -> _flotilla.Env:
+        i = self._init
+        return _flotilla.Env(
+            world,
+            i["plant"],
+            i["duration"],
+            i["reward_weights"],
+            i["terminate_on_collision"],
+            i["randomize"],
+            i["tracking_scale"],
+        )
 
     def render(self) -> Any:
         """The scene now as an (H, W, 3) uint8 array (``render_mode="rgb_array"``): the tank,
@@ -285,31 +319,31 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
     ) -> "tuple[Any, Dict[str, Any]]":
-        """Starts an episode. ``options`` (see the module docs) sets or randomises the start for
-        this episode: ``{"set": [overrides]}`` and ``{"randomize": {key: range}}`` with keys
-        ``load_lateral`` (m), ``load_heading`` (rad), ``slack`` (fraction) and ``current``
-        (m/s), drawn from the episode's seed; any other key is a ``ValueError``."""
+        """Starts an episode. ``options`` (see the module docs) sets or randomises the start of
+        this episode only: ``{"set": [overrides]}`` and ``{"randomize": {key: range}}`` (in
+        place of the constructor's ``randomize``); any other key is a ``ValueError``."""
+        seed = _api._opt_seed(seed)
         super().reset(seed=seed)
         if seed is not None:
-            self._next_seed = int(seed)
-        episode_seed = self._next_seed
-        overrides = _episode_overrides(options, episode_seed, self.world.vehicles)
+            self._next_seed = seed
+        episode_seed = self._next_seed % 2**64
+        overrides, randomize = _options(options)
         if overrides:
-            world = World.from_toml(
-                self.world.text, name=self.world.path, set=list(self.world.overrides) + overrides
-            )
-            i = self._init
-            self._env = _flotilla.Env(
-                world, i["plant"], i["duration"], i["reward_weights"], i["terminate_on_collision"]
-            )
+            self._env = self._make(_overridden(self.world, overrides))
+            if self._env.obs_dim != self._base_env.obs_dim:
+                self._env = self._base_env
+                raise ValueError("options['set'] may not change the number of vehicles")
         elif self._env is not self._base_env:
             self._env = self._base_env
-        obs = self._env.reset(episode_seed)
+        obs = self._env.reset(episode_seed, randomize)
         self._next_seed += 1
         self._started = True
         info: Dict[str, Any] = {"t": self._env.t, "seed": self._env.seed}
         if overrides:
             info["overrides"] = overrides
+        drawn = self._env.drawn()
+        if drawn:
+            info["randomized"] = drawn
         if self.render_mode == "human":
             self.render()
         return obs.astype(self._dtype, copy=False), info
@@ -339,8 +373,15 @@ class TowEnv(gym.Env):  # type: ignore[type-arg, misc, unused-ignore]
 
 
 class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused-ignore]
-    """K copies of one world stepped in Rust across threads (gymnasium's vector API,
-    next-step autoreset)."""
+    """K copies of one world stepped in Rust across threads (gymnasium's vector API).
+
+    ``autoreset_mode`` is gymnasium's ``AutoresetMode.NEXT_STEP`` (the default: an ended env is
+    reset at its next step, whose action is ignored) or ``AutoresetMode.SAME_STEP`` (reset within
+    the step that ended it: the reset observation is returned, the ended episode's last one is
+    ``info["final_obs"][k]`` and its ``termination`` and ``termination_detail`` are under
+    ``info["final_info"]``). ``randomize`` draws every episode's start (autoresets included);
+    ``reset(options=...)`` takes ``set`` and ``randomize`` as ``TowEnv.reset`` does, for the
+    episodes that reset begins."""
 
     metadata: Dict[str, Any] = {"autoreset_mode": gym.vector.AutoresetMode.NEXT_STEP}
 
@@ -354,21 +395,56 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
         reward_weights: Optional[Dict[str, float]] = None,
         terminate_on_collision: bool = True,
         dtype: Any = np.float64,
+        randomize: Optional[Dict[str, float]] = None,
+        autoreset_mode: Any = gym.vector.AutoresetMode.NEXT_STEP,
+        tracking_scale: Optional[float] = None,
     ) -> None:
+        modes = (gym.vector.AutoresetMode.NEXT_STEP, gym.vector.AutoresetMode.SAME_STEP)
+        try:
+            mode = gym.vector.AutoresetMode(autoreset_mode)
+        except ValueError:
+            mode = None
+        if mode not in modes:
+            raise ValueError(
+                f"autoreset_mode must be AutoresetMode.NEXT_STEP or SAME_STEP (got {autoreset_mode!r})"
+            )
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
+            raise TypeError(f"num_envs must be an int (got {num_envs!r})")
         self.world = _world(world, set)
         self._dtype = _dtype(dtype)
-        self._env = _flotilla.VecEnv(
-            self.world, int(num_envs), plant, duration, reward_weights, terminate_on_collision
+        randomize = _check_randomize("randomize", randomize)
+        self._same_step = mode == gym.vector.AutoresetMode.SAME_STEP
+        self.metadata = dict(self.metadata, autoreset_mode=mode)
+        self._init = _arguments(
+            self.world, plant, duration, reward_weights, terminate_on_collision, randomize,
+            tracking_scale,
         )
+        self._env = self._make(self.world, int(num_envs))
+        self._base_env = self._env
+        self.tracking_scale = self._env.tracking_scale
         self.num_envs = self._env.num_envs
         self.single_observation_space, self.single_action_space = _spaces(self._env, self._dtype)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._next_seed = self.world.seed
         self._started = False
-        self._init = _arguments(self.world, plant, duration, reward_weights, terminate_on_collision)
         self._init["num_envs"] = self.num_envs
         self._init["dtype"] = self._dtype
+        self._init["autoreset_mode"] = mode
+
+    def _make(self, world: World, num_envs: int) -> _flotilla.VecEnv:
+        i = self._init
+        return _flotilla.VecEnv(
+            world,
+            num_envs,
+            i["plant"],
+            i["duration"],
+            i["reward_weights"],
+            i["terminate_on_collision"],
+            i["randomize"],
+            self._same_step,
+            i["tracking_scale"],
+        )
 
     def __reduce__(self) -> Any:
         # fresh envs of the same world and arguments, as TowEnv's
@@ -377,18 +453,30 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
     ) -> "tuple[Any, Dict[str, Any]]":
-        super().reset(seed=seed)
-        if options:
-            raise ValueError(
-                "TowVectorEnv.reset: options are not supported yet (every environment runs the "
-                "world as built); use TowEnv, or build the vector env on the world you want"
-            )
         if seed is not None:
-            self._next_seed = int(seed)
-        obs = self._env.reset(self._next_seed)
+            # env k's e-th episode has seed s + k + K e: below 2**63, no run can wrap it
+            seed = _api._seed(seed, "seed")
+            if seed >= 2**63:
+                raise ValueError(
+                    f"seed must be in [0, 2**63) for the vector env (got {seed}): its envs' "
+                    "seeds s + k + K e must not wrap"
+                )
+        super().reset(seed=seed)
+        if seed is not None:
+            self._next_seed = seed
+        overrides, randomize = _options(options)
+        if overrides:
+            env = self._make(_overridden(self.world, overrides), self.num_envs)
+            if env.obs_dim != self._base_env.obs_dim:
+                raise ValueError("options['set'] may not change the number of vehicles")
+            self._env = env
+        else:
+            self._env = self._base_env
+        obs = self._env.reset(self._next_seed % 2**64, randomize)
         self._next_seed += self.num_envs
         self._started = True
-        return obs.astype(self._dtype, copy=False), {}
+        info: Dict[str, Any] = {"overrides": overrides} if overrides else {}
+        return obs.astype(self._dtype, copy=False), info
 
     def step(self, actions: Any) -> "tuple[Any, Any, Any, Any, Dict[str, Any]]":
         if not self._started:
@@ -400,13 +488,30 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
             # why each ended environment ended, in gymnasium's vector-info layout (a value array
             # and its "_" mask)
             causes = self._env.terminations()
-            info["termination"] = np.array(
-                [c[0] or "terminated" if t else "" for c, t in zip(causes, terminated)], dtype=object
-            )
-            info["termination_detail"] = np.array(
-                [c[1] if t else "" for c, t in zip(causes, terminated)], dtype=object
-            )
-            info["_termination"] = info["_termination_detail"] = terminated.copy()
+            why = {
+                "termination": np.array(
+                    [c[0] or "terminated" if t else "" for c, t in zip(causes, terminated)],
+                    dtype=object,
+                ),
+                "termination_detail": np.array(
+                    [c[1] if t else "" for c, t in zip(causes, terminated)], dtype=object
+                ),
+            }
+            why["_termination"] = why["_termination_detail"] = terminated.copy()
+            if self._same_step:
+                info["final_info"] = why
+            else:
+                info.update(why)
+        if self._same_step:
+            ended = terminated | truncated
+            if ended.any():
+                final = self._env.final_observations().astype(self._dtype, copy=False)
+                info["final_obs"] = np.array(
+                    [final[k] if e else None for k, e in enumerate(ended)], dtype=object
+                )
+                info["_final_obs"] = ended.copy()
+                info["_final_info"] = ended.copy()
+                info.setdefault("final_info", {})
         return obs.astype(self._dtype, copy=False), rewards, terminated, truncated, info
 
 

@@ -47,10 +47,15 @@ class TowParallelEnv(ParallelEnv):  # type: ignore[misc, type-arg, unused-ignore
         reward_weights: Optional[Dict[str, float]] = None,
         terminate_on_collision: bool = True,
         individual_effort: float = 0.01,
+        randomize: Optional[Dict[str, float]] = None,
+        tracking_scale: Optional[float] = None,
     ) -> None:
         if not (np.isfinite(individual_effort) and individual_effort >= 0):
             raise ValueError(f"individual_effort must be a finite number >= 0 (got {individual_effort})")
-        self._env = TowEnv(world, set, plant, duration, reward_weights, terminate_on_collision)
+        self._env = TowEnv(
+            world, set, plant, duration, reward_weights, terminate_on_collision, randomize=randomize,
+            tracking_scale=tracking_scale,
+        )
         self.world = self._env.world
         n = self.world.vehicles
         self._n = n

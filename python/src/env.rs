@@ -7,7 +7,7 @@
 
 use flotilla::control::registry::Registry;
 use flotilla::runner::PlantKind;
-use flotilla::task::{RewardTerms, StepOutcome, Task, TaskError, Weights};
+use flotilla::task::{Draw, Randomize, RewardTerms, StepOutcome, Task, TaskError, Weights};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -16,17 +16,49 @@ use std::sync::{Mutex, MutexGuard};
 
 use crate::{bad, guard, metrics_dict, registry, world_error, World};
 
-/// The reward weights from Python's `reward_weights` dict (checked by the core).
-fn weights(d: Option<&Bound<'_, PyDict>>) -> PyResult<Weights> {
-    let mut w = Weights::default();
+/// A `{name: number}` dict from Python set, key by key, into `T::default()` by `set` (the
+/// core checks each name and value).
+fn named_numbers<T: Default, E: std::fmt::Display>(
+    d: Option<&Bound<'_, PyDict>>,
+    set: impl Fn(&mut T, &str, f64) -> Result<(), E>,
+) -> PyResult<T> {
+    let mut out = T::default();
     if let Some(d) = d {
         for (k, v) in d.iter() {
             let k: String = k.extract()?;
             let v: f64 = v.extract()?;
-            w.set(&k, v).map_err(|e| bad(e.to_string()))?;
+            set(&mut out, &k, v).map_err(|e| bad(e.to_string()))?;
         }
     }
-    Ok(w)
+    Ok(out)
+}
+
+/// The reward weights from Python's `reward_weights` dict.
+fn weights(d: Option<&Bound<'_, PyDict>>) -> PyResult<Weights> {
+    named_numbers(d, Weights::set)
+}
+
+/// The start-state ranges from Python's `randomize` dict.
+fn randomize(d: Option<&Bound<'_, PyDict>>) -> PyResult<Randomize> {
+    named_numbers(d, Randomize::set)
+}
+
+/// An episode's start-state draws as a dict with the keys that were drawn.
+fn drawn_dict<'py>(py: Python<'py>, d: &Draw) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    if let Some(v) = d.load_lateral {
+        out.set_item("load_lateral", v)?;
+    }
+    if let Some(v) = d.load_heading {
+        out.set_item("load_heading", v)?;
+    }
+    if let Some(v) = &d.slack {
+        out.set_item("slack", v.clone())?;
+    }
+    if let Some(v) = d.current {
+        out.set_item("current", v.to_vec())?;
+    }
+    Ok(out)
 }
 
 /// A task that could not be made or reset: bad input, `flotilla.WorldError` (with `problems`
@@ -38,32 +70,62 @@ fn task_error(py: Python<'_>, e: TaskError) -> PyErr {
     }
 }
 
-/// The task on `world` from the constructor's arguments; `reg` (the bundled and the
-/// Python-registered controllers) recompiles the world, which may name one, at each reset.
-fn task(
-    py: Python<'_>,
-    world: &World,
+/// An environment's constructor arguments, as the core takes them.
+#[derive(Clone, Copy)]
+struct Args {
     plant: PlantKind,
     duration: Option<f64>,
     terminate_on_collision: bool,
-    w: Weights,
-    reg: Registry,
-) -> PyResult<Task> {
-    Task::new(
+    weights: Weights,
+    randomize: Randomize,
+    tracking_scale: Option<f64>,
+}
+
+impl Args {
+    /// The arguments from Python's, each checked by the core.
+    fn of(
+        plant: &str,
+        duration: Option<f64>,
+        reward_weights: Option<&Bound<'_, PyDict>>,
+        terminate_on_collision: bool,
+        randomize: Option<&Bound<'_, PyDict>>,
+        tracking_scale: Option<f64>,
+    ) -> PyResult<Self> {
+        Ok(Args {
+            plant: plant_arg(plant)?,
+            duration,
+            terminate_on_collision,
+            weights: weights(reward_weights)?,
+            randomize: self::randomize(randomize)?,
+            tracking_scale,
+        })
+    }
+}
+
+/// The task on `world` from the constructor's arguments; `reg` (the bundled and the
+/// Python-registered controllers) recompiles the world, which may name one, at each reset.
+fn task(py: Python<'_>, world: &World, a: Args, reg: Registry) -> PyResult<Task> {
+    let mut t = Task::new(
         &world.model,
-        plant,
-        duration,
-        terminate_on_collision,
-        w,
+        a.plant,
+        a.duration,
+        a.terminate_on_collision,
+        a.weights,
         reg,
     )
-    .map_err(|e| task_error(py, e))
+    .map_err(|e| task_error(py, e))?;
+    t.set_randomize(a.randomize)
+        .map_err(|e| task_error(py, e))?;
+    if let Some(l) = a.tracking_scale {
+        t.set_tracking_scale(l).map_err(|e| task_error(py, e))?;
+    }
+    Ok(t)
 }
 
 /// (termination, detail) once the episode ended other than by its duration, else (None, "").
 fn termination(t: &Task) -> (Option<&'static str>, String) {
     match t.termination() {
-        Some((t, d)) => (Some(t.as_str()), d.to_string()),
+        Some((t, d)) => (Some(t), d.to_string()),
         None => (None, String::new()),
     }
 }
@@ -109,7 +171,8 @@ pub struct Env {
 #[pymethods]
 impl Env {
     #[new]
-    #[pyo3(signature = (world, plant = "rapier", duration = None, reward_weights = None, terminate_on_collision = true))]
+    #[pyo3(signature = (world, plant = "rapier", duration = None, reward_weights = None, terminate_on_collision = true, randomize = None, tracking_scale = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         world: &World,
@@ -117,17 +180,19 @@ impl Env {
         duration: Option<f64>,
         reward_weights: Option<&Bound<'_, PyDict>>,
         terminate_on_collision: bool,
+        randomize: Option<&Bound<'_, PyDict>>,
+        tracking_scale: Option<f64>,
     ) -> PyResult<Self> {
         guard(|| {
-            let task = task(
-                py,
-                world,
-                plant_arg(plant)?,
+            let args = Args::of(
+                plant,
                 duration,
+                reward_weights,
                 terminate_on_collision,
-                weights(reward_weights)?,
-                registry(),
+                randomize,
+                tracking_scale,
             )?;
+            let task = task(py, world, args, registry())?;
             let n = task.vehicles();
             Ok(Env {
                 terms: RewardTerms::default(),
@@ -171,15 +236,38 @@ impl Env {
     fn seed(&self) -> u64 {
         self.task().seed()
     }
+    /// The reward's tracking scale ℓ (m): the load's distance from its reference at which the
+    /// tracking bonus is ½ (a tenth of the mean cable length).
+    #[getter]
+    fn tracking_scale(&self) -> f64 {
+        self.task().tracking_scale()
+    }
 
-    /// Starts an episode with world seed `seed`; returns the first observation.
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    /// Starts an episode with world seed `seed` (and, for this episode only, the start-state
+    /// ranges `randomize`); returns the first observation.
+    #[pyo3(signature = (seed, randomize = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: u64,
+        randomize: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
+            let r = match randomize {
+                Some(d) => self::randomize(Some(d))?,
+                None => self.task().randomize(),
+            };
             let (task, obs) = (exclusive(&mut self.task), &mut self.obs);
-            py.detach(|| task.reset(seed, obs))
+            py.detach(|| task.reset_with(seed, r, obs))
                 .map_err(|e| task_error(py, e))?;
             Ok(PyArray1::from_slice(py, &self.obs))
         })
+    }
+
+    /// What the current episode's start drew (`randomize`): a dict with `load_lateral` (m),
+    /// `load_heading` (rad), `slack` (per vehicle), `current` ([vx, vy] m/s) for the ranges > 0.
+    fn drawn<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        drawn_dict(py, self.task().drawn())
     }
 
     /// One control tick: returns (observation, reward, terminated, truncated, tracking error).
@@ -271,8 +359,9 @@ impl Env {
         Ok(Some(d))
     }
 
-    /// The last step's reward terms, unweighted: `tracking` (e², m²), `effort`, `slack`,
-    /// `snap`, `collision` (the reward is −Σ weight × term).
+    /// The last step's reward terms, unweighted: `tracking` (the bonus 1/(1 + (e/ℓ)²)),
+    /// `effort`, `slack`, `snap`, `collision` (the reward is w_tracking × tracking − Σ weight ×
+    /// the others).
     fn reward_terms<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         terms_dict(py, std::slice::from_ref(&self.terms), |v| {
             Ok(pyo3::types::PyFloat::new(py, v[0]).into_any())
@@ -295,9 +384,12 @@ impl Env {
 }
 
 /// K copies of one world stepped inside Rust, in parallel (the core of
-/// `flotilla.gym.TowVectorEnv`). Next-step autoreset: an environment whose episode ended at
-/// a step is reset at its next step (that step's action ignored, reward 0, the reset
-/// observation returned), with the seed `base + k + K·e` (episode e since the last `reset`).
+/// `flotilla.gym.TowVectorEnv` and `flotilla.sb3.TowSB3VecEnv`). Next-step autoreset (the
+/// default): an environment whose episode ended at a step is reset at its next step (that
+/// step's action ignored, reward 0, the reset observation returned). Same-step autoreset
+/// (`same_step=True`): it is reset within the step that ended it, the reset observation
+/// returned and the ended episode's last one kept (`final_observations`). Either way episode
+/// e since the last `reset` of env k has the seed `base + k + K·e`.
 #[pyclass(module = "flotilla")]
 pub struct VecEnv {
     /// In a mutex for `Sync`, as `Env::task`.
@@ -305,14 +397,20 @@ pub struct VecEnv {
     needs_reset: Vec<bool>,
     episode: Vec<u64>,
     base: u64,
+    same_step: bool,
     obs: Vec<f64>,
+    /// Same-step mode: the last observation of each episode that ended in the last step.
+    final_obs: Vec<f64>,
     out: Vec<StepOutcome>,
+    /// (termination, detail) of each episode that ended in the last step.
+    ended: Vec<(Option<&'static str>, String)>,
 }
 
 #[pymethods]
 impl VecEnv {
     #[new]
-    #[pyo3(signature = (world, num_envs, plant = "rapier", duration = None, reward_weights = None, terminate_on_collision = true))]
+    #[pyo3(signature = (world, num_envs, plant = "rapier", duration = None, reward_weights = None, terminate_on_collision = true, randomize = None, same_step = false, tracking_scale = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         world: &World,
@@ -321,6 +419,9 @@ impl VecEnv {
         duration: Option<f64>,
         reward_weights: Option<&Bound<'_, PyDict>>,
         terminate_on_collision: bool,
+        randomize: Option<&Bound<'_, PyDict>>,
+        same_step: bool,
+        tracking_scale: Option<f64>,
     ) -> PyResult<Self> {
         guard(|| {
             if num_envs == 0 || num_envs > 4096 {
@@ -328,29 +429,28 @@ impl VecEnv {
                     "num_envs must be in 1..=4096 (got {num_envs})"
                 )));
             }
-            let plant = plant_arg(plant)?;
-            let w = weights(reward_weights)?;
+            let args = Args::of(
+                plant,
+                duration,
+                reward_weights,
+                terminate_on_collision,
+                randomize,
+                tracking_scale,
+            )?;
             let reg = registry();
             let tasks = (0..num_envs)
-                .map(|_| {
-                    task(
-                        py,
-                        world,
-                        plant,
-                        duration,
-                        terminate_on_collision,
-                        w,
-                        reg.clone(),
-                    )
-                })
+                .map(|_| task(py, world, args, reg.clone()))
                 .collect::<PyResult<Vec<Task>>>()?;
             let dim = Task::obs_dim(tasks[0].vehicles());
             Ok(VecEnv {
                 needs_reset: vec![false; num_envs],
                 episode: vec![0; num_envs],
                 base: world.model.world().simulation.seed,
+                same_step,
                 obs: vec![0.0; dim * num_envs],
+                final_obs: vec![0.0; dim * num_envs],
                 out: vec![StepOutcome::default(); num_envs],
+                ended: vec![(None, String::new()); num_envs],
                 tasks: Mutex::new(tasks),
             })
         })
@@ -368,6 +468,16 @@ impl VecEnv {
     fn obs_dim(&self) -> usize {
         Task::obs_dim(self.tasks()[0].vehicles())
     }
+    /// Control period (s): the time one step advances.
+    #[getter]
+    fn control_period(&self) -> f64 {
+        self.tasks()[0].control_period()
+    }
+    /// The reward's tracking scale ℓ (m), as `Env.tracking_scale`.
+    #[getter]
+    fn tracking_scale(&self) -> f64 {
+        self.tasks()[0].tracking_scale()
+    }
     /// Each observation entry's finite (low, high) bounds (every env's: the same world).
     fn obs_bounds<'py>(
         &self,
@@ -378,9 +488,21 @@ impl VecEnv {
         (PyArray1::from_slice(py, lo), PyArray1::from_slice(py, hi))
     }
 
-    /// Resets every environment (env k with seed `seed + k`); returns observations (K, D).
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    /// Resets every environment (env k with seed `seed + k`; the episodes this reset begins
+    /// with the start-state ranges `randomize` when given, later ones with the
+    /// constructor's); returns observations (K, D).
+    #[pyo3(signature = (seed, randomize = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: u64,
+        randomize: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
+            let r = match randomize {
+                Some(d) => self::randomize(Some(d))?,
+                None => self.tasks()[0].randomize(),
+            };
             self.base = seed;
             let k = self.tasks().len();
             let dim = self.obs.len() / k;
@@ -390,11 +512,13 @@ impl VecEnv {
                     .par_iter_mut()
                     .zip(obs.par_chunks_mut(dim))
                     .enumerate()
-                    .try_for_each(|(i, (t, o))| t.reset(seed.wrapping_add(i as u64), o))
+                    .try_for_each(|(i, (t, o))| t.reset_with(seed.wrapping_add(i as u64), r, o))
             })
             .map_err(|e| task_error(py, e))?;
             self.needs_reset.fill(false);
             self.episode.fill(0);
+            self.out.fill(StepOutcome::default());
+            self.ended.fill((None, String::new()));
             self.observations(py)
         })
     }
@@ -426,11 +550,13 @@ impl VecEnv {
             let a = a.as_standard_layout();
             let flat = a.as_slice().expect("standard layout");
             let dim = self.obs.len() / k;
-            let (base, kk) = (self.base, k as u64);
-            let (tasks, obs, out, needs, episode) = (
+            let (base, kk, same_step) = (self.base, k as u64, self.same_step);
+            let (tasks, obs, fin, out, ended, needs, episode) = (
                 exclusive(&mut self.tasks),
                 &mut self.obs,
+                &mut self.final_obs,
                 &mut self.out,
+                &mut self.ended,
                 &mut self.needs_reset,
                 &mut self.episode,
             );
@@ -438,22 +564,35 @@ impl VecEnv {
                 tasks
                     .par_iter_mut()
                     .zip(obs.par_chunks_mut(dim))
+                    .zip(fin.par_chunks_mut(dim))
                     .zip(out.par_iter_mut())
+                    .zip(ended.par_iter_mut())
                     .zip(needs.par_iter_mut())
                     .zip(episode.par_iter_mut())
                     .enumerate()
-                    .try_for_each(|(i, ((((t, o), s), need), e))| {
-                        if *need {
+                    .try_for_each(|(i, ((((((t, o), f), s), end), need), e))| {
+                        let mut next_episode = |t: &mut Task, o: &mut [f64]| {
                             *e += 1;
-                            let seed = base.wrapping_add(i as u64).wrapping_add(kk * *e);
-                            t.reset(seed, o)?;
+                            t.reset(base.wrapping_add(i as u64).wrapping_add(kk * *e), o)
+                        };
+                        *end = (None, String::new());
+                        if *need {
+                            next_episode(t, o)?;
                             *s = StepOutcome::default();
                             *need = false;
-                        } else {
-                            *s = t.step(&flat[2 * n * i..2 * n * (i + 1)], o);
-                            *need = s.terminated || s.truncated;
+                            return Ok::<(), TaskError>(());
                         }
-                        Ok::<(), TaskError>(())
+                        *s = t.step(&flat[2 * n * i..2 * n * (i + 1)], o);
+                        if s.terminated || s.truncated {
+                            *end = termination(t);
+                            if same_step {
+                                f.copy_from_slice(o);
+                                next_episode(t, o)?;
+                            } else {
+                                *need = true;
+                            }
+                        }
+                        Ok(())
                     })
             })
             .map_err(|e| task_error(py, e))?;
@@ -471,10 +610,18 @@ impl VecEnv {
         })
     }
 
-    /// Per environment: (termination, detail) of an episode that ended other than by its
-    /// duration, else (None, "").
+    /// Same-step mode: the last observation (K, D) of each episode that ended in the last step
+    /// (the rows of the others are those of earlier ends, or 0).
+    fn final_observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let k = self.tasks().len();
+        let dim = self.final_obs.len() / k;
+        PyArray1::from_slice(py, &self.final_obs).reshape([k, dim])
+    }
+
+    /// Per environment: (termination, detail) of the episode that ended in the last step other
+    /// than by its duration, else (None, "").
     fn terminations(&self) -> Vec<(Option<&'static str>, String)> {
-        self.tasks().iter().map(termination).collect()
+        self.ended.clone()
     }
 
     /// The last step's reward terms per environment, unweighted: a dict of arrays (K) with

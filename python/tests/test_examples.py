@@ -12,7 +12,8 @@ import vector_policy
 
 def test_the_vector_policy_example_runs_and_ends_episodes():
     mean, done = vector_policy.main(4, 200)
-    assert np.isfinite(mean) and mean < 0
+    # a step is worth at most 1 (the tracking bonus); the scripted policy keeps the load in reach
+    assert np.isfinite(mean) and 0 < mean <= 1
     assert done == 0, "the paper tank's 28.5 s outlast 200 ticks"
 
 

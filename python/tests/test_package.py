@@ -18,6 +18,10 @@ import flotilla
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
+# 0.1 s episodes: 6 control ticks at 60 Hz, then truncation
+SHORT = ["simulation.duration=0.1", "simulation.settle_time=0.0"]
+
+
 def test_bundled_worlds_suites_and_sweeps_load_by_name_from_any_directory(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     names = flotilla.worlds()
@@ -236,21 +240,35 @@ def test_info_carries_the_unweighted_reward_terms_that_make_the_reward():
     pytest.importorskip("gymnasium")
     import numpy as np
 
-    weights = {"tracking": 100.0, "effort": 0.01, "slack": 1.0, "snap": 1.0, "collision": 10.0}
+    weights = {"tracking": 1.0, "effort": 0.05, "slack": 0.1, "snap": 0.1, "collision": 1.0}
+    penalties = [k for k in weights if k != "tracking"]
+
+    def reward_of(terms):
+        return weights["tracking"] * terms["tracking"] - sum(weights[k] * terms[k] for k in penalties)
+
     env = flotilla.gym.TowEnv("paper_tank")
+    assert env.tracking_scale == pytest.approx(0.03, rel=1e-12)  # a tenth of the 0.3 m cables
     env.reset(seed=4)
     for _ in range(20):
         _, reward, _, _, info = env.step(np.full((2, 2), 0.3))
     terms = info["reward_terms"]
     assert set(terms) == set(weights)
-    assert reward == pytest.approx(-sum(weights[k] * terms[k] for k in weights), rel=1e-12)
-    assert terms["tracking"] == pytest.approx(info["tracking_error"] ** 2, rel=1e-12)
+    assert reward == pytest.approx(reward_of(terms), rel=1e-12)
+    q = info["tracking_error"] / env.tracking_scale
+    assert terms["tracking"] == pytest.approx(1 / (1 + q * q), rel=1e-12)
     venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=3)
     venv.reset(seed=0)
     _, rewards, _, _, vinfo = venv.step(np.zeros((3, 2, 2)))
     vt = vinfo["reward_terms"]
     assert vt["tracking"].shape == (3,)
-    assert np.allclose(rewards, -sum(weights[k] * vt[k] for k in weights), rtol=1e-12)
+    assert np.allclose(rewards, reward_of(vt), rtol=1e-12)
+    # the scale is the world's: the harbour's 10 m lines give 1 m; it can be set, not broken
+    assert flotilla.gym.TowEnv("harbour_tow").tracking_scale == pytest.approx(1.0)
+    assert flotilla.gym.TowEnv("paper_tank", tracking_scale=0.1).tracking_scale == 0.1
+    with pytest.raises(ValueError, match="tracking_scale must be a finite number > 0"):
+        flotilla.gym.TowEnv("paper_tank", tracking_scale=0.0)
+    with pytest.raises(TypeError, match="tracking_scale must be a number"):
+        flotilla.gym.TowVectorEnv("paper_tank", num_envs=2, tracking_scale="1")
 
 
 def test_reset_options_set_and_randomize_the_start_from_the_episode_seed():
@@ -261,12 +279,20 @@ def test_reset_options_set_and_randomize_the_start_from_the_episode_seed():
     r = {"load_lateral": 0.05, "load_heading": 0.3, "slack": 0.2, "current": 0.02}
     o1, i1 = env.reset(seed=5, options={"randomize": r})
     o2, i2 = env.reset(seed=5, options={"randomize": r})
-    assert np.array_equal(o1, o2) and i1["overrides"] == i2["overrides"]
-    assert len(i1["overrides"]) == 5  # lateral, heading, two slacks, current
+    assert np.array_equal(o1, o2) and i1["randomized"] == i2["randomized"]
+    d = i1["randomized"]
+    assert set(d) == set(r) and len(d["slack"]) == 2
+    assert abs(d["load_lateral"]) <= 0.05 and abs(d["load_heading"]) <= 0.3
+    assert all(0 <= s <= 0.2 for s in d["slack"]) and np.hypot(*d["current"]) <= 0.02
+    # the drawn start is the one observed: the load's offset across the path and heading
+    assert abs(o1[2] - d["load_heading"]) < 1e-9
     o3, i3 = env.reset(seed=6, options={"randomize": r})
-    assert i3["overrides"] != i1["overrides"]
+    assert i3["randomized"] != i1["randomized"]
+    # one range off leaves the other draws as they were
+    _, i5 = env.reset(seed=5, options={"randomize": dict(r, slack=0.0)})
+    assert "slack" not in i5["randomized"] and i5["randomized"]["current"] == d["current"]
     plain, info = env.reset(seed=5)
-    assert "overrides" not in info and not np.array_equal(plain, o1)
+    assert "randomized" not in info and not np.array_equal(plain, o1)
     # an explicit override for one episode, then the world as built again
     _, i4 = env.reset(seed=5, options={"set": ["load.mass=0.3"]})
     assert i4["overrides"] == ["load.mass=0.3"]
@@ -276,14 +302,40 @@ def test_reset_options_set_and_randomize_the_start_from_the_episode_seed():
         env.reset(options={"randomise": {"slack": 0.1}})
     with pytest.raises(ValueError, match="unknown key"):
         env.reset(options={"randomize": {"mass": 0.1}})
-    with pytest.raises(ValueError, match="finite range"):
+    with pytest.raises(ValueError, match="randomize.slack must be a finite number >= 0 and < 1"):
         env.reset(options={"randomize": {"slack": float("inf")}})
+    with pytest.raises(ValueError, match="randomize.current must be a finite number >= 0"):
+        env.reset(options={"randomize": {"current": -0.1}})
+    with pytest.raises(TypeError, match="must be a number"):
+        env.reset(options={"randomize": {"current": "fast"}})
     with pytest.raises(flotilla.WorldError, match="load.mass"):
         env.reset(options={"set": ["load.mass=-1"]})
-    venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=2)
-    with pytest.raises(ValueError, match="not supported"):
-        venv.reset(options={"randomize": r})
 
+
+def test_randomize_in_the_constructor_draws_every_episode_and_autoreset():
+    pytest.importorskip("gymnasium")
+    import numpy as np
+
+    r = {"load_lateral": 0.04, "load_heading": 0.2}
+    env = flotilla.gym.TowEnv("paper_tank", randomize=r)
+    _, a = env.reset(seed=3)
+    _, b = env.reset()
+    assert a["randomized"] != b["randomized"]
+    # the vector env draws env k's episodes from their own seeds: env 0 of seed 3 is TowEnv's
+    venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=2, randomize=r)
+    obs, _ = venv.reset(seed=3)
+    single, _ = flotilla.gym.TowEnv("paper_tank", randomize=r).reset(seed=3)
+    assert np.array_equal(obs[0], single)
+    # options for this reset only, in place of the constructor's ranges
+    o2, _ = venv.reset(seed=3, options={"randomize": {"load_heading": 0.5}})
+    want, _ = flotilla.gym.TowEnv("paper_tank").reset(seed=3, options={"randomize": {"load_heading": 0.5}})
+    assert np.array_equal(o2[0], want)
+    o3, info = venv.reset(seed=3, options={"set": ["load.mass=0.3"]})
+    assert info["overrides"] == ["load.mass=0.3"]
+    with pytest.raises(ValueError, match="randomize.slack"):
+        flotilla.gym.TowVectorEnv("paper_tank", num_envs=2, randomize={"slack": 1.0})
+    with pytest.raises(TypeError, match="num_envs must be an int"):
+        flotilla.gym.TowVectorEnv("paper_tank", num_envs=2.0)
 
 def test_rgb_array_frames_draw_the_load_hulls_and_cables_where_they_are():
     pytest.importorskip("gymnasium")
@@ -310,3 +362,44 @@ def test_rgb_array_frames_draw_the_load_hulls_and_cables_where_they_are():
     assert flotilla.gym.TowEnv("paper_tank").render() is None
     with pytest.raises(ValueError, match="render_mode"):
         flotilla.gym.TowEnv("paper_tank", render_mode="human")
+
+
+def test_the_vector_env_in_same_step_mode_keeps_the_final_observation():
+    gym = pytest.importorskip("gymnasium")
+    import numpy as np
+
+    a = np.array([[0.3, -0.2], [-0.1, 0.4]])
+    mode = gym.vector.AutoresetMode.SAME_STEP
+    venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=2, set=SHORT, autoreset_mode=mode)
+    assert venv.metadata["autoreset_mode"] == mode
+    venv.reset(seed=7)
+    alone = flotilla.gym.TowEnv("paper_tank", set=SHORT)
+    alone.reset(seed=7)
+    for _ in range(6):  # 0.1 s at 60 Hz
+        obs, _, term, trunc, info = venv.step(np.stack([a, a]))
+        last, _, _, t1, _ = alone.step(a)
+    assert trunc.all() and t1 and not term.any()
+    assert info["_final_obs"].all() and np.array_equal(info["final_obs"][0], last)
+    first, _ = flotilla.gym.TowEnv("paper_tank", set=SHORT).reset(seed=9)  # 7 + 0 + 2·1
+    assert np.array_equal(obs[0], first)
+    # the next step is the new episode's, not a reset step
+    _, rewards, _, _, info = venv.step(np.stack([a, a]))
+    assert "final_obs" not in info and (rewards != 0).all()
+    with pytest.raises(ValueError, match="autoreset_mode must be"):
+        flotilla.gym.TowVectorEnv("paper_tank", num_envs=2, autoreset_mode="sometimes")
+    with pytest.raises(ValueError, match="autoreset_mode must be"):
+        flotilla.gym.TowVectorEnv("paper_tank", num_envs=2, autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+
+
+def test_env_seeds_are_checked_and_vector_seeds_cannot_wrap():
+    pytest.importorskip("gymnasium")
+    env = flotilla.gym.TowEnv("paper_tank")
+    with pytest.raises(ValueError, match=r"seed must be in \[0, 2\*\*64\)"):
+        env.reset(seed=-1)
+    with pytest.raises(TypeError, match="seed must be an int"):
+        env.reset(seed=1.5)
+    venv = flotilla.gym.TowVectorEnv("paper_tank", num_envs=2)
+    with pytest.raises(ValueError, match=r"\[0, 2\*\*63\) for the vector env"):
+        venv.reset(seed=2**64 - 1)
+    obs, _ = venv.reset(seed=2**63 - 1)
+    assert obs.shape == (2, 36)

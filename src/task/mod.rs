@@ -46,20 +46,24 @@
 //!
 //! # Reward
 //!
-//! Per step, from the ground truth at the new tick:
-//! `−(w_tracking e² + w_effort u + w_slack s + w_snap k + w_collision c)`, with `e` the load's
-//! distance from its reference (m; `√f64::MAX` when not finite), `u` the mean over thrusters of
-//! `(set point / largest |limit|)²` (1 when not finite), `s` the fraction of cables slack, `k`
-//! the number of snaps (a slack cable coming taut) and `c` the number of contact onsets
-//! (hull–hull, hull–wall) during the step. The default [`Weights`] are 100, 0.01, 1, 1 and 10;
-//! every reward is therefore ≤ 0.
+//! Per step, from the ground truth at the new tick (the `reward` module):
+//! `w_tracking b − (w_effort u + w_slack s + w_snap k + w_collision c)`, with the tracking
+//! bonus `b = 1 / (1 + (e/ℓ)²)` of `e` the load's distance from its reference (m; `b = 0` when
+//! not finite) at the world's tracking scale `ℓ` (a tenth of the mean cable length:
+//! [`tracking_scale`]), `u` the mean over thrusters of `(set point / largest |limit|)²` (1 when
+//! not finite), `s` the fraction of cables slack, `k` the number of snaps (a slack cable coming
+//! taut) and `c` the number of contact onsets (hull–hull, hull–wall) during the step. The
+//! default [`Weights`] are 1, 0.05, 0.1, 0.1 and 1: a step is worth at most 1, an episode at
+//! most its number of steps, the same at every scale of world, and ending an episode early
+//! only forfeits reward.
 //!
 //! # Termination and truncation
 //!
 //! Terminated: the run ended other than by its duration (`diverged`, a monitor's `left_tank`,
 //! `rope_overstretched` or `speed_exceeded`, `controller_failed`), a cable broke (the load is
-//! lost to that vehicle), or a collision happened in the step (unless `terminate_on_collision`
-//! is false). Truncated: the episode's duration (the world's, or the one given) is reached. A
+//! lost to that vehicle: `cable_broke`), or a collision happened in the step (`collision`;
+//! unless `terminate_on_collision` is false); [`Task::termination`] names which, with a
+//! detail. Truncated: the episode's duration (the world's, or the one given) is reached. A
 //! step after the end changes nothing: it returns the last observation, reward 0 and
 //! `terminated`.
 //!
@@ -68,14 +72,26 @@
 //! [`Task::reset`] with seed `s` compiles the world again with seed `s` (its sensor noise,
 //! gusts and random currents) and runs it bit for bit: the same seed and actions give the same
 //! observations and rewards, in Rust and through Python.
+//!
+//! # Start-state randomisation
+//!
+//! [`Task::set_randomize`] gives every episode a start drawn from its seed ([`Randomize`]: the
+//! load's offset across the path and its heading, each cable's slack, a uniform current);
+//! [`Task::reset_with`] does so for one episode. The drawn world is compiled like a written one
+//! (every rule holds), and [`Task::drawn`] says what was drawn.
 
 mod bounds;
+mod randomize;
+mod reward;
+
+pub use randomize::{Draw, Randomize, RandomizeError, START_STREAM};
+pub use reward::{tracking_bonus, tracking_scale, RewardTerms, Weights};
 
 use thiserror::Error;
 
 use crate::control::registry::Registry;
 use crate::control::{wrap_angle, HeldMeasurements, Wrench};
-use crate::metrics::{LiveCounts, Metrics, Termination};
+use crate::metrics::{LiveCounts, Metrics};
 use crate::runner::{Episode, PlantKind, Runner, SetupError};
 use crate::world::{Model, WorldError};
 
@@ -102,6 +118,12 @@ pub enum TaskError {
     /// The chosen plant cannot represent the world (the ideal plant refuses some).
     #[error(transparent)]
     Plant(SetupError),
+    /// A tracking scale that is not a finite number > 0 (m).
+    #[error("tracking_scale must be a finite number > 0 (got {0})")]
+    TrackingScale(f64),
+    /// A start-state range that breaks its rule (see [`Randomize`]).
+    #[error(transparent)]
+    Randomize(#[from] RandomizeError),
 }
 
 fn problem_lines(e: &WorldError) -> String {
@@ -109,65 +131,10 @@ fn problem_lines(e: &WorldError) -> String {
     lines.join("\n")
 }
 
-/// The weights of the reward's five terms (see the [module docs](self#reward)); each a finite
-/// number ≥ 0. [`Weights::default`] is the task's own reward.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Weights {
-    /// Of the squared tracking error e² (m²); default 100.
-    pub tracking: f64,
-    /// Of the mean squared normalised thrust u; default 0.01.
-    pub effort: f64,
-    /// Of the fraction of cables slack; default 1.
-    pub slack: f64,
-    /// Of each snap (a slack cable coming taut) in the step; default 1.
-    pub snap: f64,
-    /// Of each contact onset in the step; default 10.
-    pub collision: f64,
-}
-
-impl Default for Weights {
-    fn default() -> Self {
-        Weights {
-            tracking: 100.0,
-            effort: 0.01,
-            slack: 1.0,
-            snap: 1.0,
-            collision: 10.0,
-        }
-    }
-}
-
-impl Weights {
-    /// The weights' names, as [`Weights::set`] (and Python's `reward_weights`) take them.
-    pub const KEYS: [&'static str; 5] = ["tracking", "effort", "slack", "snap", "collision"];
-
-    /// Sets the weight named `key` to `value`: [`TaskError::Weight`] unless `value` is finite
-    /// and ≥ 0 (checked first), [`TaskError::UnknownWeight`] for a name not in
-    /// [`Weights::KEYS`].
-    pub fn set(&mut self, key: &str, value: f64) -> Result<(), TaskError> {
-        if !value.is_finite() || value < 0.0 {
-            return Err(TaskError::Weight {
-                key: key.to_string(),
-                value,
-            });
-        }
-        let w = match key {
-            "tracking" => &mut self.tracking,
-            "effort" => &mut self.effort,
-            "slack" => &mut self.slack,
-            "snap" => &mut self.snap,
-            "collision" => &mut self.collision,
-            _ => return Err(TaskError::UnknownWeight(key.to_string())),
-        };
-        *w = value;
-        Ok(())
-    }
-}
-
 /// What one step gives back.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StepOutcome {
-    /// The step's reward (≤ 0; see the [module docs](self#reward)).
+    /// The step's reward (≤ `w_tracking`; see the [module docs](self#reward)).
     pub reward: f64,
     /// The episode ended other than by its duration (or had already ended).
     pub terminated: bool,
@@ -180,22 +147,6 @@ pub struct StepOutcome {
     pub terms: RewardTerms,
 }
 
-/// The terms of a step's reward, unweighted (see the [module docs](self#reward)): what a
-/// learner's logs show beside the reward, and what a reward of one's own is built from.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct RewardTerms {
-    /// e²: the load's squared distance from its reference (m²).
-    pub tracking: f64,
-    /// u: the mean over thrusters of (set point / largest |limit|)² (1 when not finite).
-    pub effort: f64,
-    /// s: the fraction of cables slack.
-    pub slack: f64,
-    /// k: the snaps during the step.
-    pub snap: f64,
-    /// c: the contact onsets during the step.
-    pub collision: f64,
-}
-
 /// One world driven tick by tick as a reinforcement-learning task (see the [module
 /// docs](self)). Made from a compiled [`Model`]; every [`Task::reset`] compiles the world again
 /// with the episode's seed against the [`Registry`] it was given (the world's controller is
@@ -206,7 +157,15 @@ pub struct Task {
     duration: f64,
     terminate_on_collision: bool,
     w: Weights,
+    /// The tracking scale ℓ (m) of the reward's tracking bonus.
+    scale: f64,
     registry: Registry,
+    /// The start-state ranges of every episode [`Task::reset`] begins.
+    randomize: Randomize,
+    /// What the current episode's start drew.
+    drawn: Draw,
+    /// The episode's end by the task's own rules (a cable broke, a collision): name, detail.
+    ended: Option<(&'static str, String)>,
     n: usize,
     /// Per vehicle: thruster min, max, separation.
     limits: Vec<(f64, f64, f64)>,
@@ -253,7 +212,11 @@ impl Task {
             duration,
             terminate_on_collision,
             w: weights,
+            scale: tracking_scale(m),
             registry,
+            randomize: Randomize::default(),
+            drawn: Draw::default(),
+            ended: None,
             n,
             limits: info
                 .vehicles
@@ -273,7 +236,7 @@ impl Task {
             clipped: 0,
         };
         // the episode must be valid (the ideal plant refuses some worlds): fail at creation
-        task.build(task.seed)?;
+        task.build(task.seed, Randomize::default())?;
         Ok(task)
     }
 
@@ -313,12 +276,45 @@ impl Task {
         self.w
     }
 
+    /// The tracking scale ℓ (m) of the reward's tracking bonus ([`tracking_scale`] unless
+    /// [`Task::set_tracking_scale`] set it).
+    pub fn tracking_scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// Sets the reward's tracking scale ℓ (m): a finite number > 0.
+    pub fn set_tracking_scale(&mut self, l: f64) -> Result<(), TaskError> {
+        if !l.is_finite() || l <= 0.0 {
+            return Err(TaskError::TrackingScale(l));
+        }
+        self.scale = l;
+        Ok(())
+    }
+
     /// Whether the episode is over (terminated or truncated, or never reset).
     pub fn is_done(&self) -> bool {
         self.done
     }
 
-    fn build(&mut self, seed: u64) -> Result<(), TaskError> {
+    /// The start-state ranges every episode that [`Task::reset`] begins draws from (checked
+    /// against their rules and the world now; none by default).
+    pub fn set_randomize(&mut self, r: Randomize) -> Result<(), TaskError> {
+        r.check(self.base.world())?;
+        self.randomize = r;
+        Ok(())
+    }
+
+    /// The start-state ranges of [`Task::reset`]'s episodes.
+    pub fn randomize(&self) -> Randomize {
+        self.randomize
+    }
+
+    /// What the current episode's start drew (all `None` without ranges).
+    pub fn drawn(&self) -> &Draw {
+        &self.drawn
+    }
+
+    fn build(&mut self, seed: u64, r: Randomize) -> Result<(), TaskError> {
         // the world's own controller: never built, only its name is part of the model
         let episode = Episode {
             seed,
@@ -326,7 +322,17 @@ impl Task {
             plant: self.plant,
             ..Episode::of(&self.base)
         };
-        let model = episode.model(&self.base, &self.registry)?;
+        let model = if r.is_off() {
+            self.drawn = Draw::default();
+            episode.model(&self.base, &self.registry)?
+        } else {
+            // the drawn start compiled like a written one: every rule of the world holds
+            let mut w = self.base.world().clone();
+            self.drawn = r.apply(&mut w, seed);
+            w.simulation.seed = seed;
+            w.simulation.duration = self.duration;
+            Model::compile(&w, &self.registry)?
+        };
         let plant = self.plant.build(&model).map_err(TaskError::Plant)?;
         self.runner = Some(Runner::without_controller(&model, plant));
         Ok(())
@@ -338,12 +344,29 @@ impl Task {
     ///
     /// When `obs` is shorter than [`Task::obs_dim`] (entries beyond it are set to 0).
     pub fn reset(&mut self, seed: u64, obs: &mut [f64]) -> Result<(), TaskError> {
-        self.build(seed)?;
+        self.reset_with(seed, self.randomize, obs)
+    }
+
+    /// [`Task::reset`] with the start-state ranges `r` for this episode only (the ones of
+    /// [`Task::set_randomize`] stay for later resets).
+    ///
+    /// # Panics
+    ///
+    /// As [`Task::reset`].
+    pub fn reset_with(
+        &mut self,
+        seed: u64,
+        r: Randomize,
+        obs: &mut [f64],
+    ) -> Result<(), TaskError> {
+        r.check(self.base.world())?;
+        self.build(seed, r)?;
         self.seed = seed;
         self.held = HeldMeasurements::new(self.n);
         self.cmd.fill(Wrench::default());
         self.counts = LiveCounts::default();
         self.clipped = 0;
+        self.ended = None;
         let r = self.runner.as_mut().expect("built");
         self.done = !r.advance_to_tick();
         self.slack_before = r.observation().cables.iter().map(|c| !c.taut).collect();
@@ -465,24 +488,38 @@ impl Task {
         let collisions = (counts.collisions - self.counts.collisions) as f64;
         self.counts = counts;
         let failed = r.termination().is_some();
-        let error = if error.is_finite() {
-            error
-        } else {
-            f64::MAX.sqrt()
-        };
         let terms = RewardTerms {
-            tracking: error * error,
+            tracking: tracking_bonus(error, self.scale),
             effort: if effort.is_finite() { effort } else { 1.0 },
             slack,
             snap: snaps,
             collision: collisions,
         };
-        let reward = -(self.w.tracking * terms.tracking
-            + self.w.effort * terms.effort
-            + self.w.slack * terms.slack
-            + self.w.snap * terms.snap
-            + self.w.collision * terms.collision);
-        let terminated = failed || broken || (self.terminate_on_collision && collisions > 0.0);
+        let reward = self.w.reward(&terms);
+        let error = if error.is_finite() {
+            error
+        } else {
+            f64::MAX.sqrt()
+        };
+        let collided = self.terminate_on_collision && collisions > 0.0;
+        let terminated = failed || broken || collided;
+        if !failed && (broken || collided) {
+            // the task's own endings, named as the runner names its own (formatted once, at
+            // the end of an episode)
+            let t = s.t;
+            self.ended = Some(if broken {
+                let i = o.cables.iter().position(|c| c.broken).unwrap_or(0);
+                (
+                    "cable_broke",
+                    format!("cable {i} broke by t = {t:.3} s: the load is lost to vehicle {i}"),
+                )
+            } else {
+                (
+                    "collision",
+                    format!("{collisions} contact onset(s) (hull-hull or hull-wall) in the step to t = {t:.3} s; terminate_on_collision is set"),
+                )
+            });
+        }
         let truncated = !alive && !terminated;
         self.done = terminated || truncated;
         self.observe(obs);
@@ -502,10 +539,17 @@ impl Task {
             .map_or(0.0, |r| r.steps_done() as f64 * r.model().dt())
     }
 
-    /// Why the episode ended, once it has ended other than by its duration (a cable that broke
-    /// or a collision alone is not a termination of the run: `None` then).
-    pub fn termination(&self) -> Option<(Termination, &str)> {
-        self.runner.as_ref().and_then(|r| r.termination())
+    /// Why the episode ended, once it has ended other than by its duration: the run's
+    /// [`Termination`](crate::metrics::Termination) by its name (`diverged`, `left_tank`, ...) or the task's own ending,
+    /// `cable_broke` or `collision` (with `terminate_on_collision`), and its detail.
+    pub fn termination(&self) -> Option<(&'static str, &str)> {
+        if let Some((name, detail)) = &self.ended {
+            return Some((name, detail));
+        }
+        self.runner
+            .as_ref()
+            .and_then(|r| r.termination())
+            .map(|(t, d)| (t.as_str(), d))
     }
 
     /// The runner of the current episode (`None` only before the first episode was set up).

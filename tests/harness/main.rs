@@ -27,3 +27,4 @@ mod sweep;
 mod sweep_spec;
 mod task;
 mod task_bounds;
+mod task_start;

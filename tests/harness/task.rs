@@ -1,6 +1,6 @@
 //! The Gymnasium task in the core (`flotilla::task`), run from Rust with the reference rollout
 //! (`tests/support/task_rollout.rs`: the paper tank with sensor noise and a random current):
-//! the observation has 10 + 13 N entries, the rewards are finite and ≤ 0, the same seed twice
+//! the observation has 10 + 13 N entries, the rewards are finite and ≤ 1, the same seed twice
 //! gives the same bits, another seed other ones; a step after the end changes nothing; the
 //! weights refuse bad values by name and a bad duration is a typed error; the JSON the Python
 //! check reads holds every step as bits. (`tests/packages.rs` replays the same rollout through
@@ -46,12 +46,13 @@ fn the_reference_rollout_is_well_formed_and_reproducible() {
         .observations
         .iter()
         .all(|o| o.iter().all(|x| x.is_finite())));
+    // a step is worth at most w_tracking = 1 (the tracking bonus), less the penalties
     assert!(
-        a.rewards.iter().all(|r| r.is_finite() && *r <= 0.0),
+        a.rewards.iter().all(|r| r.is_finite() && *r <= 1.0),
         "{:?}",
         a.rewards
     );
-    assert!(a.rewards.iter().any(|r| *r < 0.0));
+    assert!(a.rewards.iter().any(|r| *r < 1.0));
     assert!(a.errors.iter().all(|e| e.is_finite() && *e >= 0.0));
     assert!(!a.terminated.iter().any(|&x| x) && !a.truncated.iter().any(|&x| x));
     // the applied command of the last period is in the observation: it follows the actions
