@@ -1,12 +1,13 @@
-"""PPO (stable-baselines3, its default hyperparameters) on the tow: K environments stepped in
-Rust through ``flotilla.sb3.TowSB3VecEnv``, the start drawn per episode (load offset ±4 cm,
+"""PPO (stable-baselines3, its default hyperparameters) on the tow: K = 8 environments stepped
+in Rust through ``flotilla.sb3.TowSB3VecEnv``, 256 ticks each per rollout (SB3's default
+rollout of 2048 steps, shared by the 8), the start drawn per episode (load offset ±4 cm,
 heading ±0.3 rad, slack up to 10 %), then the learned policy judged on held-out seeds against
 the policy before training and the ``formation_pd`` controller's figure.
 
 ``python examples/python/train_ppo.py [steps] [out.csv]`` (needs ``pip install
 stable-baselines3``) prints the steps/s inside SB3, the evaluation before and after, and writes
-the learning curve (steps, mean episode return of the last 20 episodes, mean tracking error) to
-``out.csv`` (default ``ppo_curve.csv``). Evaluation: 8 episodes of seeds 10_000.., deterministic
+the learning curve (steps, mean return of the last 20 episodes) to ``out.csv`` (default
+``ppo_curve.csv``) and, with matplotlib installed, beside it as an SVG. Evaluation: 8 episodes of seeds 10_000.., deterministic
 actions; the mean over the episode of the load's distance from its reference, the return and
 how each episode ended.
 """
@@ -58,7 +59,9 @@ def main() -> None:
     out = sys.argv[2] if len(sys.argv) > 2 else "ppo_curve.csv"
     env = VecMonitor(TowSB3VecEnv(WORLD, num_envs=8, randomize=RANDOMIZE))
     env.seed(0)
-    model = PPO("MlpPolicy", env, seed=0, verbose=0)
+    # SB3's default rollout (n_steps = 2048 for one env) split across the envs: n_steps = 2048
+    # per env would update 8 times less often than the defaults mean to
+    model = PPO("MlpPolicy", env, n_steps=2048 // env.num_envs, seed=0, verbose=0)
     print("before:", evaluate(model))
 
     curve: List[List[float]] = []
@@ -82,6 +85,22 @@ def main() -> None:
         w.writerow(["steps", "mean_return_last_20_episodes"])
         w.writerows(curve)
     print(f"learning curve: {out}")
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot([c[0] for c in curve], [c[1] for c in curve])
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("mean return, last 20 episodes")
+    ax.set_title(f"PPO on {WORLD} (episodes of 1710 steps; a step is worth at most 1)")
+    fig.tight_layout()
+    svg = out.rsplit(".", 1)[0] + ".svg"
+    fig.savefig(svg)
+    print(f"figure: {svg}")
 
 
 if __name__ == "__main__":

@@ -27,6 +27,11 @@ pub struct IdealError(pub String);
 /// The geometric model of a world as the ideal plant (and the geometric controller) sees it.
 pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
     let w = m.world();
+    if w.wind.is_some() {
+        return Err(IdealError(
+            "wind ([wind]) acts outside the reduced model".into(),
+        ));
+    }
     if !w.disturbances.is_none() {
         return Err(IdealError(
             "gusts ([disturbances]) act outside the reduced model".into(),

@@ -14,7 +14,10 @@ use crate::plant::{
     CHAIN_SLACK_TOLERANCE,
 };
 use crate::water::CurrentField;
-use crate::world::{AddedMass, CableModel, ChainIntegrator, Drag, Hull, MassProps, Model, Pose2};
+use crate::wind::WindField;
+use crate::world::{
+    AddedMass, CableModel, ChainIntegrator, Drag, Hull, MassProps, Model, Pose2, Windage,
+};
 
 fn collider(h: &Hull) -> ColliderBuilder {
     match *h {
@@ -90,10 +93,11 @@ impl RapierPlant {
                     drag,
                     added: a,
                     prev_uv: Vector2::zeros(),
+                    windage: Windage::resolve(None, hull),
                 }
             };
         let l = &w.load;
-        let load = make(
+        let mut load = make(
             &l.hull,
             m.load_start(),
             l.initial_velocity,
@@ -101,19 +105,22 @@ impl RapierPlant {
             m.load_mass(),
             l.added_mass,
         );
+        load.windage = Windage::resolve(l.windage.as_ref(), &l.hull);
         let vehicles: Vec<Body> = w
             .vehicles
             .iter()
             .enumerate()
             .map(|(i, v)| {
-                make(
+                let mut b = make(
                     &v.hull,
                     m.vehicle_start(i),
                     v.initial_velocity,
                     v.drag,
                     m.vehicle_mass(i),
                     v.added_mass,
-                )
+                );
+                b.windage = Windage::resolve(v.windage.as_ref(), &v.hull);
+                b
             })
             .collect();
         let cables = w
@@ -209,6 +216,10 @@ impl RapierPlant {
             vehicles,
             cables,
             water: CurrentField::new(&w.water.current, w.tank.size, w.simulation.seed),
+            wind: w
+                .wind
+                .as_ref()
+                .map(|wd| WindField::new(wd, w.simulation.seed)),
             dt: w.simulation.dt,
             state: PlantState {
                 t: 0.0,

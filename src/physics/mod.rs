@@ -1,7 +1,8 @@
 //! The Rapier plant, and the only module that imports rapier. It builds bodies, colliders, walls
 //! and rope joints from a validated world; every step it re-applies drag (relative to the
-//! current), thrust and elastic cable forces (Rapier keeps user forces, so they are reset
-//! first), external forces (gusts) and the anisotropic added mass when enabled, steps, and
+//! current), the wind on each body's windage, thrust and elastic cable forces (Rapier keeps user
+//! forces, so they are reset first), external forces (gusts) and the anisotropic added mass
+//! when enabled, steps, and
 //! reads each cable's length, mean tension and condition. A cable breaks when its tension
 //! exceeds the breaking load, or when a scheduled fault says so.
 //!
@@ -28,7 +29,8 @@ use crate::hydro::{added_mass_force, drag_force, to_body};
 use crate::plant::Wrench;
 use crate::plant::{BodyState, Plant, PlantFault, PlantState, PlantTimings};
 use crate::water::CurrentField;
-use crate::world::{AddedMass, CableModel, Drag};
+use crate::wind::{wind_force, WindField};
+use crate::world::{AddedMass, CableModel, Drag, ResolvedWindage};
 use touches::Touches;
 
 pub use crate::plant::TAUT_THRESHOLD;
@@ -66,6 +68,8 @@ struct Body {
     added: AddedMass,
     /// Body-frame velocity relative to the water at the previous step (anisotropic added mass).
     prev_uv: Vector2<f64>,
+    /// What the wind acts on.
+    windage: ResolvedWindage,
 }
 
 impl Body {
@@ -89,6 +93,14 @@ impl Body {
         }
         (f, n)
     }
+
+    /// The wind's force and moment on the body in state `s` (none without wind).
+    fn wind(&self, s: &BodyState, wind: Option<(Vector2<f64>, f64)>) -> (Vector2<f64>, f64) {
+        match wind {
+            Some((w, rho)) => wind_force(&self.windage, rho, s.heading, s.velocity, w),
+            None => (Vector2::zeros(), 0.0),
+        }
+    }
 }
 
 /// A world simulated by Rapier (rapier2d-f64).
@@ -111,6 +123,8 @@ pub struct RapierPlant {
     vehicles: Vec<Body>,
     cables: Vec<Cable>,
     water: CurrentField,
+    /// The wind, when the world has one.
+    wind: Option<WindField>,
     dt: f64,
     state: PlantState,
     /// Per vehicle: external force other than the cable during the step, and velocity before.

@@ -1,5 +1,5 @@
 //! One step of the Rapier plant: the forces put on the bodies (drag relative to the current,
-//! thrust, elastic cables, gusts, the anisotropic added mass, a chain cable's end forces), then
+//! the wind, thrust, elastic cables, gusts, the anisotropic added mass, a chain cable's end forces), then
 //! the engine step and the touches it leaves.
 
 use nalgebra::{Matrix2, Vector2};
@@ -21,9 +21,15 @@ impl RapierPlant {
 
     pub(super) fn apply_forces(&mut self, applied: &[Wrench]) {
         // forces: reset (Rapier keeps user forces across steps), then drag, thrust, springs
+        // the wind now (the same at every body: the field is uniform)
+        let t = self.state.t;
+        let wind = self.wind.as_ref().map(|w| (w.velocity(t), w.density()));
         let s = self.state.load;
         let water = self.water(s.position);
-        let (f, n) = self.load.hydro(&s, water, self.dt);
+        let (mut f, mut n) = self.load.hydro(&s, water, self.dt);
+        let (fw, nw) = self.load.wind(&s, wind);
+        f += fw;
+        n += nw;
         let lb = &mut self.bodies[self.load.handle];
         lb.reset_forces(false);
         lb.reset_torques(false);
@@ -35,6 +41,9 @@ impl RapierPlant {
             let s = self.state.vehicles[i];
             let water = self.water(s.position);
             let (mut f, mut n) = self.vehicles[i].hydro(&s, water, self.dt);
+            let (fw, nw) = self.vehicles[i].wind(&s, wind);
+            f += fw;
+            n += nw;
             let (sn, cs) = s.heading.sin_cos();
             f += cmd.force * Vector2::new(cs, sn) + self.external[i + 1];
             n += cmd.torque;

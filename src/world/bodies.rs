@@ -119,6 +119,9 @@ pub struct Load {
     /// The load's added mass and inertia; none (all 0) when omitted.
     #[serde(default)]
     pub added_mass: AddedMass,
+    /// What the wind acts on (`[wind]`); defaults from the hull when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub windage: Option<super::Windage>,
     /// Default cable attach point in the load frame (m). Ahead of the centre (x > 0) so the
     /// cables can turn the load (model notes E18).
     #[serde(deserialize_with = "exact")]
@@ -171,6 +174,9 @@ pub struct Vehicle {
     /// The vehicle's added mass and inertia; none (all 0) when omitted.
     #[serde(default)]
     pub added_mass: AddedMass,
+    /// What the wind acts on (`[wind]`); defaults from the hull when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub windage: Option<super::Windage>,
     /// The vehicle's two thrusters (limits, lag, optional onboard speed loop).
     pub thrusters: Thrusters,
     /// The vehicle's cable to the load.

@@ -9,7 +9,8 @@
 //! This file owns the [`World`] itself and its sections other than the bodies: the tank, the
 //! water and its current, the sensors, the controller section, the simulation settings and the
 //! monitors, with the starting poses they give. The load and the vehicles are in `bodies`, the
-//! optional disturbances, faults and belief in `events`, hull geometry in `hull`, reading a
+//! optional disturbances, faults and belief in `events`, the wind and windage in `wind`, hull
+//! geometry in `hull`, reading a
 //! file in `load`, the rules in `validate` and the compiled [`Model`] in `model`.
 
 mod bodies;
@@ -18,6 +19,7 @@ mod hull;
 mod load;
 mod model;
 mod validate;
+mod wind;
 
 use std::collections::BTreeMap;
 
@@ -46,6 +48,7 @@ pub use validate::{
     reference_leaves_tank, stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS,
     MAX_SAMPLES_IN_FLIGHT,
 };
+pub use wind::{GustSpectrum, ResolvedWindage, Wind, WindGusts, Windage, MAX_GUST_COMPONENTS};
 
 /// A complete scenario: tank, water, load, vehicles with their cables, sensors, reference,
 /// controller and simulation settings.
@@ -74,6 +77,9 @@ pub struct World {
     pub controller: ControllerSpec,
     /// Time step, rates, duration and seed (`[simulation]`).
     pub simulation: Simulation,
+    /// Wind over the water (`[wind]`); none when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<Wind>,
     /// Gusts (`[disturbances]`); none when omitted.
     #[serde(default, skip_serializing_if = "Disturbances::is_none")]
     pub disturbances: Disturbances,

@@ -25,3 +25,4 @@ mod plant_drag;
 mod plant_forces;
 mod plant_steady_tow;
 mod tension_precision;
+mod wind;

@@ -74,6 +74,12 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         _ => {}
     }
 
+    let mut windages = vec![("load.windage".to_string(), w.load.windage.as_ref())];
+    for (i, v) in w.vehicles.iter().enumerate() {
+        windages.push((format!("vehicles[{i}].windage"), v.windage.as_ref()));
+    }
+    super::wind::validate(w.wind.as_ref(), &windages, o);
+
     let l = &w.load;
     hull(o, "load.hull", &l.hull);
     pos(o, "load.mass".into(), l.mass);
