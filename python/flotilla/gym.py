@@ -506,9 +506,12 @@ class TowVectorEnv(gym.vector.VectorEnv):  # type: ignore[type-arg, misc, unused
             ended = terminated | truncated
             if ended.any():
                 final = self._env.final_observations().astype(self._dtype, copy=False)
-                info["final_obs"] = np.array(
-                    [final[k] if e else None for k, e in enumerate(ended)], dtype=object
-                )
+                # filled by assignment: np.array over K equal-length rows would make a 2-D
+                # object array, whose rows are object arrays, not observations
+                fo = np.full(self.num_envs, None, dtype=object)
+                for k in np.flatnonzero(ended):
+                    fo[k] = final[k]
+                info["final_obs"] = fo
                 info["_final_obs"] = ended.copy()
                 info["_final_info"] = ended.copy()
                 info.setdefault("final_info", {})

@@ -380,6 +380,7 @@ def test_the_vector_env_in_same_step_mode_keeps_the_final_observation():
         last, _, _, t1, _ = alone.step(a)
     assert trunc.all() and t1 and not term.any()
     assert info["_final_obs"].all() and np.array_equal(info["final_obs"][0], last)
+    assert info["final_obs"].shape == (2,) and info["final_obs"][1].dtype == np.float64
     first, _ = flotilla.gym.TowEnv("paper_tank", set=SHORT).reset(seed=9)  # 7 + 0 + 2·1
     assert np.array_equal(obs[0], first)
     # the next step is the new episode's, not a reset step

@@ -55,6 +55,10 @@ def test_same_step_autoreset_keeps_the_terminal_observation():
         assert rewards[0] == np.float32(r)
         assert dones[0] == (term or trunc)
     assert dones.all() and trunc and not term
+    # every env ended in the same step: each terminal observation is still one float vector
+    for info in infos:
+        assert info["terminal_observation"].dtype == np.float64
+        assert info["terminal_observation"].shape == (36,)
     assert np.array_equal(infos[0]["terminal_observation"], last)
     assert infos[0]["TimeLimit.truncated"] is True and "termination" not in infos[0]
     # the observation returned is the next episode's first: seed 7 + 0 + 2 * 1
