@@ -1,10 +1,10 @@
-"""PPO (stable-baselines3, its default hyperparameters) on the tow: K = 8 environments stepped
+"""PPO (stable-baselines3, its default hyperparameters) on the tow at 10 Hz control: K = 8 environments stepped
 in Rust through ``flotilla.sb3.TowSB3VecEnv``, 256 ticks each per rollout (SB3's default
 rollout of 2048 steps, shared by the 8), the start drawn per episode (load offset ±4 cm,
 heading ±0.3 rad, slack up to 10 %), then the learned policy judged on held-out seeds against
-the policy before training and the ``formation_pd`` controller's figure.
+the policy before training.
 
-``python examples/python/train_ppo.py [steps] [out.csv]`` (needs ``pip install
+``python examples/python/train_ppo.py [steps] [out.csv]`` (default 300 000 steps) (needs ``pip install
 stable-baselines3``) prints the steps/s inside SB3, the evaluation before and after, and writes
 the learning curve (steps, mean return of the last 20 episodes) to ``out.csv`` (default
 ``ppo_curve.csv``) and, with matplotlib installed, beside it as an SVG. Evaluation: 8 episodes of seeds 10_000.., deterministic
@@ -22,12 +22,16 @@ import numpy as np
 from flotilla.sb3 import TowSB3VecEnv
 
 WORLD = "paper_tank"
+# the tow at 10 Hz control: PPO's discount (gamma = 0.99) looks about 100 steps ahead, 10 s
+# here; at the world's own 60 Hz that is 1.7 s, shorter than the load takes to answer, and
+# PPO learns nothing in 500 000 steps (docs/results.md#ppo)
+SET = ["simulation.control_rate=10.0"]
 RANDOMIZE = {"load_lateral": 0.04, "load_heading": 0.3, "slack": 0.1}
 
 
 def evaluate(model: Any, episodes: int = 8) -> Dict[str, Any]:
     """Deterministic episodes on held-out seeds: mean tracking error (m), return, endings."""
-    env = TowSB3VecEnv(WORLD, num_envs=episodes, randomize=RANDOMIZE)
+    env = TowSB3VecEnv(WORLD, num_envs=episodes, randomize=RANDOMIZE, set=SET)
     env.seed(10_000)
     obs: Any = env.reset()
     returns = np.zeros(episodes)
@@ -55,9 +59,9 @@ def main() -> None:
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import VecMonitor
 
-    steps = int(sys.argv[1]) if len(sys.argv) > 1 else 200_000
+    steps = int(sys.argv[1]) if len(sys.argv) > 1 else 300_000
     out = sys.argv[2] if len(sys.argv) > 2 else "ppo_curve.csv"
-    env = VecMonitor(TowSB3VecEnv(WORLD, num_envs=8, randomize=RANDOMIZE))
+    env = VecMonitor(TowSB3VecEnv(WORLD, num_envs=8, randomize=RANDOMIZE, set=SET))
     env.seed(0)
     # SB3's default rollout (n_steps = 2048 for one env) split across the envs: n_steps = 2048
     # per env would update 8 times less often than the defaults mean to
@@ -96,7 +100,7 @@ def main() -> None:
     ax.plot([c[0] for c in curve], [c[1] for c in curve])
     ax.set_xlabel("environment steps")
     ax.set_ylabel("mean return, last 20 episodes")
-    ax.set_title(f"PPO on {WORLD} (episodes of 1710 steps; a step is worth at most 1)")
+    ax.set_title(f"PPO on {WORLD} at 10 Hz (285-step episodes; a step is worth at most 1)")
     fig.tight_layout()
     svg = out.rsplit(".", 1)[0] + ".svg"
     fig.savefig(svg)
