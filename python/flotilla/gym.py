@@ -70,8 +70,17 @@ terminated, ``termination`` and ``termination_detail``.
 Reproducibility: ``reset(seed=s)`` runs the world with seed ``s`` (its sensor noise, gusts
 and random currents), bit for bit; ``reset()`` without a seed uses the world's own seed on the
 first call and then the next integer. The vector environment resets env k with ``s + k`` and
-autoresets it at the step after its episode ended (gymnasium's next-step mode) with
-``s + k + K e`` for its e-th episode since the reset.
+autoresets it at the step after its episode ended (gymnasium's next-step mode, or within the
+step with ``autoreset_mode=AutoresetMode.SAME_STEP``) with ``s + k + K e`` for its e-th
+episode since the reset (``s`` below 2**63, so no seed wraps).
+
+Start-state randomisation (the core's ``flotilla::task::Randomize``): ``randomize={"load_lateral":
+m, "load_heading": rad, "slack": fraction, "current": m/s}`` in the constructor draws every
+episode's start from its seed (the load's offset across the path and heading uniform in
++-range, each cable-frame vehicle's slack in [0, range], a uniform current of speed in
+[0, range] from a uniform direction, replacing the world's); ``reset(options={"randomize":
+{...}, "set": [...]})`` does so, or applies world overrides, for the episodes that reset
+begins. ``info["randomized"]`` (``TowEnv``) says what was drawn.
 """
 
 from __future__ import annotations
