@@ -137,19 +137,13 @@ def _arguments(
     )
 
 
-_RANDOMIZE = ("load_lateral", "load_heading", "slack", "current")
-
-
 def _check_randomize(name: str, r: Any) -> Optional[Dict[str, float]]:
-    """``randomize`` as the core takes it: a dict of ranges with known keys (their rules are
-    the core's, ``flotilla::task::Randomize``)."""
+    """``randomize`` as the core takes it: a dict of numbers (its keys and their rules are the
+    core's, ``flotilla::task::Randomize``, which names a bad one)."""
     if r is None:
         return None
     if not isinstance(r, dict):
         raise TypeError(f"{name} must be a dict of ranges (got {type(r).__name__})")
-    bad = set(r) - set(_RANDOMIZE)
-    if bad:
-        raise ValueError(f"{name}: unknown key(s) {sorted(bad)}; known: {list(_RANDOMIZE)}")
     out: Dict[str, float] = {}
     for k, v in r.items():
         if isinstance(v, bool) or not isinstance(v, (int, float)):

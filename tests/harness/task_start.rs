@@ -6,26 +6,10 @@
 //! vehicle; the tracking bonus is ½ at one tracking scale on every world size.
 
 use flotilla::control::registry::Registry;
-use flotilla::runner::PlantKind;
-use flotilla::task::{
-    tracking_bonus, tracking_scale, Randomize, RandomizeError, Task, TaskError, Weights,
-};
+use flotilla::task::{tracking_bonus, tracking_scale, Randomize, RandomizeError, Task, TaskError};
 use flotilla::world::Model;
 
-fn task(world: &str, set: &[&str]) -> Task {
-    let reg = Registry::builtin();
-    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let model = Model::load(world.as_ref(), &set, &reg).expect("world");
-    Task::new(
-        &model,
-        PlantKind::Rapier,
-        None,
-        true,
-        Weights::default(),
-        reg,
-    )
-    .expect("task")
-}
+use crate::task_rollout::task_of;
 
 const ALL: Randomize = Randomize {
     load_lateral: 0.05,
@@ -36,7 +20,7 @@ const ALL: Randomize = Randomize {
 
 #[test]
 fn a_drawn_start_is_the_one_the_episode_runs_and_its_seed_reproduces_it() {
-    let mut t = task("worlds/paper_tank.toml", &[]);
+    let mut t = task_of("worlds/paper_tank.toml", &[]);
     let mut obs = vec![0.0; Task::obs_dim(t.vehicles())];
     t.set_randomize(ALL).expect("ranges within their rules");
     t.reset(7, &mut obs).expect("reset");
@@ -73,8 +57,8 @@ fn a_drawn_start_is_the_one_the_episode_runs_and_its_seed_reproduces_it() {
 
 #[test]
 fn without_ranges_the_episode_is_the_worlds_own_to_the_bit() {
-    let mut a = task("worlds/paper_tank.toml", &[]);
-    let mut b = task("worlds/paper_tank.toml", &[]);
+    let mut a = task_of("worlds/paper_tank.toml", &[]);
+    let mut b = task_of("worlds/paper_tank.toml", &[]);
     b.set_randomize(Randomize::default()).expect("no ranges");
     let (mut oa, mut ob) = (vec![0.0; 36], vec![0.0; 36]);
     a.reset(3, &mut oa).expect("reset");
@@ -111,7 +95,7 @@ fn bad_ranges_are_refused_by_name() {
         .contains("unknown key `mass` (known: load_lateral, load_heading, slack, current)"));
     assert!(r.is_off(), "nothing refused was set");
     // a range set by hand breaks its rule at the task, not at the draw
-    let mut t = task("worlds/paper_tank.toml", &[]);
+    let mut t = task_of("worlds/paper_tank.toml", &[]);
     let bad = Randomize {
         load_lateral: f64::INFINITY,
         ..Randomize::default()
@@ -126,7 +110,7 @@ fn bad_ranges_are_refused_by_name() {
     let mut obs = vec![0.0; 36];
     assert!(t.reset_with(1, bad, &mut obs).is_err());
     // slack needs cable-frame starts
-    let mut w = task(
+    let mut w = task_of(
         "worlds/paper_tank.toml",
         &["vehicles.1.start={frame=\"world\",x=-0.6966,y=-0.4830,heading=0.5158}"],
     );
@@ -147,7 +131,7 @@ fn the_tracking_bonus_is_half_at_one_tracking_scale_on_every_world_size() {
         ("worlds/paper_tank.toml", 0.30),
         ("worlds/harbour_tow.toml", 10.0),
     ] {
-        let t = task(world, &[]);
+        let t = task_of(world, &[]);
         assert!(
             (t.tracking_scale() - 0.1 * cable).abs() < 1e-12,
             "{world}: {}",
