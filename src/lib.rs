@@ -71,7 +71,7 @@
 //!    cable's integrator (pure math)
 //! 2. `world`: the spec, its loader and rules, the compiled `Model` and the `PlantInfo` it gives
 //!    controllers
-//! 3. `plant` (the plant interface, `Wrench`), `water`, `wind`, `hydro`, `disturbance`
+//! 3. `plant` (the plant interface, `Wrench`), `water`, `waves`, `wind`, `hydro`, `disturbance`
 //! 4. `physics` (the Rapier plant; the only module that imports rapier), `ideal`
 //! 5. `control`: the controller boundary, the registry and the controllers
 //! 6. `sensing`, `actuation`, `metrics`, `record` (the log schema and writer), `manifest`,
@@ -152,6 +152,8 @@ pub mod task;
 pub mod trajectory;
 #[warn(missing_docs)]
 pub mod water;
+#[warn(missing_docs)]
+pub mod waves;
 #[warn(missing_docs)]
 pub mod wind;
 #[warn(missing_docs)]

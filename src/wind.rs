@@ -11,7 +11,7 @@ use nalgebra::Vector2;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::world::{GustSpectrum, ResolvedWindage, Wind};
+use crate::world::{simpson, GustSpectrum, ResolvedWindage, Wind};
 
 /// Random stream of the wind's gust components (distinct from the others of a seed).
 pub const WIND_STREAM: u64 = 5;
@@ -108,16 +108,6 @@ impl WindField {
     pub fn density(&self) -> f64 {
         self.density
     }
-}
-
-/// ∫ₐᵇ f by Simpson's rule on 16 intervals.
-fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    let n = 16;
-    let h = (b - a) / n as f64;
-    let inner: f64 = (1..n)
-        .map(|k| f(a + k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 })
-        .sum();
-    (f(a) + inner + f(b)) * h / 3.0
 }
 
 /// The wind's force (world frame, N) and yaw moment (N m) on a body of windage `w` at heading

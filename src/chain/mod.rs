@@ -249,6 +249,8 @@ pub struct Chain {
     applied: Vec<f64>,
     /// Per segment, from the last `forces`: its geometry and relative water velocity.
     seg: Vec<Segment>,
+    /// Per segment: the water's velocity at its middle at the step's start.
+    flow: Vec<Vector2<f64>>,
     /// The implicit step's state before its coarse try.
     saved_pos: Vec<Vector2<f64>>,
     saved_vel: Vec<Vector2<f64>>,
@@ -297,6 +299,7 @@ impl Chain {
             vel: vec![Vector2::zeros(); n + 1],
             force: vec![Vector2::zeros(); n + 1],
             tension: vec![0.0; n],
+            flow: vec![Vector2::zeros(); n],
             walls: None,
             integrator: Integrator::Explicit,
             elim: vec![Matrix2::zeros(); n + 1],
@@ -422,10 +425,10 @@ impl Chain {
 
     /// Segment forces on the nodes at the current state; returns the power taken out by
     /// damping and drag.
-    fn forces(&mut self, water: &dyn Fn(Vector2<f64>) -> Vector2<f64>) -> f64 {
+    fn forces(&mut self) -> f64 {
         let mut dissipated = 0.0;
         for j in 0..self.spec.segments {
-            dissipated += self.segment(j, water);
+            dissipated += self.segment(j);
             // node j's two segments are in
             self.node_force(j);
         }
@@ -436,12 +439,11 @@ impl Chain {
 
     /// [`Chain::forces`] after only the end nodes moved since it last ran (a step's start,
     /// where the ends are put on the bodies): the two end segments are evaluated again, the
-    /// others kept (their water velocity then the one of the last evaluation, at the last
-    /// step's start: the field moves far slower than a step).
-    fn end_forces(&mut self, water: &dyn Fn(Vector2<f64>) -> Vector2<f64>) {
+    /// others kept.
+    fn end_forces(&mut self) {
         let n = self.spec.segments;
-        self.segment(0, water);
-        self.segment(n - 1, water);
+        self.segment(0);
+        self.segment(n - 1);
         for j in [0, 1, n - 1, n] {
             self.node_force(j);
         }
@@ -449,7 +451,7 @@ impl Chain {
 
     /// Segment `j`'s tension, geometry and drag at the current state (into `seg[j]` and
     /// `tension[j]`); returns the power its damping and drag take out.
-    fn segment(&mut self, j: usize, water: &dyn Fn(Vector2<f64>) -> Vector2<f64>) -> f64 {
+    fn segment(&mut self, j: usize) -> f64 {
         let (cn, ct) = self.drag_coefficients;
         let r = self.pos[j + 1] - self.pos[j];
         let l = r.norm();
@@ -474,9 +476,8 @@ impl Chain {
         let tension = elastic + self.c * ldot;
         self.tension[j] = tension;
         // Morison drag on the segment's mean velocity relative to the water
-        let mid = 0.5 * (self.pos[j] + self.pos[j + 1]);
         let v_mean = 0.5 * (self.vel[j] + self.vel[j + 1]);
-        let v = v_mean - water(mid);
+        let v = v_mean - self.flow[j];
         // t is a unit vector (or 0): |v_t| = |v·t| and |v_n| = |v × t|, without the two
         // square roots of the norms (this runs K times per sub-step)
         let (along, across) = (v.dot(&t), v.x * t.y - v.y * t.x);
@@ -553,12 +554,18 @@ impl Chain {
         self.vel[0] = ends[0].velocity;
         self.pos[n] = ends[1].position;
         self.vel[n] = ends[1].velocity;
+        // the water at each segment's middle, read once a step at its start: the field moves
+        // far slower than a step, and a wave field summed per segment per sub-step cost 18
+        // times the rest of the step (64 components, 8 chains)
+        for j in 0..n {
+            self.flow[j] = water(0.5 * (self.pos[j] + self.pos[j + 1]));
+        }
         if self.integrator == Integrator::Implicit {
-            return self.step_implicit(ends, dt, water);
+            return self.step_implicit(ends, dt);
         }
         let inv_m = 1.0 / self.m;
         for _ in 0..self.substeps {
-            let p_diss = self.forces(water);
+            let p_diss = self.forces();
             // the nodes move on from the state those forces are of
             self.fresh = false;
             let (fa, fb) = (self.force[0], self.force[n]);
@@ -594,16 +601,11 @@ impl Chain {
     /// is undone and taken in the chain's `substeps` (a snap needs its ~1 ms resolved: one
     /// 4.2 ms step doubled its peak). Each sub-step's forces on the ends are those at its end
     /// (backward Euler's); the wall contact as in the explicit step.
-    fn step_implicit(
-        &mut self,
-        ends: &[ChainEnd; 2],
-        dt: f64,
-        water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
-    ) -> ChainStep {
+    fn step_implicit(&mut self, ends: &[ChainEnd; 2], dt: f64) -> ChainStep {
         if self.fresh {
-            self.end_forces(water);
+            self.end_forces();
         } else {
-            self.forces(water);
+            self.forces();
         }
         if self.substeps > 1 {
             self.saved_pos.copy_from_slice(&self.pos);
@@ -612,7 +614,7 @@ impl Chain {
             for (was, seg) in self.saved_taut.iter_mut().zip(&self.seg) {
                 *was = seg.l > self.dl;
             }
-            let out = self.implicit_substeps(ends, dt, 1, water);
+            let out = self.implicit_substeps(ends, dt, 1);
             let largest = self
                 .tension
                 .iter()
@@ -630,19 +632,13 @@ impl Chain {
             }
             self.pos.copy_from_slice(&self.saved_pos);
             self.vel.copy_from_slice(&self.saved_vel);
-            self.forces(water);
+            self.forces();
         }
-        self.implicit_substeps(ends, dt, self.substeps, water)
+        self.implicit_substeps(ends, dt, self.substeps)
     }
 
     /// `count` implicit sub-steps over `dt`, from the forces last computed.
-    fn implicit_substeps(
-        &mut self,
-        ends: &[ChainEnd; 2],
-        dt: f64,
-        count: usize,
-        water: &dyn Fn(Vector2<f64>) -> Vector2<f64>,
-    ) -> ChainStep {
+    fn implicit_substeps(&mut self, ends: &[ChainEnd; 2], dt: f64, count: usize) -> ChainStep {
         let n = self.spec.segments;
         let h = dt / count as f64;
         let mut out = ChainStep::default();
@@ -650,7 +646,7 @@ impl Chain {
             let (fa, fb) = (self.force[0], self.force[n]);
             let moved_by = self.advance_implicit(ends, h, self.body_h * dt, fa, fb);
             self.stop_at_walls();
-            let p_diss = self.forces(water);
+            let p_diss = self.forces();
             // a solved end hands its body the force it was moved with (the sub-step's
             // linearised pull), so the body's step lands where the chain's end did
             let pull = (

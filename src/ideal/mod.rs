@@ -32,6 +32,11 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
             "wind ([wind]) acts outside the reduced model".into(),
         ));
     }
+    if w.water.waves.is_some() {
+        return Err(IdealError(
+            "waves ([water.waves]) act outside the reduced model".into(),
+        ));
+    }
     if !w.disturbances.is_none() {
         return Err(IdealError(
             "gusts ([disturbances]) act outside the reduced model".into(),

@@ -14,6 +14,7 @@ use crate::plant::{
     CHAIN_SLACK_TOLERANCE,
 };
 use crate::water::CurrentField;
+use crate::waves::{HullDrift, WaveField};
 use crate::wind::WindField;
 use crate::world::{
     AddedMass, CableModel, ChainIntegrator, Drag, Hull, MassProps, Model, Pose2, Windage,
@@ -94,6 +95,7 @@ impl RapierPlant {
                     added: a,
                     prev_uv: Vector2::zeros(),
                     windage: Windage::resolve(None, hull),
+                    drift: None,
                 }
             };
         let l = &w.load;
@@ -106,6 +108,14 @@ impl RapierPlant {
             l.added_mass,
         );
         load.windage = Windage::resolve(l.windage.as_ref(), &l.hull);
+        let waves = w
+            .water
+            .waves
+            .as_ref()
+            .map(|wv| WaveField::new(wv, w.simulation.seed).with_step(w.simulation.dt));
+        if let Some(f) = &waves {
+            load.drift = Some(HullDrift::new(f, &l.hull, l.mass, l.wave_drift.as_ref()));
+        }
         let vehicles: Vec<Body> = w
             .vehicles
             .iter()
@@ -120,6 +130,9 @@ impl RapierPlant {
                     v.added_mass,
                 );
                 b.windage = Windage::resolve(v.windage.as_ref(), &v.hull);
+                if let Some(f) = &waves {
+                    b.drift = Some(HullDrift::new(f, &v.hull, v.mass, v.wave_drift.as_ref()));
+                }
                 b
             })
             .collect();
@@ -220,6 +233,7 @@ impl RapierPlant {
                 .wind
                 .as_ref()
                 .map(|wd| WindField::new(wd, w.simulation.seed)),
+            waves,
             dt: w.simulation.dt,
             state: PlantState {
                 t: 0.0,
@@ -238,12 +252,12 @@ impl RapierPlant {
         };
         plant.read_bodies();
         let s = &plant.state;
-        plant.load.prev_uv = to_body(
-            s.load.heading,
-            s.load.velocity - plant.water.velocity(s.load.position),
-        );
-        for (b, s) in plant.vehicles.iter_mut().zip(&s.vehicles) {
-            b.prev_uv = to_body(s.heading, s.velocity - plant.water.velocity(s.position));
+        let uv = |s: &BodyState| to_body(s.heading, s.velocity - plant.water(s.position));
+        let load_uv = uv(&s.load);
+        let vehicle_uv: Vec<_> = s.vehicles.iter().map(uv).collect();
+        plant.load.prev_uv = load_uv;
+        for (b, uv) in plant.vehicles.iter_mut().zip(vehicle_uv) {
+            b.prev_uv = uv;
         }
         for i in 0..n {
             let (_, _, d, _) = plant.cable_geometry(i);

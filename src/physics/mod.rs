@@ -29,6 +29,7 @@ use crate::hydro::{added_mass_force, drag_force, to_body};
 use crate::plant::Wrench;
 use crate::plant::{BodyState, Plant, PlantFault, PlantState, PlantTimings};
 use crate::water::CurrentField;
+use crate::waves::{HullDrift, WaveField};
 use crate::wind::{wind_force, WindField};
 use crate::world::{AddedMass, CableModel, Drag, ResolvedWindage};
 use touches::Touches;
@@ -70,6 +71,8 @@ struct Body {
     prev_uv: Vector2<f64>,
     /// What the wind acts on.
     windage: ResolvedWindage,
+    /// What the waves' drift acts on (with waves only).
+    drift: Option<HullDrift>,
 }
 
 impl Body {
@@ -125,6 +128,8 @@ pub struct RapierPlant {
     water: CurrentField,
     /// The wind, when the world has one.
     wind: Option<WindField>,
+    /// The waves, when the world has them.
+    waves: Option<WaveField>,
     dt: f64,
     state: PlantState,
     /// Per vehicle: external force other than the cable during the step, and velocity before.
@@ -185,8 +190,27 @@ impl RapierPlant {
         (pv64, pl64, d, ddot)
     }
 
+    /// The water's velocity at `p` now: the current plus the waves' orbital velocity.
     fn water(&self, p: Vector2<f64>) -> Vector2<f64> {
-        self.water.velocity(p)
+        let v = self.water.velocity(p);
+        match &self.waves {
+            Some(w) => v + w.velocity(p, self.state.t),
+            None => v,
+        }
+    }
+
+    /// The waves on body `b` in state `s` now: the orbital velocity at its centre, and the
+    /// force of the flow's acceleration on its displaced and added mass (Froude–Krylov and
+    /// the mean added mass, the body's folded mass times ∂u/∂t) plus the slow drift. Zero
+    /// without waves.
+    fn waves_on(&self, b: &Body, s: &BodyState) -> (Vector2<f64>, Vector2<f64>) {
+        match (&self.waves, &b.drift) {
+            (Some(w), Some(d)) => {
+                let (at, drift) = w.at_hull(s.position, self.state.t, s.heading, d);
+                (at.velocity, b.mass * at.acceleration + drift)
+            }
+            _ => (Vector2::zeros(), Vector2::zeros()),
+        }
     }
 
     fn in_contact(&self, c: ColliderHandle) -> bool {

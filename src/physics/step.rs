@@ -1,5 +1,5 @@
-//! One step of the Rapier plant: the forces put on the bodies (drag relative to the current,
-//! the wind, thrust, elastic cables, gusts, the anisotropic added mass, a chain cable's end forces), then
+//! One step of the Rapier plant: the forces put on the bodies (drag relative to the current
+//! and the waves' orbital flow, the waves' inertia and drift forces, the wind, thrust, elastic cables, gusts, the anisotropic added mass, a chain cable's end forces), then
 //! the engine step and the touches it leaves.
 
 use nalgebra::{Matrix2, Vector2};
@@ -25,10 +25,11 @@ impl RapierPlant {
         let t = self.state.t;
         let wind = self.wind.as_ref().map(|w| (w.velocity(t), w.density()));
         let s = self.state.load;
-        let water = self.water(s.position);
+        let (orbital, fwave) = self.waves_on(&self.load, &s);
+        let water = self.water.velocity(s.position) + orbital;
         let (mut f, mut n) = self.load.hydro(&s, water, self.dt);
         let (fw, nw) = self.load.wind(&s, wind);
-        f += fw;
+        f += fw + fwave;
         n += nw;
         let lb = &mut self.bodies[self.load.handle];
         lb.reset_forces(false);
@@ -39,10 +40,11 @@ impl RapierPlant {
             // a vehicle without a command coasts
             let cmd = applied.get(i).copied().unwrap_or_default();
             let s = self.state.vehicles[i];
-            let water = self.water(s.position);
+            let (orbital, fwave) = self.waves_on(&self.vehicles[i], &s);
+            let water = self.water.velocity(s.position) + orbital;
             let (mut f, mut n) = self.vehicles[i].hydro(&s, water, self.dt);
             let (fw, nw) = self.vehicles[i].wind(&s, wind);
-            f += fw;
+            f += fw + fwave;
             n += nw;
             let (sn, cs) = s.heading.sin_cos();
             f += cmd.force * Vector2::new(cs, sn) + self.external[i + 1];
@@ -152,11 +154,15 @@ impl RapierPlant {
                 force: Vector2::zeros(),
             },
         ];
-        let water = &self.water;
+        let (water, waves, t) = (&self.water, self.waves.as_ref(), self.state.t);
         let dt = self.dt;
         let c = &mut self.cables[i];
         let chain = c.chain.as_mut().expect("a chain");
-        let s = chain.step_coupled(&ends, dt, &|p| water.velocity(p));
+        // each node's drag on the water at its place: the current and the waves' orbital flow
+        let s = chain.step_coupled(&ends, dt, &|p| match waves {
+            Some(w) => water.velocity(p) + w.velocity(p, t),
+            None => water.velocity(p),
+        });
         c.chain_step = s;
         self.bodies[self.vehicles[i].handle].add_force_at_point(gv(s.force_a), gv(pv), false);
         self.bodies[self.load.handle].add_force_at_point(gv(s.force_b), gv(pl), false);

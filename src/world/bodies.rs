@@ -122,6 +122,10 @@ pub struct Load {
     /// What the wind acts on (`[wind]`); defaults from the hull when omitted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub windage: Option<super::Windage>,
+    /// What the waves' slow drift acts on (`[water.waves]`); defaults from the hull and mass
+    /// when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wave_drift: Option<super::WaveDrift>,
     /// Default cable attach point in the load frame (m). Ahead of the centre (x > 0) so the
     /// cables can turn the load (model notes E18).
     #[serde(deserialize_with = "exact")]
@@ -177,6 +181,10 @@ pub struct Vehicle {
     /// What the wind acts on (`[wind]`); defaults from the hull when omitted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub windage: Option<super::Windage>,
+    /// What the waves' slow drift acts on (`[water.waves]`); defaults from the hull and mass
+    /// when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wave_drift: Option<super::WaveDrift>,
     /// The vehicle's two thrusters (limits, lag, optional onboard speed loop).
     pub thrusters: Thrusters,
     /// The vehicle's cable to the load.

@@ -19,6 +19,7 @@ mod hull;
 mod load;
 mod model;
 mod validate;
+mod waves;
 mod wind;
 
 use std::collections::BTreeMap;
@@ -48,7 +49,13 @@ pub use validate::{
     reference_leaves_tank, stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS,
     MAX_SAMPLES_IN_FLIGHT,
 };
-pub use wind::{GustSpectrum, ResolvedWindage, Wind, WindGusts, Windage, MAX_GUST_COMPONENTS};
+pub use waves::{
+    hull_area, wavenumber, WaveDrift, WaveSpectrum, Waves, GRAVITY, MAX_STEEPNESS,
+    MAX_WAVE_COMPONENTS,
+};
+pub use wind::{
+    simpson, GustSpectrum, ResolvedWindage, Wind, WindGusts, Windage, MAX_GUST_COMPONENTS,
+};
 
 /// A complete scenario: tank, water, load, vehicles with their cables, sensors, reference,
 /// controller and simulation settings.
@@ -176,6 +183,9 @@ impl Monitors {
 pub struct Water {
     /// The current field the drag acts relative to.
     pub current: Current,
+    /// Waves on the surface (`[water.waves]`); calm when omitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waves: Option<Waves>,
 }
 
 /// The water current field (see `src/water.rs` for the formulas).

@@ -245,3 +245,14 @@ pub(super) fn validate(
         }
     }
 }
+
+/// ∫ₐᵇ f by Simpson's rule on 16 intervals: a spectrum's energy in one bin (the wind's gusts'
+/// and the waves').
+pub fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    let n = 16;
+    let h = (b - a) / n as f64;
+    let inner: f64 = (1..n)
+        .map(|k| f(a + k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    (f(a) + inner + f(b)) * h / 3.0
+}

@@ -226,7 +226,7 @@ fn controller_modules_do_not_import_the_engine() {
 const LAYERS: &[&[&str]] = &[
     &["input", "geometry", "trajectory", "chain"],
     &["world"],
-    &["plant", "water", "wind", "hydro", "disturbance"],
+    &["plant", "water", "waves", "wind", "hydro", "disturbance"],
     &["physics", "ideal"],
     &["control"],
     &[

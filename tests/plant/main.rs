@@ -25,4 +25,5 @@ mod plant_drag;
 mod plant_forces;
 mod plant_steady_tow;
 mod tension_precision;
+mod waves;
 mod wind;

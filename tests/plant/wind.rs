@@ -100,39 +100,8 @@ fn the_gusts_record_has_the_spectrum_it_was_drawn_from() {
         (var / integral - 1.0).abs() < 0.01,
         "record variance {var} vs ∫S df {integral}"
     );
-    // Welch: Hann-windowed segments of 4096 samples (0.98 mHz bins), half overlapping, the
-    // periodogram averaged over segments and then over bands of frequency
-    let seg = 4096;
-    let hann: Vec<f64> = (0..seg)
-        .map(|k| 0.5 - 0.5 * (std::f64::consts::TAU * k as f64 / seg as f64).cos())
-        .collect();
-    let norm: f64 = hann.iter().map(|w| w * w).sum::<f64>();
-    let bins = seg / 2;
-    let mut psd = vec![0.0; bins];
-    let mut count = 0;
-    let mut start = 0;
-    // a DFT by the bins of interest only (up to 1 Hz: 1024 of them), from cos/sin tables
-    let table: Vec<(f64, f64)> = (0..seg)
-        .map(|k| (std::f64::consts::TAU * k as f64 / seg as f64).sin_cos())
-        .collect();
-    let top = (1.0 * seg as f64 * dt) as usize; // bin of 1 Hz
-    while start + seg <= n {
-        let x: Vec<f64> = (0..seg).map(|k| record[start + k] * hann[k]).collect();
-        for (j, p) in psd.iter_mut().enumerate().take(top).skip(1) {
-            let (mut re, mut im) = (0.0, 0.0);
-            for (k, xk) in x.iter().enumerate() {
-                let (sn, cs) = table[(j * k) % seg];
-                re += xk * cs;
-                im -= xk * sn;
-            }
-            // one-sided PSD: 2 |X|² dt / Σw²
-            *p += 2.0 * (re * re + im * im) * dt / norm;
-        }
-        count += 1;
-        start += seg / 2;
-    }
-    psd.iter_mut().for_each(|p| *p /= count as f64);
-    let df = 1.0 / (seg as f64 * dt);
+    // Welch: Hann-windowed segments of 4096 samples (0.98 mHz bins), half overlapping
+    let (psd, df) = support::welch(&record, dt, 4096, 1.0);
     // bands from 0.02 to 0.9 Hz, a factor 2 wide (the last one shorter), away from f_min
     // and f_max
     let mut lo: f64 = 0.02;
@@ -173,18 +142,7 @@ fn the_same_seed_blows_the_same_wind_and_another_seed_another() {
     w.simulation.duration = 2.0;
     w.simulation.settle_time = 0.0;
     w.wind = Some(harris(64));
-    let run = |w: &flotilla::world::World| {
-        let mut log = Vec::new();
-        let m = support::runner(w, support::world_controller(w))
-            .run(Some(&mut log))
-            .expect("run");
-        assert_eq!(m.termination.as_str(), "completed", "{m:?}");
-        log
-    };
-    assert_eq!(run(&w), run(&w));
-    let mut other = w.clone();
-    other.simulation.seed += 1;
-    assert_ne!(run(&w), run(&other));
+    support::assert_same_seed_same_log(&w);
 }
 
 #[test]

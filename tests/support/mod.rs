@@ -183,3 +183,55 @@ pub fn scratch(name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// Welch's estimate of a record's one-sided spectrum (units² per Hz) at the bins below
+/// `top_hz`: Hann-windowed segments of `seg` samples, half overlapping, the periodograms
+/// averaged (a DFT of the wanted bins only, from a sine–cosine table). Returns the estimate
+/// per bin (bin j at j·df) and df = 1/(seg·dt).
+pub fn welch(record: &[f64], dt: f64, seg: usize, top_hz: f64) -> (Vec<f64>, f64) {
+    let tau = std::f64::consts::TAU;
+    let hann: Vec<f64> = (0..seg)
+        .map(|k| 0.5 - 0.5 * (tau * k as f64 / seg as f64).cos())
+        .collect();
+    let norm: f64 = hann.iter().map(|w| w * w).sum::<f64>();
+    let table: Vec<(f64, f64)> = (0..seg)
+        .map(|k| (tau * k as f64 / seg as f64).sin_cos())
+        .collect();
+    let top = ((top_hz * seg as f64 * dt) as usize).min(seg / 2);
+    let mut psd = vec![0.0; top];
+    let (mut count, mut start) = (0, 0);
+    while start + seg <= record.len() {
+        let x: Vec<f64> = (0..seg).map(|k| record[start + k] * hann[k]).collect();
+        for (j, p) in psd.iter_mut().enumerate().skip(1) {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (k, xk) in x.iter().enumerate() {
+                let (sn, cs) = table[(j * k) % seg];
+                re += xk * cs;
+                im -= xk * sn;
+            }
+            // one-sided PSD: 2 |X|² dt / Σw²
+            *p += 2.0 * (re * re + im * im) * dt / norm;
+        }
+        count += 1;
+        start += seg / 2;
+    }
+    psd.iter_mut().for_each(|p| *p /= count as f64);
+    (psd, 1.0 / (seg as f64 * dt))
+}
+
+/// Runs `w` (duration and settle time as given) twice with its world controller and checks the
+/// two logs are the same bytes, and that the next seed gives another log.
+pub fn assert_same_seed_same_log(w: &World) {
+    let run = |w: &World| {
+        let mut log = Vec::new();
+        let m = runner(w, world_controller(w))
+            .run(Some(&mut log))
+            .expect("run");
+        assert_eq!(m.termination.as_str(), "completed", "{m:?}");
+        log
+    };
+    assert_eq!(run(w), run(w), "the same seed gave another log");
+    let mut other = w.clone();
+    other.simulation.seed += 1;
+    assert_ne!(run(w), run(&other), "another seed gave the same log");
+}

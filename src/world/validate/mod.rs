@@ -79,6 +79,11 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         windages.push((format!("vehicles[{i}].windage"), v.windage.as_ref()));
     }
     super::wind::validate(w.wind.as_ref(), &windages, o);
+    let mut drifts = vec![("load.wave_drift".to_string(), w.load.wave_drift.as_ref())];
+    for (i, v) in w.vehicles.iter().enumerate() {
+        drifts.push((format!("vehicles[{i}].wave_drift"), v.wave_drift.as_ref()));
+    }
+    super::waves::validate(w.water.waves.as_ref(), &drifts, w.simulation.dt, o);
 
     let l = &w.load;
     hull(o, "load.hull", &l.hull);

@@ -1,0 +1,402 @@
+//! The waves (`[water.waves]`, `src/waves.rs`) against linear wave theory: a long record of a
+//! JONSWAP or Pierson–Moskowitz sea recovers its significant height (4√m₀, within 2 %) and
+//! its peak period (the Welch estimate's peak, within 5 %); a regular wave's surface orbital
+//! velocity and acceleration at a point are Airy's, a ω coth(kh) cos θ and its time
+//! derivative, with k the root of the dispersion relation (1e-9 relative); the drift force's
+//! mean over a long irregular record is Newman's Σ ½ρ g R² B a²; a free, unpowered hull in a
+//! regular head sea drifts at the speed its drag and the wall-sided drift force balance
+//! (within 5 %); the same seed raises the same sea (its own ChaCha stream,
+//! WAVE_STREAM) and the same run log, another seed another; bad values are refused by name,
+//! and the ideal plant refuses a world with waves.
+
+use crate::support;
+
+use flotilla::ideal::tow_model;
+use flotilla::waves::{wavenumber, HullDrift, WaveField};
+use flotilla::world::{Fault, Hull, LoadStart, WaveDrift, WaveSpectrum, Waves, GRAVITY};
+use nalgebra::Vector2;
+use std::f64::consts::TAU;
+
+fn sea(spectrum: WaveSpectrum, components: usize, spreading: Option<f64>) -> Waves {
+    Waves {
+        spectrum,
+        toward: 0.4,
+        spreading,
+        components: Some(components),
+        f_min: None,
+        f_max: None,
+        depth: None,
+    }
+}
+
+fn regular(height: f64, period: f64, depth: Option<f64>) -> Waves {
+    Waves {
+        spectrum: WaveSpectrum::Regular {
+            height,
+            period,
+            phase: 0.3,
+        },
+        toward: 0.0,
+        spreading: None,
+        components: None,
+        f_min: None,
+        f_max: None,
+        depth,
+    }
+}
+
+/// Hs from the record's variance and Tp from the peak of its Welch estimate smoothed over
+/// ±`half` bins.
+fn hs_tp(field: &WaveField, dt: f64, n: usize) -> (f64, f64) {
+    let p = Vector2::new(0.7, -0.2);
+    let record: Vec<f64> = (0..n)
+        .map(|k| field.at(p, k as f64 * dt).elevation)
+        .collect();
+    let var = record.iter().map(|x| x * x).sum::<f64>() / n as f64;
+    let (psd, df) = support::welch(&record, dt, 2048, 4.0);
+    let half = 5;
+    let smooth = |j: usize| psd[j - half..=j + half].iter().sum::<f64>();
+    let peak = (half + 1..psd.len() - half)
+        .max_by(|&a, &b| smooth(a).total_cmp(&smooth(b)))
+        .unwrap();
+    (4.0 * var.sqrt(), 1.0 / (peak as f64 * df))
+}
+
+#[test]
+fn a_long_record_of_the_sea_recovers_its_significant_height_and_peak_period() {
+    // a tank-scale sea: Hs 10 mm, Tp 0.8 s; 2^16 samples at 20 Hz (55 min)
+    let (hs, tp) = (0.01, 0.8);
+    let (dt, n) = (0.05, 1usize << 16);
+    for (name, spectrum, spreading) in [
+        (
+            "jonswap γ 3.3, spread s = 10",
+            WaveSpectrum::Jonswap { hs, tp, gamma: 3.3 },
+            Some(10.0),
+        ),
+        (
+            "pierson_moskowitz, long-crested",
+            WaveSpectrum::PiersonMoskowitz { hs, tp },
+            None,
+        ),
+    ] {
+        let field = WaveField::new(&sea(spectrum, 256, spreading), 7);
+        // the spectrum itself carries hs²/16 (a fine midpoint rule over 0.05–20 f_p)
+        let (a, b, m) = (0.05 / tp, 20.0 / tp, 400_000);
+        let h = (b - a) / m as f64;
+        let m0: f64 = (0..m)
+            .map(|i| field.spectrum_density(a + (i as f64 + 0.5) * h) * h)
+            .sum();
+        assert!(
+            (4.0 * m0.sqrt() / hs - 1.0).abs() < 1e-4,
+            "{name}: 4√m₀ = {} vs hs {hs}",
+            4.0 * m0.sqrt()
+        );
+        let (hs_est, tp_est) = hs_tp(&field, dt, n);
+        eprintln!(
+            "{name}: Hs {:.3} mm ({:+.2} %), Tp {:.4} s ({:+.2} %)",
+            hs_est * 1e3,
+            100.0 * (hs_est / hs - 1.0),
+            tp_est,
+            100.0 * (tp_est / tp - 1.0)
+        );
+        // measured (seed 7): jonswap Hs −0.05 %, Tp −2.3 %; pierson_moskowitz Hs −0.20 %,
+        // Tp +2.4 % (the flat top of its peak)
+        assert!((hs_est / hs - 1.0).abs() < 0.02, "{name}: Hs {hs_est}");
+        assert!((tp_est / tp - 1.0).abs() < 0.05, "{name}: Tp {tp_est}");
+    }
+}
+
+#[test]
+fn a_regular_waves_orbital_velocity_is_linear_theorys() {
+    let (height, period) = (0.02, 0.8);
+    for depth in [None, Some(0.3), Some(0.05)] {
+        let field = WaveField::new(&regular(height, period, depth), 0);
+        let omega = TAU / period;
+        // the dispersion relation's root, here by bisection (independent of the field's Newton)
+        let k = match depth {
+            None => omega * omega / GRAVITY,
+            Some(h) => {
+                let f = |k: f64| GRAVITY * k * (k * h).tanh() - omega * omega;
+                let (mut lo, mut hi) = (1e-9, 1e4);
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    if f(mid) > 0.0 {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                0.5 * (lo + hi)
+            }
+        };
+        let kf = wavenumber(omega, depth);
+        assert!((kf / k - 1.0).abs() < 1e-12, "k {kf} vs {k} ({depth:?})");
+        // Airy at the surface: u = a ω cosh(kh)/sinh(kh) cos θ along the wave, ∂u/∂t its rate
+        let coth = depth.map_or(1.0, |h| (k * h).cosh() / (k * h).sinh());
+        let a = 0.5 * height;
+        for (x, y, t) in [(0.0, 0.0, 0.0), (0.37, -1.2, 3.05), (-2.5, 0.4, 11.7)] {
+            let theta = k * x - omega * t + 0.3;
+            let got = field.at(Vector2::new(x, y), t);
+            let u = a * omega * coth * theta.cos();
+            let du = a * omega * omega * coth * theta.sin();
+            let eta = a * theta.cos();
+            let scale = a * omega * coth;
+            assert!(
+                (got.velocity.x - u).abs() <= 1e-9 * scale && got.velocity.y == 0.0,
+                "u {:?} vs {u} ({depth:?}, {x}, {y}, {t})",
+                got.velocity
+            );
+            assert!(
+                (got.acceleration.x - du).abs() <= 1e-9 * scale * omega,
+                "∂u/∂t {:?} vs {du}",
+                got.acceleration
+            );
+            assert!((got.elevation - eta).abs() <= 1e-9 * a, "η");
+            let v = field.velocity(Vector2::new(x, y), t);
+            assert!((v - got.velocity).norm() <= 1e-12 * scale);
+        }
+    }
+}
+
+#[test]
+fn the_mean_drift_force_of_an_irregular_sea_is_newmans_sum() {
+    let spectrum = WaveSpectrum::Jonswap {
+        hs: 0.01,
+        tp: 0.8,
+        gamma: 3.3,
+    };
+    let w = sea(spectrum, 128, Some(4.0));
+    let field = WaveField::new(&w, 5);
+    let hull = Hull::Box {
+        length: 0.15,
+        width: 0.10,
+    };
+    let (mass, heading) = (0.1, 1.1);
+    let drift = WaveDrift {
+        reflection: 0.8,
+        draft: None,
+    };
+    let d = HullDrift::new(&field, &hull, mass, Some(&drift));
+    // Σ ½ρ g R² B a² d over the components, by hand
+    let draft = mass / (1000.0 * 0.15 * 0.10);
+    let want: Vector2<f64> = field
+        .components()
+        .iter()
+        .map(|c| {
+            let g = c.direction.y.atan2(c.direction.x) - heading;
+            let b = 0.15 * g.sin().abs() + 0.10 * g.cos().abs();
+            let r2 = 0.64 * (1.0 - (-2.0 * c.k * draft).exp());
+            0.5 * 1000.0 * GRAVITY * r2 * b * c.amplitude * c.amplitude * c.direction
+        })
+        .sum();
+    // the record's mean over 2^16 samples at 20 Hz
+    let (dt, n) = (0.05, 1usize << 16);
+    let p = Vector2::new(0.2, 0.1);
+    let mean: Vector2<f64> = (0..n)
+        .map(|k| field.at_hull(p, k as f64 * dt, heading, &d).1)
+        .sum::<Vector2<f64>>()
+        / n as f64;
+    let err = (mean - want).norm() / want.norm();
+    eprintln!(
+        "mean drift {mean:?} vs Newman's {want:?}: {:.3} %",
+        100.0 * err
+    );
+    // measured 0.18 % (seed 5): the difference-frequency terms average out
+    assert!(err < 0.01, "mean drift {mean:?} vs {want:?}");
+}
+
+#[test]
+fn a_free_hull_in_a_regular_head_sea_drifts_where_drag_balances_the_drift_force() {
+    // the paper tank's load alone, unpowered, its one vehicle's cable cut at the start
+    let (height, period) = (0.02, 0.8);
+    let mut w = support::free_load(0.0);
+    w.load.drag = support::paper().load.drag;
+    w.water.waves = Some(regular(height, period, None));
+    w.faults = vec![Fault::CableBreak { t: 0.0, vehicle: 0 }];
+    w.simulation.duration = 28.0;
+    w.vehicles[0].start = flotilla::world::VehicleStart::World {
+        x: -8.0,
+        y: 2.0,
+        heading: 0.0,
+    };
+    w.load.start = LoadStart::World {
+        x: -10.0,
+        y: 0.0,
+        heading: 0.0,
+    };
+    support::assert_valid(&w);
+    let mut r = support::runner(&w, Box::new(support::Idle));
+    let (mut t, mut x0) = (0.0, None);
+    let mut y_max: f64 = 0.0;
+    while r.step() {
+        let s = r.plant().state();
+        t = s.t;
+        y_max = y_max.max(s.load.position.y.abs());
+        // from 12 s (over three drag time constants M/x_u = 3.3 s), over whole wave periods
+        if x0.is_none() && t >= 12.0 {
+            x0 = Some((t, s.load.position.x));
+        }
+        if let Some((t0, _)) = x0 {
+            if t - t0 >= 16.0 * period - 1e-9 {
+                break;
+            }
+        }
+    }
+    let (t0, x_start) = x0.expect("reached 12 s");
+    let speed = (r.plant().state().load.position.x - x_start) / (t - t0);
+    // the prediction: the drift force ½ρ g R² B a², R² = 1 − e^{−2k·draft}, B the beam (a head
+    // sea), balanced by the drag x_u w + x_uu w²
+    let (omega, a) = (TAU / period, 0.5 * height);
+    let k = omega * omega / GRAVITY;
+    let draft = 0.10 / (1000.0 * 0.15 * 0.10);
+    let force = 0.5 * 1000.0 * GRAVITY * (1.0 - (-2.0 * k * draft).exp()) * 0.10 * a * a;
+    let (xu, xuu) = (w.load.drag.xu, w.load.drag.xuu);
+    let want = (-xu + (xu * xu + 4.0 * xuu * force).sqrt()) / (2.0 * xuu);
+    eprintln!(
+        "drift {:.3} mm/s vs the drag balance's {:.3}: {:+.2} % (the full Stokes drift a²ωk, \
+         not in the planar model, would be {:.3} mm/s)",
+        speed * 1e3,
+        want * 1e3,
+        100.0 * (speed / want - 1.0),
+        a * a * omega * k * 1e3
+    );
+    // measured +1.04 % (99.922 vs 98.891 mm/s): the rest is the hull sampling the orbital
+    // flow where it is, a part of the Stokes drift (docs/sea.md)
+    assert!((speed / want - 1.0).abs() < 0.05, "drift {speed} vs {want}");
+    // a head sea pushes straight: no sway
+    assert!(y_max < 1e-9, "the hull left its line by {y_max} m");
+}
+
+#[test]
+fn the_same_seed_raises_the_same_sea_and_another_seed_another() {
+    let spectrum = WaveSpectrum::Jonswap {
+        hs: 0.01,
+        tp: 0.8,
+        gamma: 3.3,
+    };
+    let waves = sea(spectrum, 64, Some(10.0));
+    let (a, b, c) = (
+        WaveField::new(&waves, 3),
+        WaveField::new(&waves, 3),
+        WaveField::new(&waves, 4),
+    );
+    assert_eq!(a, b);
+    assert_ne!(a.components(), c.components());
+    let (p, t) = (Vector2::new(0.3, 0.2), 9.5);
+    assert_eq!(
+        a.at(p, t).elevation.to_bits(),
+        b.at(p, t).elevation.to_bits()
+    );
+    assert_ne!(a.at(p, t).elevation, c.at(p, t).elevation);
+    // a whole run's log, twice
+    let mut w = support::paper();
+    w.simulation.duration = 2.0;
+    w.simulation.settle_time = 0.0;
+    w.water.waves = Some(waves);
+    support::assert_same_seed_same_log(&w);
+}
+
+#[test]
+fn bad_wave_values_are_refused_by_name_and_the_ideal_plant_refuses_waves() {
+    let mut w = support::paper();
+    let mut bad = sea(
+        WaveSpectrum::Jonswap {
+            hs: 0.3,
+            tp: 0.8,
+            gamma: 0.5,
+        },
+        0,
+        Some(0.0),
+    );
+    bad.f_max = Some(0.01);
+    bad.depth = Some(-1.0);
+    w.water.waves = Some(bad);
+    w.vehicles[1].wave_drift = Some(WaveDrift {
+        reflection: 1.5,
+        draft: Some(f64::NAN),
+    });
+    let problems = flotilla::world::validate(&w);
+    let fields: Vec<&str> = problems.iter().map(|(f, _)| f.as_str()).collect();
+    for want in [
+        "water.waves.spectrum.gamma",
+        "water.waves.components",
+        "water.waves.spreading",
+        "water.waves.f_max",
+        "water.waves.depth",
+        "vehicles[1].wave_drift.reflection",
+        "vehicles[1].wave_drift.draft",
+    ] {
+        assert!(fields.contains(&want), "{want} not refused: {problems:?}");
+    }
+    // too steep to exist, a regular wave with a band, and a step that cannot resolve the sea
+    let mut w = support::paper();
+    let mut r = regular(0.2, 0.8, None);
+    r.components = Some(8);
+    w.water.waves = Some(r);
+    w.simulation.dt = 0.2;
+    let problems = flotilla::world::validate(&w);
+    let find = |f: &str, says: &str| {
+        problems
+            .iter()
+            .any(|(field, rule)| field == f && rule.contains(says))
+    };
+    assert!(
+        find("water.waves.spectrum.height", "breaking limit"),
+        "{problems:?}"
+    );
+    assert!(find("water.waves.components", "omit it"), "{problems:?}");
+    assert!(find("water.waves", "steps of dt"), "{problems:?}");
+    let mut ok = support::paper();
+    ok.water.waves = Some(regular(0.01, 0.8, None));
+    let e = tow_model(&support::model(&ok)).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("waves ([water.waves]) act outside the reduced model"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_fast_sine_and_cosine_of_the_hot_loop_match_the_librarys() {
+    // the waves' hot loop reduces its phases itself (flotilla::waves::sincos): on every
+    // phase a run of hours meets, within a few units in the last place of the library's
+    let mut worst: f64 = 0.0;
+    let mut x = -3.0e5;
+    while x < 3.0e5 {
+        let (s, c) = flotilla::waves::sincos(x);
+        let (s0, c0) = x.sin_cos();
+        worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        x += 0.012_345_7;
+    }
+    for x in [
+        0.0,
+        -0.0,
+        std::f64::consts::FRAC_PI_4,
+        1e-300,
+        12.0 * std::f64::consts::PI,
+    ] {
+        let (s, c) = flotilla::waves::sincos(x);
+        worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+    }
+    // measured 2.2e-16
+    assert!(worst <= 5e-16, "worst |error| {worst:e}");
+    // and the hull's reading agrees with the plain sum's
+    let field = WaveField::new(
+        &sea(
+            WaveSpectrum::PiersonMoskowitz { hs: 0.01, tp: 0.7 },
+            61,
+            Some(5.0),
+        ),
+        1,
+    );
+    let hull = Hull::Circle { radius: 0.05 };
+    let d = HullDrift::new(&field, &hull, 0.1, None);
+    for t in [0.0, 1.7, 250.3] {
+        let p = Vector2::new(0.4, -0.9);
+        let (fast, _) = field.at_hull(p, t, 0.3, &d);
+        let slow = field.at(p, t);
+        assert!((fast.elevation - slow.elevation).abs() < 1e-15, "η");
+        assert!((fast.velocity - slow.velocity).norm() < 1e-15, "u");
+        assert!((field.velocity(p, t) - slow.velocity).norm() < 1e-15, "u");
+    }
+}
