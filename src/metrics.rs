@@ -8,7 +8,7 @@ use serde::Serialize;
 use crate::geometry::wrap_angle;
 use crate::plant::{BodyState, CableCondition, PlantState};
 use crate::trajectory::ReferenceSample;
-use crate::world::{hull_distance, hull_radius, Hull, Model, Pose2};
+use crate::world::{clearance, hull_distance, hull_radius, Hull, Model, ObstacleShape, Pose2};
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -28,6 +28,8 @@ pub enum Termination {
     SpeedExceeded,
     /// Stopped before its end by a request (SIGINT or SIGTERM to `flotilla run`).
     Interrupted,
+    /// A hull touched an obstacle and `monitors.end_on_obstacle_hit` is set.
+    HitObstacle,
 }
 
 impl Termination {
@@ -41,6 +43,7 @@ impl Termination {
             Termination::RopeOverstretched => "rope_overstretched",
             Termination::SpeedExceeded => "speed_exceeded",
             Termination::Interrupted => "interrupted",
+            Termination::HitObstacle => "hit_obstacle",
         }
     }
 
@@ -130,8 +133,13 @@ pub struct Metrics {
     /// Smallest hull-to-hull distance between two vehicles, or a vehicle and the load, sampled
     /// at the log rate (m): 0 when hulls touch; infinite with no vehicles.
     pub min_separation_m: f64,
-    /// Contact onsets (hull–hull and hull–wall).
+    /// Contact onsets (hull–hull, hull–wall and hull–obstacle).
     pub collisions: u64,
+    /// Of those, the onsets of a hull touching an obstacle (`[[obstacles]]`).
+    pub obstacle_hits: u64,
+    /// Smallest distance from any hull to the nearest obstacle, sampled at the log rate (m):
+    /// 0 when one touches; `null` without obstacles.
+    pub min_clearance_m: Option<f64>,
     /// Steps whose tension came from the rope impulse because the vehicle touched something.
     pub tension_from_impulse_steps: u64,
     /// Control ticks at which each of the controller's `flag_*` diagnostics was raised.
@@ -200,6 +208,12 @@ pub struct MetricsAccumulator {
     saturated_steps: u64,
     min_sep: f64,
     collisions: u64,
+    obstacle_hits: u64,
+    /// The obstacles' shapes (built once) and the smallest clearance so far.
+    obstacles: Vec<ObstacleShape>,
+    min_clearance: f64,
+    /// Each hull's clearance at the last sample (load first); empty without obstacles.
+    clearances: Vec<f64>,
     from_impulse: u64,
     prev: Vec<CableCondition>,
     lengths: Vec<f64>,
@@ -250,6 +264,12 @@ struct ChainAcc {
 }
 
 impl MetricsAccumulator {
+    /// Each hull's clearance to the nearest obstacle at the last sample (m; load first, then
+    /// the vehicles); empty without obstacles.
+    pub fn clearances(&self) -> &[f64] {
+        &self.clearances
+    }
+
     /// Counts so far, for a caller that steps the run itself (a reward, a live display).
     pub fn counts(&self) -> LiveCounts {
         LiveCounts {
@@ -289,6 +309,14 @@ impl MetricsAccumulator {
             saturated_steps: 0,
             min_sep: f64::INFINITY,
             collisions: 0,
+            obstacle_hits: 0,
+            obstacles: w.obstacles.iter().map(ObstacleShape::new).collect(),
+            min_clearance: f64::INFINITY,
+            clearances: if w.obstacles.is_empty() {
+                Vec::new()
+            } else {
+                vec![f64::INFINITY; w.vehicles.len() + 1]
+            },
             from_impulse: 0,
             per_cable: initial
                 .cables
@@ -426,6 +454,7 @@ impl MetricsAccumulator {
         self.vehicle_steps += saturated.len() as u64;
         self.saturated_steps += saturated.iter().filter(|s| **s).count() as u64;
         self.collisions += s.new_contacts as u64;
+        self.obstacle_hits += s.new_obstacle_contacts as u64;
     }
 
     /// Counts the raised `flag_*` diagnostics of one control tick.
@@ -441,10 +470,22 @@ impl MetricsAccumulator {
         }
     }
 
-    /// Samples the closest approach between hulls (O(N²) centre distances: called at the log
-    /// rate); the hull distance is computed only for pairs whose centres are close enough to
+    /// Samples each hull's clearance to the obstacles and the closest approach between hulls
+    /// (O(N²) centre distances: called at the log rate); the hull distance is computed only for pairs whose centres are close enough to
     /// beat the smallest so far.
     pub fn sample_separation(&mut self, s: &PlantState) {
+        if !self.obstacles.is_empty() {
+            let bodies = std::iter::once(&s.load).chain(&s.vehicles);
+            for ((b, (hull, _)), c) in bodies.zip(&self.hulls).zip(&mut self.clearances) {
+                let pose = Pose2 {
+                    x: b.position.x,
+                    y: b.position.y,
+                    heading: b.heading,
+                };
+                *c = clearance(&self.obstacles, hull, &pose);
+                self.min_clearance = self.min_clearance.min(*c);
+            }
+        }
         for (i, a) in s.vehicles.iter().enumerate() {
             self.approach(&s.load, 0, a, i + 1);
             for (j, b) in s.vehicles.iter().enumerate().skip(i + 1) {
@@ -502,6 +543,8 @@ impl MetricsAccumulator {
             saturation_fraction: frac(self.saturated_steps, self.vehicle_steps),
             min_separation_m: self.min_sep,
             collisions: self.collisions,
+            obstacle_hits: self.obstacle_hits,
+            min_clearance_m: (!self.obstacles.is_empty()).then_some(self.min_clearance),
             tension_from_impulse_steps: self.from_impulse,
             controller_flags: self.flags.iter().cloned().collect(),
             late_diagnostics: String::new(),

@@ -111,6 +111,8 @@ pub struct PlantState {
     pub cables: Vec<CableState>,
     /// Contact onsets (collision events) during the last step.
     pub new_contacts: u32,
+    /// Of those, the onsets of a hull touching an obstacle.
+    pub new_obstacle_contacts: u32,
     /// Per cable, the free nodes of a chain cable (vehicle end first, K − 1 of them; the ends
     /// are the attach points); empty for a rope or an elastic cable and once a chain broke.
     /// Sized once when the plant is built.

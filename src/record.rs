@@ -1,7 +1,8 @@
 //! The run log (`log.csv`) and its schema: one row per logged step with the reference, the load,
 //! every vehicle (pose, velocity, requested and applied wrench, saturation) and every cable
 //! (length, tension, condition; a chain cable also its load-end tension, largest tension, bow
-//! and free nodes' positions), then the controller's diagnostics (`d_<name>`). A row holds the
+//! and free nodes' positions), in a world with obstacles each hull's clearance to the nearest
+//! (`load_clearance`, `v<i>_clearance`), then the controller's diagnostics (`d_<name>`). A row holds the
 //! state at t and the command requested at the last tick and applied over [t, t + dt). Numbers
 //! are written in Rust's shortest round-trip form, so equal runs give byte-identical files.
 //!
@@ -18,6 +19,9 @@ use crate::trajectory::ReferenceSample;
 
 /// The time column.
 pub const TIME: &str = "t";
+
+/// The load's clearance column (a world with obstacles).
+const CLEARANCE_LOAD: &str = "load_clearance";
 
 /// The reference's columns, in log order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -218,6 +222,8 @@ pub struct LogSchema {
     cables: usize,
     /// Per cable, the free nodes of a chain cable (K − 1), `None` for any other cable.
     chains: Vec<Option<usize>>,
+    /// Whether each hull's clearance to the obstacles is logged (a world with obstacles).
+    clearance: bool,
     diagnostics: Vec<String>,
 }
 
@@ -229,6 +235,7 @@ impl LogSchema {
             vehicles: n,
             cables: n,
             chains: vec![None; n],
+            clearance: false,
             diagnostics: diagnostics.to_vec(),
         }
     }
@@ -246,6 +253,7 @@ impl LogSchema {
             .collect();
         LogSchema {
             chains,
+            clearance: !world.obstacles.is_empty(),
             ..Self::new(world.vehicles.len(), diagnostics)
         }
     }
@@ -281,6 +289,7 @@ impl LogSchema {
             vehicles: count("v", VehicleField::Body(BodyField::X).suffix()),
             cables,
             chains,
+            clearance: has(CLEARANCE_LOAD),
             diagnostics: names
                 .into_iter()
                 .filter_map(|n| n.strip_prefix("d_"))
@@ -335,6 +344,20 @@ impl LogSchema {
         format!("c{i}_p{k}_{axis}")
     }
 
+    /// Whether the log has the hulls' clearance columns.
+    pub fn has_clearance(&self) -> bool {
+        self.clearance
+    }
+
+    /// Hull `i`'s clearance column (0 the load, i ≥ 1 vehicle i − 1): `load_clearance`,
+    /// `v0_clearance`, …
+    pub fn clearance(i: usize) -> String {
+        match i {
+            0 => CLEARANCE_LOAD.to_owned(),
+            i => format!("v{}_clearance", i - 1),
+        }
+    }
+
     /// The column of diagnostic `name` (`d_<name>`).
     pub fn diagnostic(name: &str) -> String {
         format!("d_{name}")
@@ -365,6 +388,9 @@ impl LogSchema {
                 }
             }
         }
+        if self.clearance {
+            out.extend((0..=self.vehicles).map(|i| num(Self::clearance(i))));
+        }
         out.extend(self.diagnostics.iter().map(|d| num(Self::diagnostic(d))));
         out
     }
@@ -381,6 +407,7 @@ pub struct LogWriter<W: Write> {
     out: csv::Writer<W>,
     field: String,
     chains: Vec<Option<usize>>,
+    clearance: bool,
 }
 
 impl<W: Write> LogWriter<W> {
@@ -397,6 +424,7 @@ impl<W: Write> LogWriter<W> {
             out,
             field: String::with_capacity(32),
             chains: schema.chains.clone(),
+            clearance: schema.clearance,
         })
     }
 
@@ -406,7 +434,8 @@ impl<W: Write> LogWriter<W> {
         Ok(self.out.write_field(self.field.as_bytes())?)
     }
 
-    /// Appends one row.
+    /// Appends one row; `clearance` is each hull's (load first) when the schema logs it.
+    #[allow(clippy::too_many_arguments)]
     pub fn row(
         &mut self,
         s: &PlantState,
@@ -415,6 +444,7 @@ impl<W: Write> LogWriter<W> {
         applied: &[Wrench],
         saturated: &[bool],
         diagnostics: &[f64],
+        clearance: &[f64],
     ) -> std::io::Result<()> {
         self.num(s.t)?;
         for f in RefField::ALL {
@@ -460,6 +490,11 @@ impl<W: Write> LogWriter<W> {
                         }
                     }
                 }
+            }
+        }
+        if self.clearance {
+            for i in 0..=s.vehicles.len() {
+                self.num(clearance.get(i).copied().unwrap_or(f64::NAN))?;
             }
         }
         for d in diagnostics {

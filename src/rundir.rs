@@ -229,8 +229,12 @@ fn draw(options: &RunOptions, log_path: &Path, record: &mut RunRecord) -> Result
     if options.mcap {
         let log = crate::runlog::RunLog::read(log_path)
             .map_err(|e| report("mcap")(ReportError::from(e)))?;
-        let s =
-            crate::report::mcap::write_mcap(&log, &dir.join("run.mcap")).map_err(report("mcap"))?;
+        let s = crate::report::mcap::write_mcap(
+            &log,
+            &record.manifest.world.obstacles,
+            &dir.join("run.mcap"),
+        )
+        .map_err(report("mcap"))?;
         record.mcap = Some(s);
     }
     Ok(())

@@ -144,11 +144,11 @@ fn writing_a_log_row_does_not_allocate() {
     let names = vec!["lyapunov".to_string(), "b_small".to_string()];
     let diagnostics = [std::f64::consts::PI, f64::NAN];
     let mut log = LogWriter::new(std::io::sink(), n, &names).unwrap();
-    log.row(&s, &r, &wrenches, &wrenches, &saturated, &diagnostics)
+    log.row(&s, &r, &wrenches, &wrenches, &saturated, &diagnostics, &[])
         .unwrap();
     let before = allocations();
     for _ in 0..1000 {
-        log.row(&s, &r, &wrenches, &wrenches, &saturated, &diagnostics)
+        log.row(&s, &r, &wrenches, &wrenches, &saturated, &diagnostics, &[])
             .unwrap();
     }
     let during = allocations() - before;

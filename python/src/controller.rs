@@ -12,7 +12,7 @@ use flotilla::control::{
     BodyMeasurement, Command, ControlError, Controller, Diagnostics, PlantInfo,
 };
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike2};
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -147,6 +147,19 @@ pub(crate) fn plant_info<'py>(py: Python<'py>, p: &PlantInfo) -> PyResult<Bound<
             ),
         ])?)?;
     }
+    let obstacles = PyList::empty(py);
+    for o in &p.obstacles {
+        let corners: Vec<Vec<f64>> = o.outline().iter().map(|c| c.to_vec()).collect();
+        obstacles.append(make(&[
+            ("shape", o.kind().into_pyobject(py)?.into_any()),
+            (
+                "outline",
+                PyArray2::from_vec2(py, &corners)
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?
+                    .into_any(),
+            ),
+        ])?)?;
+    }
     make(&[
         ("load", body(&p.load)?),
         ("vehicles", vehicles.into_any()),
@@ -155,6 +168,7 @@ pub(crate) fn plant_info<'py>(py: Python<'py>, p: &PlantInfo) -> PyResult<Bound<
             "tank_size",
             PyArray1::from_slice(py, &p.tank_size).into_any(),
         ),
+        ("obstacles", obstacles.into_any()),
     ])
 }
 

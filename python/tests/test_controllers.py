@@ -86,6 +86,28 @@ def test_the_plant_info_describes_each_hull(short_world):
     for v in c.plant.vehicles:
         assert v.hull.half_length == pytest.approx(0.06) and v.hull.radius == pytest.approx(0.02)
         assert v.vehicle_attach[0] == pytest.approx(-0.06)
+    assert c.plant.obstacles == []
+
+
+def test_the_plant_info_carries_the_obstacles(paper_path):
+    w = flotilla.load_world(
+        paper_path,
+        set=[
+            "simulation.duration=1.0",
+            "simulation.settle_time=0.0",
+            'obstacles=[{shape="circle",center=[0.0,1.2],radius=0.1},'
+            '{shape="box",center=[0.0,-1.3],size=[2.0,0.1],angle=0.0}]',
+        ],
+    )
+    c = KeepPlant()
+    flotilla.run(w, c)
+    kinds = [o.shape for o in c.plant.obstacles]
+    assert kinds == ["circle", "box"]
+    box = c.plant.obstacles[1].outline
+    assert box.shape == (4, 2)
+    assert np.allclose(sorted(box[:, 0]), [-1.0, -1.0, 1.0, 1.0])
+    assert np.allclose(sorted(set(box[:, 1])), [-1.35, -1.25])
+    assert c.plant.obstacles[0].outline.shape == (48, 2)
 
 
 def test_dropouts_arrive_as_none(paper_path):

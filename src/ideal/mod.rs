@@ -32,6 +32,11 @@ pub fn tow_model(m: &Model) -> Result<TowModel, IdealError> {
             "wind ([wind]) acts outside the reduced model".into(),
         ));
     }
+    if !w.obstacles.is_empty() {
+        return Err(IdealError(
+            "obstacles ([[obstacles]]) are outside the reduced model (it has no contacts)".into(),
+        ));
+    }
     if w.water.waves.is_some() {
         return Err(IdealError(
             "waves ([water.waves]) act outside the reduced model".into(),

@@ -17,7 +17,8 @@ use crate::water::CurrentField;
 use crate::waves::{HullDrift, WaveField};
 use crate::wind::WindField;
 use crate::world::{
-    AddedMass, CableModel, ChainIntegrator, Drag, Hull, MassProps, Model, Pose2, Windage,
+    AddedMass, CableModel, ChainIntegrator, Drag, Hull, MassProps, Model, ObstacleShape, Pose2,
+    Windage,
 };
 
 fn collider(h: &Hull) -> ColliderBuilder {
@@ -60,10 +61,12 @@ impl RapierPlant {
         let mut colliders = ColliderSet::new();
         let mut joints = ImpulseJointSet::new();
 
-        if w.tank.walls {
+        // one fixed body for the walls and the obstacles, when there are any
+        let statics = (w.tank.walls || !w.obstacles.is_empty())
+            .then(|| bodies.insert(RigidBodyBuilder::fixed()));
+        if let (true, Some(walls)) = (w.tank.walls, statics) {
             let (hx, hy) = (w.tank.size[0] / 2.0, w.tank.size[1] / 2.0);
             let t = w.tank.wall_thickness;
-            let walls = bodies.insert(RigidBodyBuilder::fixed());
             for (cx, cy, ex, ey) in [
                 (hx + t / 2.0, 0.0, t / 2.0, hy + t),
                 (-hx - t / 2.0, 0.0, t / 2.0, hy + t),
@@ -78,6 +81,23 @@ impl RapierPlant {
             }
         }
 
+        // the obstacles: colliders on the same fixed body as the walls, told apart by index
+        let mut obstacle_colliders = Vec::with_capacity(w.obstacles.len());
+        if let Some(statics) = statics {
+            for o in &w.obstacles {
+                let (shape, pose) = ObstacleShape::new(o).parts();
+                obstacle_colliders.push(
+                    colliders.insert_with_parent(
+                        ColliderBuilder::new(shape)
+                            .position(pose)
+                            .friction(0.2)
+                            .restitution(0.1),
+                        statics,
+                        &mut bodies,
+                    ),
+                );
+            }
+        }
         let mut make =
             |hull: &Hull, pose: Pose2, vel: [f64; 3], drag: Drag, p: MassProps, a: AddedMass| {
                 let handle = bodies.insert(body_builder(&pose, p.mass, p.inertia, vel));
@@ -203,7 +223,7 @@ impl RapierPlant {
             .map(|(h, _)| h.into_raw_parts().0 as usize + 1)
             .max()
             .unwrap_or(0);
-        let touches = Touches::new(max_index);
+        let touches = Touches::new(max_index, &obstacle_colliders);
         let cable_nodes: Vec<Vec<Vector2<f64>>> = cables
             .iter()
             .map(|c| match &c.chain {
@@ -224,7 +244,7 @@ impl RapierPlant {
             soft: SoftBodySet::new(),
             ccd: CCDSolver::new(),
             touches,
-            new_contacts: 0,
+            new_contacts: (0, 0),
             load,
             vehicles,
             cables,

@@ -120,8 +120,8 @@ pub struct RapierPlant {
     soft: SoftBodySet,
     ccd: CCDSolver,
     touches: Touches,
-    /// Pairs that started touching during the last step.
-    new_contacts: u32,
+    /// Pairs that started touching during the last step: all, and those with an obstacle.
+    new_contacts: (u32, u32),
     load: Body,
     vehicles: Vec<Body>,
     cables: Vec<Cable>,

@@ -30,7 +30,7 @@ impl RapierPlant {
             return Err(PlantFault::Quarantine(what));
         }
         self.state.t += self.dt;
-        self.state.new_contacts = self.new_contacts;
+        (self.state.new_contacts, self.state.new_obstacle_contacts) = self.new_contacts;
         self.read_bodies();
         if !self.state.load.is_finite() {
             return Err(PlantFault::NonFinite("the load".into()));

@@ -16,21 +16,31 @@ pub(super) struct Touches {
     before: Vec<u64>,
     /// Per collider: whether it touches anything this step.
     collider: Vec<bool>,
+    /// Per collider: whether it is an obstacle.
+    obstacle: Vec<bool>,
 }
 
 impl Touches {
-    pub(super) fn new(n: usize) -> Self {
+    /// Over collider indices below `n`, of which `obstacles` are the obstacles'.
+    pub(super) fn new(n: usize, obstacles: &[ColliderHandle]) -> Self {
         let words = (n * n).div_ceil(64);
+        let mut obstacle = vec![false; n];
+        for &o in obstacles {
+            obstacle[index(o)] = true;
+        }
         Touches {
             n,
             now: vec![0; words],
             before: vec![0; words],
             collider: vec![false; n],
+            obstacle,
         }
     }
 
-    /// Reads the narrow phase after a step; returns the number of pairs that started touching.
-    pub(super) fn update(&mut self, narrow: &NarrowPhase) -> u32 {
+    /// Reads the narrow phase after a step; returns the number of pairs that started touching,
+    /// and of those the pairs with an obstacle.
+    pub(super) fn update(&mut self, narrow: &NarrowPhase) -> (u32, u32) {
+        let mut obstacle_onsets = 0;
         std::mem::swap(&mut self.now, &mut self.before);
         self.now.fill(0);
         self.collider.fill(false);
@@ -53,13 +63,18 @@ impl Touches {
             }
             if touching || (in_reach && self.before[word] & mask != 0) {
                 self.now[word] |= mask;
+                if self.before[word] & mask == 0 && (self.obstacle[a] || self.obstacle[b]) {
+                    obstacle_onsets += 1;
+                }
             }
         }
-        self.now
+        let all = self
+            .now
             .iter()
             .zip(&self.before)
             .map(|(n, b)| (n & !b).count_ones())
-            .sum()
+            .sum();
+        (all, obstacle_onsets)
     }
 
     pub(super) fn touching(&self, c: ColliderHandle) -> bool {

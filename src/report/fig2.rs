@@ -8,10 +8,12 @@ use std::path::{Path, PathBuf};
 pub use super::error::ReportError;
 use super::plot::{
     finite_range, path_series, plottable, thin_markers, time_series, vehicle_color, write_panels,
-    Dash, LegendEntry, LegendSample, Mark, Markers, Panel, DASHED, DOTTED, LOAD, REFERENCE,
+    Dash, LegendEntry, LegendSample, Mark, Markers, Panel, DASHED, DOTTED, LOAD, OBSTACLE,
+    REFERENCE,
 };
 use crate::plant::CableCondition;
 use crate::runlog::{BodySeries, RunLog};
+use crate::world::Obstacle;
 
 /// Writes the six panels of the paper's Fig. 2 for the run whose log is `log_csv` into `out_dir`:
 /// fig2_trajectories.svg (reference dotted, load solid, each vehicle; x east, y north, equal axis scale),
@@ -25,8 +27,15 @@ use crate::runlog::{BodySeries, RunLog};
 /// `out_dir` is created if missing. A log with a header and no rows gives empty axes.
 pub fn write_fig2(log_csv: &Path, out_dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let log = RunLog::read(log_csv)?;
+    // the world's obstacles, from the run's manifest beside the log (a bare log has none)
+    let dir = log_csv.parent().unwrap_or(Path::new("."));
+    let obstacles = if dir.join("manifest.json").exists() {
+        super::replay::read_manifest(dir)?.world.obstacles
+    } else {
+        Vec::new()
+    };
     let panels = [
-        trajectories(&log),
+        trajectories(&log, &obstacles),
         angular_velocities(&log),
         speeds(&log),
         cable_lengths(&log),
@@ -56,7 +65,7 @@ fn time_panel(
     p
 }
 
-fn trajectories(log: &RunLog) -> Panel {
+fn trajectories(log: &RunLog, obstacles: &[Obstacle]) -> Panel {
     let mut p = Panel::new(
         "fig2_trajectories.svg",
         "Trajectories",
@@ -64,6 +73,12 @@ fn trajectories(log: &RunLog) -> Panel {
         "y, north (m)",
     );
     p.equal_axes = true;
+    for (k, o) in obstacles.iter().enumerate() {
+        let mut outline: Vec<(f64, f64)> = o.outline().iter().map(|c| (c[0], c[1])).collect();
+        outline.push(outline[0]);
+        let label = (k == 0).then(|| "obstacles".to_string());
+        p.line(label, OBSTACLE, 2, Dash::Solid, vec![outline]);
+    }
     p.line(
         Some("reference".into()),
         REFERENCE,

@@ -11,6 +11,7 @@
 //! | `/cable/<i>` of a chain cable | `flotilla.ChainCable` | the same, and load_tension (N), max_tension (N), bow (m), points (the free nodes' [x, y], m) |
 //! | `/tracking` | `flotilla.Tracking` | error (m), heading_error (rad, wrapped) |
 //! | `/controller/diagnostics` | `flotilla.Diagnostics` | the controller's diagnostics, when it has any |
+//! | `/obstacles` | `flotilla.Obstacles` | one message at the first row, when the world has obstacles: each one's shape and outline (its corners' [x, y], m; a circle's as a 48-gon) |
 //!
 //! Written uncompressed (the crate is built without its zstd and lz4 features), with chunks and
 //! a summary so readers can seek. Non-finite numbers become `null`.
@@ -24,6 +25,7 @@ use serde_json::{json, Value};
 
 use super::error::{write_error, ReportError};
 use crate::runlog::{BodySeries, RunLog};
+use crate::world::Obstacle;
 
 fn mcap_error(e: mcap::McapError, out: &Path) -> ReportError {
     match e {
@@ -134,7 +136,11 @@ pub struct McapSummary {
 }
 
 /// Writes `log` as MCAP to `out`.
-pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, ReportError> {
+pub fn write_mcap<'a>(
+    log: &'a RunLog,
+    obstacles: &[Obstacle],
+    out: &Path,
+) -> Result<McapSummary, ReportError> {
     let file = std::fs::File::create(out).map_err(write_error(out))?;
     let mcap_error = |e| mcap_error(e, out);
     let mut w = mcap::WriteOptions::new()
@@ -205,6 +211,20 @@ pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, Report
         )?)
     };
 
+    let obstacles_schema = if obstacles.is_empty() {
+        None
+    } else {
+        Some(schema(
+            "flotilla.Obstacles",
+            object(
+                "flotilla.Obstacles",
+                &[(
+                    "obstacles",
+                    json!({ "type": "array", "items": { "type": "object" } }),
+                )],
+            ),
+        )?)
+    };
     let mut channels: Vec<Channel<'_>> = Vec::new();
     let mut add = |topic: String, schema: u16, message: Message<'a>| {
         channels.push(Channel {
@@ -292,6 +312,32 @@ pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, Report
         .collect::<Result<_, _>>()
         .map_err(mcap_error)?;
     let mut messages = 0u64;
+    if !obstacles.is_empty() {
+        // the obstacles do not move: one message, at the first row's time
+        let s = obstacles_schema.expect("made when there are obstacles");
+        let id = w
+            .add_channel(s, "/obstacles", "json", &meta)
+            .map_err(mcap_error)?;
+        let ns = log.t.first().map_or(0, |t| log_time_ns(*t));
+        let data = json!({
+            "obstacles": obstacles
+                .iter()
+                .map(|o| json!({ "shape": o.kind(), "outline": o.outline() }))
+                .collect::<Vec<_>>()
+        })
+        .to_string();
+        w.write_to_known_channel(
+            &mcap::records::MessageHeader {
+                channel_id: id,
+                sequence: 0,
+                log_time: ns,
+                publish_time: ns,
+            },
+            data.as_bytes(),
+        )
+        .map_err(mcap_error)?;
+        messages += 1;
+    }
     for i in 0..log.len() {
         let ns = log_time_ns(log.t[i]);
         for (c, &id) in channels.iter().zip(&ids) {
@@ -313,7 +359,7 @@ pub fn write_mcap<'a>(log: &'a RunLog, out: &Path) -> Result<McapSummary, Report
     w.into_inner().flush().map_err(write_error(out))?;
     let bytes = std::fs::metadata(out).map_err(write_error(out))?.len();
     Ok(McapSummary {
-        channels: channels.len(),
+        channels: channels.len() + usize::from(!obstacles.is_empty()),
         messages,
         bytes,
     })

@@ -34,6 +34,8 @@ pub(crate) const FONT: &str = "sans-serif";
 
 pub(crate) const REFERENCE: RGBColor = RGBColor(120, 120, 120);
 pub(crate) const LOAD: RGBColor = RGBColor(0, 0, 0);
+/// The obstacles' outlines.
+pub(crate) const OBSTACLE: RGBColor = RGBColor(138, 127, 114);
 /// Vehicle colours (the "tab10" palette without its grey), reused cyclically.
 const PALETTE: [RGBColor; 9] = [
     RGBColor(31, 119, 180),

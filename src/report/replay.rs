@@ -406,6 +406,7 @@ pub fn render(tracks: &[Track]) -> Result<String, ReportError> {
         "size": w.tank.size,
         "walls": w.tank.walls,
         "wall_thickness": w.tank.wall_thickness,
+        "obstacles": w.obstacles.iter().map(|o| o.outline()).collect::<Vec<_>>(),
     });
     let data = format!(
         "{{\"world\":{},\"tank\":{tank},\"max_fps\":{MAX_FPS},\"peak_tension\":{},\"reference\":{},\"runs\":{runs}}}",

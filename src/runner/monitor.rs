@@ -1,5 +1,6 @@
 //! Physical sanity, checked after every step: a body's centre outside the tank, a cable
-//! stretched beyond its bound, a body faster than its bound. Each ends a run with a named
+//! stretched beyond its bound, a body faster than its bound; and, when asked, a hull touching
+//! an obstacle. Each ends a run with a named
 //! termination and a detail (time, body, value, bound), so an impossible state is never
 //! reported as `completed`. The bounds are the world's `[monitors]` section.
 
@@ -15,6 +16,8 @@ pub struct Monitor {
     walls: bool,
     max_speed: f64,
     max_stretch: f64,
+    /// Whether touching an obstacle ends the run.
+    end_on_obstacle_hit: bool,
     /// Per cable: the length its stretch is measured against (L, or backstop·L) and the attach
     /// distance beyond which it is overstretched.
     cables: Vec<(f64, f64)>,
@@ -46,6 +49,7 @@ impl Monitor {
             walls: w.tank.walls,
             max_speed: bound(MonitorName::MaxSpeed, m.max_speed),
             max_stretch,
+            end_on_obstacle_hit: m.end_on_obstacle_hit,
             cables: (0..w.vehicles.len())
                 .map(|i| {
                     let l = model.hitch(i).length;
@@ -59,7 +63,8 @@ impl Monitor {
         }
     }
 
-    /// The first bound `s` breaks (tank, then cables, then speeds) with its detail.
+    /// The first bound `s` breaks (tank, then cables, then speeds, then an obstacle hit when
+    /// it ends runs) with its detail.
     pub fn check(&self, s: &PlantState) -> Option<(Termination, String)> {
         let bodies = || std::iter::once(&s.load).chain(&s.vehicles).enumerate();
         let [hx, hy] = self.half;
@@ -106,6 +111,16 @@ impl Monitor {
                     s.t,
                     b.velocity.norm(),
                     self.max_speed
+                ),
+            ));
+        }
+        if self.end_on_obstacle_hit && s.new_obstacle_contacts > 0 {
+            return Some((
+                Termination::HitObstacle,
+                format!(
+                    "at t = {:.4} s a hull touched an obstacle ({} contact onset(s) with obstacles \
+                     in the step; monitors.end_on_obstacle_hit is set)",
+                    s.t, s.new_obstacle_contacts
                 ),
             ));
         }

@@ -23,6 +23,9 @@ pub struct Frame<'a> {
     pub saturated: &'a [bool],
     /// Values in the order of the names given to [`Observer::start`].
     pub diagnostics: &'a [f64],
+    /// Each hull's clearance to the nearest obstacle at t (m; load first); empty without
+    /// obstacles.
+    pub clearance: &'a [f64],
 }
 
 /// An output attached to a run: it sees every log-rate [`Frame`] (log writer, replay frames,
@@ -72,6 +75,7 @@ impl<W: Write> Observer for LogObserver<W> {
                 f.applied,
                 f.saturated,
                 f.diagnostics,
+                f.clearance,
             ),
             None => Ok(()),
         }

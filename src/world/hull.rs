@@ -8,7 +8,7 @@ use parry2d_f64::shape::{Ball, Capsule, Cuboid, Shape};
 
 use super::{Hull, Pose2};
 
-fn with_shape<R>(hull: &Hull, f: impl FnOnce(&dyn Shape) -> R) -> R {
+pub(super) fn with_shape<R>(hull: &Hull, f: impl FnOnce(&dyn Shape) -> R) -> R {
     match *hull {
         Hull::Box { length, width } => f(&Cuboid::new(Vector::new(length / 2.0, width / 2.0))),
         Hull::Capsule { length, width } => {

@@ -18,6 +18,7 @@ mod events;
 mod hull;
 mod load;
 mod model;
+mod obstacles;
 mod validate;
 mod waves;
 mod wind;
@@ -45,6 +46,7 @@ pub use model::{
     BodyInfo, ControllerCatalog, Hitch, HullOutline, LineInfo, MassProps, Model, NoControllers,
     PlantInfo, VehicleInfo,
 };
+pub use obstacles::{clearance, Obstacle, ObstacleShape, MAX_OBSTACLES, MAX_POLYGON_POINTS};
 pub use validate::{
     reference_leaves_tank, stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS,
     MAX_SAMPLES_IN_FLIGHT,
@@ -84,6 +86,10 @@ pub struct World {
     pub controller: ControllerSpec,
     /// Time step, rates, duration and seed (`[simulation]`).
     pub simulation: Simulation,
+    /// Static obstacles (`[[obstacles]]`: buoys, piers, banks), colliders like the walls;
+    /// none when omitted.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub obstacles: Vec<Obstacle>,
     /// Wind over the water (`[wind]`); none when omitted.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind: Option<Wind>,
@@ -129,6 +135,10 @@ pub struct Monitors {
     /// Without walls: how far (m) beyond the tank's extent a body's centre may go (with walls
     /// the bound is the walls' outer face, ±size/2 + wall_thickness).
     pub tank_margin: f64,
+    /// End the run (`hit_obstacle`) when a hull touches an obstacle; off by default (the hits
+    /// are counted in the metrics either way).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub end_on_obstacle_hit: bool,
     /// Monitors switched off, by the name of their bound (`["max_speed"]`): the one way to
     /// run without one, since each bound has an upper limit.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -160,6 +170,7 @@ impl Default for Monitors {
             max_stretch: 0.05,
             max_speed: 10.0,
             tank_margin: 1.0,
+            end_on_obstacle_hit: false,
             off: Vec::new(),
         }
     }

@@ -170,6 +170,9 @@ pub struct PlantInfo {
     pub control_period: f64,
     /// Inner tank size [x, y] (m), centred on the origin.
     pub tank_size: [f64; 2],
+    /// The static obstacles (`[[obstacles]]`), as they are: a controller may steer clear of
+    /// them (none is required to).
+    pub obstacles: Vec<super::Obstacle>,
     /// The reference the load is to follow, for preview: `Observation::reference` is its sample
     /// at the tick, a predictive controller samples it ahead.
     pub reference: ReferenceSpec,
@@ -221,6 +224,7 @@ impl PlantInfo {
                 .collect(),
             control_period: 1.0 / w.simulation.control_rate,
             tank_size: w.tank.size,
+            obstacles: w.obstacles.clone(),
             reference: w.reference.clone(),
         }
     }

@@ -220,6 +220,7 @@ fn synthetic() -> Track {
                     }),
                 ],
                 new_contacts: 0,
+                new_obstacle_contacts: 0,
                 cable_nodes: vec![Vec::new(); 2],
             },
             &r,

@@ -1,6 +1,6 @@
 //! The plants against physics: cables, contacts, drag, forces, a steady tow, thrusters, added mass,
-//! currents, gusts, faults, model mismatch, tension precision, the monitors of physical sanity and the ideal
-//! plant itself.
+//! currents, waves, wind, obstacles, gusts, faults, model mismatch, tension precision, the monitors of
+//! physical sanity and the ideal plant itself.
 //!
 //! One test binary of several modules (a binary per file cost a link each); each module
 //! opens with the contract it pins. Shared helpers are in `tests/support` and `tests/common`.
@@ -20,6 +20,7 @@ mod gusts;
 mod ideal_plant;
 mod model_mismatch;
 mod monitors;
+mod obstacles;
 mod plant_cables;
 mod plant_drag;
 mod plant_forces;

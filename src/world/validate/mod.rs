@@ -12,7 +12,7 @@ mod limits;
 mod reach;
 mod stability;
 
-use super::{hull_aabb, hulls_overlap, CableModel, Fault, World};
+use super::{hull_aabb, hulls_overlap, CableModel, Fault, ObstacleShape, World};
 use fields::{body_ref, drag, hull, in_run, nonneg, nonneg_as, pos, vehicle_index, whole_steps};
 use limits::limits;
 pub use limits::{DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS, MAX_SAMPLES_IN_FLIGHT};
@@ -84,6 +84,7 @@ pub fn validate(w: &World) -> Vec<(String, String)> {
         drifts.push((format!("vehicles[{i}].wave_drift"), v.wave_drift.as_ref()));
     }
     super::waves::validate(w.water.waves.as_ref(), &drifts, w.simulation.dt, o);
+    super::obstacles::validate(&w.obstacles, o);
 
     let l = &w.load;
     hull(o, "load.hull", &l.hull);
@@ -384,6 +385,20 @@ fn geometry(w: &World, o: &mut Vec<(String, String)>) {
                     format!("{nj}.start"),
                     format!("the hulls of {ni} and {nj} overlap at t = 0"),
                 ));
+            }
+        }
+    }
+    // the obstacles' shapes exist only once their own rules hold
+    if !o.iter().any(|(p, _)| p.starts_with("obstacles")) {
+        let shapes: Vec<_> = w.obstacles.iter().map(ObstacleShape::new).collect();
+        for (name, h, p) in &bodies {
+            for (k, s) in shapes.iter().enumerate() {
+                if s.distance(h, p) <= 0.0 {
+                    o.push((
+                        format!("{name}.start"),
+                        format!("the hull of {name} touches obstacles[{k}] at t = 0"),
+                    ));
+                }
             }
         }
     }
