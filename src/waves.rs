@@ -216,35 +216,49 @@ impl WaveField {
         out
     }
 
-    /// The orbital velocity at the surface at `p` (m) at time `t` (s), m/s: what a chain's
-    /// node reads, by the plant's fast loop (within 1e-15 of [`WaveField::at`]'s).
+    /// The orbital velocity at the surface at `p` (m) at time `t` (s), m/s, by the plant's
+    /// fast loop (within 1e-15 of [`WaveField::at`]'s).
     pub fn velocity(&self, p: Vector2<f64>, t: f64) -> Vector2<f64> {
+        self.flow(p, t).0
+    }
+
+    /// The orbital velocity at `p` at `t` and its rate (the mean over the coming step after
+    /// [`WaveField::with_step`], as [`WaveField::at_hull`]'s): what a chain's segment reads.
+    pub fn flow(&self, p: Vector2<f64>, t: f64) -> (Vector2<f64>, Vector2<f64>) {
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: the CPU has AVX2 (checked when the field was made)
-            return unsafe { self.velocity_avx2(p, t) };
+            return unsafe { self.flow_avx2(p, t) };
         }
-        self.velocity_sums(p, t)
+        self.flow_sums(p, t)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn velocity_avx2(&self, p: Vector2<f64>, t: f64) -> Vector2<f64> {
-        self.velocity_sums(p, t)
+    fn flow_avx2(&self, p: Vector2<f64>, t: f64) -> (Vector2<f64>, Vector2<f64>) {
+        self.flow_sums(p, t)
     }
 
     #[inline(always)]
-    fn velocity_sums(&self, p: Vector2<f64>, t: f64) -> Vector2<f64> {
-        let (mut ux, mut uy) = ([0.0; LANES], [0.0; LANES]);
+    fn flow_sums(&self, p: Vector2<f64>, t: f64) -> (Vector2<f64>, Vector2<f64>) {
+        let z = [0.0; LANES];
+        let (mut ux, mut uy, mut ax, mut ay) = (z, z, z, z);
         for l in &self.lanes {
             for j in 0..LANES {
-                let (_, co) = sincos(l.kx[j] * p.x + l.ky[j] * p.y - l.omega[j] * t + l.phase[j]);
-                let g = l.gain[j] * co;
-                ux[j] += g * l.dx[j];
-                uy[j] += g * l.dy[j];
+                let (s, co) = sincos(l.kx[j] * p.x + l.ky[j] * p.y - l.omega[j] * t + l.phase[j]);
+                let u = l.gain[j] * co;
+                ux[j] += u * l.dx[j];
+                uy[j] += u * l.dy[j];
+                let a = l.gain[j] * (co * l.step0[j] + s * l.step1[j]);
+                ax[j] += a * l.dx[j];
+                ay[j] += a * l.dy[j];
             }
         }
-        Vector2::new(ux.iter().sum(), uy.iter().sum())
+        let sum = |v: [f64; LANES]| v.iter().sum::<f64>();
+        (
+            Vector2::new(sum(ux), sum(uy)),
+            Vector2::new(sum(ax), sum(ay)),
+        )
     }
 
     /// The waves at a hull's centre `p` at time `t` (the acceleration the mean over the coming
@@ -261,7 +275,7 @@ impl WaveField {
         d: &HullDrift,
     ) -> (WavePoint, Vector2<f64>) {
         let (sh, ch) = heading.sin_cos();
-        let sum = |v: [f64; LANES]| v.iter().sum::<f64>();
+        let sum = |v: &[f64]| v.iter().sum::<f64>();
         match (self.long_crested, self.components.first()) {
             (true, Some(c)) => {
                 // one direction d and one width B for all: the vector sums are scalar sums
@@ -269,25 +283,27 @@ impl WaveField {
                 let d0 = c.direction;
                 let b = hull_width(&d.shape, sh, ch, d0.x, d0.y);
                 let [eta, u, a, pr, pi] = self.crested(p, t, &d.gain);
-                let (pr, pi) = (b * sum(pr), b * sum(pi));
+                let (pr, pi) = (b * sum(&pr), b * sum(&pi));
                 let out = WavePoint {
-                    elevation: sum(eta),
-                    velocity: sum(u) * d0,
-                    acceleration: sum(a) * d0,
+                    elevation: sum(&eta),
+                    velocity: sum(&u) * d0,
+                    acceleration: sum(&a) * d0,
                 };
                 (out, (pr * pr + pi * pi) * d0)
             }
             _ => {
                 let [eta, ux, uy, ax, ay, pr, pi, qrx, qry, qix, qiy] =
                     self.spread(p, t, &d.gain, heading, &d.shape);
-                let (pr, pi) = (sum(pr), sum(pi));
+                let (pr, pi) = (sum(&pr), sum(&pi));
                 let out = WavePoint {
-                    elevation: sum(eta),
-                    velocity: Vector2::new(sum(ux), sum(uy)),
-                    acceleration: Vector2::new(sum(ax), sum(ay)),
+                    elevation: sum(&eta),
+                    velocity: Vector2::new(sum(&ux), sum(&uy)),
+                    acceleration: Vector2::new(sum(&ax), sum(&ay)),
                 };
-                let drift =
-                    Vector2::new(sum(qrx) * pr + sum(qix) * pi, sum(qry) * pr + sum(qiy) * pi);
+                let drift = Vector2::new(
+                    sum(&qrx) * pr + sum(&qix) * pi,
+                    sum(&qry) * pr + sum(&qiy) * pi,
+                );
                 (out, drift)
             }
         }

@@ -20,6 +20,7 @@
 //! semi-implicit Euler needs ω_max·h < 2; [`Chain::substeps_for`] keeps ω_max·h ≤ 1 (a factor
 //! 2 of margin), and likewise the highest mode's damping rate 4c/(m·Δl)·h ≤ 1.
 
+mod flow;
 mod implicit;
 
 use nalgebra::{Matrix2, Vector2};
@@ -251,6 +252,10 @@ pub struct Chain {
     seg: Vec<Segment>,
     /// Per segment: the water's velocity at its middle at the step's start.
     flow: Vec<Vector2<f64>>,
+    /// Per segment: the flow's inertia force on it over the step (`set_flow`; zero without).
+    flow_force: Vec<Vector2<f64>>,
+    /// Whether `set_flow` gave this step's flow (the step then does not read its `water`).
+    flow_given: bool,
     /// The implicit step's state before its coarse try.
     saved_pos: Vec<Vector2<f64>>,
     saved_vel: Vec<Vector2<f64>>,
@@ -300,6 +305,8 @@ impl Chain {
             force: vec![Vector2::zeros(); n + 1],
             tension: vec![0.0; n],
             flow: vec![Vector2::zeros(); n],
+            flow_force: vec![Vector2::zeros(); n],
+            flow_given: false,
             walls: None,
             integrator: Integrator::Explicit,
             elim: vec![Matrix2::zeros(); n + 1],
@@ -499,15 +506,15 @@ impl Chain {
         self.c * ldot * ldot - drag.dot(&v_mean)
     }
 
-    /// Node `j`'s force from its segments' pull and drag (half of each segment's drag to each
-    /// of its nodes).
+    /// Node `j`'s force from its segments' pull, drag and flow inertia (half of each segment's
+    /// drag and inertia to each of its nodes).
     fn node_force(&mut self, j: usize) {
         let mut f = Vector2::zeros();
         if j < self.spec.segments {
-            f += self.seg[j].pull + 0.5 * self.seg[j].drag;
+            f += self.seg[j].pull + 0.5 * (self.seg[j].drag + self.flow_force[j]);
         }
         if j > 0 {
-            f += 0.5 * self.seg[j - 1].drag - self.seg[j - 1].pull;
+            f += 0.5 * (self.seg[j - 1].drag + self.flow_force[j - 1]) - self.seg[j - 1].pull;
         }
         self.force[j] = f;
     }
@@ -557,8 +564,10 @@ impl Chain {
         // the water at each segment's middle, read once a step at its start: the field moves
         // far slower than a step, and a wave field summed per segment per sub-step cost 18
         // times the rest of the step (64 components, 8 chains)
-        for j in 0..n {
-            self.flow[j] = water(0.5 * (self.pos[j] + self.pos[j + 1]));
+        if !std::mem::take(&mut self.flow_given) {
+            for j in 0..n {
+                self.flow[j] = water(0.5 * (self.pos[j] + self.pos[j + 1]));
+            }
         }
         if self.integrator == Integrator::Implicit {
             return self.step_implicit(ends, dt);

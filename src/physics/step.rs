@@ -158,11 +158,15 @@ impl RapierPlant {
         let dt = self.dt;
         let c = &mut self.cables[i];
         let chain = c.chain.as_mut().expect("a chain");
-        // each node's drag on the water at its place: the current and the waves' orbital flow
-        let s = chain.step_coupled(&ends, dt, &|p| match waves {
-            Some(w) => water.velocity(p) + w.velocity(p, t),
-            None => water.velocity(p),
-        });
+        // each segment in the water at its place: the current, and the waves' orbital flow
+        // with its acceleration
+        if let Some(w) = waves {
+            chain.set_flow(&|p| {
+                let (u, a) = w.flow(p, t);
+                (water.velocity(p) + u, a)
+            });
+        }
+        let s = chain.step_coupled(&ends, dt, &|p| water.velocity(p));
         c.chain_step = s;
         self.bodies[self.vehicles[i].handle].add_force_at_point(gv(s.force_a), gv(pv), false);
         self.bodies[self.load.handle].add_force_at_point(gv(s.force_b), gv(pl), false);

@@ -5,7 +5,8 @@
 //! derivative, with k the root of the dispersion relation (1e-9 relative); the drift force's
 //! mean over a long irregular record is Newman's Σ ½ρ g R² B a²; a free, unpowered hull in a
 //! regular head sea drifts at the speed its drag and the wall-sided drift force balance
-//! (within 5 %); the same seed raises the same sea (its own ChaCha stream,
+//! (within 5 %); a neutrally buoyant slack line moves with a long wave's orbital flow (within
+//! 1 %: the flow's inertia on its segments); the same seed raises the same sea (its own ChaCha stream,
 //! WAVE_STREAM) and the same run log, another seed another; bad values are refused by name,
 //! and the ideal plant refuses a world with waves.
 
@@ -399,4 +400,61 @@ fn the_fast_sine_and_cosine_of_the_hot_loop_match_the_librarys() {
         assert!((fast.velocity - slow.velocity).norm() < 1e-15, "u");
         assert!((field.velocity(p, t) - slow.velocity).norm() < 1e-15, "u");
     }
+}
+
+#[test]
+fn a_neutrally_buoyant_slack_line_moves_with_a_long_waves_orbital_flow() {
+    // a 1 m line of density ρ (mass per length ρ π d²/4) with a normal added mass C_a = 1,
+    // slack between ends held 0.9 m apart, no drag; a long regular wave (T = 2 s, λ ≈ 6.2 m)
+    // travels across it (along +y), a crest's quarter period off the line at t = 0 so the
+    // flow starts at rest there. The flow's inertia (ρV a + ρ C_a V a_n) on a node of mass
+    // ρV(1 + C_a) moves it with the water: its velocity is the orbital velocity where it is.
+    let d = 0.01;
+    let spec = flotilla::chain::ChainSpec {
+        segments: 10,
+        length: 1.0,
+        mass_per_length: 1000.0 * 0.25 * std::f64::consts::PI * d * d,
+        ea: 100.0,
+        damping: 0.0,
+        diameter: d,
+        cdn: 0.0,
+        cdt: 0.0,
+        added_mass_n: 1.0,
+    };
+    let dt = 1.0 / 240.0;
+    let (a, b) = (Vector2::new(-0.45, 0.0), Vector2::new(0.45, 0.0));
+    let sub = flotilla::chain::Chain::substeps_for(&spec, dt) as usize;
+    let mut chain = flotilla::chain::Chain::new(spec, a, b, sub);
+    let mut w = regular(0.02, 2.0, None);
+    w.toward = std::f64::consts::FRAC_PI_2;
+    w.spectrum = WaveSpectrum::Regular {
+        height: 0.02,
+        period: 2.0,
+        phase: -std::f64::consts::FRAC_PI_2,
+    };
+    let field = WaveField::new(&w, 0).with_step(dt);
+    let (mut worst, mut peak): (f64, f64) = (0.0, 0.0);
+    for k in 0..480 {
+        let t = k as f64 * dt;
+        chain.set_flow(&|p| field.flow(p, t));
+        chain.step(a, Vector2::zeros(), b, Vector2::zeros(), dt, &|_| {
+            Vector2::zeros()
+        });
+        let t1 = t + dt;
+        let mid = chain.nodes()[5];
+        let u = field.at(mid, t1).velocity;
+        let v = chain.velocities()[5];
+        worst = worst.max((v - u).norm());
+        peak = peak.max(u.norm());
+    }
+    eprintln!(
+        "middle node against the flow: worst {:.3e} m/s of a peak {:.3e} ({:.2} %)",
+        worst,
+        peak,
+        100.0 * worst / peak
+    );
+    // measured 0.50 % (the node's own excursion, ~1 cm against a 6.2 m wave, and the line's
+    // tangential inertia without added mass)
+    assert!(worst < 0.01 * peak, "the node lags the flow by {worst} m/s");
+    assert!(peak > 0.9 * 0.01 * TAU / 2.0, "the flow reached {peak} m/s");
 }
