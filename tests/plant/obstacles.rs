@@ -1,9 +1,10 @@
 //! Static obstacles (`[[obstacles]]`, `src/world/obstacles.rs`): a hull's clearance to a
 //! circle, a box and a polygon matches plane geometry (1e-12 m); an obstacle on the path is a
 //! collider the tow hits (counted as `obstacle_hits` and among the `collisions`, the smallest
-//! clearance 0; each hull's clearance in the log, whose smallest is the metric's), which ends the run as `hit_obstacle` when `monitors.end_on_obstacle_hit` is
-//! set; the controllers are told the obstacles; the file form parses; bad obstacles, and a hull
-//! that starts on one, are refused by name, and the ideal plant refuses obstacles.
+//! clearance 0; each hull's clearance in the log, whose smallest is the metric's), which ends
+//! the run as `hit_obstacle` when `monitors.end_on_obstacle_hit` is set; the controllers are
+//! told the obstacles; the file form parses; bad obstacles, and a hull that starts on one, are
+//! refused by name, and the ideal plant refuses obstacles.
 
 use crate::support;
 

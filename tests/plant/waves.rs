@@ -6,8 +6,8 @@
 //! mean over a long irregular record is Newman's Σ ½ρ g R² B a²; a free, unpowered hull in a
 //! regular head sea drifts at the speed its drag and the wall-sided drift force balance
 //! (within 5 %); a neutrally buoyant slack line moves with a long wave's orbital flow (within
-//! 1 %: the flow's inertia on its segments); the same seed raises the same sea (its own ChaCha stream,
-//! WAVE_STREAM) and the same run log, another seed another; bad values are refused by name,
+//! 1 %: the flow's inertia on its segments); the same seed raises the same sea (its own
+//! ChaCha stream, WAVE_STREAM) and the same run log, another seed another; bad values are refused by name,
 //! and the ideal plant refuses a world with waves.
 
 use crate::support;
