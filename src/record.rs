@@ -344,11 +344,6 @@ impl LogSchema {
         format!("c{i}_p{k}_{axis}")
     }
 
-    /// Whether the log has the hulls' clearance columns.
-    pub fn has_clearance(&self) -> bool {
-        self.clearance
-    }
-
     /// Hull `i`'s clearance column (0 the load, i ≥ 1 vehicle i − 1): `load_clearance`,
     /// `v0_clearance`, …
     pub fn clearance(i: usize) -> String {

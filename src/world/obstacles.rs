@@ -173,7 +173,7 @@ impl ObstacleShape {
     }
 
     /// A lower bound of [`ObstacleShape::distance`] from the discs holding both.
-    pub fn bound(&self, hull_r: f64, pose: &Pose2) -> f64 {
+    fn bound(&self, hull_r: f64, pose: &Pose2) -> f64 {
         (pose.x - self.center[0]).hypot(pose.y - self.center[1]) - hull_r - self.radius
     }
 }
