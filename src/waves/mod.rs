@@ -240,10 +240,12 @@ impl WaveField {
 
     /// The waves at a hull's centre `p` at time `t` (the acceleration the mean over the coming
     /// step after [`WaveField::with_step`]), and the slow drift force (N, world frame)
-    /// on the hull of drift `d` at `heading`: with cᵢ = √(Tᵢ) aᵢ, Tᵢ = ½ρ g Rᵢ² Bᵢ(heading),
-    /// and θᵢ each component's phase at `p`, Newman's approximation Σᵢⱼ cᵢcⱼ cos(θᵢ − θⱼ)
-    /// (dᵢ + dⱼ)/2 = Re[(Σ cᵢ e^{iθᵢ} dᵢ) · conj(Σ cⱼ e^{iθⱼ})], one pass over the
-    /// components; its mean is Σ Tᵢ aᵢ² dᵢ, the regular wave's ½ρ g R² B a² along d.
+    /// on the hull of drift `d` at `heading`: with Tᵢ = ½ρ g Rᵢ² Bᵢ(heading) each component's
+    /// mean drift per unit amplitude squared and θᵢ its phase at `p`, Newman's approximation
+    /// Tᵢⱼ = (Tᵢ dᵢ + Tⱼ dⱼ)/2 of the difference-frequency transfer function, so that
+    /// Σᵢⱼ aᵢaⱼ cos(θᵢ − θⱼ) Tᵢⱼ = Re[(Σ Tᵢ aᵢ e^{iθᵢ} dᵢ) · conj(Σ aⱼ e^{iθⱼ})], one pass over
+    /// the components with no square root; its mean is Σ Tᵢ aᵢ² dᵢ, the regular wave's
+    /// ½ρ g R² B a² along d.
     pub fn at_hull(
         &self,
         p: Vector2<f64>,
@@ -256,24 +258,24 @@ impl WaveField {
         match (self.long_crested, self.components.first()) {
             (true, Some(c)) => {
                 // one direction d and one width B for all: the vector sums are scalar sums
-                // times d, and Σᵢⱼ cᵢcⱼ cos(θᵢ − θⱼ) d = B |Σ √(Tᵢ/B) aᵢ e^{iθᵢ}|² d
+                // times d
                 let d0 = c.direction;
                 let b = hull_width(&d.shape, sh, ch, d0.x, d0.y);
-                let [eta, u, a, pr, pi] = self.crested(p, t, &d.gain);
-                let (pr, pi) = (b * sum(&pr), b * sum(&pi));
+                let [eta, etas, u, a, qr, qi] = self.crested(p, t, &d.gain);
+                let (pr, pi) = (sum(&eta), sum(&etas));
                 let out = WavePoint {
-                    elevation: sum(&eta),
+                    elevation: pr,
                     velocity: sum(&u) * d0,
                     acceleration: sum(&a) * d0,
                 };
-                (out, (pr * pr + pi * pi) * d0)
+                (out, (b * (sum(&qr) * pr + sum(&qi) * pi)) * d0)
             }
             _ => {
-                let [eta, ux, uy, ax, ay, pr, pi, qrx, qry, qix, qiy] =
+                let [eta, etas, ux, uy, ax, ay, qrx, qry, qix, qiy] =
                     self.spread(p, t, &d.gain, heading, &d.shape);
-                let (pr, pi) = (sum(&pr), sum(&pi));
+                let (pr, pi) = (sum(&eta), sum(&etas));
                 let out = WavePoint {
-                    elevation: sum(&eta),
+                    elevation: pr,
                     velocity: Vector2::new(sum(&ux), sum(&uy)),
                     acceleration: Vector2::new(sum(&ax), sum(&ay)),
                 };
@@ -298,7 +300,7 @@ fn spread(rng: &mut ChaCha8Rng, s: f64) -> f64 {
     }
 }
 
-/// What one hull's slow drift takes from each component: √(½ρ g Rᵢ²) aᵢ per component (in
+/// What one hull's slow drift takes from each component: ½ρ g Rᵢ² aᵢ per component (in
 /// the lanes' order and padding), and the
 /// hull's width across a wave at body-frame angle γ, B(γ) = s₀|sin γ| + s₁|cos γ| + s₂ (a box
 /// L|sin γ| + W|cos γ|, a capsule (L − W)|sin γ| + W, a disc 2r).
@@ -322,7 +324,7 @@ impl HullDrift {
             .iter()
             .map(|c| {
                 let r2 = d.reflection * d.reflection * (1.0 - (-2.0 * c.k * draft).exp());
-                (0.5 * RHO_WATER * GRAVITY * r2).sqrt() * c.amplitude
+                0.5 * RHO_WATER * GRAVITY * r2 * c.amplitude
             })
             .collect();
         // padded as the lanes are

@@ -396,9 +396,25 @@ fn the_fast_sine_and_cosine_of_the_hot_loop_match_the_librarys() {
         let p = Vector2::new(0.4, -0.9);
         let (fast, _) = field.at_hull(p, t, 0.3, &d);
         let slow = field.at(p, t);
-        assert!((fast.elevation - slow.elevation).abs() < 1e-15, "η");
-        assert!((fast.velocity - slow.velocity).norm() < 1e-15, "u");
-        assert!((field.velocity(p, t) - slow.velocity).norm() < 1e-15, "u");
+        // the two sum the same terms in other orders and round each phase θ = k·x − ωt + φ
+        // in other steps (the hot loop by fused multiply–adds), each within a unit or two of
+        // θ's last place: independent errors of ~ε|θᵢ| per component, weighed by its
+        // amplitude, add to ε √Σ(aᵢθᵢ)²; the bound is twice that (measured at t = 250.3 s:
+        // η 1.6e-15 m against 4.8e-15, u 1.2e-14 m/s against 7.8e-14)
+        let (mut eta_tol, mut u_tol) = (0.0, 0.0);
+        for c in field.components() {
+            let theta = (c.omega * t).abs() + c.k * p.norm() + c.phase.abs();
+            eta_tol += (c.amplitude * theta).powi(2);
+            u_tol += (c.amplitude * c.omega * theta).powi(2);
+        }
+        let tol = |v: f64| 1e-17 + 2.0 * f64::EPSILON * v.sqrt();
+        let (eta_tol, u_tol) = (tol(eta_tol), tol(u_tol));
+        let de = (fast.elevation - slow.elevation).abs();
+        assert!(de <= eta_tol, "t {t}: η {de:e} against {eta_tol:e}");
+        for (name, u) in [("hull", fast.velocity), ("flow", field.velocity(p, t))] {
+            let du = (u - slow.velocity).norm();
+            assert!(du <= u_tol, "t {t}: {name} u {du:e} against {u_tol:e}");
+        }
     }
 }
 
