@@ -119,6 +119,19 @@ pub struct PlantState {
     pub cable_nodes: Vec<Vec<Vector2<f64>>>,
 }
 
+/// The sea at the load's centre and time, as the plant's forces read it (what a run's log
+/// shows beside the state: `load_water_u`, `load_eta`, `wind_u`, …).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Environment {
+    /// The water's velocity at the load's centre (m/s, world frame): the current plus the
+    /// waves' surface orbital velocity.
+    pub water: Vector2<f64>,
+    /// The waves' surface elevation at the load's centre (m); 0 without waves.
+    pub elevation: f64,
+    /// The wind's velocity (m/s, world frame; uniform in space); zero without wind.
+    pub wind: Vector2<f64>,
+}
+
 /// A plant failure that ends the run as `diverged`.
 #[derive(Debug, Clone, Error, PartialEq)]
 pub enum PlantFault {
@@ -143,6 +156,9 @@ pub struct PlantTimings {
 pub trait Plant: Send {
     /// The true state after the last step.
     fn state(&self) -> &PlantState;
+    /// The water, waves and wind at the load now (at the state's time and the load's centre):
+    /// evaluated on demand, at the log rate, not in the step.
+    fn environment(&self) -> Environment;
     /// Advances by `dt` with `applied` (one wrench per vehicle, already saturated).
     fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault>;
     /// External world-frame forces (N) at the centres of mass, load first then each vehicle,

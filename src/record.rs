@@ -1,8 +1,10 @@
 //! The run log (`log.csv`) and its schema: one row per logged step with the reference, the load,
 //! every vehicle (pose, velocity, requested and applied wrench, saturation) and every cable
 //! (length, tension, condition; a chain cable also its load-end tension, largest tension, bow
-//! and free nodes' positions), in a world with obstacles each hull's clearance to the nearest
-//! (`load_clearance`, `v<i>_clearance`), then the controller's diagnostics (`d_<name>`). A row holds the
+//! and free nodes' positions), the sea at the load where the world has one (the water's
+//! velocity with a current or waves, the elevation with waves, the wind with wind), in a world
+//! with obstacles each hull's clearance to the nearest (`load_clearance`, `v<i>_clearance`),
+//! then the controller's diagnostics (`d_<name>`). A row holds the
 //! state at t and the command requested at the last tick and applied over [t, t + dt). Numbers
 //! are written in Rust's shortest round-trip form, so equal runs give byte-identical files.
 //!
@@ -14,7 +16,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 
 use crate::control::Wrench;
-use crate::plant::{BodyState, CableState, PlantState};
+use crate::plant::{BodyState, CableState, Environment, PlantState};
 use crate::trajectory::ReferenceSample;
 
 /// The time column.
@@ -22,6 +24,22 @@ pub const TIME: &str = "t";
 
 /// The load's clearance column (a world with obstacles).
 const CLEARANCE_LOAD: &str = "load_clearance";
+
+/// The water's velocity at the load (m/s, world frame: current plus the waves' orbital
+/// velocity; a world with a current or waves).
+pub const WATER: [&str; 2] = ["load_water_u", "load_water_v"];
+/// The waves' elevation at the load (m; a world with waves).
+pub const ELEVATION: &str = "load_eta";
+/// The wind's velocity (m/s, world frame; a world with wind).
+pub const WIND: [&str; 2] = ["wind_u", "wind_v"];
+
+/// Which of the sea's columns a log has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct SeaColumns {
+    water: bool,
+    elevation: bool,
+    wind: bool,
+}
 
 /// The reference's columns, in log order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -224,6 +242,7 @@ pub struct LogSchema {
     chains: Vec<Option<usize>>,
     /// Whether each hull's clearance to the obstacles is logged (a world with obstacles).
     clearance: bool,
+    sea: SeaColumns,
     diagnostics: Vec<String>,
 }
 
@@ -236,6 +255,7 @@ impl LogSchema {
             cables: n,
             chains: vec![None; n],
             clearance: false,
+            sea: SeaColumns::default(),
             diagnostics: diagnostics.to_vec(),
         }
     }
@@ -251,9 +271,15 @@ impl LogSchema {
                 _ => None,
             })
             .collect();
+        let waves = world.water.waves.is_some();
         LogSchema {
             chains,
             clearance: !world.obstacles.is_empty(),
+            sea: SeaColumns {
+                water: waves || !matches!(world.water.current, crate::world::Current::None),
+                elevation: waves,
+                wind: world.wind.is_some(),
+            },
             ..Self::new(world.vehicles.len(), diagnostics)
         }
     }
@@ -290,6 +316,11 @@ impl LogSchema {
             cables,
             chains,
             clearance: has(CLEARANCE_LOAD),
+            sea: SeaColumns {
+                water: has(WATER[0]),
+                elevation: has(ELEVATION),
+                wind: has(WIND[0]),
+            },
             diagnostics: names
                 .into_iter()
                 .filter_map(|n| n.strip_prefix("d_"))
@@ -353,6 +384,22 @@ impl LogSchema {
         }
     }
 
+    /// The sea's columns this log has (`load_water_u`, `load_water_v`, `load_eta`, `wind_u`,
+    /// `wind_v`, those of them the world calls for), in log order.
+    pub fn sea(&self) -> Vec<&'static str> {
+        let mut out = Vec::new();
+        if self.sea.water {
+            out.extend(WATER);
+        }
+        if self.sea.elevation {
+            out.push(ELEVATION);
+        }
+        if self.sea.wind {
+            out.extend(WIND);
+        }
+        out
+    }
+
     /// The column of diagnostic `name` (`d_<name>`).
     pub fn diagnostic(name: &str) -> String {
         format!("d_{name}")
@@ -383,6 +430,7 @@ impl LogSchema {
                 }
             }
         }
+        out.extend(self.sea().into_iter().map(|c| num(c.to_owned())));
         if self.clearance {
             out.extend((0..=self.vehicles).map(|i| num(Self::clearance(i))));
         }
@@ -403,6 +451,7 @@ pub struct LogWriter<W: Write> {
     field: String,
     chains: Vec<Option<usize>>,
     clearance: bool,
+    sea: SeaColumns,
 }
 
 impl<W: Write> LogWriter<W> {
@@ -420,6 +469,7 @@ impl<W: Write> LogWriter<W> {
             field: String::with_capacity(32),
             chains: schema.chains.clone(),
             clearance: schema.clearance,
+            sea: schema.sea,
         })
     }
 
@@ -429,7 +479,8 @@ impl<W: Write> LogWriter<W> {
         Ok(self.out.write_field(self.field.as_bytes())?)
     }
 
-    /// Appends one row; `clearance` is each hull's (load first) when the schema logs it.
+    /// Appends one row; `sea` is the plant's [`Environment`] and `clearance` each hull's
+    /// (load first), each written where the schema logs it.
     #[allow(clippy::too_many_arguments)]
     pub fn row(
         &mut self,
@@ -439,6 +490,7 @@ impl<W: Write> LogWriter<W> {
         applied: &[Wrench],
         saturated: &[bool],
         diagnostics: &[f64],
+        sea: &Environment,
         clearance: &[f64],
     ) -> std::io::Result<()> {
         self.num(s.t)?;
@@ -486,6 +538,17 @@ impl<W: Write> LogWriter<W> {
                     }
                 }
             }
+        }
+        if self.sea.water {
+            self.num(sea.water.x)?;
+            self.num(sea.water.y)?;
+        }
+        if self.sea.elevation {
+            self.num(sea.elevation)?;
+        }
+        if self.sea.wind {
+            self.num(sea.wind.x)?;
+            self.num(sea.wind.y)?;
         }
         if self.clearance {
             for i in 0..=s.vehicles.len() {

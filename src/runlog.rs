@@ -124,6 +124,9 @@ pub struct RunLog {
     pub vehicles: Vec<VehicleSeries>,
     /// Each cable's columns (`c<i>_*`), in vehicle order.
     pub cables: Vec<CableSeries>,
+    /// The sea at the load (`load_water_u`, `load_water_v`, `load_eta`, `wind_u`, `wind_v`:
+    /// those the log has) as (column, values), in log order.
+    pub sea: Vec<(String, Vec<f64>)>,
     /// The controller's diagnostics (`d_<name>` columns) as (name without `d_`, values).
     pub diagnostics: Vec<(String, Vec<f64>)>,
 }
@@ -423,6 +426,11 @@ impl RunLog {
             load,
             vehicles,
             cables,
+            sea: schema
+                .sea()
+                .into_iter()
+                .map(|c| (c.to_owned(), p.num(c)))
+                .collect(),
             diagnostics: schema
                 .diagnostics()
                 .iter()

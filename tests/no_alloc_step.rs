@@ -32,6 +32,9 @@ impl<P: Plant> Plant for Counted<P> {
     fn state(&self) -> &PlantState {
         self.inner.state()
     }
+    fn environment(&self) -> flotilla::plant::Environment {
+        self.inner.environment()
+    }
     fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault> {
         let b = allocations();
         let r = self.inner.step(applied);
@@ -144,12 +147,15 @@ fn writing_a_log_row_does_not_allocate() {
     let names = vec!["lyapunov".to_string(), "b_small".to_string()];
     let diagnostics = [std::f64::consts::PI, f64::NAN];
     let mut log = LogWriter::new(std::io::sink(), n, &names).unwrap();
-    log.row(&s, &r, &wrenches, &wrenches, &saturated, &diagnostics, &[])
-        .unwrap();
+    let sea = flotilla::plant::Environment::default();
+    let row = |log: &mut LogWriter<std::io::Sink>| {
+        let (w, d) = (&wrenches, &diagnostics);
+        log.row(&s, &r, w, w, &saturated, d, &sea, &[]).unwrap()
+    };
+    row(&mut log);
     let before = allocations();
     for _ in 0..1000 {
-        log.row(&s, &r, &wrenches, &wrenches, &saturated, &diagnostics, &[])
-            .unwrap();
+        row(&mut log);
     }
     let during = allocations() - before;
     log.finish().unwrap();

@@ -16,7 +16,9 @@ use thiserror::Error;
 
 use crate::geometry::{TowModel, VehicleModel};
 use crate::plant::Wrench;
-use crate::plant::{BodyState, CableCondition, CableState, Plant, PlantFault, PlantState};
+use crate::plant::{
+    BodyState, CableCondition, CableState, Environment, Plant, PlantFault, PlantState,
+};
 use crate::world::Model;
 
 /// Why a world cannot be run on the ideal plant.
@@ -298,6 +300,14 @@ impl IdealPlant {
 impl Plant for IdealPlant {
     fn state(&self) -> &PlantState {
         &self.state
+    }
+
+    fn environment(&self) -> Environment {
+        // its worlds have no waves or wind (refused), at most a uniform current
+        Environment {
+            water: self.current,
+            ..Environment::default()
+        }
     }
 
     fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault> {

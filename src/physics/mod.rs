@@ -27,7 +27,7 @@ use rapier2d_f64::prelude::*;
 use crate::chain::{Chain, ChainStep};
 use crate::hydro::{added_mass_force, drag_force, to_body};
 use crate::plant::Wrench;
-use crate::plant::{BodyState, Plant, PlantFault, PlantState, PlantTimings};
+use crate::plant::{BodyState, Environment, Plant, PlantFault, PlantState, PlantTimings};
 use crate::water::CurrentField;
 use crate::waves::{HullDrift, WaveField};
 use crate::wind::{wind_force, WindField};
@@ -250,6 +250,19 @@ impl RapierPlant {
 impl Plant for RapierPlant {
     fn state(&self) -> &PlantState {
         &self.state
+    }
+
+    fn environment(&self) -> Environment {
+        let (p, t) = (self.state.load.position, self.state.t);
+        let sea = self.waves.as_ref().map(|w| w.at(p, t)).unwrap_or_default();
+        Environment {
+            water: self.water.velocity(p) + sea.velocity,
+            elevation: sea.elevation,
+            wind: self
+                .wind
+                .as_ref()
+                .map_or(Vector2::zeros(), |w| w.velocity(t)),
+        }
     }
 
     fn step(&mut self, applied: &[Wrench]) -> Result<(), PlantFault> {

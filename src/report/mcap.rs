@@ -11,6 +11,7 @@
 //! | `/cable/<i>` of a chain cable | `flotilla.ChainCable` | the same, and load_tension (N), max_tension (N), bow (m), points (the free nodes' [x, y], m) |
 //! | `/tracking` | `flotilla.Tracking` | error (m), heading_error (rad, wrapped) |
 //! | `/controller/diagnostics` | `flotilla.Diagnostics` | the controller's diagnostics, when it has any |
+//! | `/sea` | `flotilla.Sea` | the sea at the load, when the world has one: `load_water_u`, `load_water_v` (m/s, with a current or waves), `load_eta` (m, with waves), `wind_u`, `wind_v` (m/s, with wind) |
 //! | `/obstacles` | `flotilla.Obstacles` | one message at the first row, when the world has obstacles: each one's shape and outline (its corners' [x, y], m; a circle's as a 48-gon) |
 //!
 //! Written uncompressed (the crate is built without its zstd and lz4 features), with chunks and
@@ -86,6 +87,16 @@ fn numbers_schema(title: &str, names: &[&str]) -> Value {
     object(
         title,
         &names.iter().map(|n| (*n, number())).collect::<Vec<_>>(),
+    )
+}
+
+/// Row `i` of named series as one object, {name: value}.
+fn row_of(series: &[(String, Vec<f64>)], i: usize) -> Value {
+    Value::Object(
+        series
+            .iter()
+            .map(|(n, v)| (n.clone(), json!(v[i])))
+            .collect(),
     )
 }
 
@@ -211,6 +222,16 @@ pub fn write_mcap<'a>(
         )?)
     };
 
+    let sea_names: Vec<&str> = log.sea.iter().map(|(n, _)| n.as_str()).collect();
+    let sea = if sea_names.is_empty() {
+        None
+    } else {
+        Some(schema(
+            "flotilla.Sea",
+            numbers_schema("flotilla.Sea", &sea_names),
+        )?)
+    };
+
     let obstacles_schema = if obstacles.is_empty() {
         None
     } else {
@@ -294,15 +315,12 @@ pub fn write_mcap<'a>(
         add(
             "/controller/diagnostics".into(),
             d,
-            Box::new(|i, _| {
-                Value::Object(
-                    log.diagnostics
-                        .iter()
-                        .map(|(n, v)| (n.clone(), json!(v[i])))
-                        .collect(),
-                )
-            }),
+            Box::new(|i, _| row_of(&log.diagnostics, i)),
         );
+    }
+
+    if let Some(s) = sea {
+        add("/sea".into(), s, Box::new(|i, _| row_of(&log.sea, i)));
     }
 
     let meta = BTreeMap::new();

@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use crate::control::Wrench;
-use crate::plant::PlantState;
+use crate::plant::{Environment, PlantState};
 use crate::record::{LogSchema, LogWriter};
 use crate::trajectory::ReferenceSample;
 
@@ -23,6 +23,8 @@ pub struct Frame<'a> {
     pub saturated: &'a [bool],
     /// Values in the order of the names given to [`Observer::start`].
     pub diagnostics: &'a [f64],
+    /// The water, waves and wind at the load at t.
+    pub environment: Environment,
     /// Each hull's clearance to the nearest obstacle at t (m; load first); empty without
     /// obstacles.
     pub clearance: &'a [f64],
@@ -75,6 +77,7 @@ impl<W: Write> Observer for LogObserver<W> {
                 f.applied,
                 f.saturated,
                 f.diagnostics,
+                &f.environment,
                 f.clearance,
             ),
             None => Ok(()),

@@ -290,6 +290,7 @@ impl Runner {
             saturated: &self.saturated,
             // the columns fixed at the first row; names set later are reported in the metrics
             diagnostics: &self.diagnostics.values()[..self.logged_diagnostics.unwrap_or(0)],
+            environment: self.plant.environment(),
             clearance: self.metrics.clearances(),
         };
         for o in observers.iter_mut() {

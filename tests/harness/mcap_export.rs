@@ -3,8 +3,9 @@
 //! `/vehicle/<i>/{pose,twist,command}`, per cable `/cable/<i>`, `/tracking`,
 //! `/controller/diagnostics`), each with message encoding `json` and a `jsonschema` schema
 //! (`foxglove.PoseInFrame` for poses); one message per log row on every channel, log times the
-//! log's `t` in ns, and values equal to the log's; the summary's statistics agree. `--mcap`
-//! with `--no-log` is refused with exit code 2.
+//! log's `t` in ns, and values equal to the log's; the summary's statistics agree; a world
+//! with waves and wind adds `/sea`, the log's sea columns row for row. `--mcap` with
+//! `--no-log` is refused with exit code 2.
 
 use crate::common;
 
@@ -133,4 +134,51 @@ fn run_mcap_matches_the_log() {
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("--mcap"), "{err}");
+}
+
+#[test]
+fn the_sea_reaches_run_mcap_as_its_own_topic() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mcap_sea");
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, out, err) = common::flotilla(&[
+        "run",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml"),
+        "--duration",
+        "2",
+        "--set",
+        "simulation.settle_time=1.0",
+        "--set",
+        "wind={speed=1.0,toward=0.5}",
+        "--set",
+        "water.waves={spectrum={kind=\"regular\",height=0.01,period=0.8},toward=0.3}",
+        "--out",
+        &dir.display().to_string(),
+        "--mcap",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let log = RunLog::read(&dir.join("log.csv")).unwrap();
+    let names: Vec<&str> = log.sea.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "load_water_u",
+            "load_water_v",
+            "load_eta",
+            "wind_u",
+            "wind_v"
+        ]
+    );
+    let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
+    let sea: Vec<serde_json::Value> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .filter(|m| m.channel.topic == "/sea")
+        .map(|m| serde_json::from_slice(&m.data).unwrap())
+        .collect();
+    assert_eq!(sea.len(), log.len());
+    for (i, msg) in sea.iter().enumerate() {
+        for (n, v) in &log.sea {
+            assert_eq!(msg[n.as_str()], v[i], "{n} at row {i}");
+        }
+    }
 }

@@ -25,6 +25,7 @@ mod plant_cables;
 mod plant_drag;
 mod plant_forces;
 mod plant_steady_tow;
+mod sea_log;
 mod tension_precision;
 mod waves;
 mod wind;
