@@ -1,11 +1,12 @@
-//! The waves (`[water.waves]`, `src/waves.rs`) against linear wave theory: a long record of a
+//! The waves (`[water.waves]`, `src/waves/`) against linear wave theory: a long record of a
 //! JONSWAP or Pierson–Moskowitz sea recovers its significant height (4√m₀, within 2 %) and
 //! its peak period (the Welch estimate's peak, within 5 %); a regular wave's surface orbital
 //! velocity and acceleration at a point are Airy's, a ω coth(kh) cos θ and its time
 //! derivative, with k the root of the dispersion relation (1e-9 relative); the drift force's
 //! mean over a long irregular record is Newman's Σ ½ρ g R² B a²; a free, unpowered hull in a
 //! regular head sea drifts at the speed its drag and the wall-sided drift force balance
-//! (within 5 %); a neutrally buoyant slack line moves with a long wave's orbital flow (within
+//! (within 5 %), in a beam sea between that speed and it plus the surface Stokes drift (the
+//! hull rides the orbital flow); a neutrally buoyant slack line moves with a long wave's orbital flow (within
 //! 1 %: the flow's inertia on its segments); the same seed raises the same sea (its own
 //! ChaCha stream, WAVE_STREAM) and the same run log, another seed another; bad values are refused by name,
 //! and the ideal plant refuses a world with waves.
@@ -206,13 +207,16 @@ fn the_mean_drift_force_of_an_irregular_sea_is_newmans_sum() {
     assert!(err < 0.01, "mean drift {mean:?} vs {want:?}");
 }
 
-#[test]
-fn a_free_hull_in_a_regular_head_sea_drifts_where_drag_balances_the_drift_force() {
-    // the paper tank's load alone, unpowered, its one vehicle's cable cut at the start
-    let (height, period) = (0.02, 0.8);
+/// A free hull in a regular wave of 2 cm and 0.8 s travelling toward `toward`, after it settled:
+/// the paper tank's load alone, unpowered (its one vehicle's cable cut at the start), heading
+/// east. Returns the drift speed along the wave's direction (from 12 s, over sixteen whole
+/// periods), the largest excursion across it from the start, the final heading and the world.
+fn free_hull_drift(toward: f64) -> (f64, f64, f64, flotilla::world::World) {
     let mut w = support::free_load(0.0);
     w.load.drag = support::paper().load.drag;
-    w.water.waves = Some(regular(height, period, None));
+    let mut sea = regular(0.02, 0.8, None);
+    sea.toward = toward;
+    w.water.waves = Some(sea);
     w.faults = vec![Fault::CableBreak { t: 0.0, vehicle: 0 }];
     w.simulation.duration = 28.0;
     w.vehicles[0].start = flotilla::world::VehicleStart::World {
@@ -226,46 +230,96 @@ fn a_free_hull_in_a_regular_head_sea_drifts_where_drag_balances_the_drift_force(
         heading: 0.0,
     };
     support::assert_valid(&w);
+    let (d, start) = (
+        Vector2::new(toward.cos(), toward.sin()),
+        Vector2::new(-10.0, 0.0),
+    );
     let mut r = support::runner(&w, Box::new(support::Idle));
-    let (mut t, mut x0) = (0.0, None);
-    let mut y_max: f64 = 0.0;
+    let (mut t, mut s0) = (0.0, None);
+    let mut across: f64 = 0.0;
     while r.step() {
         let s = r.plant().state();
         t = s.t;
-        y_max = y_max.max(s.load.position.y.abs());
+        let p = s.load.position - start;
+        across = across.max((p.y * d.x - p.x * d.y).abs());
         // from 12 s (over three drag time constants M/x_u = 3.3 s), over whole wave periods
-        if x0.is_none() && t >= 12.0 {
-            x0 = Some((t, s.load.position.x));
+        if s0.is_none() && t >= 12.0 {
+            s0 = Some((t, d.dot(&p)));
         }
-        if let Some((t0, _)) = x0 {
-            if t - t0 >= 16.0 * period - 1e-9 {
+        if let Some((t0, _)) = s0 {
+            if t - t0 >= 16.0 * 0.8 - 1e-9 {
                 break;
             }
         }
     }
-    let (t0, x_start) = x0.expect("reached 12 s");
-    let speed = (r.plant().state().load.position.x - x_start) / (t - t0);
-    // the prediction: the drift force ½ρ g R² B a², R² = 1 − e^{−2k·draft}, B the beam (a head
-    // sea), balanced by the drag x_u w + x_uu w²
-    let (omega, a) = (TAU / period, 0.5 * height);
+    let (t0, s_start) = s0.expect("reached 12 s");
+    let s = r.plant().state();
+    let speed = (d.dot(&(s.load.position - start)) - s_start) / (t - t0);
+    (speed, across, s.load.heading, w)
+}
+
+/// The drift force ½ρ g R² B a² on the paper tank's load (R² = 1 − e^{−2k·draft}) in the
+/// free-hull wave, with B its width across the wave, and the surface Stokes drift a²ωk.
+fn drift_force_and_stokes(b: f64) -> (f64, f64) {
+    let (omega, a) = (TAU / 0.8, 0.01);
     let k = omega * omega / GRAVITY;
     let draft = 0.10 / (1000.0 * 0.15 * 0.10);
-    let force = 0.5 * 1000.0 * GRAVITY * (1.0 - (-2.0 * k * draft).exp()) * 0.10 * a * a;
-    let (xu, xuu) = (w.load.drag.xu, w.load.drag.xuu);
-    let want = (-xu + (xu * xu + 4.0 * xuu * force).sqrt()) / (2.0 * xuu);
+    let force = 0.5 * 1000.0 * GRAVITY * (1.0 - (-2.0 * k * draft).exp()) * b * a * a;
+    (force, a * a * omega * k)
+}
+
+/// The speed w at which the drag c₁w + c₂w² balances `force`.
+fn balance(force: f64, c1: f64, c2: f64) -> f64 {
+    (-c1 + (c1 * c1 + 4.0 * c2 * force).sqrt()) / (2.0 * c2)
+}
+
+#[test]
+fn a_free_hull_in_a_regular_head_sea_drifts_where_drag_balances_the_drift_force() {
+    let (speed, sway, _, w) = free_hull_drift(0.0);
+    // the prediction: B the beam (a head sea), balanced by the surge drag x_u w + x_uu w²
+    let (force, stokes) = drift_force_and_stokes(0.10);
+    let want = balance(force, w.load.drag.xu, w.load.drag.xuu);
     eprintln!(
         "drift {:.3} mm/s vs the drag balance's {:.3}: {:+.2} % (the full Stokes drift a²ωk, \
          not in the planar model, would be {:.3} mm/s)",
         speed * 1e3,
         want * 1e3,
         100.0 * (speed / want - 1.0),
-        a * a * omega * k * 1e3
+        stokes * 1e3
     );
     // measured +1.04 % (99.922 vs 98.891 mm/s): the rest is the hull sampling the orbital
     // flow where it is, a part of the Stokes drift (docs/sea.md)
     assert!((speed / want - 1.0).abs() < 0.05, "drift {speed} vs {want}");
     // a head sea pushes straight: no sway
-    assert!(y_max < 1e-9, "the hull left its line by {y_max} m");
+    assert!(sway < 1e-9, "the hull left its line by {sway} m");
+}
+
+#[test]
+fn a_free_hull_in_a_regular_beam_sea_drifts_between_the_drift_forces_speed_and_that_plus_stokes() {
+    // the wave now from the hull's side (toward north, the hull heading east): the drift force
+    // takes the hull's length across the wave, B = L = 0.15 m, against the sway drag
+    // y_v w + y_vv w². Held by that strong drag the hull also rides the orbital flow, and
+    // sampling it where it is carries a part of the surface Stokes drift a²ωk (docs/sea.md):
+    // the speed lies between the force balance's and that plus the whole Stokes drift
+    let (speed, surge, heading, w) = free_hull_drift(std::f64::consts::FRAC_PI_2);
+    let (force, stokes) = drift_force_and_stokes(0.15);
+    let lo = balance(force, w.load.drag.yv, w.load.drag.yvv);
+    eprintln!(
+        "beam-sea drift {:.3} mm/s: the force balance's {:.3}, plus the Stokes drift {:.3}",
+        speed * 1e3,
+        lo * 1e3,
+        (lo + stokes) * 1e3
+    );
+    // measured 17.006 mm/s between 14.008 and 18.946 (it gathers 61 % of the Stokes drift;
+    // the head sea's hull, on its weak surge drag, about a fifth)
+    assert!(
+        speed > lo && speed < lo + stokes,
+        "drift {speed} outside [{lo}, {}]",
+        lo + stokes
+    );
+    // a beam sea pushes straight across: no surge, no turn
+    assert!(surge < 1e-9, "the hull surged by {surge} m");
+    assert!(heading.abs() < 1e-12, "the hull turned by {heading} rad");
 }
 
 #[test]
