@@ -212,25 +212,17 @@ pub fn write_mcap<'a>(
         "flotilla.Tracking",
         numbers_schema("flotilla.Tracking", &["error", "heading_error"]),
     )?;
-    let names: Vec<&str> = log.diagnostics.iter().map(|(n, _)| n.as_str()).collect();
-    let diagnostics = if names.is_empty() {
-        None
-    } else {
-        Some(schema(
-            "flotilla.Diagnostics",
-            numbers_schema("flotilla.Diagnostics", &names),
-        )?)
+    // a channel of named numbers (`numbers_schema`), when there are any
+    let mut named = |title: &str, series: &[(String, Vec<f64>)]| {
+        let names: Vec<&str> = series.iter().map(|(n, _)| n.as_str()).collect();
+        if names.is_empty() {
+            Ok(None)
+        } else {
+            schema(title, numbers_schema(title, &names)).map(Some)
+        }
     };
-
-    let sea_names: Vec<&str> = log.sea.iter().map(|(n, _)| n.as_str()).collect();
-    let sea = if sea_names.is_empty() {
-        None
-    } else {
-        Some(schema(
-            "flotilla.Sea",
-            numbers_schema("flotilla.Sea", &sea_names),
-        )?)
-    };
+    let diagnostics = named("flotilla.Diagnostics", &log.diagnostics)?;
+    let sea = named("flotilla.Sea", &log.sea)?;
 
     let obstacles_schema = if obstacles.is_empty() {
         None
