@@ -24,6 +24,12 @@
 //! it; the load's M/x_u lost the light loads; L over a boat's top speed kept the suite but lost
 //! `tension_allocation` and `kinematic` at field scale; the team's time constant kept both.
 //!
+//! The load's yaw loop (the backstepping's λ2 and k5) serves the cross-track loop, whose gains
+//! are carried by L and V; carried by T alone it fell behind it on a load that coasts longer
+//! than the tank's (a 0.5 kg load: T 3.1× the tank's, λ2 a ninth, the tan curve 0.10 m off), so
+//! it is carried by the faster of T and the reference's time L/V ([`Dim::InnerRate`]). At field
+//! scale L/V is the slower (6× the tank's against T's 1.7×): nothing there changed.
+//!
 //! [`ReferenceSpec::nominal_speed`]: crate::trajectory::ReferenceSpec::nominal_speed
 
 use crate::trajectory::ReferenceSpec;
@@ -152,7 +158,14 @@ impl Scales {
             self.force / tank.force,
             self.yaw_time / tank.yaw_time,
         );
+        // the load's yaw loop by the faster of the tow's time and the reference's own, L/V:
+        // the cross-track loop it serves is carried by L and V (k2 in 1/m², k3 in 1/m), so on
+        // a load that coasts longer than the tank's the yaw loop carried by T alone fell behind
+        // it (docs/results.md, "A load that coasts")
+        let inner = t.min((self.length / self.speed) / (tank.length / tank.speed));
         match dim {
+            Dim::InnerRate => 1.0 / inner,
+            Dim::InnerRate2 => 1.0 / (inner * inner),
             Dim::YawRate => 1.0 / y,
             Dim::Rate => 1.0 / t,
             Dim::Rate2 => 1.0 / (t * t),
@@ -200,6 +213,11 @@ fn yaw_time(inertia: f64, torque: f64) -> f64 {
 pub enum Dim {
     /// 1/s of a vehicle's own yaw (a heading loop's natural frequency): by the yaw time.
     YawRate,
+    /// 1/s of the load's yaw loop, which serves the cross-track loop: by the faster of the time
+    /// T and the reference's time L/V.
+    InnerRate,
+    /// 1/s² of the load's yaw loop (as [`Dim::InnerRate`]).
+    InnerRate2,
     /// 1/s (a rate, a loop's natural frequency, a gain on a speed error).
     Rate,
     /// 1/s² (a gain on a position error giving an acceleration).
@@ -348,6 +366,8 @@ mod tests {
             Dim::Time2,
             Dim::PerSpeed2,
             Dim::YawRate,
+            Dim::InnerRate,
+            Dim::InnerRate2,
             Dim::Rate,
             Dim::Rate2,
             Dim::Time,

@@ -167,23 +167,30 @@ fn near_ideal_rapier_world_matches_the_ideal_plant_to_a_millimetre() {
         "near-ideal world: settled rms rapier {:.3e} m, ideal {:.3e} m, gap {gap:.3e} m",
         rapier.tracking_rms_settled_m, ideal.tracking_rms_settled_m
     );
-    // measured: 1.7e-4 m on Rapier and on the ideal plant
-    assert!(ideal.tracking_rms_settled_m <= 2.5e-4);
+    // measured: 3.13e-4 m on Rapier and on the ideal plant (6.9e-5 m while the load's yaw loop
+    // was carried by T alone: this world's linear drag makes T 1.39× the tank's, and its λ2 and
+    // k5 ran at 0.52 and 0.72 of the tank's; now at the tank's, as L/V is the tank's — the price
+    // of the coasting loads' fix, docs/results.md "A load that coasts")
+    assert!(
+        ideal.tracking_rms_settled_m <= 3.5e-4,
+        "ideal: settled rms {} m",
+        ideal.tracking_rms_settled_m
+    );
     assert!(gap <= 1e-3, "gap {gap:.3e} m");
 }
 
 #[test]
 fn hitch_aware_law_keeps_stern_hitched_cables_taut_on_a_stiff_keel() {
     // the near-ideal Rapier world (linear drag, stiff keel, no lag) with the cables moved to the
-    // sterns: the extended law settles to 1.7e-4 m with no slack event, the published one to
-    // 6.6e-4 m with 6 slack events (measured)
+    // sterns: the extended law settles to 3.13e-4 m with no slack event (6.6e-5 m with its yaw
+    // loop carried by T, as above), the published one to 6.6e-4 m with 6 slack events (measured)
     let mut w = near_ideal();
     for v in &mut w.vehicles {
         v.cable.vehicle_attach = [-0.06, 0.0];
     }
     let (m, _) = run(&w, false);
     assert!(
-        m.tracking_rms_settled_m <= 2.5e-4,
+        m.tracking_rms_settled_m <= 3.5e-4,
         "settled rms {} m",
         m.tracking_rms_settled_m
     );

@@ -1,7 +1,8 @@
 //! A controller's dimensional defaults carry no tank units (`flotilla::control::scale`): a
 //! parameter the world file does not state is its tank value carried by its dimension to the
 //! world's scales, so a field-scale tow (Heron-class boats, a 300 kg barge, 10 m lines, 0.5 m/s:
-//! `worlds/harbour_tow.toml`, and variants of it) runs with the defaults and no retuning, while
+//! `worlds/harbour_tow.toml`, and variants of it) and a tank load that coasts five times longer
+//! than the tank's run with the defaults and no retuning, while
 //! a value the user states, or a controller built in code, is used as it is.
 
 use crate::support;
@@ -77,6 +78,26 @@ fn three_boats_tow_a_pontoon_round_a_marina_with_slack_recovery_at_its_defaults(
     .expect("bundled world");
     let e = settled(&w, "geometric_recovery");
     assert!(e < 0.04, "settled RMS {e} m");
+}
+
+#[test]
+fn a_tank_load_that_coasts_five_times_longer_is_tracked_at_the_defaults() {
+    // a 0.5 kg load with the tank load's drag (M/x_u 16.7 s): the tow's time T is 3.1× the
+    // tank's. Measured (geometric, tan curve): 5.4 mm settled with the tank load's inertia,
+    // 5.0 mm with five times it; with the load's yaw loop carried by T as well (λ2 a ninth, k5
+    // a third of the tank's) 102 mm and 34 mm
+    for inertia in ["1.0e-4", "5.0e-4"] {
+        let w = load_world(
+            concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
+            &[
+                "load.mass=0.5".to_string(),
+                format!("load.inertia={inertia}"),
+            ],
+        )
+        .expect("bundled world");
+        let e = settled(&w, "geometric");
+        assert!(e < 0.007, "inertia {inertia}: settled RMS {e} m");
+    }
 }
 
 #[test]

@@ -237,6 +237,18 @@ fn the_standard_suite_has_at_least_48_valid_scenarios() {
 }
 
 #[test]
+fn the_loads_suite_plans_72_coasting_loads_for_every_controller() {
+    let reg = Registry::builtin();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/loads.toml");
+    let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
+    // four paths × N = 2, 3 × three masses × three inertias
+    assert_eq!(plan.cells, 72, "{} scenarios", plan.cells);
+    assert_eq!(plan.families.len(), 4);
+    assert_eq!(plan.controllers.len(), reg.names().split(", ").count());
+    assert_eq!(plan.success.settled_rms_max, 0.02);
+}
+
+#[test]
 fn the_standard_suite_plans_24_chain_scenarios_with_every_line_set() {
     let reg = Registry::builtin();
     let plan = Plan::load_suite(Path::new(STANDARD), &reg).unwrap_or_else(|e| panic!("{e}"));
