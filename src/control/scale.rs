@@ -27,8 +27,9 @@
 //! The load's yaw loop (the backstepping's λ2 and k5) serves the cross-track loop, whose gains
 //! are carried by L and V; carried by T alone it fell behind it on a load that coasts longer
 //! than the tank's (a 0.5 kg load: T 3.1× the tank's, λ2 a ninth, the tan curve 0.10 m off), so
-//! it is carried by the faster of T and the reference's time L/V ([`Dim::InnerRate`]). At field
-//! scale L/V is the slower (6× the tank's against T's 1.7×): nothing there changed.
+//! it is carried by the faster of T and the reference's time L/V ([`Dim::InnerRate`]). On
+//! `harbour_tow` L/V is the slower (6× the tank's against T's 1.7×) and nothing changed; under
+//! the 600 and 1000 kg barges on 5 m lines it is the faster, and they settled closer.
 //!
 //! [`ReferenceSpec::nominal_speed`]: crate::trajectory::ReferenceSpec::nominal_speed
 
