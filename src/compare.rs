@@ -147,6 +147,7 @@ impl Observer for Trace {
             .push((f.state.t, (p - f.reference.position).norm()));
         if let Some(t) = &mut self.track {
             t.push(f.state, f.reference);
+            t.push_environment(&f.environment);
         }
         Ok(())
     }

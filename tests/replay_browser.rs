@@ -1,5 +1,5 @@
 //! Pins that `replay.html` works in a real browser: headless Debian `chromium` opens the replay
-//! of a paper-tank run (`flotilla run --replay`), the page becomes ready with no console error
+//! of a paper-tank run (`flotilla run --replay`, and one in waves and wind), the page becomes ready with no console error
 //! or uncaught exception (the page counts them from its first script on), its tank canvas is
 //! not blank, pressing play (the page's `#autoplay` clicks the play button) advances the
 //! displayed time, and a screenshot is written. The page's state comes back through
@@ -110,28 +110,30 @@ fn shown_time(s: &serde_json::Value, key: &str) -> f64 {
         .unwrap_or_else(|_| panic!("{key}: `{text}`"))
 }
 
-#[test]
-#[ignore = "needs chromium: cargo test --test replay_browser -- --ignored (.ci/run does)"]
-fn chromium_renders_the_paper_tank_replay_and_play_advances_time() {
-    let browser = chromium();
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("replay_browser");
+/// Runs the paper tank with `args` and `--replay` into a fresh `name` directory; returns the
+/// directory and the page's `file://` URL.
+fn replay_of(name: &str, args: &[&str]) -> (PathBuf, String) {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let run = dir.join("run");
-    let (code, out, err) = common::flotilla(&[
+    let run_s = run.display().to_string();
+    let mut all = vec![
         "run",
         concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml"),
-        "--duration",
-        "20",
-        "--out",
-        &run.display().to_string(),
-        "--replay",
-    ]);
+    ];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--out", &run_s, "--replay"]);
+    let (code, out, err) = common::flotilla(&all);
     assert_eq!(code, 0, "{out}{err}");
     let page = run.join("replay.html");
     let url = format!("file://{}", page.canonicalize().unwrap().display());
-    eprintln!("chromium: {}", browser.display());
+    (dir, url)
+}
 
+/// Plays the page at `url` at 4× under a 3 s virtual clock and dumps its DOM: the page's status
+/// and the DOM, once the page is checked ready, free of errors and not blank.
+fn played(dir: &Path, url: &str) -> (serde_json::Value, String) {
     let dom = headless(
         &dir.join("profile-dom"),
         &format!("{url}#autoplay&speed=4"),
@@ -147,9 +149,19 @@ fn chromium_renders_the_paper_tank_replay_and_play_advances_time() {
     eprintln!("page status: {s}");
     assert_eq!(s["ready"], true, "{s}");
     assert_eq!(s["errors"], 0, "console errors or exceptions: {s}");
-    assert_eq!(s["runs"], 1);
     let non_blank = s["non_blank"].as_f64().unwrap();
     assert!(non_blank > 0.3, "the tank view is (nearly) blank: {s}");
+    (s, dom)
+}
+
+#[test]
+#[ignore = "needs chromium: cargo test --test replay_browser -- --ignored (.ci/run does)"]
+fn chromium_renders_the_paper_tank_replay_and_play_advances_time() {
+    let browser = chromium();
+    eprintln!("chromium: {}", browser.display());
+    let (dir, url) = replay_of("replay_browser", &["--duration", "20"]);
+    let (s, _) = played(&dir, &url);
+    assert_eq!(s["runs"], 1);
     let (before, after) = (shown_time(&s, "start_shown"), shown_time(&s, "shown"));
     assert_eq!(before, 0.0, "{s}");
     assert!(
@@ -174,4 +186,26 @@ fn chromium_renders_the_paper_tank_replay_and_play_advances_time() {
         let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/img/replay.png");
         std::fs::copy(&png, docs).unwrap();
     }
+}
+
+#[test]
+#[ignore = "needs chromium: cargo test --test replay_browser -- --ignored (.ci/run does)"]
+fn chromium_plays_a_replay_with_waves_and_wind_without_errors() {
+    // the sea's arrows and the elevation's caption run only where the world has a sea
+    let (dir, url) = replay_of(
+        "replay_browser_sea",
+        &[
+            "--duration",
+            "6",
+            "--set",
+            "simulation.settle_time=1.0",
+            "--set",
+            "water.waves={spectrum={kind=\"jonswap\",hs=0.01,tp=0.8},toward=0.5}",
+            "--set",
+            "wind={speed=2.0,toward=1.0}",
+        ],
+    );
+    let (_, dom) = played(&dir, &url);
+    assert!(dom.contains("water at the load"), "no water legend");
+    assert!(dom.contains("wind (top left"), "no wind legend");
 }

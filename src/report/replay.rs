@@ -2,8 +2,9 @@
 //! more runs on a canvas: the tank, the reference path, the load and vehicle hulls to scale
 //! with their headings, the cables coloured by tension and dashed when slack (a chain cable
 //! drawn through its nodes, so a slack line shows its shape), snap and break
-//! markers, the load's trail, and live plots of tracking error and tensions. Several runs are
-//! overlaid, one colour each.
+//! markers, the load's trail, the sea (an arrow for the water's velocity at the load, one for
+//! the wind, the waves' elevation at the load in the caption) where the world has one, and live
+//! plots of tracking error and tensions. Several runs are overlaid, one colour each.
 //!
 //! A run is a [`Track`]: read back from a run directory (`log.csv` for the motion,
 //! `manifest.json`'s resolved world for the geometry), or recorded from plant states (how
@@ -20,7 +21,8 @@ use serde_json::json;
 
 use super::error::{io_error, write_error, ReportError};
 use crate::manifest::RunManifest;
-use crate::plant::{CableCondition, PlantState};
+use crate::plant::{CableCondition, Environment, PlantState};
+use crate::record::{LogSchema, ELEVATION, WATER, WIND};
 use crate::runlog::RunLog;
 use crate::trajectory::ReferenceSample;
 use crate::world::{Pose2, World};
@@ -53,6 +55,9 @@ pub struct Track {
     /// Per cable, its free nodes' positions, sample after sample (x, y of each node from the
     /// vehicle's end; `NaN` once broken); empty for a cable that is not a chain.
     pub shape: Vec<Vec<f64>>,
+    /// The sea at the load as the log has it: (column, values) for those of `load_water_u`,
+    /// `load_water_v`, `load_eta`, `wind_u`, `wind_v` the world has, in log order.
+    pub sea: Vec<(String, Vec<f64>)>,
 }
 
 impl Track {
@@ -77,6 +82,27 @@ impl Track {
                 })
                 .collect(),
             shape: vec![Vec::new(); n],
+            sea: LogSchema::for_world(world, &[])
+                .sea()
+                .into_iter()
+                .map(|c| (c.to_owned(), Vec::new()))
+                .collect(),
+        }
+    }
+
+    /// Appends the sea at the load at the instant of the last [`Track::push`] (the columns
+    /// the world has; nothing for a still, windless world).
+    pub fn push_environment(&mut self, e: &Environment) {
+        for (column, values) in &mut self.sea {
+            let v = match column.as_str() {
+                c if c == WATER[0] => e.water.x,
+                c if c == WATER[1] => e.water.y,
+                c if c == ELEVATION => e.elevation,
+                c if c == WIND[0] => e.wind.x,
+                c if c == WIND[1] => e.wind.y,
+                _ => f64::NAN,
+            };
+            values.push(v);
         }
     }
 
@@ -141,6 +167,7 @@ impl Track {
                     None => Vec::new(),
                 })
                 .collect(),
+            sea: log.sea.clone(),
         }
     }
 
@@ -366,6 +393,17 @@ fn run_json(track: &Track, index: usize, pos_dec: usize, out: &mut String) -> f6
         serde_json::to_string(&track.chain_nodes).unwrap_or_else(|_| "[]".into())
     );
     let _ = write!(out, ",\"error\":{}", pick(&error, pos_dec + 1));
+    // the sea at the load: velocities to 0.1 mm/s, the elevation to 10 µm
+    let sea: Vec<String> = track
+        .sea
+        .iter()
+        .filter(|(_, v)| v.len() == track.t.len())
+        .map(|(c, v)| {
+            let dec = if c == ELEVATION { 5 } else { 4 };
+            format!("{}:{}", json!(c), pick(&|i| v[i], dec))
+        })
+        .collect();
+    let _ = write!(out, ",\"sea\":{{{}}}", sea.join(","));
     let events: Vec<String> = events.into_iter().map(|e| e.1).collect();
     let _ = write!(out, ",\"events\":[{}]}}", events.join(","));
     peak

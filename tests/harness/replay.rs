@@ -4,7 +4,8 @@
 //! whose frames are the log decimated to at most 30 per simulated second; a 60 s paper-tank run
 //! stays under 400 kB; several run directories, or the controllers of a comparison, are
 //! overlaid one run each; snap and break events are found at the full log rate, so
-//! decimation loses none; a directory without a manifest is refused with exit code 2.
+//! decimation loses none; the sea at the load (water, waves' elevation, wind) rides along
+//! where the world has one; a directory without a manifest is refused with exit code 2.
 
 use crate::support::scratch;
 
@@ -175,6 +176,92 @@ fn compare_replay_overlays_every_controller() {
     assert_eq!(runs.len(), 2);
     assert_eq!(runs[1]["label"], "formation_pd");
     assert_eq!(runs[0]["t"].as_array().unwrap().len(), 61, "3 s at 20 Hz");
+}
+
+/// The world overrides of a sea: tank-scale waves and a mean wind.
+const SEA: [&str; 4] = [
+    "--set",
+    "water.waves={spectrum={kind=\"jonswap\",hs=0.01,tp=0.8},toward=0.5}",
+    "--set",
+    "wind={speed=2.0,toward=1.0}",
+];
+
+#[test]
+fn the_sea_reaches_the_replay_from_the_log_and_from_a_comparison() {
+    // a still, windless world carries no sea
+    let still = scratch("replay_still_sea");
+    run(&still, "2", &["--replay"]);
+    let d = data(&std::fs::read_to_string(still.join("replay.html")).unwrap());
+    assert_eq!(d["runs"][0]["sea"], serde_json::json!({}));
+
+    // waves and wind: each frame's sea is the log row's, to the page's rounding
+    let dir = scratch("replay_sea");
+    let mut extra = vec!["--replay"];
+    extra.extend_from_slice(&SEA);
+    run(&dir, "3", &extra);
+    let html = std::fs::read_to_string(dir.join("replay.html")).unwrap();
+    assert!(html.contains("water at the load") && html.contains("'wind '"));
+    let sea = &data(&html)["runs"][0]["sea"];
+    let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
+    let mut lines = log.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let columns = [
+        "load_water_u",
+        "load_water_v",
+        "load_eta",
+        "wind_u",
+        "wind_v",
+    ];
+    assert_eq!(sea.as_object().unwrap().len(), columns.len(), "{sea}");
+    for c in columns {
+        let k = header.iter().position(|h| *h == c).expect(c);
+        let page: Vec<f64> = serde_json::from_value(sea[c].clone()).expect(c);
+        assert_eq!(page.len(), rows.len(), "{c}: one value a frame at 20 Hz");
+        // velocities to 1e-4 m/s, the elevation to 1e-5 m
+        let half = if c == "load_eta" { 0.5e-5 } else { 0.5e-4 };
+        for (p, row) in page.iter().zip(&rows) {
+            assert!(
+                (p - row[k]).abs() <= half * (1.0 + 1e-9),
+                "{c}: {p} against {}",
+                row[k]
+            );
+        }
+        assert!(page.iter().any(|v| *v != 0.0), "{c} is all zero");
+    }
+
+    // a comparison records the same sea from its frames
+    let cmp = scratch("replay_sea_compare");
+    let mut args = vec![
+        "compare".to_string(),
+        paper_tank(),
+        "--controllers".into(),
+        "geometric".into(),
+        "--set".into(),
+        "simulation.duration=3.0".into(),
+        "--set".into(),
+        "simulation.settle_time=1.0".into(),
+        "--replay".into(),
+        "--out".into(),
+        cmp.display().to_string(),
+    ];
+    args.extend(SEA.iter().map(|s| s.to_string()));
+    let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+    let (code, out, err) = common::flotilla(&args);
+    assert_eq!(code, 0, "{out}{err}");
+    let d = data(&std::fs::read_to_string(cmp.join("replay.html")).unwrap());
+    let csea = &d["runs"][0]["sea"];
+    for c in columns {
+        assert_eq!(csea[c].as_array().map(|a| a.len()), Some(rows.len()), "{c}");
+    }
+    // the mean wind is the world's, whatever the seed
+    assert_eq!(csea["wind_u"][0], sea["wind_u"][0]);
 }
 
 /// A 240 Hz synthetic track whose cable 0 is slack on (0.5 s, 0.51 s) — a 2-sample stretch
