@@ -237,7 +237,7 @@ fn the_standard_suite_has_at_least_48_valid_scenarios() {
 }
 
 #[test]
-fn the_loads_suite_plans_72_coasting_loads_for_every_controller() {
+fn the_loads_suites_plan_72_coasting_loads_each() {
     let reg = Registry::builtin();
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/loads.toml");
     let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
@@ -246,6 +246,11 @@ fn the_loads_suite_plans_72_coasting_loads_for_every_controller() {
     assert_eq!(plan.families.len(), 4);
     assert_eq!(plan.controllers.len(), reg.names().split(", ").count());
     assert_eq!(plan.success.settled_rms_max, 0.02);
+    // and its realistic twin: N = 2, 4, the geometric family, two seeds
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/loads_realism.toml");
+    let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(plan.cells, 72, "{} scenarios", plan.cells);
+    assert_eq!((plan.controllers.len(), plan.seeds), (2, 2));
 }
 
 #[test]
