@@ -199,9 +199,9 @@ fn the_team_size_axis_gives_n_vehicles() {
 fn the_standard_suite_has_at_least_48_valid_scenarios() {
     let reg = Registry::builtin();
     let plan = Plan::load_suite(Path::new(STANDARD), &reg).unwrap_or_else(|e| panic!("{e}"));
-    // 149 scenarios (50 reference × N × hitch, 6 circle sizes, 38 perturbed, 24 on chains,
-    // 6 with every imperfection, 6 wide fans, 19 at field scale)
-    assert_eq!(plan.cells, 149, "{} scenarios", plan.cells);
+    // 157 scenarios (50 reference × N × hitch, 6 circle sizes, 38 perturbed, 24 on chains,
+    // 6 with every imperfection, 6 wide fans, 8 loads that coast, 19 at field scale)
+    assert_eq!(plan.cells, 157, "{} scenarios", plan.cells);
     assert!(plan.seeds >= 3);
     let names: Vec<String> = reg.names().split(", ").map(String::from).collect();
     assert_eq!(
