@@ -41,6 +41,24 @@ struct SeaColumns {
     wind: bool,
 }
 
+impl SeaColumns {
+    /// The values of these columns at `e`, in log order (the one mapping of the sea to its
+    /// columns: the log writer and the replay's track both read it).
+    fn values(self, e: &Environment) -> impl Iterator<Item = f64> {
+        let (w, h, a) = (self.water, self.elevation, self.wind);
+        [
+            (w, e.water.x),
+            (w, e.water.y),
+            (h, e.elevation),
+            (a, e.wind.x),
+            (a, e.wind.y),
+        ]
+        .into_iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, v)| v)
+    }
+}
+
 /// The reference's columns, in log order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RefField {
@@ -384,6 +402,11 @@ impl LogSchema {
         }
     }
 
+    /// The values of [`LogSchema::sea`]'s columns at `e`, in the same order.
+    pub fn sea_values(&self, e: &Environment) -> impl Iterator<Item = f64> {
+        self.sea.values(e)
+    }
+
     /// The sea's columns this log has (`load_water_u`, `load_water_v`, `load_eta`, `wind_u`,
     /// `wind_v`, those of them the world calls for), in log order.
     pub fn sea(&self) -> Vec<&'static str> {
@@ -539,16 +562,8 @@ impl<W: Write> LogWriter<W> {
                 }
             }
         }
-        if self.sea.water {
-            self.num(sea.water.x)?;
-            self.num(sea.water.y)?;
-        }
-        if self.sea.elevation {
-            self.num(sea.elevation)?;
-        }
-        if self.sea.wind {
-            self.num(sea.wind.x)?;
-            self.num(sea.wind.y)?;
+        for v in self.sea.values(sea) {
+            self.num(v)?;
         }
         if self.clearance {
             for i in 0..=s.vehicles.len() {

@@ -22,7 +22,7 @@ use serde_json::json;
 use super::error::{io_error, write_error, ReportError};
 use crate::manifest::RunManifest;
 use crate::plant::{CableCondition, Environment, PlantState};
-use crate::record::{LogSchema, ELEVATION, WATER, WIND};
+use crate::record::{LogSchema, ELEVATION};
 use crate::runlog::RunLog;
 use crate::trajectory::ReferenceSample;
 use crate::world::{Pose2, World};
@@ -58,12 +58,15 @@ pub struct Track {
     /// The sea at the load as the log has it: (column, values) for those of `load_water_u`,
     /// `load_water_v`, `load_eta`, `wind_u`, `wind_v` the world has, in log order.
     pub sea: Vec<(String, Vec<f64>)>,
+    /// The world's log columns, whose sea columns `sea` follows.
+    columns: LogSchema,
 }
 
 impl Track {
     /// An empty track for `world`'s vehicles and cables.
     pub fn new(label: &str, world: &World) -> Track {
         let n = world.vehicles.len();
+        let columns = LogSchema::for_world(world, &[]);
         Track {
             label: label.to_string(),
             world: world.clone(),
@@ -82,26 +85,19 @@ impl Track {
                 })
                 .collect(),
             shape: vec![Vec::new(); n],
-            sea: LogSchema::for_world(world, &[])
+            sea: columns
                 .sea()
                 .into_iter()
                 .map(|c| (c.to_owned(), Vec::new()))
                 .collect(),
+            columns,
         }
     }
 
     /// Appends the sea at the load at the instant of the last [`Track::push`] (the columns
     /// the world has; nothing for a still, windless world).
     pub fn push_environment(&mut self, e: &Environment) {
-        for (column, values) in &mut self.sea {
-            let v = match column.as_str() {
-                c if c == WATER[0] => e.water.x,
-                c if c == WATER[1] => e.water.y,
-                c if c == ELEVATION => e.elevation,
-                c if c == WIND[0] => e.wind.x,
-                c if c == WIND[1] => e.wind.y,
-                _ => f64::NAN,
-            };
+        for ((_, values), v) in self.sea.iter_mut().zip(self.columns.sea_values(e)) {
             values.push(v);
         }
     }
@@ -168,6 +164,7 @@ impl Track {
                 })
                 .collect(),
             sea: log.sea.clone(),
+            columns: LogSchema::for_world(world, &[]),
         }
     }
 
