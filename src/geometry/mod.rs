@@ -161,12 +161,22 @@ impl TowModel {
 
     /// The cable quantities of cable i (needs ν = (v, ω, ω_1..ω_N)).
     pub fn cable_terms(&self, q: &DVector<f64>, nu: &DVector<f64>, i: usize) -> CableTerms {
-        let (_, th) = Self::load_pose(q);
-        let (_, thi) = Self::vehicle_pose(q, i);
+        let (p, th) = Self::load_pose(q);
+        let (pi, thi) = Self::vehicle_pose(q, i);
         let d = self.tow_offset;
         let h = self.vehicles[i].hitch;
-        let r = self.hitch_point(q, i) - self.attach_point(q);
-        let (uu, nn, ui, ni) = (u(th), n(th), u(thi), n(thi));
+        // each angle's sine and cosine once (the same values as `u` and `n` give: this runs
+        // several times per model evaluation, and its trigonometry was most of a predictor's
+        // cost)
+        let (s, c) = th.sin_cos();
+        let (si, ci) = thi.sin_cos();
+        let (uu, nn, ui, ni) = (
+            Vector2::new(c, s),
+            Vector2::new(-s, c),
+            Vector2::new(ci, si),
+            Vector2::new(-si, ci),
+        );
+        let r = (pi + h * ui) - (p + d * uu);
         let (a, c, b, e) = (r.dot(&uu), r.dot(&nn), r.dot(&ui), r.dot(&ni));
         let (v, w, wi) = (nu[0], nu[1], nu[2 + i]);
         let beta = a / b;
@@ -230,12 +240,37 @@ impl TowModel {
         nu_dot: &mut DVector<f64>,
         tensions: &mut [f64],
     ) {
+        self.reduced_dynamics_by(nu, inputs, nu_dot, tensions, |i| self.cable_terms(q, nu, i));
+    }
+
+    /// [`Self::reduced_dynamics`] from the cable terms already evaluated at (q, ν), `terms[i]`
+    /// for cable i: a caller that varies only the inputs (a Jacobian's input columns) evaluates
+    /// the geometry, and its trigonometry, once.
+    pub fn reduced_dynamics_from(
+        &self,
+        terms: &[CableTerms],
+        nu: &DVector<f64>,
+        inputs: &Inputs,
+        nu_dot: &mut DVector<f64>,
+        tensions: &mut [f64],
+    ) {
+        self.reduced_dynamics_by(nu, inputs, nu_dot, tensions, |i| terms[i]);
+    }
+
+    fn reduced_dynamics_by(
+        &self,
+        nu: &DVector<f64>,
+        inputs: &Inputs,
+        nu_dot: &mut DVector<f64>,
+        tensions: &mut [f64],
+        terms: impl Fn(usize) -> CableTerms,
+    ) {
         let (v, w) = (nu[0], nu[1]);
         // vehicle i: its cable terms, φ_i = f_i − c_{v,i} v_i − m_i κ_i, and its ω_i row
         // (J_i + m_i η_i²) ω̇_i + m_i η_i (β_i v̇ + γ_i ω̇) = R_i, R_i = τ_i − c_{ω,i} ω_i + η_i φ_i
         let vehicle = |i: usize| {
             let veh = &self.vehicles[i];
-            let t = self.cable_terms(q, nu, i);
+            let t = terms(i);
             let phi = inputs[i].0 - veh.surge_drag(t.v_i) - veh.mass * t.kappa;
             let jj = veh.inertia + veh.mass * t.eta * t.eta;
             let ri = inputs[i].1 - veh.yaw_drag(nu[2 + i]) + t.eta * phi;

@@ -2,7 +2,8 @@
 //! paper tank every request it sends is inside each thruster's box, so no tick saturates, and it
 //! tracks to millimetres on both plants; its planned tensions stay in [T_min, T_max] whenever the
 //! hard QP solved; a tension box no plan can meet is a flagged soft QP, never a failed run; bad
-//! parameters and plants it cannot describe are clear errors.
+//! parameters and plants it cannot describe are clear errors; its two QP solvers (the dual
+//! active-set default and clarabel's interior point) give the same run.
 
 use crate::support;
 
@@ -95,6 +96,30 @@ fn planned_tensions_stay_in_their_box_when_the_hard_qp_solved() {
         }
     }
     assert!(checked > 1000, "{checked} planned tensions checked");
+}
+
+#[test]
+fn the_active_set_and_interior_point_qps_give_the_same_run() {
+    // the dual active-set method (the default, issue 31's fast MPC) ends at the exact optimum
+    // of each tick's QP, clarabel within its 1e-6 tolerances: the same run to those digits
+    let w = support::paper();
+    let (m_as, log_as) = support::run_logged(&w, false, "mpc");
+    let mut w_ip = w.clone();
+    with_params(&mut w_ip, "qp = \"interior_point\"");
+    let (m_ip, log_ip) = support::run_logged(&w_ip, false, "mpc");
+    let apart = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+    };
+    // measured: the load's paths 3.6e-9 m apart, the planned tensions 4.1e-8 N
+    let path = apart(&log_as.load.x, &log_ip.load.x).max(apart(&log_as.load.y, &log_ip.load.y));
+    assert!(path <= 1e-7, "the load's paths {path:.2e} m apart");
+    for name in ["T0_plan", "T1_plan"] {
+        let d = apart(series(&log_as, name), series(&log_ip, name));
+        assert!(d <= 1e-6, "{name} {d:.2e} N apart");
+    }
+    assert_eq!(m_as.slack_fraction_settled, m_ip.slack_fraction_settled);
 }
 
 #[test]

@@ -28,12 +28,19 @@ impl Residuals<'_> {
         for c in 0..cols {
             self.row[c] = self.g[(a, c)] - b.map_or(0.0, |b| self.g[(b, c)]);
         }
-        let rv = self.row.rows(0, cols);
-        self.hess
-            .view_mut((0, 0), (cols, cols))
-            .ger(2.0 * w, &rv, &rv, 1.0);
+        // the upper triangle only (mirrored once the tracking costs are in), skipping the
+        // row's zeros
+        let n = self.hess.nrows();
+        let rv = self.row.as_slice();
+        let hs = self.hess.as_mut_slice();
         for c in 0..cols {
-            self.grad[c] += 2.0 * w * res * self.row[c];
+            let f = 2.0 * w * rv[c];
+            if f != 0.0 {
+                for (h, x) in hs[c * n..c * n + c + 1].iter_mut().zip(&rv[..c + 1]) {
+                    *h += f * x;
+                }
+            }
+            self.grad[c] += 2.0 * w * res * rv[c];
         }
     }
 }
@@ -108,6 +115,12 @@ impl Work {
                 );
             }
         }
+        let nz = self.hess.nrows();
+        for c in 0..nz {
+            for r in c + 1..nz {
+                self.hess[(r, c)] = self.hess[(c, r)];
+            }
+        }
         // input cost in capacity units, per step k with its block's z_b(k):
         // r_rate (d̄_k + z_b(k) − z_b(k−1))² + (r_effort (ū_k/S + z_b(k))² + r_step z_b(k)²)
         let blk = |k: usize| k / self.hold;
@@ -165,24 +178,42 @@ impl Work {
         for k in 0..hz {
             let g = &self.g[k];
             let cols = (blk(k) + 1) * m;
-            for i in 0..nv {
-                for c in 0..cols {
-                    let mut v = 0.0;
-                    for j in 0..ns {
-                        v += self.ts[k][(i, j)] * g[(j, c)];
+            // per column c of G_k: δT = T_s G_k[..ns, c] + T_w (1−β) G_k[ns.., c] (+ the
+            // step's own inputs), summed over the Jacobians' contiguous columns
+            let (ts, tw) = (self.ts[k].as_slice(), self.tw[k].as_slice());
+            for c in 0..cols {
+                let gc = &g.as_slice()[c * nx..(c + 1) * nx];
+                let v = &mut self.t_col[..nv];
+                v.fill(0.0);
+                for (j, &gj) in gc[..ns].iter().enumerate() {
+                    if gj != 0.0 {
+                        for (vi, t) in v.iter_mut().zip(&ts[j * nv..(j + 1) * nv]) {
+                            *vi += t * gj;
+                        }
                     }
-                    for cc in 0..m {
-                        let vc = self.veh[cc / 2];
-                        v += self.tw[k][(i, cc)] * (1.0 - vc.beta) * g[(ns + cc, c)];
-                    }
-                    if c >= blk(k) * m {
-                        let cc = c - blk(k) * m;
-                        v += self.tw[k][(i, cc)] * self.veh[cc / 2].beta * self.scale[cc];
-                    }
-                    let row = nbox + 4 * (k * nv + i);
-                    self.amat[(row, c)] = v / p.t_max;
-                    self.amat[(row + 1, c)] = -v / p.t_max;
                 }
+                for cc in 0..m {
+                    let gj = (1.0 - self.veh[cc / 2].beta) * gc[ns + cc];
+                    if gj != 0.0 {
+                        for (vi, t) in v.iter_mut().zip(&tw[cc * nv..(cc + 1) * nv]) {
+                            *vi += t * gj;
+                        }
+                    }
+                }
+                if c >= blk(k) * m {
+                    let cc = c - blk(k) * m;
+                    let f = self.veh[cc / 2].beta * self.scale[cc];
+                    for (vi, t) in v.iter_mut().zip(&tw[cc * nv..(cc + 1) * nv]) {
+                        *vi += t * f;
+                    }
+                }
+                for (i, &vi) in v.iter().enumerate() {
+                    let row = nbox + 4 * (k * nv + i);
+                    self.amat[(row, c)] = vi / p.t_max;
+                    self.amat[(row + 1, c)] = -vi / p.t_max;
+                }
+            }
+            for i in 0..nv {
                 let tb = self.tbar[k * nv + i];
                 let row = nbox + 4 * (k * nv + i);
                 self.bvec[row] = (p.t_max - tb) / p.t_max;

@@ -4,7 +4,7 @@
 //! Each tick it predicts the towing system over `horizon` steps of `step` seconds (7 × 2/7 s)
 //! from the measured state, with the thrusters' first-order lag, linearises the prediction along
 //! the previous plan shifted to this tick (real-time iteration: one QP per tick, its solution the
-//! next tick's nominal), and solves one convex QP with clarabel for the change of the plan: track
+//! next tick's nominal), and solves one convex QP for the change of the plan: track
 //! the load's reference pose and speed, hold the formation (each cable at its nominal angle in
 //! the load's frame, each vehicle along its cable), change the inputs smoothly and the plan by
 //! small steps (a proximal term: the linearisation holds near the plan it was taken along),
@@ -20,10 +20,13 @@
 //! mean wrench (exact for the lag under a held set point), the step's Jacobians from forward
 //! differences of the continuous model and the RK4 polynomial of that frozen linearisation. The
 //! condensed QP's variables are the plan's changes in units of each vehicle's surge and torque
-//! capacity (optionally held over `hold` steps); both clarabel solvers (the hard problem, and a
-//! soft one whose cable rows have penalised slacks) are set up at reset and updated in place;
-//! each two-sided cable row reaches clarabel as an equality on a new variable and its box
-//! (`Qp`: one dense row in the KKT system instead of two).
+//! capacity (optionally held over `hold` steps). The hard problem is solved by Goldfarb and
+//! Idnani's dual active-set method (`dual`: the Hessian factored once a tick, the binding rows
+//! added one at a time; `qp = "interior_point"` hands it to clarabel instead), and, when it has
+//! no solution, a soft one whose cable rows have penalised slacks by clarabel; the clarabel
+//! solvers are set up at reset and updated in place, each two-sided cable row reaching clarabel
+//! as an equality on a new variable and its box (`Qp`: one dense row in the KKT system instead
+//! of two).
 //! The current is estimated as by `geometric` (`current = "estimate"`) and the prediction runs
 //! in the water's frame.
 //!
@@ -36,10 +39,12 @@
 //!
 //! The parts: `params` (the parameters and their validation), `predict` (the reduced model's
 //! prediction and its linearisation along the plan), `condense` (the condensed QP built from
-//! that linearisation), `qp` (the clarabel glue) and `work` (the state built at reset, and the
-//! plan between ticks); this file holds the controller, its state ([`Work`]) and its tick.
+//! that linearisation), `dual` (the active-set solver), `qp` (the clarabel glue) and `work`
+//! (the state built at reset, and the plan between ticks); this file holds the controller, its
+//! state ([`Work`]) and its tick.
 
 mod condense;
+mod dual;
 mod params;
 mod predict;
 mod qp;
@@ -56,6 +61,8 @@ use super::{
     PlantInfo, ReferenceSample,
 };
 use crate::trajectory::ReferenceSpec;
+use dual::DualQp;
+use params::QpMethod;
 use predict::{Predictor, VehicleConst};
 use qp::Qp;
 
@@ -113,6 +120,7 @@ struct Work {
     z_s: Vec<f64>,
     row: DVector<f64>,
     hard: Qp,
+    dual: DualQp,
     soft: Qp,
     refs: Vec<ReferenceSample>,
     s0: Vec<f64>,
@@ -120,6 +128,8 @@ struct Work {
     w_nom: Vec<f64>,
     w_pert: Vec<f64>,
     t_pert: Vec<f64>,
+    /// One column's tension rows (N) while condensing.
+    t_col: Vec<f64>,
     /// Continuous Jacobians of a step's start and the RK4 polynomial's scratch.
     ac: DMatrix<f64>,
     bc: DMatrix<f64>,
@@ -252,7 +262,15 @@ impl Controller for Mpc {
                         break;
                     }
                     w.condense(p);
-                    let (ok, it) = w.hard.solve(&w.hess, &w.grad, &w.amat, &w.bvec, &mut w.z);
+                    let (ok, it) = match p.qp {
+                        QpMethod::ActiveSet => {
+                            let r = w.dual.solve(&w.hess, &w.grad, &w.amat, &w.bvec, &mut w.z);
+                            (r.is_ok(), w.dual.iterations)
+                        }
+                        QpMethod::InteriorPoint => {
+                            w.hard.solve(&w.hess, &w.grad, &w.amat, &w.bvec, &mut w.z)
+                        }
+                    };
                     iters += it;
                     if ok {
                         outcome = QpOutcome::Hard;

@@ -9,6 +9,16 @@ use crate::control::geometric::CurrentModel;
 use crate::control::scale::{carried, Stated};
 use crate::control::{check_non_negative, check_positive};
 
+/// The hard QP's solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QpMethod {
+    /// Goldfarb and Idnani's dual active-set method (`dual`): the Hessian factored once a tick.
+    ActiveSet,
+    /// clarabel's interior-point method: the KKT system factored at every iteration.
+    InteriorPoint,
+}
+
 /// Parameters of `mpc` (`[controller.params.mpc]`); every field has a default.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -59,7 +69,11 @@ pub struct Params {
     pub current: CurrentModel,
     /// Time constant of the current estimate's low-pass (s).
     pub current_time: f64,
-    /// Iterations of the interior-point solver per QP.
+    /// How the hard QP is solved: `active_set` (default; the dual active-set method, exact at
+    /// the rows it finds binding) or `interior_point` (clarabel, as before issue 31's fast MPC).
+    pub qp: QpMethod,
+    /// Iterations of the interior-point solver per QP (the soft fallback's, and the hard QP's
+    /// with `qp = "interior_point"`).
     pub max_iter: u32,
     /// Linearise-and-solve passes on the first tick (later ticks: one).
     pub first_passes: usize,
@@ -97,6 +111,7 @@ impl Default for Params {
             formation_turn: 0.7,
             current: CurrentModel::Estimate,
             current_time: 1.0,
+            qp: QpMethod::ActiveSet,
             max_iter: 50,
             first_passes: 1,
             timing: false,

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector, Vector2};
 
 use super::Work;
 use crate::control::{wrap_angle, BodyMeasurement};
-use crate::geometry::{n, u, TowModel};
+use crate::geometry::{n, u, CableTerms, TowModel};
 
 /// Per-vehicle constants of the prediction.
 #[derive(Debug, Clone, Copy)]
@@ -33,6 +33,9 @@ pub(super) struct Predictor {
     nu: DVector<f64>,
     nu_dot: DVector<f64>,
     inputs: Vec<(f64, f64)>,
+    /// The cable terms and the wrench-free rates at the state of the last `set_state`.
+    terms: Vec<CableTerms>,
+    kin: Vec<f64>,
     k: [Vec<f64>; 4],
     tmp: Vec<f64>,
     t_stage: Vec<f64>,
@@ -47,6 +50,8 @@ impl Predictor {
             nu: DVector::zeros(model.dim_nu()),
             nu_dot: DVector::zeros(model.dim_nu()),
             inputs: vec![(0.0, 0.0); n],
+            terms: vec![CableTerms::default(); n],
+            kin: vec![0.0; ns],
             k: std::array::from_fn(|_| vec![0.0; ns]),
             tmp: vec![0.0; ns],
             t_stage: vec![0.0; n],
@@ -61,10 +66,18 @@ impl Predictor {
 
     /// ṡ and the tensions at s under the wrenches w = (f_1, τ_1, …).
     fn deriv(&mut self, s: &[f64], w: &[f64], ds: &mut [f64], tension: &mut [f64]) {
+        self.set_state(s);
+        self.rates(w, ds, tension);
+    }
+
+    /// The chart's coordinates, the cable terms and the rates that do not depend on the
+    /// wrenches (the poses' and the cable angles') at s, for [`Self::rates`].
+    fn set_state(&mut self, s: &[f64]) {
         let nv = self.n;
         let m = &self.model;
         let th = s[2];
-        let pa = Vector2::new(s[0], s[1]) + m.tow_offset * u(th);
+        let (uth, nth) = (u(th), n(th));
+        let pa = Vector2::new(s[0], s[1]) + m.tow_offset * uth;
         self.q[0] = s[0];
         self.q[1] = s[1];
         self.q[2] = th;
@@ -80,22 +93,37 @@ impl Predictor {
             self.nu[2 + i] = s[5 + 2 * nv + i];
         }
         let (v, om) = (self.nu[0], self.nu[1]);
+        let ds = &mut self.kin;
         for i in 0..nv {
             let veh = &m.vehicles[i];
             let t = m.cable_terms(&self.q, &self.nu, i);
             let thi = s[3 + nv + i];
             let wi = self.nu[2 + i];
             // ṙ_i = v_i u_i + h_i ω_i n_i − v u − d ω n, turning the cable at n(ψ_i)·ṙ_i / l_i
-            let rdot =
-                t.v_i * u(thi) + veh.hitch * wi * n(thi) - v * u(th) - m.tow_offset * om * n(th);
+            let rdot = t.v_i * u(thi) + veh.hitch * wi * n(thi) - v * uth - m.tow_offset * om * nth;
             ds[3 + i] = n(s[3 + i]).dot(&rdot) / veh.cable_length;
             ds[3 + nv + i] = wi;
-            self.inputs[i] = (w[2 * i], w[2 * i + 1]);
+            self.terms[i] = t;
         }
-        m.reduced_dynamics(&self.q, &self.nu, &self.inputs, &mut self.nu_dot, tension);
         ds[0] = v * th.cos();
         ds[1] = v * th.sin();
         ds[2] = om;
+    }
+
+    /// ṡ and the tensions under the wrenches w at the state of the last [`Self::set_state`].
+    fn rates(&mut self, w: &[f64], ds: &mut [f64], tension: &mut [f64]) {
+        let nv = self.n;
+        for i in 0..nv {
+            self.inputs[i] = (w[2 * i], w[2 * i + 1]);
+        }
+        self.model.reduced_dynamics_from(
+            &self.terms,
+            &self.nu,
+            &self.inputs,
+            &mut self.nu_dot,
+            tension,
+        );
+        ds[..3 + 2 * nv].copy_from_slice(&self.kin[..3 + 2 * nv]);
         for i in 0..nv {
             ds[5 + 2 * nv + i] = self.nu_dot[2 + i];
         }
@@ -167,9 +195,9 @@ impl Layout {
     }
 }
 
-/// c ← α a b + β c over c's first `cols` columns (the rest set to 0 when β = 0), by plain
-/// loops: nalgebra's gemm hands these sizes to matrixmultiply, whose packing buffers are
-/// allocated on every call.
+/// c ← α a b + β c over c's first `cols` columns (the rest set to 0 when β = 0), column by
+/// column as sums of a's columns, skipping b's zeros (A_full and G_k are mostly zeros): nalgebra's
+/// gemm hands these sizes to matrixmultiply, whose packing buffers are allocated on every call.
 pub(super) fn gemm_into(
     c: &mut DMatrix<f64>,
     alpha: f64,
@@ -180,19 +208,27 @@ pub(super) fn gemm_into(
 ) {
     let (rows, inner) = a.shape();
     let cols_all = c.ncols();
+    let asl = a.as_slice();
     for j in 0..cols_all {
+        let cj = &mut c.as_mut_slice()[j * rows..(j + 1) * rows];
         if j >= cols {
             if beta == 0.0 {
-                c.column_mut(j).fill(0.0);
+                cj.fill(0.0);
             }
             continue;
         }
-        for i in 0..rows {
-            let mut v = 0.0;
-            for k in 0..inner {
-                v += a[(i, k)] * b[(k, j)];
+        if beta == 0.0 {
+            cj.fill(0.0);
+        } else if beta != 1.0 {
+            cj.iter_mut().for_each(|v| *v *= beta);
+        }
+        for k in 0..inner {
+            let f = alpha * b[(k, j)];
+            if f != 0.0 {
+                for (v, x) in cj.iter_mut().zip(&asl[k * rows..(k + 1) * rows]) {
+                    *v += f * x;
+                }
             }
-            c[(i, j)] = alpha * v + if beta == 0.0 { 0.0 } else { beta * c[(i, j)] };
         }
     }
 }
@@ -282,12 +318,14 @@ impl Work {
                     self.ts[k][(i, j)] = (self.t_pert[i] - t) / e;
                 }
             }
+            // the input columns at the step's start: its geometry evaluated once
+            self.pred.set_state(&x[..ns]);
             for c in 0..m {
                 let e = 1e-6 * self.scale[c];
                 self.w_pert.copy_from_slice(&self.w_nom);
                 self.w_pert[c] += e;
                 self.pred
-                    .deriv(&x[..ns], &self.w_pert, &mut self.ds_pert, &mut self.t_pert);
+                    .rates(&self.w_pert, &mut self.ds_pert, &mut self.t_pert);
                 for r in 0..ns {
                     self.bc[(r, c)] = (self.ds_pert[r] - self.ds_nom[r]) / e;
                 }

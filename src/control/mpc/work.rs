@@ -5,6 +5,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::dual::DualQp;
 use super::predict::{Layout, Predictor, VehicleConst};
 use super::qp::Qp;
 use super::{Params, Work};
@@ -76,6 +77,16 @@ impl Work {
                 }
             }
         }
+        // each row's span of nonzero columns, for the active-set solver
+        let span: Vec<(usize, usize)> = (0..rows)
+            .map(|r| {
+                let cols: Vec<usize> = (0..nz).filter(|&c| mask[(r, c)]).collect();
+                match (cols.first(), cols.last()) {
+                    (Some(&lo), Some(&hi)) => (lo, hi + 1),
+                    _ => (0, 0),
+                }
+            })
+            .collect();
         // the soft problem: slack σ per cable and step (columns after z), rows −σ ≤ 0 appended
         let mut mask_s = DMatrix::from_element(rows + nt, nz + nt, false);
         mask_s.view_mut((0, 0), (rows, nz)).copy_from(&mask);
@@ -121,6 +132,7 @@ impl Work {
             z_s: vec![0.0; nz + nt],
             row: DVector::zeros(nz),
             hard: Qp::new(&mask, nz, &pairs, p.max_iter),
+            dual: DualQp::new(nz, span),
             soft: Qp::new(&mask_s, nz, &pairs, p.max_iter),
             refs: vec![ReferenceSample::default(); hz + 1],
             s0: vec![0.0; ns],
@@ -129,6 +141,7 @@ impl Work {
             w_pert: vec![0.0; m],
             applied: vec![0.0; m],
             t_pert: vec![0.0; nv],
+            t_col: vec![0.0; nv],
             ac: DMatrix::zeros(ns, ns),
             bc: DMatrix::zeros(ns, m),
             poly: DMatrix::zeros(ns, ns),
