@@ -181,6 +181,16 @@ impl Scales {
         }
     }
 
+    /// The slower of the tow's time T and the reference's own L/V, relative to the tank's, over
+    /// T's ratio: how many more steps of a prediction whose step is carried by T it takes to
+    /// look as far ahead, in the world's terms, as on the tank (1 where T is the slower).
+    pub fn lookahead_steps(&self) -> f64 {
+        let t = self.factor(Dim::Time);
+        let tank = Scales::tank();
+        let lv = (self.length / self.speed) / (tank.length / tank.speed);
+        t.max(lv) / t
+    }
+
     /// Every scale finite and positive (a world the checks admitted has them; a hand-built
     /// plant description may not).
     pub fn check(&self) -> Result<(), String> {
@@ -257,7 +267,8 @@ impl Stated {
         Stated::Keys(t.keys().cloned().collect())
     }
 
-    fn has(&self, key: &str) -> bool {
+    /// Whether `key` was stated.
+    pub fn has(&self, key: &str) -> bool {
         match self {
             Stated::All => true,
             Stated::Keys(k) => k.iter().any(|s| s == key),
@@ -380,5 +391,7 @@ mod tests {
         ] {
             assert_eq!(tank.factor(dim), 1.0, "{dim:?}");
         }
+        // and `mpc`'s horizon to its own 7 steps
+        assert_eq!(tank.lookahead_steps(), 1.0);
     }
 }

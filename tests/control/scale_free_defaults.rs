@@ -42,6 +42,16 @@ fn a_field_scale_barge_tow_settles_with_every_default() {
 }
 
 #[test]
+fn the_mpc_plans_a_field_barge_tow_as_far_ahead_as_the_tanks() {
+    // mpc's step is carried by the tow's surge time T (1.7× the tank's on harbour_tow), its
+    // look-ahead by the slower of T and the reference's L/V (5.8×): 25 steps of 0.48 s. measured:
+    // 48.6 mm settled (7 steps, a 3.4 s look-ahead: the barge lost, 65.2 m)
+    let w = harbour(&[]);
+    let e = settled(&w, "mpc");
+    assert!(e < 0.06, "mpc: settled RMS {e} m");
+}
+
+#[test]
 fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
     // measured (geometric): a 1000 kg barge on 15 m lines at 0.4 m/s round r = 60 m, 85.4 mm
     // (146 mm before the reference governor); a 200 kg one on 5 m lines at 0.6 m/s round

@@ -158,11 +158,18 @@ pub struct Mpc {
 impl Controller for Mpc {
     fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
         use crate::control::scale::{check_box, Carried, Scales};
-        self.p = self
-            .given
-            .carried(Scales::of(plant))
-            .map_err(ControlError)?;
+        let scales = Scales::of(plant);
+        self.p = self.given.carried(scales).map_err(ControlError)?;
         check_box(self.p.t_min, self.p.t_max)?;
+        // the look-ahead by the slower of T and L/V, in steps carried by T: a tow whose
+        // reference takes longer than its surge time (a barge on 10 m lines) is planned over
+        // as much of its path as the tank's is (docs/results.md, "The MPC at field scale")
+        let stated = self.given.stated.clone();
+        if !stated.has("horizon") && !stated.has("step") {
+            scales.check().map_err(ControlError)?;
+            let h = (self.p.horizon as f64 * scales.lookahead_steps() - 1e-9).ceil();
+            self.p.horizon = (h as usize).clamp(self.p.horizon, MAX_HORIZON);
+        }
         let tow = plant
             .vehicles
             .first()

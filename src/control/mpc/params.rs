@@ -23,7 +23,10 @@ pub enum QpMethod {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
-    /// Number of prediction steps H (2..=40).
+    /// Number of prediction steps H (2..=40). Unless `horizon` or `step` is stated, the tank's 7
+    /// are extended at reset to look as far ahead, in the world's terms, as on the tank: by the
+    /// slower of the tow's time T and the reference's L/V, in steps carried by T (25 on
+    /// harbour_tow; at most 40).
     pub horizon: usize,
     /// Length of one prediction step (s).
     pub step: f64,
