@@ -147,11 +147,15 @@ impl Scales {
         )
     }
 
+    /// The tank's scales, computed once (its mean speed takes 256 samples of the curve).
+    fn tank_once() -> &'static Scales {
+        static TANK: std::sync::OnceLock<Scales> = std::sync::OnceLock::new();
+        TANK.get_or_init(Scales::tank)
+    }
+
     /// The factor that carries a tank value of dimension `dim` to these scales.
     pub fn factor(&self, dim: Dim) -> f64 {
-        // the tank's scales, computed once (its mean speed takes 256 samples of the curve)
-        static TANK: std::sync::OnceLock<Scales> = std::sync::OnceLock::new();
-        let tank = TANK.get_or_init(Scales::tank);
+        let tank = Self::tank_once();
         let (l, t, h, f, y) = (
             self.length / tank.length,
             self.time / tank.time,
@@ -186,7 +190,7 @@ impl Scales {
     /// look as far ahead, in the world's terms, as on the tank (1 where T is the slower).
     pub fn lookahead_steps(&self) -> f64 {
         let t = self.factor(Dim::Time);
-        let tank = Scales::tank();
+        let tank = Self::tank_once();
         let lv = (self.length / self.speed) / (tank.length / tank.speed);
         t.max(lv) / t
     }

@@ -168,13 +168,13 @@ impl TowModel {
         // each angle's sine and cosine once (the same values as `u` and `n` give: this runs
         // several times per model evaluation, and its trigonometry was most of a predictor's
         // cost)
-        let (s, c) = th.sin_cos();
-        let (si, ci) = thi.sin_cos();
+        let (sin_th, cos_th) = th.sin_cos();
+        let (sin_i, cos_i) = thi.sin_cos();
         let (uu, nn, ui, ni) = (
-            Vector2::new(c, s),
-            Vector2::new(-s, c),
-            Vector2::new(ci, si),
-            Vector2::new(-si, ci),
+            Vector2::new(cos_th, sin_th),
+            Vector2::new(-sin_th, cos_th),
+            Vector2::new(cos_i, sin_i),
+            Vector2::new(-sin_i, cos_i),
         );
         let r = (pi + h * ui) - (p + d * uu);
         let (a, c, b, e) = (r.dot(&uu), r.dot(&nn), r.dot(&ui), r.dot(&ni));

@@ -164,7 +164,7 @@ impl Controller for Mpc {
         // the look-ahead by the slower of T and L/V, in steps carried by T: a tow whose
         // reference takes longer than its surge time (a barge on 10 m lines) is planned over
         // as much of its path as the tank's is (docs/results.md, "The MPC at field scale")
-        let stated = self.given.stated.clone();
+        let stated = &self.given.stated;
         if !stated.has("horizon") && !stated.has("step") {
             scales.check().map_err(ControlError)?;
             let h = (self.p.horizon as f64 * scales.lookahead_steps() - 1e-9).ceil();
