@@ -80,7 +80,8 @@ fn heavier_and_lighter_field_tows_settle_with_the_same_defaults() {
 #[test]
 fn three_boats_tow_a_pontoon_round_a_marina_with_slack_recovery_at_its_defaults() {
     // measured: geometric_recovery 33.1 mm settled on worlds/harbour_tow_three.toml (plain
-    // geometric fails there: an infeasible first plan turns the pontoon round, 53 m)
+    // geometric fails there, 53 m: the spline's tangent turns 1.8 rad in the first 2 s while
+    // the pontoon is still, and the law, its allocation infeasible, never pulls it round)
     let w = load_world(
         concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/harbour_tow_three.toml").as_ref(),
         &[],
