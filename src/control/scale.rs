@@ -167,7 +167,7 @@ impl Scales {
         // the cross-track loop it serves is carried by L and V (k2 in 1/m², k3 in 1/m), so on
         // a load that coasts longer than the tank's the yaw loop carried by T alone fell behind
         // it (docs/results.md, "A load that coasts")
-        let inner = t.min((self.length / self.speed) / (tank.length / tank.speed));
+        let inner = t.min(self.reference_time_ratio());
         match dim {
             Dim::InnerRate => 1.0 / inner,
             Dim::InnerRate2 => 1.0 / (inner * inner),
@@ -190,9 +190,13 @@ impl Scales {
     /// look as far ahead, in the world's terms, as on the tank (1 where T is the slower).
     pub fn lookahead_steps(&self) -> f64 {
         let t = self.factor(Dim::Time);
+        t.max(self.reference_time_ratio()) / t
+    }
+
+    /// The reference's own time L/V relative to the tank's.
+    fn reference_time_ratio(&self) -> f64 {
         let tank = Self::tank_once();
-        let lv = (self.length / self.speed) / (tank.length / tank.speed);
-        t.max(lv) / t
+        (self.length / self.speed) / (tank.length / tank.speed)
     }
 
     /// Every scale finite and positive (a world the checks admitted has them; a hand-built

@@ -99,13 +99,20 @@ impl DualQp {
         self.active.clear();
         self.is_active.fill(false);
         // A's rows over their spans as contiguous columns of Aᵀ (a row's product is then a
-        // dot of two slices)
+        // dot of two slices), with their norms. Each row's slack is kept as last evaluated
+        // with the path length of x then: x has since moved by at most (path now − path
+        // then), so a row whose slack exceeds |a|·that cannot be violated and is not evaluated
+        // again (the same rows are picked as by a full scan).
         let rows = self.span.len();
         for (row, &(lo, hi)) in self.span.iter().enumerate() {
-            for c in lo..hi {
-                self.at[(c, row)] = a[(row, c)];
+            let col = &mut self.at.as_mut_slice()[row * n + lo..row * n + hi];
+            for (c, v) in (lo..hi).zip(col.iter_mut()) {
+                *v = a[(row, c)];
             }
+            self.norm[row] = dot(col, col).sqrt();
+            self.seen[row] = (f64::NEG_INFINITY, 0.0);
         }
+        self.path = 0.0;
         self.factor(h)?;
         // the unconstrained minimum x = −H⁻¹g = −J Jᵀ g (J upper triangular)
         let js = self.j.as_slice();
@@ -117,16 +124,6 @@ impl DualQp {
             axpy(-self.d[c], &js[c * n..c * n + c + 1], &mut self.x[..c + 1]);
         }
         let cap = 8 * (rows + n) as u32;
-        // Each row's slack as last evaluated and the path length of x then: x has since moved
-        // by at most (path now − path then), so a row whose slack exceeds |a|·that cannot be
-        // violated and is not evaluated again (the same rows are picked as by a full scan).
-        for row in 0..rows {
-            let (lo, hi) = self.span[row];
-            let a_row = &self.at.as_slice()[row * n + lo..row * n + hi];
-            self.norm[row] = dot(a_row, a_row).sqrt();
-            self.seen[row] = (f64::NEG_INFINITY, 0.0);
-        }
-        self.path = 0.0;
         loop {
             // the most violated row not in the active set
             let mut worst = -FEAS_TOL;
