@@ -175,6 +175,7 @@ impl Scales {
             Dim::Rate => 1.0 / t,
             Dim::Rate2 => 1.0 / (t * t),
             Dim::Time => t,
+            Dim::InnerTime => inner,
             Dim::PerLength => 1.0 / l,
             Dim::PerLength2 => 1.0 / (l * l),
             Dim::Speed => l / t,
@@ -185,12 +186,13 @@ impl Scales {
         }
     }
 
-    /// The slower of the tow's time T and the reference's own L/V, relative to the tank's, over
-    /// T's ratio: how many more steps of a prediction whose step is carried by T it takes to
-    /// look as far ahead, in the world's terms, as on the tank (1 where T is the slower).
+    /// The slower of the tow's time T and the reference's own L/V over the faster, each
+    /// relative to the tank's: how many more steps of a prediction whose step is carried by the
+    /// faster ([`Dim::InnerTime`]) it takes to look as far ahead, in the world's terms, as on the
+    /// tank (1 on the tank).
     pub fn lookahead_steps(&self) -> f64 {
-        let t = self.factor(Dim::Time);
-        t.max(self.reference_time_ratio()) / t
+        let (t, r) = (self.factor(Dim::Time), self.reference_time_ratio());
+        t.max(r) / t.min(r)
     }
 
     /// The reference's own time L/V relative to the tank's.
@@ -243,6 +245,9 @@ pub enum Dim {
     Rate2,
     /// s (a time constant).
     Time,
+    /// s of a step that must resolve the faster of the tow's motions (a prediction's step): by
+    /// the faster of T and L/V, as [`Dim::InnerRate`].
+    InnerTime,
     /// 1/m.
     PerLength,
     /// 1/m².
@@ -391,6 +396,7 @@ mod tests {
             Dim::Rate,
             Dim::Rate2,
             Dim::Time,
+            Dim::InnerTime,
             Dim::PerLength,
             Dim::PerLength2,
             Dim::Speed,

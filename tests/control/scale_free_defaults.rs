@@ -43,9 +43,10 @@ fn a_field_scale_barge_tow_settles_with_every_default() {
 
 #[test]
 fn the_mpc_plans_a_field_barge_tow_as_far_ahead_as_the_tanks() {
-    // mpc's step is carried by the tow's surge time T (1.7× the tank's on harbour_tow), its
-    // look-ahead by the slower of T and the reference's L/V (5.8×): 25 steps of 0.48 s. measured:
-    // 48.6 mm settled (7 steps, a 3.4 s look-ahead: the barge lost, 65.2 m)
+    // mpc's step is carried by the faster of the tow's surge time T (1.7× the tank's on
+    // harbour_tow) and the reference's L/V (5.8×), its look-ahead by the slower: 24 steps of
+    // 0.48 s (25 before the default's cap of 24). measured: 47.3 mm settled (48.6 mm at 25 steps;
+    // at 7 steps, a 3.4 s look-ahead, the barge lost, 65.2 m)
     let w = harbour(&[]);
     let e = settled(&w, "mpc");
     assert!(e < 0.06, "mpc: settled RMS {e} m");
@@ -109,6 +110,36 @@ fn a_tank_load_that_coasts_five_times_longer_is_tracked_at_the_defaults() {
         let e = settled(&w, "geometric");
         assert!(e < 0.007, "inertia {inertia}: settled RMS {e} m");
     }
+}
+
+#[test]
+fn the_mpc_s_prediction_no_longer_blows_up_on_a_load_that_coasts() {
+    // a 0.5 kg load with five times the tank load's inertia (T 3.1× the tank's): with the step
+    // carried by T (0.89 s), RK4 over the boats' swing on their lines (|λ| ≈ 6 rad/s) ran the
+    // prediction to non-finite values on 254 of 571 logged ticks, the tick idled and the load
+    // was lost (0.20 m settled, 44 % slack). With the step carried by the faster of T and L/V,
+    // RK4 steps enough to resolve the fastest mode, and a plan that still strays dropped for one
+    // from nothing in the same tick: 11.0 mm settled, no tick without a plan
+    let w = load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
+        &[
+            "load.mass=0.5".to_string(),
+            "load.inertia=5.0e-4".to_string(),
+        ],
+    )
+    .expect("bundled world");
+    let m: Metrics = support::run_logged(&w, false, "mpc").0;
+    assert!(
+        m.tracking_rms_settled_m < 0.013,
+        "settled RMS {} m",
+        m.tracking_rms_settled_m
+    );
+    assert_eq!(
+        m.controller_flags.get("qp_failed"),
+        Some(&0),
+        "{:?}",
+        m.controller_flags
+    );
 }
 
 #[test]

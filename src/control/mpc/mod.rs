@@ -17,8 +17,9 @@
 //! The model: minimal coordinates s = (x, y, θ, ψ_1..ψ_N, θ_1..θ_N, v, ω, ω_1..ω_N) (ψ_i the
 //! world angle of cable i from the tow point to the hitch, so every cable is taut at its
 //! length), the applied wrenches as lag states, RK4 for the nominal over a step under the step's
-//! mean wrench (exact for the lag under a held set point), the step's Jacobians from forward
-//! differences of the continuous model and the RK4 polynomial of that frozen linearisation. The
+//! mean wrench (exact for the lag under a held set point; in as many RK4 steps as the model's
+//! fastest mode needs), the step's Jacobians from forward differences of the continuous model
+//! and the RK4 polynomial of that frozen linearisation. The
 //! condensed QP's variables are the plan's changes in units of each vehicle's surge and torque
 //! capacity (optionally held over `hold` steps). The hard problem is solved by Goldfarb and
 //! Idnani's dual active-set method (`dual`: the Hessian factored once a tick, the binding rows
@@ -31,11 +32,14 @@
 //! in the water's frame.
 //!
 //! Guards: `flag_qp_soft` (the hard QP had no solution: the cable rows were relaxed, e.g. a slack
-//! start), `flag_qp_failed` (neither QP solved, or the prediction along the plan broke down: the
-//! plan is dropped and the tick idles; the next starts from nothing). Diagnostics `qp_status`
-//! (0 hard, 1 soft, 2 neither QP solved, 3 the prediction was singular), `qp_iterations`, the
-//! planned tension `T<i>_plan`, and with `timing = true` the wall time of the tick's update
-//! `solve_time` (s; off by default, since it makes logs differ run to run).
+//! start), `flag_replanned` (the plan carried from the last tick led the prediction astray, so
+//! the tick was planned again from nothing), `flag_qp_failed` (even then neither QP solved, or
+//! the prediction broke down: the plan is dropped and the tick idles; the next starts from
+//! nothing). Diagnostics `qp_status` (0 hard, 1 soft, 2 neither QP solved, 3 the prediction was
+//! singular), `qp_iterations`, `substeps` (RK4 steps per prediction step: as many as the
+//! fastest mode of the model at the tick's state needs), the planned tension `T<i>_plan`, and
+//! with `timing = true` the wall time of the tick's update `solve_time` (s; off by default,
+//! since it makes logs differ run to run).
 //!
 //! The parts: `params` (the parameters and their validation), `predict` (the reduced model's
 //! prediction and its linearisation along the plan), `condense` (the condensed QP built from
@@ -62,11 +66,17 @@ use super::{
 };
 use crate::trajectory::ReferenceSpec;
 use dual::DualQp;
-use params::QpMethod;
 use predict::{Predictor, VehicleConst};
 use qp::Qp;
 
 pub use params::{Params, MAX_HORIZON};
+
+/// Most steps of a look-ahead extended by default: the condensed QP's cost grows as H³, and
+/// the longer the prediction runs open-loop the further its taut-cable model strays from the
+/// plant (a 1 kg load that coasts, T 5.7× the tank's: 25 mm settled at 22 steps, 266 mm and five
+/// times the run time at 40; docs/results.md, "A load that coasts"). A stated horizon may be
+/// up to [`MAX_HORIZON`].
+const DEFAULT_HORIZON_MAX: usize = 24;
 
 /// How a tick's plan was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -77,6 +87,13 @@ enum QpOutcome {
     Fallback,
     /// The prediction along the plan broke down (non-finite: a vehicle across its cable).
     Singular,
+}
+
+impl QpOutcome {
+    /// No plan this tick.
+    fn failed(self) -> bool {
+        matches!(self, QpOutcome::Fallback | QpOutcome::Singular)
+    }
 }
 
 /// Everything sized at reset.
@@ -135,6 +152,12 @@ struct Work {
     bc: DMatrix<f64>,
     poly: DMatrix<f64>,
     tmpm: DMatrix<f64>,
+    tmpb: DMatrix<f64>,
+    /// RK4 steps per prediction step this tick (`predict::substeps`).
+    substeps: usize,
+    /// Scratch of the bound on the step's spectral radius (ns − 2 square).
+    spec_p: DMatrix<f64>,
+    spec_q: DMatrix<f64>,
     ds_nom: Vec<f64>,
     ds_pert: Vec<f64>,
     applied: Vec<f64>,
@@ -161,14 +184,15 @@ impl Controller for Mpc {
         let scales = Scales::of(plant);
         self.p = self.given.carried(scales).map_err(ControlError)?;
         check_box(self.p.t_min, self.p.t_max)?;
-        // the look-ahead by the slower of T and L/V, in steps carried by T: a tow whose
-        // reference takes longer than its surge time (a barge on 10 m lines) is planned over
-        // as much of its path as the tank's is (docs/results.md, "The MPC at field scale")
+        // the look-ahead by the slower of T and L/V, in steps carried by the faster: a tow
+        // whose reference takes longer than its surge time (a barge on 10 m lines) is planned
+        // over as much of its path as the tank's is (docs/results.md, "The MPC at field
+        // scale"), up to DEFAULT_HORIZON_MAX steps
         let stated = &self.given.stated;
         if !stated.has("horizon") && !stated.has("step") {
             scales.check().map_err(ControlError)?;
             let h = (self.p.horizon as f64 * scales.lookahead_steps() - 1e-9).ceil();
-            self.p.horizon = (h as usize).clamp(self.p.horizon, MAX_HORIZON);
+            self.p.horizon = (h as usize).clamp(self.p.horizon, DEFAULT_HORIZON_MAX);
         }
         let tow = plant
             .vehicles
@@ -232,6 +256,7 @@ impl Controller for Mpc {
         w.meas = meas;
         let mut outcome = QpOutcome::Hard;
         let mut iters = 0;
+        let mut replanned = false;
         match load {
             None => {
                 cmd.idle();
@@ -263,49 +288,24 @@ impl Controller for Mpc {
                     w.applied[c] = if c % 2 == 0 { a.force } else { a.torque };
                 }
                 let applied_now = std::mem::take(&mut w.applied);
-                for _ in 0..passes {
-                    if !w.linearise(p.step, hz, &applied_now) {
-                        outcome = QpOutcome::Singular;
-                        break;
-                    }
-                    w.condense(p);
-                    let (ok, it) = match p.qp {
-                        QpMethod::ActiveSet => {
-                            let r = w.dual.solve(&w.hess, &w.grad, &w.amat, &w.bvec, &mut w.z);
-                            (r.is_ok(), w.dual.iterations)
-                        }
-                        QpMethod::InteriorPoint => {
-                            w.hard.solve(&w.hess, &w.grad, &w.amat, &w.bvec, &mut w.z)
-                        }
-                    };
+                let (o, it) = w.solve_passes(p, &applied_now, passes);
+                outcome = o;
+                iters += it;
+                replanned = outcome.failed() && w.planned;
+                if replanned {
+                    // the plan carried from the last tick led the prediction astray (a heavy
+                    // load that coasts, turning the boats across their lines): plan this tick
+                    // from nothing, as the first, rather than idle it
+                    w.ubar.fill(0.0);
+                    let (o, it) = w.solve_passes(p, &applied_now, p.first_passes);
+                    outcome = o;
                     iters += it;
-                    if ok {
-                        outcome = QpOutcome::Hard;
-                    } else {
-                        w.soften(p);
-                        let (ok, it) = w
-                            .soft
-                            .solve(&w.hess_s, &w.grad_s, &w.amat_s, &w.bvec_s, &mut w.z_s);
-                        iters += it;
-                        if ok {
-                            outcome = QpOutcome::Soft;
-                            let nz = w.z.len();
-                            w.z.copy_from_slice(&w.z_s[..nz]);
-                        } else {
-                            outcome = QpOutcome::Fallback;
-                            break;
-                        }
-                    }
-                    let z = std::mem::take(&mut w.z);
-                    w.step_plan(&z);
-                    w.z = z;
                 }
                 w.applied = applied_now;
-                let failed = matches!(outcome, QpOutcome::Fallback | QpOutcome::Singular);
+                let failed = outcome.failed();
                 if failed {
-                    // the plan led the prediction into a singular or unsolvable place: drop it
-                    // (every later linearisation along it would fail too) and idle this tick;
-                    // the next starts again from nothing, like the first
+                    // even a plan from nothing led the prediction into a singular or unsolvable
+                    // place: drop it and idle this tick; the next starts again from nothing
                     w.ubar.fill(0.0);
                     w.planned = false;
                 } else {
@@ -350,11 +350,10 @@ impl Controller for Mpc {
         };
         diag.set("qp_status", code);
         diag.set("qp_iterations", iters as f64);
+        diag.set("substeps", w.substeps as f64);
         diag.set("flag_qp_soft", (outcome == QpOutcome::Soft) as u8 as f64);
-        diag.set(
-            "flag_qp_failed",
-            matches!(outcome, QpOutcome::Fallback | QpOutcome::Singular) as u8 as f64,
-        );
+        diag.set("flag_qp_failed", outcome.failed() as u8 as f64);
+        diag.set("flag_replanned", replanned as u8 as f64);
         if let Some(ob) = &w.observer {
             let c = ob.estimate();
             diag.set("current_x", c.x);

@@ -25,10 +25,12 @@ pub enum QpMethod {
 pub struct Params {
     /// Number of prediction steps H (2..=40). Unless `horizon` or `step` is stated, the tank's 7
     /// are extended at reset to look as far ahead, in the world's terms, as on the tank: by the
-    /// slower of the tow's time T and the reference's L/V, in steps carried by T (25 on
-    /// harbour_tow; at most 40).
+    /// slower of the tow's time T and the reference's L/V, in steps carried by the faster (24 on
+    /// harbour_tow; at most 24 so extended, 40 stated).
     pub horizon: usize,
-    /// Length of one prediction step (s).
+    /// Length of one prediction step (s): by default the tank's 2/7 s carried by the faster of
+    /// T and L/V (the swing of the boats on their lines quickens as the load grows heavier, and
+    /// a step carried by a heavy load's long T let the prediction run away from it).
     pub step: f64,
     /// Prediction steps over which one change of the plan is held (move blocking: the QP has
     /// ⌈horizon / hold⌉ input blocks; the nominal plan still varies step by step).
@@ -124,7 +126,7 @@ impl Default for Params {
 }
 
 carried!(Params {
-    step: Time,
+    step: InnerTime,
     q_position: PerLength2,
     q_speed: PerSpeed2,
     q_yaw_rate: Time2,

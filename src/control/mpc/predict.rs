@@ -38,6 +38,8 @@ pub(super) struct Predictor {
     kin: Vec<f64>,
     k: [Vec<f64>; 4],
     tmp: Vec<f64>,
+    /// The state between RK4 steps.
+    y: Vec<f64>,
     t_stage: Vec<f64>,
 }
 
@@ -54,6 +56,7 @@ impl Predictor {
             kin: vec![0.0; ns],
             k: std::array::from_fn(|_| vec![0.0; ns]),
             tmp: vec![0.0; ns],
+            y: vec![0.0; ns],
             t_stage: vec![0.0; n],
             model,
             n,
@@ -131,37 +134,42 @@ impl Predictor {
         ds[4 + 2 * nv] = self.nu_dot[1];
     }
 
-    /// One RK4 step of `h` from s under the held wrenches w; the tensions at the step's start
-    /// (its rate there is left in `start_rate`).
-    fn step(&mut self, s: &[f64], w: &[f64], h: f64, out: &mut [f64], tension: &mut [f64]) {
+    /// `n` RK4 steps of `h` from s under the held wrenches w, the first from its rate at s
+    /// (`rate0`, already evaluated), into `out`.
+    fn advance(&mut self, s: &[f64], rate0: &[f64], w: &[f64], h: f64, n: usize, out: &mut [f64]) {
         let ns = self.ns();
         let mut k = std::mem::take(&mut self.k);
         let mut tmp = std::mem::take(&mut self.tmp);
         let mut ts = std::mem::take(&mut self.t_stage);
-        self.deriv(s, w, &mut k[0], tension);
-        for j in 0..ns {
-            tmp[j] = s[j] + 0.5 * h * k[0][j];
+        let mut y = std::mem::take(&mut self.y);
+        y.copy_from_slice(s);
+        for j in 0..n {
+            if j == 0 {
+                k[0].copy_from_slice(rate0);
+            } else {
+                self.deriv(&y, w, &mut k[0], &mut ts);
+            }
+            for i in 0..ns {
+                tmp[i] = y[i] + 0.5 * h * k[0][i];
+            }
+            self.deriv(&tmp, w, &mut k[1], &mut ts);
+            for i in 0..ns {
+                tmp[i] = y[i] + 0.5 * h * k[1][i];
+            }
+            self.deriv(&tmp, w, &mut k[2], &mut ts);
+            for i in 0..ns {
+                tmp[i] = y[i] + h * k[2][i];
+            }
+            self.deriv(&tmp, w, &mut k[3], &mut ts);
+            for i in 0..ns {
+                y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+            }
         }
-        self.deriv(&tmp, w, &mut k[1], &mut ts);
-        for j in 0..ns {
-            tmp[j] = s[j] + 0.5 * h * k[1][j];
-        }
-        self.deriv(&tmp, w, &mut k[2], &mut ts);
-        for j in 0..ns {
-            tmp[j] = s[j] + h * k[2][j];
-        }
-        self.deriv(&tmp, w, &mut k[3], &mut ts);
-        for j in 0..ns {
-            out[j] = s[j] + h / 6.0 * (k[0][j] + 2.0 * k[1][j] + 2.0 * k[2][j] + k[3][j]);
-        }
+        out.copy_from_slice(&y);
         self.k = k;
         self.tmp = tmp;
         self.t_stage = ts;
-    }
-
-    /// ṡ at the start of the last `step`.
-    fn start_rate(&self) -> &[f64] {
-        &self.k[0]
+        self.y = y;
     }
 }
 
@@ -233,6 +241,53 @@ pub(super) fn gemm_into(
     }
 }
 
+/// RK4 steps per prediction step of `step` under the continuous Jacobian `ac`: enough that
+/// ρ(A_c)·h ≤ [`MAX_RATE_STEP`]. A_c's columns of x and y are zero (the model is invariant under
+/// translation), so its spectrum is two zeros and that of the block without them, Y; ρ(Y) is
+/// bounded above by ‖Y³²‖_F^(1/32) (five squarings, each scaled to a unit largest entry; `p`,
+/// `q` scratch of Y's size), which exceeds it by at most the 32nd root of Y's departure from
+/// normality. 1 on the paper's tank, whose fastest mode (3.4 rad/s at its start) gives ρ δ ≈ 1.
+fn substeps(ac: &DMatrix<f64>, step: f64, p: &mut DMatrix<f64>, q: &mut DMatrix<f64>) -> usize {
+    let n = p.nrows();
+    p.copy_from(&ac.view((ac.nrows() - n, ac.ncols() - n), (n, n)));
+    let s0 = p.amax();
+    if !(s0.is_finite() && s0 > 0.0) {
+        return 1;
+    }
+    *p /= s0;
+    // Y_j = Y_{j-1}² = c_j P_j with P_j = P_{j-1}² / s_j, so ln c_j = 2 ln c_{j-1} + ln s_j
+    let mut log_c = s0.ln();
+    for _ in 0..SQUARINGS {
+        gemm_into(q, 1.0, p, p, 0.0, usize::MAX);
+        let sj = q.amax();
+        if !(sj.is_finite() && sj > 0.0) {
+            // nilpotent to this power: every mode at rest
+            return 1;
+        }
+        p.copy_from(q);
+        *p /= sj;
+        log_c = 2.0 * log_c + sj.ln();
+    }
+    let rho = ((log_c + p.norm().ln()) / f64::from(1u32 << SQUARINGS)).exp();
+    let k = (rho * step / MAX_RATE_STEP).ceil();
+    if k.is_finite() {
+        (k as usize).clamp(1, MAX_SUBSTEPS)
+    } else {
+        1
+    }
+}
+
+/// Squarings in [`substeps`]' bound on the spectral radius.
+const SQUARINGS: u32 = 5;
+
+/// The largest |λ| h an RK4 step of the prediction takes (its stability bound is 2.8 on the
+/// imaginary axis, 2.8 on the real one; at 1.5 an oscillation keeps 94 % of its amplitude a
+/// step, its phase within 1.4 %).
+const MAX_RATE_STEP: f64 = 1.5;
+
+/// Most RK4 steps in one prediction step.
+const MAX_SUBSTEPS: usize = 64;
+
 /// Finite-difference step for state entry j: 1e-7 m or rad for the poses, 1e-8 m/s or rad/s
 /// for the velocities.
 fn fd_state(l: Layout, j: usize) -> f64 {
@@ -288,14 +343,13 @@ impl Work {
                 next[ns + c] = f + vc.alpha * (uu - f);
             }
             let tb = &mut self.tbar[k * nv..(k + 1) * nv];
-            self.pred
-                .step(&x[..ns], &self.w_nom, step, &mut next[..ns], tb);
             // the step's Jacobians: the continuous ones at its start by forward differences,
-            // then the RK4 polynomial of the frozen linearisation (M = δ A_c):
-            // A = I + M Q, B = δ Q B_c, Q = I + M/2 (I + M/3 (I + M/4)) (one model evaluation per
-            // column instead of one RK4 step). The model is invariant under translation: the
+            // then the RK4 polynomial of the frozen linearisation over each of the step's
+            // `substeps` parts of h = δ/n (M = h A_c): A₁ = I + M Q, B₁ = h Q B_c,
+            // Q = I + M/2 (I + M/3 (I + M/4)) (one model evaluation per column instead of one
+            // RK4 step), A = A₁ⁿ, B = Σ A₁ʲ B₁. The model is invariant under translation: the
             // columns of x and y are zero, and so is their effect on the tensions.
-            self.ds_nom.copy_from_slice(self.pred.start_rate());
+            self.pred.deriv(&x[..ns], &self.w_nom, &mut self.ds_nom, tb);
             self.ac.fill(0.0);
             for i in 0..nv {
                 self.ts[k][(i, 0)] = 0.0;
@@ -333,7 +387,19 @@ impl Work {
                     self.tw[k][(i, c)] = (self.t_pert[i] - t) / e;
                 }
             }
-            self.ac *= step;
+            if k == 0 {
+                // the swing of the boats on their lines quickens as the load they swing about
+                // grows heavier, while the step is carried by the tow's (slower) surge time: RK4
+                // over a step of 0.89 s on a 0.5 kg load (|λ| δ ≈ 5.5, past its stability bound
+                // of 2.8 on the imaginary axis) blew the prediction up on every other tick
+                // (docs/results.md, "A load that coasts")
+                self.substeps = substeps(&self.ac, step, &mut self.spec_p, &mut self.spec_q);
+            }
+            let n = self.substeps;
+            let h = step / n as f64;
+            self.pred
+                .advance(&x[..ns], &self.ds_nom, &self.w_nom, h, n, &mut next[..ns]);
+            self.ac *= h;
             self.poly.fill_with_identity();
             for d in [4.0, 3.0, 2.0] {
                 self.tmpm.copy_from(&self.poly);
@@ -349,7 +415,33 @@ impl Work {
             }
             self.as_[k].fill_with_identity();
             gemm_into(&mut self.as_[k], 1.0, &self.ac, &self.poly, 1.0, usize::MAX);
-            gemm_into(&mut self.bw[k], step, &self.poly, &self.bc, 0.0, usize::MAX);
+            gemm_into(&mut self.bw[k], h, &self.poly, &self.bc, 0.0, usize::MAX);
+            if n > 1 {
+                // A₁ in `poly`, B₁ in `bc`; B ← A₁ B + B₁, A ← A₁ A, n − 1 times
+                self.poly.copy_from(&self.as_[k]);
+                self.bc.copy_from(&self.bw[k]);
+                for _ in 1..n {
+                    self.tmpb.copy_from(&self.bc);
+                    gemm_into(
+                        &mut self.tmpb,
+                        1.0,
+                        &self.poly,
+                        &self.bw[k],
+                        1.0,
+                        usize::MAX,
+                    );
+                    self.bw[k].copy_from(&self.tmpb);
+                    gemm_into(
+                        &mut self.tmpm,
+                        1.0,
+                        &self.poly,
+                        &self.as_[k],
+                        0.0,
+                        usize::MAX,
+                    );
+                    self.as_[k].copy_from(&self.tmpm);
+                }
+            }
         }
         self.xbar.iter().all(|v| v.is_finite())
             && self.tbar.iter().all(|v| v.is_finite())
@@ -357,5 +449,43 @@ impl Work {
             && self.bw.iter().all(|a| a.iter().all(|v| v.is_finite()))
             && self.ts.iter().all(|a| a.iter().all(|v| v.is_finite()))
             && self.tw.iter().all(|a| a.iter().all(|v| v.is_finite()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn substeps_resolve_the_fastest_mode_and_leave_a_slow_one_whole() {
+        let mut p = DMatrix::zeros(4, 4);
+        let mut q = DMatrix::zeros(4, 4);
+        // two undamped oscillations at 6 and 1 rad/s and nothing else: ρ = 6; the estimate
+        // ‖Y³²‖_F^(1/32) = 6 · 2^(1/64) for this normal block, so 0.89 s needs ⌈6.07 · 0.89 / 1.5⌉;
+        // the rates of x and y (rows 0 and 1) do not move the spectrum, however large
+        let mut a = DMatrix::zeros(6, 6);
+        a[(2, 3)] = -6.0;
+        a[(3, 2)] = 6.0;
+        a[(4, 5)] = -1.0;
+        a[(5, 4)] = 1.0;
+        a[(0, 2)] = 50.0;
+        a[(1, 4)] = -50.0;
+        assert_eq!(substeps(&a, 0.89, &mut p, &mut q), 4);
+        assert_eq!(substeps(&a, 0.2, &mut p, &mut q), 1);
+        // a fast decay counts as a fast mode (RK4's real bound is 2.8 too)
+        let mut d = DMatrix::zeros(6, 6);
+        d[(2, 2)] = -30.0;
+        d[(3, 3)] = -0.1;
+        assert_eq!(substeps(&d, 0.49, &mut p, &mut q), 10);
+        // a nilpotent or zero Jacobian (every mode at rest), or a non-finite one, takes one step
+        let mut n = DMatrix::zeros(6, 6);
+        n[(2, 3)] = 5.0;
+        assert_eq!(substeps(&n, 10.0, &mut p, &mut q), 1);
+        assert_eq!(substeps(&DMatrix::zeros(6, 6), 10.0, &mut p, &mut q), 1);
+        n[(4, 4)] = f64::NAN;
+        assert_eq!(substeps(&n, 10.0, &mut p, &mut q), 1);
+        // never more than MAX_SUBSTEPS
+        d[(2, 2)] = -1e9;
+        assert_eq!(substeps(&d, 1.0, &mut p, &mut q), MAX_SUBSTEPS);
     }
 }

@@ -6,9 +6,10 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::dual::DualQp;
+use super::params::QpMethod;
 use super::predict::{Layout, Predictor, VehicleConst};
 use super::qp::Qp;
-use super::{Params, Work};
+use super::{Params, QpOutcome, Work};
 use crate::control::current::CurrentObserver;
 use crate::control::geometric::CurrentModel;
 use crate::control::{
@@ -146,6 +147,10 @@ impl Work {
             bc: DMatrix::zeros(ns, m),
             poly: DMatrix::zeros(ns, ns),
             tmpm: DMatrix::zeros(ns, ns),
+            tmpb: DMatrix::zeros(ns, m),
+            substeps: 1,
+            spec_p: DMatrix::zeros(ns - 2, ns - 2),
+            spec_q: DMatrix::zeros(ns - 2, ns - 2),
             ds_nom: vec![0.0; ns],
             ds_pert: vec![0.0; ns],
             held: HeldMeasurements::new(nv),
@@ -158,6 +163,65 @@ impl Work {
             names,
             t_plan: vec![0.0; nv],
         })
+    }
+
+    /// `passes` rounds of linearising along the nominal plan, solving the QP (the hard one, or
+    /// when it has no solution the soft one) and moving the plan by its solution; how the last
+    /// round ended and the solvers' iterations.
+    pub(super) fn solve_passes(
+        &mut self,
+        p: &Params,
+        applied: &[f64],
+        passes: usize,
+    ) -> (QpOutcome, u32) {
+        let mut iters = 0;
+        let mut outcome = QpOutcome::Hard;
+        for _ in 0..passes {
+            if !self.linearise(p.step, p.horizon, applied) {
+                return (QpOutcome::Singular, iters);
+            }
+            self.condense(p);
+            let (ok, it) = match p.qp {
+                QpMethod::ActiveSet => {
+                    let r = self.dual.solve(
+                        &self.hess,
+                        &self.grad,
+                        &self.amat,
+                        &self.bvec,
+                        &mut self.z,
+                    );
+                    (r.is_ok(), self.dual.iterations)
+                }
+                QpMethod::InteriorPoint => {
+                    self.hard
+                        .solve(&self.hess, &self.grad, &self.amat, &self.bvec, &mut self.z)
+                }
+            };
+            iters += it;
+            if ok {
+                outcome = QpOutcome::Hard;
+            } else {
+                self.soften(p);
+                let (ok, it) = self.soft.solve(
+                    &self.hess_s,
+                    &self.grad_s,
+                    &self.amat_s,
+                    &self.bvec_s,
+                    &mut self.z_s,
+                );
+                iters += it;
+                if !ok {
+                    return (QpOutcome::Fallback, iters);
+                }
+                outcome = QpOutcome::Soft;
+                let nz = self.z.len();
+                self.z.copy_from_slice(&self.z_s[..nz]);
+            }
+            let z = std::mem::take(&mut self.z);
+            self.step_plan(&z);
+            self.z = z;
+        }
+        (outcome, iters)
     }
 
     /// Moves the nominal plan by the QP's solution z: ū_k += S z_b(k).
