@@ -73,9 +73,9 @@ pub use params::{Params, MAX_HORIZON};
 
 /// Most steps of a look-ahead extended by default: the condensed QP's cost grows as H³, and
 /// the longer the prediction runs open-loop the further its taut-cable model strays from the
-/// plant (a 1 kg load that coasts, T 5.7× the tank's: 25 mm settled at 22 steps, 266 mm and five
-/// times the run time at 40; docs/results.md, "A load that coasts"). A stated horizon may be
-/// up to [`MAX_HORIZON`].
+/// plant (a 1 kg load that coasts, T 5.7× the tank's: 25 mm settled at 22 steps, 390 mm and
+/// 5–10× the run time at 40; docs/results.md, "The MPC's step and a load that coasts"). A stated
+/// horizon may be up to [`MAX_HORIZON`].
 const DEFAULT_HORIZON_MAX: usize = 24;
 
 /// How a tick's plan was obtained.

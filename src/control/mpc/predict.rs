@@ -246,7 +246,8 @@ pub(super) fn gemm_into(
 /// translation), so its spectrum is two zeros and that of the block without them, Y; ρ(Y) is
 /// bounded above by ‖Y³²‖_F^(1/32) (five squarings, each scaled to a unit largest entry; `p`,
 /// `q` scratch of Y's size), which exceeds it by at most the 32nd root of Y's departure from
-/// normality. 1 on the paper's tank, whose fastest mode (3.4 rad/s at its start) gives ρ δ ≈ 1.
+/// normality. 1 on 567 of the paper tank's 571 logged ticks (its fastest mode, 3.4 rad/s at
+/// its start, gives ρ δ ≈ 1), 2 on the others.
 fn substeps(ac: &DMatrix<f64>, step: f64, p: &mut DMatrix<f64>, q: &mut DMatrix<f64>) -> usize {
     let n = p.nrows();
     p.copy_from(&ac.view((ac.nrows() - n, ac.ncols() - n), (n, n)));
@@ -389,10 +390,11 @@ impl Work {
             }
             if k == 0 {
                 // the swing of the boats on their lines quickens as the load they swing about
-                // grows heavier, while the step is carried by the tow's (slower) surge time: RK4
-                // over a step of 0.89 s on a 0.5 kg load (|λ| δ ≈ 5.5, past its stability bound
-                // of 2.8 on the imaginary axis) blew the prediction up on every other tick
-                // (docs/results.md, "A load that coasts")
+                // grows heavier: one RK4 step of 0.89 s on a 0.5 kg load (|λ| δ ≈ 5.5, past its
+                // stability bound of 2.8 on the imaginary axis, when the step was carried by the
+                // load's long T) blew the prediction up on every other tick; a stated step, or a
+                // mode faster still, is split as far as it needs (docs/results.md, "The MPC's
+                // step and a load that coasts")
                 self.substeps = substeps(&self.ac, step, &mut self.spec_p, &mut self.spec_q);
             }
             let n = self.substeps;
