@@ -38,8 +38,6 @@ pub(super) struct Predictor {
     kin: Vec<f64>,
     k: [Vec<f64>; 4],
     tmp: Vec<f64>,
-    /// The state between RK4 steps.
-    y: Vec<f64>,
     t_stage: Vec<f64>,
 }
 
@@ -56,7 +54,6 @@ impl Predictor {
             kin: vec![0.0; ns],
             k: std::array::from_fn(|_| vec![0.0; ns]),
             tmp: vec![0.0; ns],
-            y: vec![0.0; ns],
             t_stage: vec![0.0; n],
             model,
             n,
@@ -135,19 +132,19 @@ impl Predictor {
     }
 
     /// `n` RK4 steps of `h` from s under the held wrenches w, the first from its rate at s
-    /// (`rate0`, already evaluated), into `out`.
+    /// (`rate0`, already evaluated), into `out` (the state between the steps).
     fn advance(&mut self, s: &[f64], rate0: &[f64], w: &[f64], h: f64, n: usize, out: &mut [f64]) {
         let ns = self.ns();
         let mut k = std::mem::take(&mut self.k);
         let mut tmp = std::mem::take(&mut self.tmp);
         let mut ts = std::mem::take(&mut self.t_stage);
-        let mut y = std::mem::take(&mut self.y);
+        let y = out;
         y.copy_from_slice(s);
         for j in 0..n {
             if j == 0 {
                 k[0].copy_from_slice(rate0);
             } else {
-                self.deriv(&y, w, &mut k[0], &mut ts);
+                self.deriv(y, w, &mut k[0], &mut ts);
             }
             for i in 0..ns {
                 tmp[i] = y[i] + 0.5 * h * k[0][i];
@@ -165,11 +162,9 @@ impl Predictor {
                 y[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
             }
         }
-        out.copy_from_slice(&y);
         self.k = k;
         self.tmp = tmp;
         self.t_stage = ts;
-        self.y = y;
     }
 }
 
