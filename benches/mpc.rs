@@ -16,8 +16,9 @@ use flotilla::runner::{PlantKind, Runner};
 use flotilla::world::{load_world, Model, VehicleStart, World};
 
 /// The paper tank with `n` copies of its first vehicle at the default cable angles; beyond two
-/// the cables at the hull centres (`mpc` loses the tan curve's four-vehicle tow from the sterns:
-/// the standard suite).
+/// the cables at the hull centres (where `mpc` held the four-vehicle tow when the bench was
+/// written; it lost it from the sterns until its tension floor was shared over the team, and
+/// the scene is kept so that the figures stay comparable).
 fn team(n: usize) -> World {
     let mut w = load_world(
         concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),

@@ -49,6 +49,8 @@ pub struct Scales {
     pub time: f64,
     /// Mean forward thrust of a vehicle F (N).
     pub force: f64,
+    /// The team's size N (vehicles; 2 on the tank).
+    pub team: usize,
     /// A vehicle's yaw time, sqrt(I/τ_max) with τ_max = (max − min)·separation/2 its largest
     /// thruster torque (s; mean over the vehicles): the time its hull takes to turn by a
     /// radian from rest at full torque, which sets how fast a heading loop can be.
@@ -83,6 +85,7 @@ fn team(load: (f64, &Drag), vehicles: &[Boat], speed: f64) -> Scales {
             length / speed
         },
         force: mean(&|v| v.2),
+        team: vehicles.len(),
         yaw_time: mean(&|v| v.3),
     }
 }
@@ -180,6 +183,9 @@ impl Scales {
             Dim::PerLength2 => 1.0 / (l * l),
             Dim::Speed => l / t,
             Dim::Force => f,
+            // the tank's pair's floor shared over the team: the floor alone must not pull the
+            // load faster than its drag at the reference's speed allows
+            Dim::FloorForce => f * tank.team as f64 / self.team.max(1) as f64,
             Dim::Hull => h,
             Dim::Time2 => t * t,
             Dim::PerSpeed2 => (t / l) * (t / l),
@@ -256,6 +262,12 @@ pub enum Dim {
     Speed,
     /// N.
     Force,
+    /// N of a tension floor every cable holds at once (a planner's T_min): by the force scale
+    /// and the team's size, so that the floors sum to the tank's pair's. Every cable at the
+    /// floor pulls the load on whatever the plan asks; held per cable as the team grows, four
+    /// boats' floors alone outpulled the tank load's drag at the reference's speed, and the
+    /// plan could not slow it (docs/results.md, "The MPC's tension floor and a larger team").
+    FloorForce,
     /// m, a gap between hulls (by the hull's length).
     Hull,
     /// s² (a weight on a squared rate error).
@@ -401,11 +413,26 @@ mod tests {
             Dim::PerLength2,
             Dim::Speed,
             Dim::Force,
+            Dim::FloorForce,
             Dim::Hull,
         ] {
             assert_eq!(tank.factor(dim), 1.0, "{dim:?}");
         }
         // and `mpc`'s horizon to its own 7 steps
         assert_eq!(tank.lookahead_steps(), 1.0);
+    }
+
+    #[test]
+    fn a_tension_floor_is_shared_over_the_team() {
+        // the tank's boats in a team of four or six: forces as on the tank, a floor per cable
+        // that sums to the pair's
+        for n in [4usize, 6] {
+            let scales = Scales {
+                team: n,
+                ..Scales::tank()
+            };
+            assert_eq!(scales.factor(Dim::Force), 1.0);
+            assert!((scales.factor(Dim::FloorForce) * n as f64 - 2.0).abs() < 1e-15);
+        }
     }
 }

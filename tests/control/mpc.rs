@@ -3,7 +3,9 @@
 //! tracks to millimetres on both plants; its planned tensions stay in [T_min, T_max] whenever the
 //! hard QP solved; a tension box no plan can meet is a flagged soft QP, never a failed run; bad
 //! parameters and plants it cannot describe are clear errors; its two QP solvers (the dual
-//! active-set default and clarabel's interior point) give the same run.
+//! active-set default and clarabel's interior point) give the same run; a larger team's
+//! defaults (the tension floor shared, the load's yaw-rate weight grown) keep four boats at
+//! the sterns and six at the centres on the tan curve.
 
 use crate::support;
 
@@ -138,6 +140,27 @@ fn a_tension_box_no_plan_can_meet_is_a_flagged_soft_qp() {
     let soft = m.controller_flags.get("qp_soft").copied().unwrap_or(0);
     assert!(soft > 0, "{m:?}");
     assert_eq!(m.saturation_fraction, 0.0);
+}
+
+#[test]
+fn four_stern_hitched_and_six_centre_hitched_boats_no_longer_lose_the_tan_curve() {
+    // With the tank pair's 1 mN floor on every cable, four boats' floors alone (3.7 mN forward)
+    // outpulled the load's drag at the curve's speed (2.6 mN), and with the pair's yaw-rate
+    // weight the plan yawed the load at 0.8 rad/s off the start's offset: the fan swung off its
+    // slots and fouled (four at the sterns 129 mm settled, 51 % of the settled time slack, 3
+    // collisions; six at the centres 35.5 mm, 1 %, 3). Measured with the floor shared and the
+    // weight grown as (N/2)³: 0.9 mm, no slack, no collision; 4.3 mm, no slack, one collision.
+    for (n, h, bound, collisions) in [(4, -0.06, 1.5e-3, 0), (6, 0.0, 6e-3, 1)] {
+        let w = support::paper_team(n, h);
+        let (m, _) = support::run_logged(&w, false, "mpc");
+        assert!(
+            m.tracking_rms_settled_m <= bound,
+            "{n} boats: settled rms {} m",
+            m.tracking_rms_settled_m
+        );
+        assert_eq!(m.slack_fraction_settled, 0.0, "{n} boats: {m:?}");
+        assert!(m.collisions <= collisions, "{n} boats: {m:?}");
+    }
 }
 
 #[test]

@@ -184,11 +184,17 @@ impl Controller for Mpc {
         let scales = Scales::of(plant);
         self.p = self.given.carried(scales).map_err(ControlError)?;
         check_box(self.p.t_min, self.p.t_max)?;
+        let stated = &self.given.stated;
+        // the load's yaw-rate weight grows with the team: with two boats' weight, four to six
+        // yawed the load hard at the start's offset, the fan swung off its slots and the
+        // boats fouled each other (docs/results.md, "The MPC's tension floor and a larger team")
+        if !stated.has("q_yaw_rate") {
+            self.p.q_yaw_rate *= params::team_yaw_rate_factor(plant.vehicles.len());
+        }
         // the look-ahead by the slower of T and L/V, in steps carried by the faster: a tow
         // whose reference takes longer than its surge time (a barge on 10 m lines) is planned
         // over as much of its path as the tank's is (docs/results.md, "The MPC at field
         // scale"), up to DEFAULT_HORIZON_MAX steps
-        let stated = &self.given.stated;
         if !stated.has("horizon") && !stated.has("step") {
             scales.check().map_err(ControlError)?;
             let h = (self.p.horizon as f64 * scales.lookahead_steps() - 1e-9).ceil();

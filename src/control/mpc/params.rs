@@ -41,7 +41,8 @@ pub struct Params {
     pub q_heading: f64,
     /// Weight on the load's surge-speed error ((s/m)²).
     pub q_speed: f64,
-    /// Weight on the load's yaw-rate error ((s/rad)²).
+    /// Weight on the load's yaw-rate error ((s/rad)²): by default the tank's for its pair,
+    /// times [`team_yaw_rate_factor`] for a larger team.
     pub q_yaw_rate: f64,
     /// Weight on each cable's angle from its nominal angle in the load's frame (1/rad²).
     pub q_formation: f64,
@@ -58,7 +59,8 @@ pub struct Params {
     /// Weight on each tick's change of the plan, in units of capacity (a proximal term: the
     /// linearisation holds near the plan it was taken along, so the plan moves in steps).
     pub r_step: f64,
-    /// Tension limits on every cable at every step (N).
+    /// Lower tension limit on every cable at every step (N): by default the tank's 1 mN for its
+    /// pair, shared over the team (`Dim::FloorForce`: 0.5 mN a cable for four boats).
     pub t_min: f64,
     /// Upper tension limit on every cable at every step (N).
     pub t_max: f64,
@@ -131,10 +133,21 @@ carried!(Params {
     q_speed: PerSpeed2,
     q_yaw_rate: Time2,
     q_vehicle_yaw_rate: Time2,
-    t_min: Force,
+    t_min: FloorForce,
     t_max: Force,
     current_time: Time,
 });
+
+/// The factor on the default yaw-rate weight for a team of `n` (1 for the tank's pair):
+/// (n/2)³. Chosen on the standard suite (`mpc` alone, one seed, the tension floor shared over
+/// the team): exponents 0 / 2 / 3 / 4 passed 100 / 122 / 126 / 122 of its 157 scenarios, a
+/// weight of 300 for every team 123 (it lost two-boat runs the exponents keep); scaling the
+/// input costs with the team instead (as if the plan's effort were the load's wrench, not
+/// each boat's) passed 101 and 98 (docs/results.md, "The MPC's tension floor and a larger team").
+pub fn team_yaw_rate_factor(n: usize) -> f64 {
+    let r = n.max(1) as f64 / 2.0;
+    r * r * r
+}
 
 /// Most prediction steps (the QP's size grows with its square).
 pub const MAX_HORIZON: usize = 40;
