@@ -144,12 +144,13 @@ fn a_tension_box_no_plan_can_meet_is_a_flagged_soft_qp() {
 
 #[test]
 fn four_stern_hitched_and_six_centre_hitched_boats_no_longer_lose_the_tan_curve() {
-    // With the tank pair's 1 mN floor on every cable, four boats' floors alone (3.7 mN forward)
-    // outpulled the load's drag at the curve's speed (2.6 mN), and with the pair's yaw-rate
-    // weight the plan yawed the load at 0.8 rad/s off the start's offset: the fan swung off its
-    // slots and fouled (four at the sterns 129 mm settled, 51 % of the settled time slack, 3
-    // collisions; six at the centres 35.5 mm, 1 %, 3). Measured with the floor shared and the
-    // weight grown as (N/2)³: 0.9 mm, no slack, no collision; 4.3 mm, no slack, one collision.
+    // With the tank pair's 1 mN floor on every cable, four boats' floors alone (3.6 mN along
+    // the load's axis) pulled as hard as its drag at the curve's 9 cm/s (3.5 mN), and with the
+    // pair's yaw-rate weight the plan yawed the load at 0.8 rad/s off the start's offset: the
+    // fan swung off its slots and fouled (four at the sterns 129 mm settled, 51 % of the
+    // settled time slack, 3 collisions; six at the centres 35.5 mm, 1 %, 3). Measured with the
+    // floor shared and the weight grown as (N/2)³: 0.9 mm, no slack, no collision; 4.3 mm, no
+    // slack, one collision.
     for (n, h, bound, collisions) in [(4, -0.06, 1.5e-3, 0), (6, 0.0, 6e-3, 1)] {
         let w = support::paper_team(n, h);
         let (m, _) = support::run_logged(&w, false, "mpc");

@@ -141,7 +141,7 @@ carried!(Params {
 /// The factor on the default yaw-rate weight for a team of `n` (1 for the tank's pair):
 /// (n/2)³. Chosen on the standard suite (`mpc` alone, one seed, the tension floor shared over
 /// the team): exponents 0 / 2 / 3 / 4 passed 100 / 122 / 126 / 122 of its 157 scenarios, a
-/// weight of 300 for every team 123 (it lost two-boat runs the exponents keep); scaling the
+/// weight of 300 for every team 123 (its two-boat runs changed both ways); scaling the
 /// input costs with the team instead (as if the plan's effort were the load's wrench, not
 /// each boat's) passed 101 and 98 (docs/results.md, "The MPC's tension floor and a larger team").
 pub fn team_yaw_rate_factor(n: usize) -> f64 {
