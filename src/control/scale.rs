@@ -11,11 +11,12 @@
 //! The scales ([`Scales::of`]): length L, the mean cable length; hull H, the mean length of the
 //! stadium covering a hull; speed V, the reference's mean speed
 //! ([`ReferenceSpec::nominal_speed`]); force F, a vehicle's mean forward thrust (both thrusters
-//! at their maximum); time T, the surge time constant at V of the load and a pair of its boats:
-//! their mass over their drag's secant at V, (M + 2m̄) / (D(V) + 2D̄(V)) · V — how long the tow,
-//! coasting at its pace, takes to shed its speed (1.95 s on the tank, 3.33 s on
-//! `harbour_tow`; a pair, not the whole team, so that it does not move with the team's size;
-//! without any surge drag, L/V);
+//! at their maximum); the load's surge drag at V, x_u V + x_uu V² (by which, with F, a tension
+//! floor is carried: [`Dim::FloorForce`]); time T, the surge time constant at V of the load and
+//! a pair of its boats: their mass over their drag's secant at V, (M + 2m̄) / (D(V) + 2D̄(V)) · V
+//! — how long the tow, coasting at its pace, takes to shed its speed (1.95 s on the tank,
+//! 3.33 s on `harbour_tow`; a pair, not the whole team, so that it does not move with the
+//! team's size; without any surge drag, L/V);
 //! and yaw time, sqrt(I/τ_max) of a vehicle, for heading loops (a hull turns on
 //! its own inertia and torque, not at the tow's pace).
 //!
@@ -49,6 +50,8 @@ pub struct Scales {
     pub time: f64,
     /// Mean forward thrust of a vehicle F (N).
     pub force: f64,
+    /// The load's surge drag at V, x_u·V + x_uu·V² (N; 3.5 mN on the tank).
+    pub load_drag: f64,
     /// The team's size N (vehicles; 2 on the tank).
     pub team: usize,
     /// A vehicle's yaw time, sqrt(I/τ_max) with τ_max = (max − min)·separation/2 its largest
@@ -85,6 +88,7 @@ fn team(load: (f64, &Drag), vehicles: &[Boat], speed: f64) -> Scales {
             length / speed
         },
         force: mean(&|v| v.2),
+        load_drag: secant(load.1) * speed,
         team: vehicles.len(),
         yaw_time: mean(&|v| v.3),
     }
@@ -183,9 +187,15 @@ impl Scales {
             Dim::PerLength2 => 1.0 / (l * l),
             Dim::Speed => l / t,
             Dim::Force => f,
-            // the tank's pair's floor shared over the team: the floor alone must not pull the
-            // load faster than its drag at the reference's speed allows
-            Dim::FloorForce => f * tank.team as f64 / self.team.max(1) as f64,
+            // the tank's pair's floor shared over the team, and by the load's drag at V where
+            // that is the smaller (a slower tow; at field scale the thrust's ratio is the
+            // smaller): the floors alone must not pull the load faster than its drag at the
+            // reference's speed allows
+            Dim::FloorForce => {
+                let d = self.load_drag / tank.load_drag;
+                let by = if d > 0.0 { f.min(d) } else { f };
+                by * tank.team as f64 / self.team.max(1) as f64
+            }
             Dim::Hull => h,
             Dim::Time2 => t * t,
             Dim::PerSpeed2 => (t / l) * (t / l),
@@ -262,11 +272,14 @@ pub enum Dim {
     Speed,
     /// N.
     Force,
-    /// N of a tension floor every cable holds at once (a planner's T_min): by the force scale
-    /// and the team's size, so that the floors sum to the tank's pair's. Every cable at the
-    /// floor pulls the load on whatever the plan asks; held per cable as the team grows, four
-    /// boats' floors alone outpulled the tank load's drag at the reference's speed, and the
-    /// plan could not slow it (docs/results.md, "The MPC's tension floor and a larger team").
+    /// N of a tension floor every cable holds at once (a planner's T_min): by the smaller of
+    /// the force scale and the load's drag at V (each over the tank's), and the team's size, so
+    /// that the floors sum to the tank's pair's. Every cable at the floor pulls the load on
+    /// whatever the plan asks; held per cable as the team grows, four boats' floors alone
+    /// outpulled the tank load's drag at the reference's speed, and the plan could not slow it
+    /// (docs/results.md, "The MPC's tension floor and a larger team"); carried by the force
+    /// alone, the pair's outpulled it on a circle at 4 cm/s (docs/results.md, "The MPC's floor
+    /// on a slow tow").
     FloorForce,
     /// m, a gap between hulls (by the hull's length).
     Hull,
@@ -433,6 +446,40 @@ mod tests {
             };
             assert_eq!(scales.factor(Dim::Force), 1.0);
             assert!((scales.factor(Dim::FloorForce) * n as f64 - 2.0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn a_tension_floor_is_lowered_by_a_slower_tows_drag() {
+        // the tank at 4 cm/s (the standard suite's slow circles): the load's drag is 0.40 of
+        // the tank's at its curve's speed, and so is the pair's floor
+        let tank = Scales::tank();
+        let load = Drag {
+            xu: 0.03,
+            xuu: 0.1,
+            yv: 0.0,
+            yvv: 0.0,
+            nr: 0.0,
+            nrr: 0.0,
+        };
+        let slow = team((0.10, &load), &[], 0.04);
+        let ratio = slow.load_drag / tank.load_drag;
+        assert!((0.39..0.41).contains(&ratio), "drag ratio {ratio}");
+        let scales = Scales {
+            load_drag: slow.load_drag,
+            ..tank
+        };
+        assert_eq!(scales.factor(Dim::FloorForce), ratio);
+        assert_eq!(scales.factor(Dim::Force), 1.0);
+        // where the thrust is the smaller ratio (a barge's drag 10⁴ × the tank load's, its
+        // boats' thrust 10³ ×), the floor stays the thrust's; without drag, too
+        for (drag, force) in [(1e4, 1e3), (0.0, 2.0)] {
+            let s = Scales {
+                load_drag: tank.load_drag * drag,
+                force: tank.force * force,
+                ..tank
+            };
+            assert!((s.factor(Dim::FloorForce) / force - 1.0).abs() < 1e-12);
         }
     }
 }

@@ -5,7 +5,8 @@
 //! parameters and plants it cannot describe are clear errors; its two QP solvers (the dual
 //! active-set default and clarabel's interior point) give the same run; a larger team's
 //! defaults (the tension floor shared, the load's yaw-rate weight grown) keep four boats at
-//! the sterns and six at the centres on the tan curve.
+//! the sterns and six at the centres on the tan curve, and a floor lowered with a slower tow's
+//! drag keeps the slow circle.
 
 use crate::support;
 
@@ -50,8 +51,14 @@ fn mpc_tracks_the_paper_tank_without_a_saturated_tick() {
     assert_eq!(m.saturation_fraction, 0.0, "{m:?}");
     let excess = box_excess(&w, &log);
     assert!(excess <= 0.0, "a request {excess:.2e} N outside its box");
+    tracks_on_hard_plans(&m, 4.5e-3);
+}
+
+/// Settled within `bound` (m), no settled slack, and every tick's QP solved with its hard
+/// limits.
+fn tracks_on_hard_plans(m: &flotilla::metrics::Metrics, bound: f64) {
     assert!(
-        m.tracking_rms_settled_m <= 4.5e-3,
+        m.tracking_rms_settled_m <= bound,
         "settled rms {} m",
         m.tracking_rms_settled_m
     );
@@ -162,6 +169,22 @@ fn four_stern_hitched_and_six_centre_hitched_boats_no_longer_lose_the_tan_curve(
         assert_eq!(m.slack_fraction_settled, 0.0, "{n} boats: {m:?}");
         assert!(m.collisions <= collisions, "{n} boats: {m:?}");
     }
+}
+
+#[test]
+fn a_slow_circle_is_no_longer_outpulled_by_the_tension_floor() {
+    // The pair's 1 mN floors pull the tank load 1.73 mN along its axis, more than its drag at
+    // 4 cm/s (1.36 mN): with the floor carried by the thrust alone the plan sat at the floor,
+    // the hard QP had no solution on 81 ticks, and the r = 0.8 m circle at 4 cm/s settled at
+    // 148 mm with 19.5 % slack. Measured with the floor lowered by the load's drag at V
+    // (0.40 mN): 1.8 mm, no slack, every tick's QP hard.
+    let w = flotilla::world::load_world(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml").as_ref(),
+        &["reference={kind=\"circle\",center=[0.0,0.0],radius=0.8,speed=0.04}".to_string()],
+    )
+    .expect("the slow circle");
+    let (m, _) = support::run_logged(&w, false, "mpc");
+    tracks_on_hard_plans(&m, 2.5e-3);
 }
 
 #[test]

@@ -60,7 +60,9 @@ pub struct Params {
     /// linearisation holds near the plan it was taken along, so the plan moves in steps).
     pub r_step: f64,
     /// Lower tension limit on every cable at every step (N): by default the tank's 1 mN for its
-    /// pair, shared over the team (`Dim::FloorForce`: 0.5 mN a cable for four boats).
+    /// pair, shared over the team and lowered with the load's drag on a slower tow
+    /// (`Dim::FloorForce`: 0.5 mN a cable for four boats on the tan curve, 0.4 mN for two at
+    /// 4 cm/s).
     pub t_min: f64,
     /// Upper tension limit on every cable at every step (N).
     pub t_max: f64,
