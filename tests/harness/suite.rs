@@ -6,7 +6,8 @@
 //! the results), and `vehicles.*` keys set every vehicle; and the standard suite parses,
 //! has at least 48 scenarios over every registered controller and 3 seeds, and every one of its
 //! scenarios passes the checks before any run, its 24 chain scenarios with the heavy line set on
-//! every vehicle of a team, its field families judged by their own `[family.success]`.
+//! every vehicle of a team, its field families judged by their own `[family.success]`; the
+//! slow suite's 30 tows each drag less than the tank's load at its curve's speed.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -251,6 +252,44 @@ fn the_loads_suites_plan_72_coasting_loads_each() {
     let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(plan.cells, 72, "{} scenarios", plan.cells);
     assert_eq!((plan.controllers.len(), plan.seeds), (2, 2));
+}
+
+#[test]
+fn the_slow_suite_plans_30_tows_whose_load_drags_less_than_the_tanks() {
+    let reg = Registry::builtin();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/slow.toml");
+    let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
+    // five paths × N = 2..4 × two hitches, geometric and mpc
+    assert_eq!(plan.cells, 30, "{} scenarios", plan.cells);
+    assert_eq!(plan.families.len(), 5);
+    assert_eq!(plan.controllers, ["geometric", "mpc"]);
+    // what the suite checks: a tow whose load's drag at the reference's speed is below the
+    // tank's on its curve, where mpc's tension floor is lowered
+    let drag = |w: &flotilla::world::World| {
+        let (d, v) = (w.load.drag, w.reference.nominal_speed());
+        (d.xu + d.xuu * v) * v
+    };
+    let tank = drag(
+        &load_world(
+            Path::new(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/worlds/paper_tank.toml"
+            )),
+            &[],
+        )
+        .unwrap(),
+    );
+    for f in &plan.families {
+        let world = Path::new(path).parent().unwrap().join(&f.world);
+        let w = load_world(&world, &f.set).unwrap_or_else(|e| panic!("{e}"));
+        let ratio = drag(&w) / tank;
+        // measured: 0.29 (the circle at 3 cm/s), 0.40, 0.52, 0.41, 0.50 (the halved drag)
+        assert!(
+            ratio > 0.25 && ratio < 0.55,
+            "{}: drag ratio {ratio}",
+            f.name
+        );
+    }
 }
 
 #[test]
