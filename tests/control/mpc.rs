@@ -6,7 +6,8 @@
 //! active-set default and clarabel's interior point) give the same run; a larger team's
 //! defaults (the tension floor shared, the load's yaw-rate weight grown) keep four boats at
 //! the sterns and six at the centres on the tan curve, and a floor lowered with a slower tow's
-//! drag keeps the slow circle.
+//! drag keeps the slow circle, and rows on the neighbouring hulls' gap keep six boats at the
+//! sterns apart.
 
 use crate::support;
 
@@ -169,6 +170,23 @@ fn four_stern_hitched_and_six_centre_hitched_boats_no_longer_lose_the_tan_curve(
         assert_eq!(m.slack_fraction_settled, 0.0, "{n} boats: {m:?}");
         assert!(m.collisions <= collisions, "{n} boats: {m:?}");
     }
+}
+
+#[test]
+fn six_stern_hitched_boats_no_longer_put_two_hulls_on_one_spot() {
+    // With nothing in the QP keeping hulls apart the plan swung the outer boats behind the
+    // load's beam to brake and put boats 0 and 1 on one spot (1 mm apart on the ideal plant):
+    // on Rapier they collided and slackened, 36 mm settled, 17 % of the settled time slack.
+    // Measured with the hull-gap rows (clearance 1 cm): 6.1 mm, 0.3 % slack, one collision.
+    let w = support::paper_team(6, -0.06);
+    let (m, _) = support::run_logged(&w, false, "mpc");
+    assert!(
+        m.tracking_rms_settled_m <= 8e-3,
+        "settled rms {} m",
+        m.tracking_rms_settled_m
+    );
+    assert!(m.slack_fraction_settled <= 0.01, "{m:?}");
+    assert!(m.collisions <= 1, "{m:?}");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! The condensed QP from the linearisation: the prediction's sensitivities G_k to the plan's
 //! changes, the costs (tracking, formation, inputs), the thrust boxes and the cable rows
-//! (tension, and each vehicle's angle to its cable), and the soft problem's penalised slacks.
+//! (tension, and each vehicle's angle to its cable), the hull-gap rows (`gap`), and the soft
+//! problem's penalised slacks.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -233,6 +234,10 @@ impl Work {
                 self.bvec[row + 3] = (p.eps_max + eps) / p.eps_max;
             }
         }
+        if !self.neighbours.is_empty() {
+            let hold = self.hold;
+            self.gap_rows(nbox + 4 * nv * hz, p.clearance, |k| (k / hold + 1) * m);
+        }
     }
 
     /// The soft problem from the hard one: slacks σ ≥ 0 on each cable's rows, penalised.
@@ -242,7 +247,8 @@ impl Work {
         let nz = self.z.len();
         let nt = nv * hz;
         let nbox = 4 * nv * hz;
-        let rows = nbox + 4 * nt;
+        let np = self.neighbours.len();
+        let rows = nbox + 4 * nt + np * hz;
         self.hess_s.fill(0.0);
         self.hess_s.view_mut((0, 0), (nz, nz)).copy_from(&self.hess);
         self.grad_s[..nz].copy_from_slice(&self.grad);
@@ -259,6 +265,12 @@ impl Work {
             }
             self.amat_s[(rows + j, nz + j)] = -1.0;
             self.bvec_s[rows + j] = 0.0;
+        }
+        // a pair's gap rows share the slack of the first's cable at that step
+        for k in 0..hz {
+            for (q, &(i, _)) in self.neighbours.iter().enumerate() {
+                self.amat_s[(nbox + 4 * nt + k * np + q, nz + k * nv + i)] = -1.0;
+            }
         }
     }
 }

@@ -9,8 +9,9 @@
 //! the load's frame, each vehicle along its cable), change the inputs smoothly and the plan by
 //! small steps (a proximal term: the linearisation holds near the plan it was taken along),
 //! subject to hard limits on every thruster's set point, T_min ≤ T_i ≤ T_max on every cable at
-//! every step and |ε_i| ≤ ε_max on each vehicle's angle to its cable (a vehicle across its cable
-//! is the model's singularity, b_i = 0). The first step of the plan is sent. The thruster limits
+//! every step, |ε_i| ≤ ε_max on each vehicle's angle to its cable (a vehicle across its cable
+//! is the model's singularity, b_i = 0) and each neighbouring pair of hulls at least
+//! `clearance` apart (`gap`). The first step of the plan is sent. The thruster limits
 //! hold by construction: the command is inside the box (shrunk by a part in 10⁶), so the
 //! actuators never clamp it.
 //!
@@ -43,12 +44,14 @@
 //!
 //! The parts: `params` (the parameters and their validation), `predict` (the reduced model's
 //! prediction and its linearisation along the plan), `condense` (the condensed QP built from
-//! that linearisation), `dual` (the active-set solver), `qp` (the clarabel glue) and `work`
+//! that linearisation), `gap` (the rows on neighbouring hulls' gap), `dual` (the active-set
+//! solver), `qp` (the clarabel glue) and `work`
 //! (the state built at reset, and the plan between ticks); this file holds the controller, its
 //! state ([`Work`]) and its tick.
 
 mod condense;
 mod dual;
+mod gap;
 mod params;
 mod predict;
 mod qp;
@@ -105,6 +108,11 @@ struct Work {
     /// Scale of each plan input (f_1, τ_1, …): its vehicle's surge or torque capacity.
     scale: Vec<f64>,
     phi_star: Vec<f64>,
+    /// Each vehicle's hull as the plan places it, the neighbouring pairs on the fan, and each
+    /// pair's hull gap at the tick's state (m).
+    hulls: Vec<gap::HullConst>,
+    neighbours: Vec<(usize, usize)>,
+    gap_now: Vec<f64>,
     spec: ReferenceSpec,
     /// Plan: set points per step (f_1, τ_1, …), H × 2N, and the time of its first step.
     plan: Vec<f64>,

@@ -68,6 +68,9 @@ pub struct Params {
     pub t_max: f64,
     /// Bound on each vehicle's angle to its cable at every step (rad, < π/2).
     pub eps_max: f64,
+    /// Least gap between neighbouring hulls at every step (m; 0: no such rows), or their gap
+    /// now where that is smaller.
+    pub clearance: f64,
     /// Penalty per unit of tension-limit violation (in units of t_max) in the soft fallback QP.
     pub soft_penalty: f64,
     /// Nominal cable angles in the load frame (rad); symmetric defaults when omitted.
@@ -115,6 +118,7 @@ impl Default for Params {
             t_min: 1.0e-3,
             t_max: 0.05,
             eps_max: 1.0,
+            clearance: 0.01,
             soft_penalty: 1.0e3,
             cable_angles: None,
             formation_turn: 0.7,
@@ -137,6 +141,7 @@ carried!(Params {
     q_vehicle_yaw_rate: Time2,
     t_min: FloorForce,
     t_max: Force,
+    clearance: Hull,
     current_time: Time,
 });
 
@@ -180,6 +185,7 @@ impl Mpc {
             ("current_time", p.current_time),
         ])?;
         check_non_negative(&[
+            ("clearance", p.clearance),
             ("q_heading", p.q_heading),
             ("q_speed", p.q_speed),
             ("q_yaw_rate", p.q_yaw_rate),

@@ -61,7 +61,16 @@ impl Work {
         // and step (tension above and below, the vehicle's angle to its cable above and below)
         let nbox = 4 * nv * hz;
         let nt = nv * hz;
-        let rows = nbox + 4 * nt;
+        // then one per neighbouring pair on the fan and step: their hulls' gap
+        let mut order: Vec<usize> = (0..nv).collect();
+        order.sort_by(|&a, &b| phi_star[b].total_cmp(&phi_star[a]));
+        let neighbours: Vec<(usize, usize)> = if p.clearance > 0.0 {
+            order.windows(2).map(|w| (w[0], w[1])).collect()
+        } else {
+            Vec::new()
+        };
+        let np = neighbours.len();
+        let rows = nbox + 4 * nt + np * hz;
         let mut mask = DMatrix::from_element(rows, nz, false);
         for k in 0..hz {
             for i in 0..nv {
@@ -75,6 +84,12 @@ impl Work {
                     for c in 0..(blk(k) + 1) * m {
                         mask[(row, c)] = true;
                     }
+                }
+            }
+            for q in 0..np {
+                let row = nbox + 4 * nt + k * np + q;
+                for c in 0..(blk(k) + 1) * m {
+                    mask[(row, c)] = true;
                 }
             }
         }
@@ -97,6 +112,12 @@ impl Work {
             }
             mask_s[(rows + j, nz + j)] = true;
         }
+        // a pair's gap rows share the slack of the first's cable at that step
+        for k in 0..hz {
+            for (q, &(i, _)) in neighbours.iter().enumerate() {
+                mask_s[(nbox + 4 * nt + k * np + q, nz + k * nv + i)] = true;
+            }
+        }
         // the cable rows' two sides, split for clarabel (Qp)
         let pairs: Vec<usize> = (0..2 * nt).map(|j| nbox + 2 * j).collect();
         let mut names: Vec<String> = (0..nv).map(|i| format!("T{i}_plan")).collect();
@@ -107,6 +128,18 @@ impl Work {
             scale: veh.iter().flat_map(|v| [v.f_scale, v.tau_scale]).collect(),
             veh,
             phi_star,
+            hulls: plant
+                .vehicles
+                .iter()
+                .map(|v| super::gap::HullConst {
+                    half: v.hull.half_length,
+                    radius: v.hull.radius,
+                    hitch: v.vehicle_attach.x,
+                    len: v.cable_length,
+                })
+                .collect(),
+            gap_now: vec![0.0; np],
+            neighbours,
             spec: plant.reference.clone(),
             plan: vec![0.0; m * hz],
             plan_t: 0.0,
