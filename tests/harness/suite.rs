@@ -7,7 +7,9 @@
 //! has at least 48 scenarios over every registered controller and 3 seeds, and every one of its
 //! scenarios passes the checks before any run, its 24 chain scenarios with the heavy line set on
 //! every vehicle of a team, its field families judged by their own `[family.success]`; the
-//! slow suite's 30 tows each drag less than the tank's load at its curve's speed.
+//! slow suite's 30 tows each drag less than the tank's load at its curve's speed; the gusts
+//! suite's 36 tows each meet one scheduled push of 2–3.5 mN on the load, none of them
+//! load_drift's.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -237,28 +239,31 @@ fn the_standard_suite_has_at_least_48_valid_scenarios() {
     );
 }
 
+/// The registry, the path and the plan of `suites/<name>.toml`.
+fn bundled(name: &str) -> (Registry, PathBuf, Plan) {
+    let reg = Registry::builtin();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("suites/{name}.toml"));
+    let plan = Plan::load_suite(&path, &reg).unwrap_or_else(|e| panic!("{e}"));
+    (reg, path, plan)
+}
+
 #[test]
 fn the_loads_suites_plan_72_coasting_loads_each() {
-    let reg = Registry::builtin();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/loads.toml");
-    let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
+    let (reg, _, plan) = bundled("loads");
     // four paths × N = 2, 3 × three masses × three inertias
     assert_eq!(plan.cells, 72, "{} scenarios", plan.cells);
     assert_eq!(plan.families.len(), 4);
     assert_eq!(plan.controllers.len(), reg.names().split(", ").count());
     assert_eq!(plan.success.settled_rms_max, 0.02);
     // and its realistic twin: N = 2, 4, the geometric family, two seeds
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/loads_realism.toml");
-    let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
+    let (_, _, plan) = bundled("loads_realism");
     assert_eq!(plan.cells, 72, "{} scenarios", plan.cells);
     assert_eq!((plan.controllers.len(), plan.seeds), (2, 2));
 }
 
 #[test]
 fn the_slow_suite_plans_30_tows_whose_load_drags_less_than_the_tanks() {
-    let reg = Registry::builtin();
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/suites/slow.toml");
-    let plan = Plan::load_suite(Path::new(path), &reg).unwrap_or_else(|e| panic!("{e}"));
+    let (_, path, plan) = bundled("slow");
     // five paths × N = 2..4 × two hitches, geometric and mpc
     assert_eq!(plan.cells, 30, "{} scenarios", plan.cells);
     assert_eq!(plan.families.len(), 5);
@@ -280,13 +285,47 @@ fn the_slow_suite_plans_30_tows_whose_load_drags_less_than_the_tanks() {
         .unwrap(),
     );
     for f in &plan.families {
-        let world = Path::new(path).parent().unwrap().join(&f.world);
+        let world = path.parent().unwrap().join(&f.world);
         let w = load_world(&world, &f.set).unwrap_or_else(|e| panic!("{e}"));
         let ratio = drag(&w) / tank;
         // measured: 0.29 (the circle at 3 cm/s), 0.40, 0.52, 0.41, 0.50 (the halved drag)
         assert!(
             ratio > 0.25 && ratio < 0.55,
             "{}: drag ratio {ratio}",
+            f.name
+        );
+    }
+}
+
+#[test]
+fn the_gusts_suite_plans_36_tows_each_pushed_once_on_the_load() {
+    let (reg, path, plan) = bundled("gusts");
+    // six pushes × N = 2..4 × two hitches, every controller
+    assert_eq!(plan.cells, 36, "{} scenarios", plan.cells);
+    assert_eq!(plan.families.len(), 6);
+    assert_eq!(plan.controllers.len(), reg.names().split(", ").count());
+    let standard = [0.00127, 0.00272]; // load_drift's, in the standard suite
+    for f in &plan.families {
+        let world = path.parent().unwrap().join(&f.world);
+        let w = load_world(&world, &f.set).unwrap_or_else(|e| panic!("{e}"));
+        let gusts = &w.disturbances.gusts_at;
+        assert_eq!(gusts.len(), 1, "{}: {} gusts", f.name, gusts.len());
+        let g = &gusts[0];
+        assert!(
+            matches!(g.body, flotilla::world::BodyRef::Load(_)),
+            "{}: not on the load",
+            f.name
+        );
+        let push = g.force[0].hypot(g.force[1]);
+        assert!((0.0019..=0.0036).contains(&push), "{}: {push} N", f.name);
+        assert!(
+            g.force != standard || g.t != 5.0,
+            "{}: load_drift's gust",
+            f.name
+        );
+        assert!(
+            g.t + g.duration < w.simulation.duration,
+            "{}: the push outlasts the run",
             f.name
         );
     }
