@@ -6,6 +6,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::predict::gemm_into;
+use super::work::Rows;
 use super::{Params, Work};
 use crate::control::geometric::formation_turn;
 use crate::control::wrap_angle;
@@ -152,7 +153,7 @@ impl Work {
         }
         // thrust boxes: lo ≤ ½ f ± τ/sep ≤ hi, rows normalised by the capacity
         self.amat.fill(0.0);
-        let nbox = 4 * nv * hz;
+        let at = Rows::new(nv, hz, self.neighbours.len());
         for k in 0..hz {
             for i in 0..nv {
                 let vc = self.veh[i];
@@ -164,7 +165,7 @@ impl Work {
                     let tbar = 0.5 * f + sign * tq / vc.sep;
                     let cf = 0.5 * vc.f_scale / cap;
                     let ct = sign * vc.tau_scale / vc.sep / cap;
-                    let row = 4 * (k * nv + i) + 2 * s;
+                    let row = at.thrust(k, i) + 2 * s;
                     self.amat[(row, col)] = cf;
                     self.amat[(row, col + 1)] = ct;
                     self.bvec[row] = (vc.hi - tbar) / cap;
@@ -209,14 +210,14 @@ impl Work {
                     }
                 }
                 for (i, &vi) in v.iter().enumerate() {
-                    let row = nbox + 4 * (k * nv + i);
+                    let row = at.cable(k, i);
                     self.amat[(row, c)] = vi / p.t_max;
                     self.amat[(row + 1, c)] = -vi / p.t_max;
                 }
             }
             for i in 0..nv {
                 let tb = self.tbar[k * nv + i];
-                let row = nbox + 4 * (k * nv + i);
+                let row = at.cable(k, i);
                 self.bvec[row] = (p.t_max - tb) / p.t_max;
                 self.bvec[row + 1] = (tb - p.t_min) / p.t_max;
                 // |ε_i| ≤ ε_max at the step's end: a vehicle across its cable is the model's
@@ -236,7 +237,7 @@ impl Work {
         }
         if !self.neighbours.is_empty() {
             let hold = self.hold;
-            self.gap_rows(nbox + 4 * nv * hz, p.clearance, |k| (k / hold + 1) * m);
+            self.gap_rows(at.gap(0, 0), p.clearance, |k| (k / hold + 1) * m);
         }
     }
 
@@ -246,9 +247,8 @@ impl Work {
         let hz = p.horizon;
         let nz = self.z.len();
         let nt = nv * hz;
-        let nbox = 4 * nv * hz;
-        let np = self.neighbours.len();
-        let rows = nbox + 4 * nt + np * hz;
+        let at = Rows::new(nv, hz, self.neighbours.len());
+        let rows = at.hard();
         self.hess_s.fill(0.0);
         self.hess_s.view_mut((0, 0), (nz, nz)).copy_from(&self.hess);
         self.grad_s[..nz].copy_from_slice(&self.grad);
@@ -261,7 +261,7 @@ impl Work {
             self.hess_s[(nz + j, nz + j)] = 1e-3 * p.soft_penalty;
             self.grad_s[nz + j] = p.soft_penalty;
             for r in 0..4 {
-                self.amat_s[(nbox + 4 * j + r, nz + j)] = -1.0;
+                self.amat_s[(at.cable(0, j) + r, nz + j)] = -1.0;
             }
             self.amat_s[(rows + j, nz + j)] = -1.0;
             self.bvec_s[rows + j] = 0.0;
@@ -269,7 +269,7 @@ impl Work {
         // a pair's gap rows share the slack of the first's cable at that step
         for k in 0..hz {
             for (q, &(i, _)) in self.neighbours.iter().enumerate() {
-                self.amat_s[(nbox + 4 * nt + k * np + q, nz + k * nv + i)] = -1.0;
+                self.amat_s[(at.gap(k, q), nz + k * nv + i)] = -1.0;
             }
         }
     }

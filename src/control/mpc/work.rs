@@ -21,6 +21,43 @@ use crate::geometry::TowModel;
 /// inside the limits so rounding in the actuators' split never reads as a clamp.
 const BOX_MARGIN: f64 = 1e-6;
 
+/// Where each kind of the hard QP's constraint rows sits: 4 per vehicle and step (its two
+/// thrusters, two sides), then 4 per cable and step (tension above and below, the vehicle's
+/// angle to its cable above and below), then one per neighbouring pair on the fan and step (the
+/// hulls' gap). The soft problem appends one row per cable and step (−σ ≤ 0).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Rows {
+    nv: usize,
+    hz: usize,
+    np: usize,
+}
+
+impl Rows {
+    pub(super) fn new(nv: usize, hz: usize, np: usize) -> Self {
+        Rows { nv, hz, np }
+    }
+
+    /// Vehicle i's first thrust-box row at step k.
+    pub(super) fn thrust(&self, k: usize, i: usize) -> usize {
+        4 * (k * self.nv + i)
+    }
+
+    /// Cable i's first row at step k (the tension's upper side; then its lower, then ε's two).
+    pub(super) fn cable(&self, k: usize, i: usize) -> usize {
+        4 * self.nv * self.hz + 4 * (k * self.nv + i)
+    }
+
+    /// Neighbouring pair q's gap row at step k.
+    pub(super) fn gap(&self, k: usize, q: usize) -> usize {
+        8 * self.nv * self.hz + k * self.np + q
+    }
+
+    /// The hard QP's rows.
+    pub(super) fn hard(&self) -> usize {
+        self.gap(self.hz, 0)
+    }
+}
+
 impl Work {
     pub(super) fn build(
         p: &Params,
@@ -57,11 +94,8 @@ impl Work {
             })
             .collect();
         let phi_star = formation_angles(&p.cable_angles, nv)?;
-        // constraint rows: 4 per vehicle and step (two thrusters, two sides), then 4 per cable
-        // and step (tension above and below, the vehicle's angle to its cable above and below)
-        let nbox = 4 * nv * hz;
+        // the gap rows' neighbouring pairs on the fan
         let nt = nv * hz;
-        // then one per neighbouring pair on the fan and step: their hulls' gap
         let mut order: Vec<usize> = (0..nv).collect();
         order.sort_by(|&a, &b| phi_star[b].total_cmp(&phi_star[a]));
         let neighbours: Vec<(usize, usize)> = if p.clearance > 0.0 {
@@ -70,24 +104,25 @@ impl Work {
             Vec::new()
         };
         let np = neighbours.len();
-        let rows = nbox + 4 * nt + np * hz;
+        let at = Rows::new(nv, hz, np);
+        let rows = at.hard();
         let mut mask = DMatrix::from_element(rows, nz, false);
         for k in 0..hz {
             for i in 0..nv {
                 for r in 0..4 {
-                    let row = 4 * (k * nv + i) + r;
+                    let row = at.thrust(k, i) + r;
                     mask[(row, blk(k) * m + 2 * i)] = true;
                     mask[(row, blk(k) * m + 2 * i + 1)] = true;
                 }
                 for r in 0..4 {
-                    let row = nbox + 4 * (k * nv + i) + r;
+                    let row = at.cable(k, i) + r;
                     for c in 0..(blk(k) + 1) * m {
                         mask[(row, c)] = true;
                     }
                 }
             }
             for q in 0..np {
-                let row = nbox + 4 * nt + k * np + q;
+                let row = at.gap(k, q);
                 for c in 0..(blk(k) + 1) * m {
                     mask[(row, c)] = true;
                 }
@@ -108,18 +143,18 @@ impl Work {
         mask_s.view_mut((0, 0), (rows, nz)).copy_from(&mask);
         for j in 0..nt {
             for r in 0..4 {
-                mask_s[(nbox + 4 * j + r, nz + j)] = true;
+                mask_s[(at.cable(0, j) + r, nz + j)] = true;
             }
             mask_s[(rows + j, nz + j)] = true;
         }
         // a pair's gap rows share the slack of the first's cable at that step
         for k in 0..hz {
             for (q, &(i, _)) in neighbours.iter().enumerate() {
-                mask_s[(nbox + 4 * nt + k * np + q, nz + k * nv + i)] = true;
+                mask_s[(at.gap(k, q), nz + k * nv + i)] = true;
             }
         }
         // the cable rows' two sides, split for clarabel (Qp)
-        let pairs: Vec<usize> = (0..2 * nt).map(|j| nbox + 2 * j).collect();
+        let pairs: Vec<usize> = (0..2 * nt).map(|j| at.cable(0, 0) + 2 * j).collect();
         let mut names: Vec<String> = (0..nv).map(|i| format!("T{i}_plan")).collect();
         names.shrink_to_fit();
         Ok(Work {
