@@ -6,7 +6,6 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::predict::gemm_into;
-use super::work::Rows;
 use super::{Params, Work};
 use crate::control::geometric::formation_turn;
 use crate::control::wrap_angle;
@@ -153,7 +152,7 @@ impl Work {
         }
         // thrust boxes: lo ≤ ½ f ± τ/sep ≤ hi, rows normalised by the capacity
         self.amat.fill(0.0);
-        let at = Rows::new(nv, hz, self.neighbours.len());
+        let at = self.at;
         for k in 0..hz {
             for i in 0..nv {
                 let vc = self.veh[i];
@@ -247,8 +246,7 @@ impl Work {
         let hz = p.horizon;
         let nz = self.z.len();
         let nt = nv * hz;
-        let at = Rows::new(nv, hz, self.neighbours.len());
-        let rows = at.hard();
+        let rows = self.at.hard();
         self.hess_s.fill(0.0);
         self.hess_s.view_mut((0, 0), (nz, nz)).copy_from(&self.hess);
         self.grad_s[..nz].copy_from_slice(&self.grad);
@@ -260,17 +258,11 @@ impl Work {
         for j in 0..nt {
             self.hess_s[(nz + j, nz + j)] = 1e-3 * p.soft_penalty;
             self.grad_s[nz + j] = p.soft_penalty;
-            for r in 0..4 {
-                self.amat_s[(at.cable(0, j) + r, nz + j)] = -1.0;
-            }
             self.amat_s[(rows + j, nz + j)] = -1.0;
             self.bvec_s[rows + j] = 0.0;
         }
-        // a pair's gap rows share the slack of the first's cable at that step
-        for k in 0..hz {
-            for (q, &(i, _)) in self.neighbours.iter().enumerate() {
-                self.amat_s[(at.gap(k, q), nz + k * nv + i)] = -1.0;
-            }
+        for (row, j) in self.at.slackened(&self.neighbours) {
+            self.amat_s[(row, nz + j)] = -1.0;
         }
     }
 }

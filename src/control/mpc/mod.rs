@@ -112,6 +112,8 @@ struct Work {
     /// pair's hull gap at the tick's state (m).
     hulls: Vec<gap::HullConst>,
     neighbours: Vec<(usize, usize)>,
+    /// Where each kind of constraint row sits.
+    at: work::Rows,
     gap_now: Vec<f64>,
     spec: ReferenceSpec,
     /// Plan: set points per step (f_1, τ_1, …), H × 2N, and the time of its first step.

@@ -56,6 +56,24 @@ impl Rows {
     pub(super) fn hard(&self) -> usize {
         self.gap(self.hz, 0)
     }
+
+    /// The rows a slack σ_j (cable i at step k, j = k·N + i) relaxes in the soft problem, as
+    /// (row, j): its cable's four, and the gap rows of the pairs whose first vehicle it is.
+    pub(super) fn slackened<'a>(
+        &self,
+        neighbours: &'a [(usize, usize)],
+    ) -> impl Iterator<Item = (usize, usize)> + 'a {
+        let at = *self;
+        let cables =
+            (0..at.nv * at.hz).flat_map(move |j| (0..4).map(move |r| (at.cable(0, j) + r, j)));
+        let gaps = (0..at.hz).flat_map(move |k| {
+            neighbours
+                .iter()
+                .enumerate()
+                .map(move |(q, &(i, _))| (at.gap(k, q), k * at.nv + i))
+        });
+        cables.chain(gaps)
+    }
 }
 
 impl Work {
@@ -141,17 +159,11 @@ impl Work {
         // the soft problem: slack σ per cable and step (columns after z), rows −σ ≤ 0 appended
         let mut mask_s = DMatrix::from_element(rows + nt, nz + nt, false);
         mask_s.view_mut((0, 0), (rows, nz)).copy_from(&mask);
-        for j in 0..nt {
-            for r in 0..4 {
-                mask_s[(at.cable(0, j) + r, nz + j)] = true;
-            }
-            mask_s[(rows + j, nz + j)] = true;
+        for (row, j) in at.slackened(&neighbours) {
+            mask_s[(row, nz + j)] = true;
         }
-        // a pair's gap rows share the slack of the first's cable at that step
-        for k in 0..hz {
-            for (q, &(i, _)) in neighbours.iter().enumerate() {
-                mask_s[(at.gap(k, q), nz + k * nv + i)] = true;
-            }
+        for j in 0..nt {
+            mask_s[(rows + j, nz + j)] = true;
         }
         // the cable rows' two sides, split for clarabel (Qp)
         let pairs: Vec<usize> = (0..2 * nt).map(|j| at.cable(0, 0) + 2 * j).collect();
@@ -175,6 +187,7 @@ impl Work {
                 .collect(),
             gap_now: vec![0.0; np],
             neighbours,
+            at,
             spec: plant.reference.clone(),
             plan: vec![0.0; m * hz],
             plan_t: 0.0,
