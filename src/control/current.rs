@@ -31,6 +31,18 @@
 //! ([`LineLoad`], on the velocities through the estimated water), which the balance includes:
 //! without it the paper tank's chain read 6.2 mm/s of a 10 mm/s current as still water.
 //!
+//! A push on the load (a gust) is, at the load alone, the same measurement as a current along
+//! its path: a push ahead slackens the cables and the balance reads it as water moving with the
+//! tow (4 cm/s on suites/gusts.toml's line). The vehicles tell them apart — the current moves
+//! them, the push does not — so [`CurrentObserver::with_vehicles`] (`current = "vehicles"`)
+//! integrates each vehicle's surge balance as well, m v̇^w = (its applied thrust) − (its cable's
+//! measured pull along its axis) − D(v^w) + m v^w_sway r (the body frame turns), and takes the
+//! current along the load's axis as the least-squares fit of the vehicles' readings along
+//! theirs, with the load's own reading weighted [`LOAD_WEIGHT`]; across the load's axis, the
+//! load's keel as before. Only surges: a vehicle's sway through the water is biased by its
+//! cable's pull across it (the keel bound tried before). Not the default (docs/results.md):
+//! it holds pushes ahead but loses the lemniscate at the centres.
+//!
 //! [`LineLoad`]: super::line::LineLoad
 
 use nalgebra::Vector2;
@@ -60,6 +72,27 @@ pub struct CurrentObserver {
     /// Each cable's own drag and its length (all dry on ropes).
     lines: Vec<LineInfo>,
     lengths: Vec<f64>,
+    /// Each vehicle's surge balance through the water (none when a vehicle's thrust is not
+    /// known to the controller: an onboard speed loop).
+    boats: Option<Vec<BoatSurge>>,
+}
+
+/// With the vehicles' balances (`current = "vehicles"`), the weight of the load's own reading
+/// of the current along its axis against each vehicle's (u_L·u_i)², so that the load's reading
+/// carries the estimate only where no vehicle heads along the load (a fan turned across it).
+/// Measured on `suites/gusts.toml` (geometric / geometric_recovery / mpc, of 36): 0 → 30 / 28 /
+/// 29, 0.1 → 28 / 27 / 29, 0.25 → 28 / 25 / 28, 1 → 24 / 25 / 27 (the load alone: 15 / 17 / 29);
+/// 0.1 also kept the control tests' figures that 0.25 moved (a chain's circle as dry ropes).
+pub const LOAD_WEIGHT: f64 = 0.1;
+
+/// One vehicle's surge balance: m v̇^w = thrust − (cable pull along its axis) − D(v^w).
+struct BoatSurge {
+    mass: f64,
+    drag: Drag,
+    /// The surge thrust applied at the last update (N).
+    thrust: f64,
+    vw: Option<f64>,
+    last_surge: f64,
 }
 
 impl CurrentObserver {
@@ -79,6 +112,28 @@ impl CurrentObserver {
             last_surge: 0.0,
             lines: plant.vehicles.iter().map(|v| v.line).collect(),
             lengths: plant.vehicles.iter().map(|v| v.cable_length).collect(),
+            boats: None,
+        }
+    }
+
+    /// An observer that reads the current along the load's axis from the vehicles' surge
+    /// balances as well (`current = "vehicles"`): a push on the load moves none of them.
+    pub fn with_vehicles(plant: &PlantInfo, tau: f64) -> Self {
+        CurrentObserver {
+            boats: Some(
+                plant
+                    .vehicles
+                    .iter()
+                    .map(|v| BoatSurge {
+                        mass: v.body.mass,
+                        drag: v.body.drag,
+                        thrust: 0.0,
+                        vw: None,
+                        last_surge: 0.0,
+                    })
+                    .collect(),
+            ),
+            ..Self::new(plant, tau)
         }
     }
 
@@ -94,6 +149,7 @@ impl CurrentObserver {
         load: &BodyMeasurement,
         vehicles: &[BodyMeasurement],
         cables: &[CableReading],
+        applied: &[crate::plant::Wrench],
     ) -> Vector2<f64> {
         let ul = u(load.heading);
         let mut snapped = false;
@@ -133,7 +189,45 @@ impl CurrentObserver {
             v + self.dt * (force - drag) / self.mass
         };
         self.vw = Some(v);
-        let raw = load.velocity - v * ul;
+        let mut raw = load.velocity - v * ul;
+        if let Some(boats) = self.boats.as_mut() {
+            // the current along the load's axis from the vehicles' surge balances (a push on
+            // the load moves none of them), across it from the load's keel
+            let nl = Vector2::new(-ul.y, ul.x);
+            let cn = raw.dot(&nl);
+            let (mut num, mut den) = (LOAD_WEIGHT * raw.dot(&ul), LOAD_WEIGHT);
+            for (i, (b, m)) in boats.iter_mut().zip(vehicles).enumerate() {
+                let ub = u(m.heading);
+                let surge = m.velocity.dot(&ub);
+                let last = std::mem::replace(&mut b.last_surge, surge);
+                let vb = *b.vw.get_or_insert(surge);
+                // the thrust over the last period: the mean of the applied at its two ends
+                let now = applied.get(i).map_or(0.0, |w| w.force);
+                let f_thr = 0.5 * (b.thrust + now);
+                b.thrust = now;
+                let r = m.point(self.hitch[i]) - load.point(self.tow[i]);
+                let t = cables.get(i).map_or(0.0, |c| c.tension);
+                let mut pull = 0.0;
+                if r.norm() > 0.0 {
+                    pull -= t * r.dot(&ub) / r.norm();
+                }
+                // the body frame turns: u̇ = X/m + v r, v the sway through the estimated water
+                let nb = Vector2::new(-ub.y, ub.x);
+                pull += b.mass * (m.velocity - self.estimate).dot(&nb) * m.yaw_rate;
+                let drag_b = (b.drag.xu + b.drag.xuu * vb.abs()) * vb;
+                let vb = if snapped {
+                    vb + (surge - last)
+                } else {
+                    vb + self.dt * (f_thr + pull - drag_b) / b.mass
+                };
+                b.vw = Some(vb);
+                let s_i = surge - vb;
+                let a = ul.dot(&ub);
+                num += a * (s_i - cn * nl.dot(&ub));
+                den += a * a;
+            }
+            raw = (num / den) * ul + cn * nl;
+        }
         self.estimate += (self.dt / (self.tau + self.dt)) * (raw - self.estimate);
         self.estimate
     }

@@ -22,30 +22,10 @@ fn in_current(c: [f64; 2]) -> World {
     w
 }
 
-/// Runs `controller` on `w` and returns its metrics and [`estimate_error`].
+/// Runs `controller` on `w` and returns its metrics and `support::estimate_error` after 15 s.
 fn run(w: &World, ideal: bool, controller: &str, truth: [f64; 2]) -> (Metrics, f64) {
     let (m, log) = support::run_logged(w, ideal, controller);
-    (m, estimate_error(&log, truth))
-}
-
-/// The largest error of the current estimate in `log` after 15 s (m/s; NaN without one).
-fn estimate_error(log: &RunLog, truth: [f64; 2]) -> f64 {
-    let series = |name: &str| {
-        log.diagnostics
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.clone())
-    };
-    match (series("current_x"), series("current_y")) {
-        (Some(x), Some(y)) => log
-            .t
-            .iter()
-            .zip(x.iter().zip(&y))
-            .filter(|(t, _)| **t >= 15.0)
-            .map(|(_, (x, y))| (x - truth[0]).hypot(y - truth[1]))
-            .fold(0.0, f64::max),
-        _ => f64::NAN,
-    }
+    (m, support::estimate_error(&log, truth, 15.0, f64::INFINITY))
 }
 
 /// The load's distance from the reference at each logged time.
@@ -88,7 +68,7 @@ fn the_ideal_plant_in_a_current_is_exact_and_the_estimate_converges() {
     // 0.061 / 0.033 / 0.143 / 0.029 mm over the run's last 3 s (the run ends at 28.5 s).
     for (c, bound) in DIRECTIONS.into_iter().zip([5e-4, 2e-4, 2e-3, 1e-4]) {
         let (m, log) = support::run_logged(&in_current(c), true, "geometric");
-        let err = estimate_error(&log, c);
+        let err = support::estimate_error(&log, c, 15.0, f64::INFINITY);
         assert!(
             m.tracking_rms_settled_m <= bound,
             "{c:?}: settled rms {} m",

@@ -5,7 +5,6 @@
 
 use crate::support;
 
-use flotilla::runlog::RunLog;
 use flotilla::world::World;
 
 fn in_current(world: &str, c: f64) -> World {
@@ -17,36 +16,18 @@ fn in_current(world: &str, c: f64) -> World {
     )
 }
 
-/// The largest error of the current estimate in `log` from `t0` on (m/s).
-fn estimate_error(log: &RunLog, truth: f64, t0: f64) -> f64 {
-    let series = |name: &str| {
-        log.diagnostics
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.clone())
-            .expect("the current estimate is logged")
-    };
-    let (x, y) = (series("current_x"), series("current_y"));
-    log.t
-        .iter()
-        .zip(x.iter().zip(&y))
-        .filter(|(t, _)| **t >= t0)
-        .map(|(_, (x, y))| (x - truth).hypot(*y))
-        .fold(0.0, f64::max)
-}
-
 #[test]
 fn a_slack_start_that_snaps_taut_is_not_read_as_current() {
     // measured after the first second (the estimate starts at still water): 1 cm/s, 6.2 mm/s
     // at most; −2 cm/s, 12.1 mm/s, and 0.73 mm/s after 15 s. Integrating the snap's sample as
     // surge instead: 50.7 and 57.3 mm/s, and 12.9 mm/s after 15 s
     let (_, log) = support::run_logged(&in_current("slack_start", 0.01), false, "geometric");
-    let e = estimate_error(&log, 0.01, 1.0);
+    let e = support::estimate_error(&log, [0.01, 0.0], 1.0, f64::INFINITY);
     assert!(e < 8e-3, "{e}");
     let (m, log) = support::run_logged(&in_current("slack_start", -0.02), false, "geometric");
     let (e, settled) = (
-        estimate_error(&log, -0.02, 1.0),
-        estimate_error(&log, -0.02, 15.0),
+        support::estimate_error(&log, [-0.02, 0.0], 1.0, f64::INFINITY),
+        support::estimate_error(&log, [-0.02, 0.0], 15.0, f64::INFINITY),
     );
     assert!(e < 0.014, "{e}");
     assert!(settled < 1e-3, "{settled}");
@@ -62,6 +43,6 @@ fn a_chain_in_a_current_is_estimated_with_its_own_drag() {
     // measured: 2.26 mm/s at most after 15 s in a 1 cm/s current; 7.0 mm/s with the balance
     // on the tension alone (the chain's drag on the load read as still water)
     let (_, log) = support::run_logged(&in_current("paper_tank_chain", 0.01), false, "geometric");
-    let e = estimate_error(&log, 0.01, 15.0);
+    let e = support::estimate_error(&log, [0.01, 0.0], 15.0, f64::INFINITY);
     assert!(e < 3e-3, "{e}");
 }

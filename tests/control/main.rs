@@ -13,6 +13,7 @@ mod support;
 mod chain_lines;
 mod controller_contract;
 mod controller_failure;
+mod current_push;
 mod current_rejection;
 mod current_snaps;
 mod determinism;

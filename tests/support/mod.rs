@@ -235,3 +235,24 @@ pub fn assert_same_seed_same_log(w: &World) {
     other.simulation.seed += 1;
     assert_ne!(run(w), run(&other), "another seed gave the same log");
 }
+
+/// The largest distance of the current estimate logged in `log` (`current_x`, `current_y`)
+/// from `truth` over the times in `[t0, t1]` (m/s); NaN where no estimate is logged.
+pub fn estimate_error(log: &flotilla::runlog::RunLog, truth: [f64; 2], t0: f64, t1: f64) -> f64 {
+    let series = |name: &str| {
+        log.diagnostics
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.clone())
+    };
+    match (series("current_x"), series("current_y")) {
+        (Some(x), Some(y)) => log
+            .t
+            .iter()
+            .zip(x.iter().zip(&y))
+            .filter(|(t, _)| (t0..=t1).contains(*t))
+            .map(|(_, (x, y))| (x - truth[0]).hypot(y - truth[1]))
+            .fold(0.0, f64::max),
+        _ => f64::NAN,
+    }
+}

@@ -339,6 +339,9 @@ impl Controller for Geometric {
         self.measured = Vec::with_capacity(nv);
         self.observer = match self.p.current {
             CurrentModel::Estimate => Some(CurrentObserver::new(plant, self.p.current_time)),
+            CurrentModel::Vehicles => {
+                Some(CurrentObserver::with_vehicles(plant, self.p.current_time))
+            }
             CurrentModel::None => None,
         };
         self.hulls = plant.vehicles.iter().map(|v| v.hull).collect();
@@ -424,7 +427,7 @@ impl Controller for Geometric {
                 // the reference's velocity through it (positions and errors are the same)
                 let c = match self.observer.as_mut() {
                     Some(ob) => {
-                        let c = ob.update(&load, &meas, &obs.cables);
+                        let c = ob.update(&load, &meas, &obs.cables, &obs.last_applied);
                         load.velocity -= c;
                         for m in meas.iter_mut() {
                             m.velocity -= c;

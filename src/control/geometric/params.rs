@@ -54,6 +54,11 @@ pub enum CurrentModel {
     ///
     /// [`CurrentObserver`]: crate::control::current::CurrentObserver
     Estimate,
+    /// As `Estimate`, with the current along the load's axis read mostly from the vehicles'
+    /// surge balances (their applied thrust, the measured cable pull, their drag): a push on
+    /// the load (a gust) is not read as water. Not the default: it holds pushes ahead of the
+    /// tow (`suites/gusts.toml`) but loses the lemniscate at the centres (docs/results.md).
+    Vehicles,
 }
 
 /// Parameters of `geometric` (`[controller.params.geometric]`); gains from the notes §4.

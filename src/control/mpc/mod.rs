@@ -280,7 +280,7 @@ impl Controller for Mpc {
             }
             Some(load) => {
                 let c = match w.observer.as_mut() {
-                    Some(ob) => ob.update(&load, &w.meas, &obs.cables),
+                    Some(ob) => ob.update(&load, &w.meas, &obs.cables, &obs.last_applied),
                     None => Vector2::zeros(),
                 };
                 w.measure(&load, c);

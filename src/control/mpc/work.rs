@@ -239,6 +239,9 @@ impl Work {
             last_cmd: vec![0.0; m],
             observer: match p.current {
                 CurrentModel::Estimate => Some(CurrentObserver::new(plant, p.current_time)),
+                CurrentModel::Vehicles => {
+                    Some(CurrentObserver::with_vehicles(plant, p.current_time))
+                }
                 CurrentModel::None => None,
             },
             names,
