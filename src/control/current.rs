@@ -34,14 +34,16 @@
 //! A push on the load (a gust) is, at the load alone, the same measurement as a current along
 //! its path: a push ahead slackens the cables and the balance reads it as water moving with the
 //! tow (4 cm/s on suites/gusts.toml's line). The vehicles tell them apart — the current moves
-//! them, the push does not — so [`CurrentObserver::with_vehicles`] (`current = "vehicles"`)
-//! integrates each vehicle's surge balance as well, m v̇^w = (its applied thrust) − (its cable's
-//! measured pull along its axis) − D(v^w) + m v^w_sway r (the body frame turns), and takes the
-//! current along the load's axis as the least-squares fit of the vehicles' readings along
-//! theirs, with the load's own reading weighted [`LOAD_WEIGHT`]; across the load's axis, the
-//! load's keel as before. Only surges: a vehicle's sway through the water is biased by its
-//! cable's pull across it (the keel bound tried before). Not the default (docs/results.md):
-//! it holds pushes ahead but loses the lemniscate at the centres.
+//! them, the push does not — so [`CurrentObserver::with_vehicles`] (`current = "estimate"`, the
+//! geometric law's default) integrates each vehicle's surge balance as well, m v̇^w = (its
+//! applied thrust) − (its cable's measured pull along its axis) − D(v^w) + m v^w_sway r (the
+//! body frame turns), fits the current along the load's axis to the vehicles' readings along
+//! theirs (least squares), and keeps the load's own reading within [`BAND_FRACTION`] of the
+//! reference's speed of that fit; across the load's axis, the load's keel as before. A band, not
+//! the fit itself: the load's reading also carries what the law's model misses on the load (on
+//! the centre-hitched lemniscate it is worth 67 → 19 mm settled against still water), which the
+//! vehicles do not see. Only surges: a vehicle's sway through the water is biased by its
+//! cable's pull across it.
 //!
 //! [`LineLoad`]: super::line::LineLoad
 
@@ -75,15 +77,17 @@ pub struct CurrentObserver {
     /// Each vehicle's surge balance through the water (none when a vehicle's thrust is not
     /// known to the controller: an onboard speed loop).
     boats: Option<Vec<BoatSurge>>,
+    /// With the vehicles: the band (m/s) about their reading within which the load's own
+    /// reading along its axis is kept.
+    band: f64,
 }
 
-/// With the vehicles' balances (`current = "vehicles"`), the weight of the load's own reading
-/// of the current along its axis against each vehicle's (u_L·u_i)², so that the load's reading
-/// carries the estimate only where no vehicle heads along the load (a fan turned across it).
-/// Measured on `suites/gusts.toml` (geometric / geometric_recovery / mpc, of 36): 0 → 30 / 28 /
-/// 29, 0.1 → 28 / 27 / 29, 0.25 → 28 / 25 / 28, 1 → 24 / 25 / 27 (the load alone: 15 / 17 / 29);
-/// 0.1 also kept the control tests' figures that 0.25 moved (a chain's circle as dry ropes).
-pub const LOAD_WEIGHT: f64 = 0.1;
+/// With the vehicles' balances, the load's reading of the current along its axis is kept
+/// within this fraction of the reference's nominal speed of the vehicles' (3.5 mm/s on the
+/// paper tank's 7 cm/s, 2.5 cm/s on the harbour's 0.5 m/s). Measured on `suites/gusts.toml`
+/// (geometric / geometric_recovery, of 36; the load alone 15 / 17): 0.05 → 28 / 27, 0.1 →
+/// 26 / 27, 0.2 → 22 / 24.
+pub const BAND_FRACTION: f64 = 0.05;
 
 /// One vehicle's surge balance: m v̇^w = thrust − (cable pull along its axis) − D(v^w).
 struct BoatSurge {
@@ -113,11 +117,12 @@ impl CurrentObserver {
             lines: plant.vehicles.iter().map(|v| v.line).collect(),
             lengths: plant.vehicles.iter().map(|v| v.cable_length).collect(),
             boats: None,
+            band: 0.0,
         }
     }
 
-    /// An observer that reads the current along the load's axis from the vehicles' surge
-    /// balances as well (`current = "vehicles"`): a push on the load moves none of them.
+    /// An observer whose load reading along its axis is kept near the vehicles' surge balances'
+    /// (`current = "estimate"`): a push on the load moves none of them.
     pub fn with_vehicles(plant: &PlantInfo, tau: f64) -> Self {
         CurrentObserver {
             boats: Some(
@@ -133,6 +138,7 @@ impl CurrentObserver {
                     })
                     .collect(),
             ),
+            band: BAND_FRACTION * plant.reference.nominal_speed(),
             ..Self::new(plant, tau)
         }
     }
@@ -195,7 +201,7 @@ impl CurrentObserver {
             // the load moves none of them), across it from the load's keel
             let nl = Vector2::new(-ul.y, ul.x);
             let cn = raw.dot(&nl);
-            let (mut num, mut den) = (LOAD_WEIGHT * raw.dot(&ul), LOAD_WEIGHT);
+            let (mut num, mut den) = (0.0, 0.0);
             for (i, (b, m)) in boats.iter_mut().zip(vehicles).enumerate() {
                 let ub = u(m.heading);
                 let surge = m.velocity.dot(&ub);
@@ -226,7 +232,14 @@ impl CurrentObserver {
                 num += a * (s_i - cn * nl.dot(&ub));
                 den += a * a;
             }
-            raw = (num / den) * ul + cn * nl;
+            // no bound while no vehicle heads along the load at all (Σ (u_L·u_i)² ≈ 0): their
+            // surges then say nothing about the current along it
+            if den > 1e-3 {
+                let cv = num / den;
+                // max/min, not clamp: a non-finite reading must not panic
+                let cl = raw.dot(&ul).max(cv - self.band).min(cv + self.band);
+                raw = cl * ul + cn * nl;
+            }
         }
         self.estimate += (self.dt / (self.tau + self.dt)) * (raw - self.estimate);
         self.estimate

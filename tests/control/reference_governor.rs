@@ -16,12 +16,13 @@ fn barge(governor: bool) -> (Metrics, flotilla::runlog::RunLog) {
 
 #[test]
 fn a_heavy_barge_started_behind_its_reference_is_caught_up_not_lost() {
-    // measured: governed, 68.0 mm settled, the reference up to 4.35 s late and 1.6 ms late at
-    // the end of the 240 s run; on time, the load is lost, 65.0 m settled
+    // measured: governed, 73.7 mm settled, the reference up to 4.30 s late and 1.6 ms late at
+    // the end of the 240 s run (68.0 mm and 4.35 s with the load's own current estimate,
+    // `current = "load"`, before the vehicles bounded it); on time, the load is lost, 65.0 m
     let (on, log) = barge(true);
     let (off, _) = barge(false);
     assert!(
-        on.tracking_rms_settled_m < 0.07,
+        on.tracking_rms_settled_m < 0.08,
         "{}",
         on.tracking_rms_settled_m
     );

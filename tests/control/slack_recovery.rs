@@ -91,8 +91,8 @@ fn a_plain_law_vehicle_stranded_abeam_after_a_slack_start_is_flagged() {
     // swing (`slack_swing = 0`): the law, which assumes taut cables, swings both vehicles out to
     // ±85° where their tow point moves along the cables slower than v_min, holds them parallel
     // to the load and loses it; the cable law's blind spot is counted as `cable_slow`. Measured:
-    // 0.95 m settled, cable_slow on 1315 of 1710 ticks; on the paper tank itself 7 ticks (the
-    // 15° start) and 0.2 mm.
+    // 1.43 m settled, cable_slow on 1028 of 1710 ticks (1382 with `current = "load"`); on the
+    // paper tank itself 7 ticks (the 15° start) and 0.2 mm.
     let set = [
         "vehicles.0.start.slack=0.3".to_string(),
         "controller.params.geometric.slack_swing=0".to_string(),
@@ -104,7 +104,7 @@ fn a_plain_law_vehicle_stranded_abeam_after_a_slack_start_is_flagged() {
         "{}",
         lost.tracking_rms_settled_m
     );
-    assert!(slow(&lost) > 1200, "{:?}", lost.controller_flags);
+    assert!(slow(&lost) > 950, "{:?}", lost.controller_flags);
     let fine = run("paper_tank", "geometric", &[]);
     assert!(fine.tracking_rms_settled_m < 1e-3);
     assert!(slow(&fine) <= 10, "{:?}", fine.controller_flags);

@@ -98,7 +98,7 @@ pub struct Geometric {
     t_active: Vec<f64>,
     /// The cables' measured tensions of this tick (empty when the law is evaluated directly).
     measured: Vec<f64>,
-    /// The current estimate, with `current = "estimate"` (set at reset).
+    /// The current estimate, with `current = "estimate"` or `"load"` (set at reset).
     observer: Option<CurrentObserver>,
     /// Each vehicle's hull, its hitch on its axis (m), and where the hulls were measured.
     hulls: Vec<HullOutline>,
@@ -338,10 +338,10 @@ impl Controller for Geometric {
         self.t_active = Vec::with_capacity(nv);
         self.measured = Vec::with_capacity(nv);
         self.observer = match self.p.current {
-            CurrentModel::Estimate => Some(CurrentObserver::new(plant, self.p.current_time)),
-            CurrentModel::Vehicles => {
+            CurrentModel::Estimate => {
                 Some(CurrentObserver::with_vehicles(plant, self.p.current_time))
             }
+            CurrentModel::Load => Some(CurrentObserver::new(plant, self.p.current_time)),
             CurrentModel::None => None,
         };
         self.hulls = plant.vehicles.iter().map(|v| v.hull).collect();

@@ -49,16 +49,18 @@ pub enum DragModel {
 pub enum CurrentModel {
     /// Still water (the paper's).
     None,
-    /// A uniform current, estimated online ([`CurrentObserver`]); the law runs in the frame
-    /// moving with the estimated water.
+    /// A uniform current, estimated online from the load's surge balance, its reading along
+    /// the load's axis kept near what the vehicles' surge balances give
+    /// ([`CurrentObserver::with_vehicles`]: a push on the load is not read as water); the law
+    /// runs in the frame moving with the estimated water.
     ///
-    /// [`CurrentObserver`]: crate::control::current::CurrentObserver
+    /// [`CurrentObserver::with_vehicles`]: crate::control::current::CurrentObserver::with_vehicles
     Estimate,
-    /// As `Estimate`, with the current along the load's axis read mostly from the vehicles'
-    /// surge balances (their applied thrust, the measured cable pull, their drag): a push on
-    /// the load (a gust) is not read as water. Not the default: it holds pushes ahead of the
-    /// tow (`suites/gusts.toml`) but loses the lemniscate at the centres (docs/results.md).
-    Vehicles,
+    /// As `Estimate`, from the load's balance alone ([`CurrentObserver::new`]; `geometric`'s
+    /// default before the vehicles' bound, `mpc`'s default: docs/results.md).
+    ///
+    /// [`CurrentObserver::new`]: crate::control::current::CurrentObserver::new
+    Load,
 }
 
 /// Parameters of `geometric` (`[controller.params.geometric]`); gains from the notes §4.

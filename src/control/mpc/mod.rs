@@ -29,8 +29,9 @@
 //! solvers are set up at reset and updated in place, each two-sided cable row reaching clarabel
 //! as an equality on a new variable and its box (`Qp`: one dense row in the KKT system instead
 //! of two).
-//! The current is estimated as by `geometric` (`current = "estimate"`) and the prediction runs
-//! in the water's frame.
+//! The current is estimated from the load's balance (`current = "load"`, the default; under
+//! `geometric`'s default, `"estimate"`, bounded by the vehicles' surges, it lost 6 standard
+//! runs net) and the prediction runs in the water's frame.
 //!
 //! Guards: `flag_qp_soft` (the hard QP had no solution: the cable rows were relaxed, e.g. a slack
 //! start), `flag_replanned` (the plan carried from the last tick led the prediction astray, so

@@ -77,7 +77,8 @@ pub struct Params {
     pub cable_angles: Option<Vec<f64>>,
     /// How far the nominal formation turns into the reference's turns (as `geometric`'s).
     pub formation_turn: f64,
-    /// The water's motion assumed (default `estimate`, as `geometric`; `none`: still water).
+    /// The water's motion assumed (default `load`, the load's balance alone; `estimate`, as
+    /// `geometric`'s default, bounded by the vehicles' surges; `none`: still water).
     pub current: CurrentModel,
     /// Time constant of the current estimate's low-pass (s).
     pub current_time: f64,
@@ -122,7 +123,7 @@ impl Default for Params {
             soft_penalty: 1.0e3,
             cable_angles: None,
             formation_turn: 0.7,
-            current: CurrentModel::Estimate,
+            current: CurrentModel::Load,
             current_time: 1.0,
             qp: QpMethod::ActiveSet,
             max_iter: 50,

@@ -238,10 +238,10 @@ impl Work {
             meas: vec![BodyMeasurement::default(); nv],
             last_cmd: vec![0.0; m],
             observer: match p.current {
-                CurrentModel::Estimate => Some(CurrentObserver::new(plant, p.current_time)),
-                CurrentModel::Vehicles => {
+                CurrentModel::Estimate => {
                     Some(CurrentObserver::with_vehicles(plant, p.current_time))
                 }
+                CurrentModel::Load => Some(CurrentObserver::new(plant, p.current_time)),
                 CurrentModel::None => None,
             },
             names,
