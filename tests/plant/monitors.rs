@@ -53,9 +53,10 @@ fn ten_mps_current_puts_a_vehicle_outside_the_walled_tank() {
     let m = run(&w);
     assert_eq!(m.termination, Termination::LeftTank, "{m:?}");
     let d = &m.termination_detail;
-    // measured: vehicle 1 at x = 1.576 m after 0.3958 s, past the walls' outer face at 1.55 m
-    // (vehicle 0 after 0.4000 s until the controller's slack swing moved its slack partner)
-    assert!(d.starts_with("vehicle 1 at t = 0.395"), "{d}");
+    // measured: vehicle 0 at x = 1.575 m after 0.3875 s, past the walls' outer face at 1.55 m
+    // (which vehicle leaves first is the controller's doing: vehicle 1 after 0.3958 s with the
+    // load's own current estimate, `current = "load"`, before the vehicles bounded it)
+    assert!(d.starts_with("vehicle 0 at t = 0.387"), "{d}");
     assert!(d.contains("centre (1.5"), "{d}");
     assert!(
         d.contains("beyond the walls' outer face, ±1.55 × ±1.55 m"),
