@@ -74,8 +74,7 @@ pub struct CurrentObserver {
     /// Each cable's own drag and its length (all dry on ropes).
     lines: Vec<LineInfo>,
     lengths: Vec<f64>,
-    /// Each vehicle's surge balance through the water (none when a vehicle's thrust is not
-    /// known to the controller: an onboard speed loop).
+    /// Each vehicle's surge balance through the water (`None`: the load's balance alone).
     boats: Option<Vec<BoatSurge>>,
     /// With the vehicles: the band (m/s) about their reading within which the load's own
     /// reading along its axis is kept.
@@ -149,7 +148,8 @@ impl CurrentObserver {
     }
 
     /// One control period: integrates the load's surge balance with the measured cable forces
-    /// and updates the estimate.
+    /// (and, [`with_vehicles`](Self::with_vehicles), each vehicle's with `applied`, the thrust
+    /// the observation says was applied last) and updates the estimate.
     pub fn update(
         &mut self,
         load: &BodyMeasurement,
