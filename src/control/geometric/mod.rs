@@ -337,13 +337,7 @@ impl Controller for Geometric {
         self.rho_active = Vec::with_capacity(nv);
         self.t_active = Vec::with_capacity(nv);
         self.measured = Vec::with_capacity(nv);
-        self.observer = match self.p.current {
-            CurrentModel::Estimate => {
-                Some(CurrentObserver::with_vehicles(plant, self.p.current_time))
-            }
-            CurrentModel::Load => Some(CurrentObserver::new(plant, self.p.current_time)),
-            CurrentModel::None => None,
-        };
+        self.observer = self.p.current.observer(plant, self.p.current_time);
         self.hulls = plant.vehicles.iter().map(|v| v.hull).collect();
         self.hitch_x = plant.vehicles.iter().map(|v| v.vehicle_attach.x).collect();
         self.placed = vec![Placed::default(); nv];

@@ -63,6 +63,22 @@ pub enum CurrentModel {
     Load,
 }
 
+impl CurrentModel {
+    /// The observer this model runs on `plant`, low-passed with `tau` (s); none in still water.
+    pub fn observer(
+        self,
+        plant: &crate::control::PlantInfo,
+        tau: f64,
+    ) -> Option<crate::control::current::CurrentObserver> {
+        use crate::control::current::CurrentObserver;
+        match self {
+            CurrentModel::Estimate => Some(CurrentObserver::with_vehicles(plant, tau)),
+            CurrentModel::Load => Some(CurrentObserver::new(plant, tau)),
+            CurrentModel::None => None,
+        }
+    }
+}
+
 /// Parameters of `geometric` (`[controller.params.geometric]`); gains from the notes §4.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]

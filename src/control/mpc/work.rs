@@ -10,8 +10,6 @@ use super::params::QpMethod;
 use super::predict::{Layout, Predictor, VehicleConst};
 use super::qp::Qp;
 use super::{Params, QpOutcome, Work};
-use crate::control::current::CurrentObserver;
-use crate::control::geometric::CurrentModel;
 use crate::control::{
     formation_angles, BodyMeasurement, ControlError, HeldMeasurements, PlantInfo, ReferenceSample,
 };
@@ -237,13 +235,7 @@ impl Work {
             held: HeldMeasurements::new(nv),
             meas: vec![BodyMeasurement::default(); nv],
             last_cmd: vec![0.0; m],
-            observer: match p.current {
-                CurrentModel::Estimate => {
-                    Some(CurrentObserver::with_vehicles(plant, p.current_time))
-                }
-                CurrentModel::Load => Some(CurrentObserver::new(plant, p.current_time)),
-                CurrentModel::None => None,
-            },
+            observer: p.current.observer(plant, p.current_time),
             names,
             t_plan: vec![0.0; nv],
         })
