@@ -2,7 +2,9 @@
 //! assumes taut cables and leaves slack to future work).
 //!
 //! Each vehicle is in one of four modes, judged from the measured poses (not from the plant's
-//! cable state, which a real team would not have):
+//! cable state, which a real team would not have; a line that lies in the water is not slack
+//! while its tension sensor reads it taut, since its chord is short of its length whenever its
+//! drag bows it):
 //! - *tracking*: the paper's law ([`Geometric`]); its allocation uses only the cables in this
 //!   mode, and it is tension-aware: when the demand is infeasible the vehicles plan for the load
 //!   acceleration the allocated tensions (all in [T_min, T_max]) produce, instead of braking or
@@ -122,6 +124,8 @@ struct VehicleConsts {
     drag: Drag,
     length: f64,
     attach: Vector2<f64>,
+    /// The cable lies in the water (a chain): its chord is not a slack measure.
+    wet: bool,
 }
 
 /// The `geometric_recovery` controller: the geometric law plus slack recovery and regrouping, one
@@ -278,6 +282,7 @@ impl Controller for GeometricRecovery {
                 drag: v.body.drag,
                 length: v.cable_length,
                 attach: v.vehicle_attach,
+                wet: !v.line.is_dry(),
             })
             .collect();
         self.modes = vec![Mode::Tracking; n];
@@ -313,8 +318,16 @@ impl Controller for GeometricRecovery {
             let v = &self.vehicles[i];
             let m = &self.meas[i];
             self.cable[i] = m.position + rot(m.heading) * v.attach - tow;
-            // slack as a fraction of the cable length, from the measured poses
-            self.slack[i] = 1.0 - self.cable[i].norm() / v.length;
+            // slack as a fraction of the cable length, from the measured poses; a line in the
+            // water bows under its drag while it pulls end to end (its chord well short of its
+            // length: the 50 g/m line at 2–9 cm off its path, read as slack and re-tensioned),
+            // so one its tension sensor reads taut is not slack
+            let taut = v.wet && obs.cables.get(i).is_some_and(|c| c.taut);
+            self.slack[i] = if taut {
+                0.0
+            } else {
+                1.0 - self.cable[i].norm() / v.length
+            };
             let psi = self.cable[i].y.atan2(self.cable[i].x);
             let nominal = self
                 .law

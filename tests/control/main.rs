@@ -19,6 +19,7 @@ mod current_snaps;
 mod determinism;
 mod geometric_ideal;
 mod geometric_rapier;
+mod heavy_lines;
 mod hull_clearance;
 mod late_diagnostics;
 mod latency;

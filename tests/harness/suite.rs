@@ -262,6 +262,16 @@ fn the_loads_suites_plan_72_coasting_loads_each() {
 }
 
 #[test]
+fn the_heavy_lines_suite_plans_28_chains_off_the_standard_suites() {
+    let (reg, _, plan) = bundled("heavy_lines");
+    // tan: three weights × N = 2, 3 × two hitches; circle and line: two weights each
+    assert_eq!(plan.cells, 28, "{} scenarios", plan.cells);
+    assert_eq!(plan.families.len(), 3);
+    assert_eq!(plan.controllers.len(), reg.names().split(", ").count());
+    assert_eq!(plan.seeds, 1);
+}
+
+#[test]
 fn the_slow_suite_plans_30_tows_whose_load_drags_less_than_the_tanks() {
     let (_, path, plan) = bundled("slow");
     // five paths × N = 2..4 × two hitches, geometric and mpc

@@ -303,8 +303,17 @@ impl Geometric {
                 let arm = vehicles[i].arm(self.line_attach[i]);
                 // the chord the line has at its planned tension (a circular arc whose ends
                 // leave the chord at φ = |R|/T, capped at bow_max), held by a loop on the
-                // measured chord: the rigid-cable plan keeps a chord, it does not restore one
-                let wc = p.chord_omega_n;
+                // measured chord (the rigid-cable plan keeps a chord, it does not restore
+                // one), no faster than a fraction of the line's own first transverse mode at
+                // the tension it is planned to carry: a heavy line straightens slower than a
+                // light one, and a loop faster than the line chases its lag
+                let wc = if p.chord_mode_fraction > 0.0 {
+                    let mode = std::f64::consts::PI / self.cable_len[i]
+                        * (self.tensions[i].max(p.t_min) / self.lines[i].mass).sqrt();
+                    p.chord_omega_n.min(p.chord_mode_fraction * mode)
+                } else {
+                    p.chord_omega_n
+                };
                 let chord = if wc > 0.0 {
                     let phi = (l.across / self.tensions[i].max(1e-12)).min(p.bow_max);
                     let target = if phi > 0.0 {

@@ -173,6 +173,12 @@ pub struct Params {
     /// Natural frequency (rad/s) of the loop that holds a line in the water at the chord its
     /// planned tension gives it (`line_drag` only; critically damped; 0: none).
     pub chord_omega_n: f64,
+    /// The chord loop's natural frequency is at most this fraction of the line's first
+    /// transverse mode at its planned tension, (π/L)·sqrt(T/μ′) (μ′ its mass per metre with
+    /// the water it carries; `line_drag` only; 0: no cap, the loop at `chord_omega_n`). A loop
+    /// through the vehicle's surge faster than the line itself can straighten chases the
+    /// line's lag: the 50 g/m, 5 mm line (a 2.2 rad/s mode at 3 mN) was lost at 2 rad/s.
+    pub chord_mode_fraction: f64,
     /// Largest bow (rad: the angle |R|/T at which a line in the water leaves its chord at its
     /// ends) the chord loop's target allows for (`line_drag` only). Not a floor on the planned
     /// tension: per-cable floors of |R|/φ (φ = 0.5–3 rad) lost paper_tank_chain (1 mm → 0.15–1.2 m).
@@ -231,6 +237,7 @@ impl Default for Params {
             predict: true,
             line_drag: true,
             chord_omega_n: 2.0,
+            chord_mode_fraction: 0.5,
             bow_max: 0.3,
             governor: true,
             govern_time: 1.0,
@@ -404,6 +411,7 @@ impl Geometric {
             ("lag_bandwidth", p.lag_bandwidth),
             ("slot_margin", p.slot_margin),
             ("chord_omega_n", p.chord_omega_n),
+            ("chord_mode_fraction", p.chord_mode_fraction),
         ])?;
         if !p.slack_swing.is_finite() || !(0.0..1.0).contains(&p.slack_swing) {
             return Err(format!("slack_swing must be in [0, 1) (got {})", p.slack_swing).into());

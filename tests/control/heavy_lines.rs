@@ -1,0 +1,129 @@
+//! The geometric family on heavy lines in the water (a 50 g/m, 5 mm chain between 45 g boats
+//! and the tank's load: the line weighs half a boat and its drag is the tow's own size). Two
+//! contracts: the chord loop runs no faster than the line's own first transverse mode at its
+//! planned tension (`chord_mode_fraction`), since a loop at the light line's 2 rad/s chased the
+//! heavy line's lag and lost the tow; and `geometric_recovery` does not read a line that its
+//! tension sensor reads taut as slack because its chord is short of its length (a bowed line
+//! pulls end to end).
+
+use crate::support;
+
+use flotilla::metrics::Metrics;
+use flotilla::plant::CableCondition;
+use flotilla::runlog::RunLog;
+use flotilla::world::{CableModel, VehicleStart, World};
+
+/// `worlds/paper_tank_chain.toml` with `n` copies of its first vehicle at the controllers'
+/// default cable angles, hitched at the hull centre, every line `mass_per_length` kg/m and
+/// `diameter` m.
+fn heavy_team(n: usize, mass_per_length: f64, diameter: f64) -> World {
+    let mut w = support::bundled("paper_tank_chain", &[]);
+    let mut proto = w.vehicles[0].clone();
+    proto.cable.vehicle_attach = [0.0, 0.0];
+    match &mut proto.cable.model {
+        CableModel::Chain {
+            mass_per_length: m,
+            diameter: d,
+            ..
+        } => (*m, *d) = (mass_per_length, diameter),
+        other => panic!("paper_tank_chain's cable is a chain, not {other:?}"),
+    }
+    w.vehicles.clear();
+    for a in flotilla::control::default_cable_angles(n) {
+        let mut v = proto.clone();
+        v.start = VehicleStart::Cable {
+            angle: a,
+            heading: a,
+            slack: 0.0,
+        };
+        w.vehicles.push(v);
+    }
+    support::assert_valid(&w);
+    w
+}
+
+fn run(w: &World, controller: &str, fraction: Option<f64>) -> (Metrics, RunLog) {
+    let w = match fraction {
+        Some(f) => support::with_param(w, controller, "chord_mode_fraction", f.into()),
+        None => w.clone(),
+    };
+    support::run_logged(&w, false, controller)
+}
+
+#[test]
+fn a_heavy_line_is_not_lost_to_a_chord_loop_faster_than_the_line() {
+    // measured (two boats at the centres, the tan curve): 3.6 mm settled at the default (half
+    // the line's first mode, about 1.1 rad/s at its ~3 mN), no slack; the loop at
+    // chord_omega_n's 2 rad/s whatever the line (fraction 0, the law before) 61.7 mm, the load
+    // 17 cm off the path at the worst
+    let w = heavy_team(2, 0.05, 0.005);
+    let (capped, _) = run(&w, "geometric", None);
+    let (fast, _) = run(&w, "geometric", Some(0.0));
+    assert!(
+        capped.tracking_rms_settled_m < 0.005,
+        "{}",
+        capped.tracking_rms_settled_m
+    );
+    assert_eq!(capped.slack_fraction_settled, 0.0);
+    assert!(
+        fast.tracking_rms_settled_m > 0.04,
+        "{}",
+        fast.tracking_rms_settled_m
+    );
+}
+
+#[test]
+fn a_heavier_line_on_three_boats_settles_too() {
+    // off the line the fraction was chosen on (50 g/m, 5 mm): 100 g/m, 4 mm, three boats;
+    // measured 4.7 mm settled, and 0.331 m with the loop at 2 rad/s (fraction 0)
+    let w = heavy_team(3, 0.1, 0.004);
+    let (capped, _) = run(&w, "geometric", None);
+    let (fast, _) = run(&w, "geometric", Some(0.0));
+    assert!(
+        capped.tracking_rms_settled_m < 0.006,
+        "{}",
+        capped.tracking_rms_settled_m
+    );
+    assert!(
+        fast.tracking_rms_settled_m > 0.2,
+        "{}",
+        fast.tracking_rms_settled_m
+    );
+}
+
+#[test]
+fn recovery_does_not_read_a_bowed_taut_heavy_line_as_slack() {
+    // three boats at the centres on the 50 g/m line: measured 5.1 mm settled, no vehicle ever
+    // recovering, while a line read taut had its chord 20.3 % short of its length — past
+    // slack_enter (10 %), which the chord alone read as slack (9.1 cm settled then, with the
+    // loop capped as now; 10.7 cm before both)
+    let w = heavy_team(3, 0.05, 0.005);
+    let (m, log) = run(&w, "geometric_recovery", None);
+    let length = w.vehicles[0].cable.length;
+    let mut shortest = 0.0f64;
+    let mut recovering = 0;
+    for (i, c) in log.cables.iter().enumerate() {
+        let mode = series(&log, &format!("mode{i}"));
+        for (k, d) in c.length.iter().enumerate() {
+            if c.state[k] == CableCondition::Taut {
+                shortest = shortest.max(1.0 - d / length);
+            }
+            recovering += (mode[k] == 1.0) as usize;
+        }
+    }
+    assert!(shortest > 0.15, "{shortest}");
+    assert_eq!(recovering, 0);
+    assert!(
+        m.tracking_rms_settled_m < 0.007,
+        "{}",
+        m.tracking_rms_settled_m
+    );
+}
+
+fn series<'a>(log: &'a RunLog, name: &str) -> &'a [f64] {
+    &log.diagnostics
+        .iter()
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("no diagnostic {name}"))
+        .1
+}
