@@ -188,7 +188,7 @@ impl CurrentObserver {
                 }
             }
         }
-        let drag = (self.drag.xu + self.drag.xuu * v.abs()) * v;
+        let drag = self.drag.surge(v);
         let v = if snapped {
             v + (surge - last_surge)
         } else {
@@ -220,7 +220,7 @@ impl CurrentObserver {
                 // the body frame turns: u̇ = X/m + v r, v the sway through the estimated water
                 let nb = Vector2::new(-ub.y, ub.x);
                 pull += b.mass * (m.velocity - self.estimate).dot(&nb) * m.yaw_rate;
-                let drag_b = (b.drag.xu + b.drag.xuu * vb.abs()) * vb;
+                let drag_b = b.drag.surge(vb);
                 let vb = if snapped {
                     vb + (surge - last)
                 } else {

@@ -363,7 +363,7 @@ pub fn paper_r(q: &DVector<f64>) -> DMatrix<f64> {
 }
 
 /// Chart components of a (1,1) tensor given in the frame whose components are the rows of R
-/// (X_a = R_a^μ ∂_μ), corrected (erratum E3): [T]_∂ = Rᵀ [T]_X R⁻ᵀ.
+/// (X_a = R_a^μ ∂_μ), corrected (erratum E3): `[T]_∂ = Rᵀ [T]_X R⁻ᵀ`.
 pub fn frame_to_chart(r: &DMatrix<f64>, t_x: &DMatrix<f64>) -> DMatrix<f64> {
     let rinv_t = r
         .clone()
@@ -373,7 +373,7 @@ pub fn frame_to_chart(r: &DMatrix<f64>, t_x: &DMatrix<f64>) -> DMatrix<f64> {
     r.transpose() * t_x * rinv_t
 }
 
-/// The paper's change of basis [T]_∂ = R⁻¹ [T]_X R (the transpose of the correct one, E3).
+/// The paper's change of basis `[T]_∂ = R⁻¹ [T]_X R` (the transpose of the correct one, E3).
 pub fn paper_frame_to_chart(r: &DMatrix<f64>, t_x: &DMatrix<f64>) -> DMatrix<f64> {
     let rinv = r
         .clone()
@@ -382,7 +382,7 @@ pub fn paper_frame_to_chart(r: &DMatrix<f64>, t_x: &DMatrix<f64>) -> DMatrix<f64
     rinv * t_x * r
 }
 
-/// The paper's projector [P]_X = diag(I3, 0) (projection along span{X4, X5, X6} = span{e1, e5,
+/// The paper's projector `[P]_X = diag(I3, 0)` (projection along span{X4, X5, X6} = span{e1, e5,
 /// e6}), in the chart with the corrected R and change of basis. Oblique, hence wrong (E4).
 pub fn paper_oblique_projector(q: &DVector<f64>) -> DMatrix<f64> {
     let mut px = DMatrix::zeros(6, 6);

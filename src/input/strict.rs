@@ -2,7 +2,7 @@
 //! files: TOML syntax, non-finite numbers, unknown keys and serde's types, with every problem
 //! reported at once, each located at its `file:line:col` (or in the `--set` override that made
 //! it) and carrying its source for miette's rendering. A file's own rules (the world's
-//! [`crate::world::validate`], a spec's plan rules) are located through the same [`Located`]
+//! [`crate::world::validate`], a spec's plan rules) are located through the same `Located`
 //! text, so that every file flotilla reads reports its problems the same way.
 
 use std::ops::Range;

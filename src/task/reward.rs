@@ -13,7 +13,7 @@
 use super::TaskError;
 use crate::world::Model;
 
-/// The weights of the reward's five terms (see the [module docs](self)); each a finite
+/// The weights of the reward's five terms (see this module's docs); each a finite
 /// number ≥ 0. [`Weights::default`] is the task's own reward.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Weights {
@@ -67,7 +67,7 @@ impl Weights {
         Ok(())
     }
 
-    /// The reward of a step with terms `t` (see the [module docs](self)).
+    /// The reward of a step with terms `t` (see this module's docs).
     pub fn reward(&self, t: &RewardTerms) -> f64 {
         self.tracking * t.tracking
             - (self.effort * t.effort
@@ -77,7 +77,7 @@ impl Weights {
     }
 }
 
-/// The terms of a step's reward, unweighted (see the [module docs](self)): what a learner's
+/// The terms of a step's reward, unweighted (see this module's docs): what a learner's
 /// logs show beside the reward, and what a reward of one's own is built from.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RewardTerms {

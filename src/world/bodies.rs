@@ -62,6 +62,12 @@ impl Drag {
         nr: 0.0,
         nrr: 0.0,
     };
+
+    /// The surge drag (xu + xuu·|u|)·u at a surge speed `u` through the water (N; the force
+    /// is minus this).
+    pub fn surge(&self, u: f64) -> f64 {
+        (self.xu + self.xuu * u.abs()) * u
+    }
 }
 
 /// Added mass, folded into the rigid body: the mean m_a = (surge + sway)/2 into the mass, yaw

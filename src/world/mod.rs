@@ -1,6 +1,6 @@
 //! The world file: typed, strict (`deny_unknown_fields` everywhere), SI units, immutable once
 //! loaded. `load` parses and validates a TOML file and reports every problem at once with its
-//! file, line, field and rule; see [`load`] and [`validate`].
+//! file, line, field and rule; see `load` and `validate`.
 //!
 //! Frame convention (stated once, used throughout flotilla): x east, y north, headings measured
 //! counter-clockwise from +x, in radians; body frames have +x forward (surge) and +y to port

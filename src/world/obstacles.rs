@@ -107,7 +107,7 @@ impl std::fmt::Debug for ObstacleShape {
 }
 
 impl ObstacleShape {
-    /// The shape of an obstacle that passed [`validate`].
+    /// The shape of an obstacle that passed `validate`.
     pub fn new(o: &Obstacle) -> Self {
         let (shape, pose) = match o {
             Obstacle::Circle { center, radius } => (

@@ -196,7 +196,7 @@ pub struct Params {
     /// Largest rate of the governed reference while it catches up (× the reference's own).
     pub speed_max: f64,
     /// Which values the user stated: the others are the tank's defaults, carried to the world
-    /// at reset ([`Params::carried`]). Not a table key: a world file's table states what it
+    /// at reset (`Carried::carried`, `crate::control::scale`). Not a table key: a world file's table states what it
     /// sets; a `Params` built in code states everything.
     #[serde(skip)]
     pub stated: Stated,

@@ -48,7 +48,7 @@
 //! that linearisation), `gap` (the rows on neighbouring hulls' gap), `dual` (the active-set
 //! solver), `qp` (the clarabel glue) and `work`
 //! (the state built at reset, and the plan between ticks); this file holds the controller, its
-//! state ([`Work`]) and its tick.
+//! state (`Work`) and its tick.
 
 mod condense;
 mod dual;

@@ -42,7 +42,7 @@ pub struct Params {
     /// Weight on the load's surge-speed error ((s/m)²).
     pub q_speed: f64,
     /// Weight on the load's yaw-rate error ((s/rad)²): by default the tank's for its pair,
-    /// times [`team_yaw_rate_factor`] for a larger team.
+    /// times `team_yaw_rate_factor` for a larger team.
     pub q_yaw_rate: f64,
     /// Weight on each cable's angle from its nominal angle in the load's frame (1/rad²).
     pub q_formation: f64,
