@@ -11,16 +11,14 @@ use crate::support;
 use flotilla::metrics::Metrics;
 use flotilla::plant::CableCondition;
 use flotilla::runlog::RunLog;
-use flotilla::world::{CableModel, VehicleStart, World};
+use flotilla::world::{CableModel, World};
 
 /// `worlds/paper_tank_chain.toml` with `n` copies of its first vehicle at the controllers'
 /// default cable angles, hitched at the hull centre, every line `mass_per_length` kg/m and
 /// `diameter` m.
 fn heavy_team(n: usize, mass_per_length: f64, diameter: f64) -> World {
     let mut w = support::bundled("paper_tank_chain", &[]);
-    let mut proto = w.vehicles[0].clone();
-    proto.cable.vehicle_attach = [0.0, 0.0];
-    match &mut proto.cable.model {
+    match &mut w.vehicles[0].cable.model {
         CableModel::Chain {
             mass_per_length: m,
             diameter: d,
@@ -28,18 +26,7 @@ fn heavy_team(n: usize, mass_per_length: f64, diameter: f64) -> World {
         } => (*m, *d) = (mass_per_length, diameter),
         other => panic!("paper_tank_chain's cable is a chain, not {other:?}"),
     }
-    w.vehicles.clear();
-    for a in flotilla::control::default_cable_angles(n) {
-        let mut v = proto.clone();
-        v.start = VehicleStart::Cable {
-            angle: a,
-            heading: a,
-            slack: 0.0,
-        };
-        w.vehicles.push(v);
-    }
-    support::assert_valid(&w);
-    w
+    support::team(w, n, 0.0)
 }
 
 fn run(w: &World, controller: &str, fraction: Option<f64>) -> (Metrics, RunLog) {
@@ -103,7 +90,8 @@ fn recovery_does_not_read_a_bowed_taut_heavy_line_as_slack() {
     let mut shortest = 0.0f64;
     let mut recovering = 0;
     for (i, c) in log.cables.iter().enumerate() {
-        let mode = series(&log, &format!("mode{i}"));
+        let mode =
+            support::diagnostic(&log, &format!("mode{i}")).expect("the recovery logs its modes");
         for (k, d) in c.length.iter().enumerate() {
             if c.state[k] == CableCondition::Taut {
                 shortest = shortest.max(1.0 - d / length);
@@ -118,12 +106,4 @@ fn recovery_does_not_read_a_bowed_taut_heavy_line_as_slack() {
         "{}",
         m.tracking_rms_settled_m
     );
-}
-
-fn series<'a>(log: &'a RunLog, name: &str) -> &'a [f64] {
-    &log.diagnostics
-        .iter()
-        .find(|(n, _)| n == name)
-        .unwrap_or_else(|| panic!("no diagnostic {name}"))
-        .1
 }

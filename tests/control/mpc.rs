@@ -15,11 +15,7 @@ use flotilla::control::registry;
 use flotilla::world::World;
 
 fn series<'a>(log: &'a flotilla::runlog::RunLog, name: &str) -> &'a [f64] {
-    &log.diagnostics
-        .iter()
-        .find(|(n, _)| n == name)
-        .unwrap_or_else(|| panic!("no diagnostic {name}"))
-        .1
+    support::diagnostic(log, name).unwrap_or_else(|| panic!("no diagnostic {name}"))
 }
 
 /// The largest excess of a request over its thruster box (N; ≤ 0 when every request fits).

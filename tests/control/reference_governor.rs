@@ -31,11 +31,7 @@ fn a_heavy_barge_started_behind_its_reference_is_caught_up_not_lost() {
         "{}",
         off.tracking_rms_settled_m
     );
-    let (_, delay) = log
-        .diagnostics
-        .iter()
-        .find(|(n, _)| n == "governor_delay")
-        .expect("the governor logs its delay");
+    let delay = support::diagnostic(&log, "governor_delay").expect("the governor logs its delay");
     let max = delay.iter().copied().fold(0.0, f64::max);
     assert!((3.5..5.5).contains(&max), "largest delay {max} s");
     assert!(

@@ -38,7 +38,13 @@ pub fn paper() -> World {
 /// cable angles, each heading along its cable and hitched `h` along its axis (−0.06 m: the
 /// stern, as in the paper tank).
 pub fn paper_team(n: usize, h: f64) -> World {
-    let mut w = paper();
+    team(paper(), n, h)
+}
+
+/// `w` with `n` copies of its first vehicle on one fan at the controllers' default cable
+/// angles, each heading along its cable and hitched `h` along its axis (as the suites'
+/// `team.size` builds a team).
+pub fn team(mut w: World, n: usize, h: f64) -> World {
     let proto = w.vehicles[0].clone();
     w.vehicles.clear();
     for a in flotilla::control::default_cable_angles(n) {
@@ -236,20 +242,22 @@ pub fn assert_same_seed_same_log(w: &World) {
     assert_ne!(run(w), run(&other), "another seed gave the same log");
 }
 
+/// The controller diagnostic `name` (its `d_<name>` column) over the log, if logged.
+pub fn diagnostic<'a>(log: &'a flotilla::runlog::RunLog, name: &str) -> Option<&'a [f64]> {
+    log.diagnostics
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|(_, v)| v.as_slice())
+}
+
 /// The largest distance of the current estimate logged in `log` (`current_x`, `current_y`)
 /// from `truth` over the times in `[t0, t1]` (m/s); NaN where no estimate is logged.
 pub fn estimate_error(log: &flotilla::runlog::RunLog, truth: [f64; 2], t0: f64, t1: f64) -> f64 {
-    let series = |name: &str| {
-        log.diagnostics
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.clone())
-    };
-    match (series("current_x"), series("current_y")) {
+    match (diagnostic(log, "current_x"), diagnostic(log, "current_y")) {
         (Some(x), Some(y)) => log
             .t
             .iter()
-            .zip(x.iter().zip(&y))
+            .zip(x.iter().zip(y))
             .filter(|(t, _)| (t0..=t1).contains(*t))
             .map(|(_, (x, y))| (x - truth[0]).hypot(y - truth[1]))
             .fold(0.0, f64::max),
