@@ -46,6 +46,14 @@ def test_non_finite_and_unknown_overrides_are_world_errors(paper_path, override,
     assert field in str(e.value) and "--set" in str(e.value)
 
 
+def test_set_takes_the_suite_keys_team_size_and_every_vehicle(paper_path):
+    w = flotilla.load_world(paper_path, set=["team.size=4", "vehicles.*.mass=0.05"])
+    assert w.vehicles == 4
+    assert all(v.body.mass == 0.05 for v in w.plant_info().vehicles)
+    with pytest.raises(flotilla.WorldError, match="whole number from 1 to 128"):
+        flotilla.load_world(paper_path, set=["team.size=0"])
+
+
 def test_a_missing_file_and_an_oversized_run_are_world_errors(tmp_path, paper_path):
     with pytest.raises(flotilla.WorldError, match="no_such_world"):
         flotilla.load_world(tmp_path / "no_such_world.toml")

@@ -336,18 +336,7 @@ pub(crate) fn rot(a: f64) -> nalgebra::Matrix2<f64> {
     nalgebra::Matrix2::new(c, -s, s, c)
 }
 
-/// Default cable angles of a formation of `n` vehicles in the load frame: symmetric about the
-/// load's axis, 60° apart in total for two (±30°, model notes §4.3), spread over ±35° for more.
-pub fn default_cable_angles(n: usize) -> impl Iterator<Item = f64> {
-    let spread = if n <= 2 { 30f64 } else { 35f64 }.to_radians();
-    (0..n).map(move |i| {
-        if n == 1 {
-            0.0
-        } else {
-            spread - 2.0 * spread * i as f64 / (n as f64 - 1.0)
-        }
-    })
-}
+pub use crate::geometry::default_cable_angles;
 
 /// Why a controller's parameters were refused: the message names the parameter and the rule
 /// (`k1 must be a finite number > 0 (got -1)`).

@@ -328,6 +328,19 @@ impl TowModel {
     }
 }
 
+/// Default cable angles of a formation of `n` vehicles in the load frame: symmetric about the
+/// load's axis, 60° apart in total for two (±30°, model notes §4.3), spread over ±35° for more.
+pub fn default_cable_angles(n: usize) -> impl Iterator<Item = f64> {
+    let spread = if n <= 2 { 30f64 } else { 35f64 }.to_radians();
+    (0..n).map(move |i| {
+        if n == 1 {
+            0.0
+        } else {
+            spread - 2.0 * spread * i as f64 / (n as f64 - 1.0)
+        }
+    })
+}
+
 /// Angle wrapped into (−π, π].
 pub fn wrap_angle(a: f64) -> f64 {
     let r = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;

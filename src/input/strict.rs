@@ -64,8 +64,9 @@ pub(crate) struct Located {
     pub(crate) file: String,
     pub(crate) text: String,
     spans: Vec<(String, Range<usize>)>,
-    /// The `--set` overrides applied to the file's text.
-    overrides: Vec<String>,
+    /// The `--set` overrides applied to the file's text: the key each reaches (a `*` segment
+    /// reaches any one) and the override as written, for messages.
+    overrides: Vec<(String, String)>,
     src: NamedSource<String>,
 }
 
@@ -74,7 +75,7 @@ impl Located {
         file: &str,
         text: &str,
         spans: Vec<(String, Range<usize>)>,
-        overrides: &[String],
+        overrides: &[(String, String)],
     ) -> Self {
         Located {
             file: file.to_string(),
@@ -184,9 +185,14 @@ impl<T> Strict<T> {
 /// Most unknown keys reported (and dropped, to read on) from one file.
 const UNKNOWN_KEYS_MAX: usize = 64;
 
-/// Reads `text` (the file `file` after the `--set` `overrides`) into a `T`: syntax, every
-/// non-finite number, every unknown key, then serde's first type error.
-pub(crate) fn read<T: DeserializeOwned>(text: &str, file: &str, overrides: &[String]) -> Strict<T> {
+/// Reads `text` (the file `file` after the `--set` `overrides`: each the key it reaches and the
+/// override as written) into a `T`: syntax, every non-finite number, every unknown key, then
+/// serde's first type error.
+pub(crate) fn read<T: DeserializeOwned>(
+    text: &str,
+    file: &str,
+    overrides: &[(String, String)],
+) -> Strict<T> {
     let doc = match Document::parse(text.to_string()) {
         Ok(d) => d,
         Err(e) => {
@@ -252,14 +258,16 @@ pub(crate) fn read<T: DeserializeOwned>(text: &str, file: &str, overrides: &[Str
     }
 }
 
-/// The last `--set` override whose key is the field, a table holding it, or a key inside it
-/// (`vehicles.0.mass` for `vehicles[0].mass`).
-fn override_of<'a>(overrides: &'a [String], field: &str) -> Option<&'a str> {
+/// The last `--set` override whose key reaches the field, a table holding it, or a key inside
+/// it (`vehicles.0.mass` or `vehicles.*.mass` for `vehicles[0].mass`); the override as written.
+fn override_of<'a>(overrides: &'a [(String, String)], field: &str) -> Option<&'a str> {
     let f = field.replace('[', ".").replace(']', "");
-    let within = |a: &str, b: &str| a == b || a.starts_with(&format!("{b}."));
-    overrides.iter().rev().map(String::as_str).find(|o| {
-        let key = o.split_once('=').map_or(*o, |(k, _)| k).trim();
-        within(&f, key) || within(key, &f)
+    let f: Vec<&str> = f.split('.').collect();
+    // one path within the other, segment by segment (`*` in the key matches any segment)
+    let within = |key: &[&str]| f.iter().zip(key).all(|(a, k)| *k == "*" || a == k);
+    overrides.iter().rev().find_map(|(reach, shown)| {
+        let key: Vec<&str> = reach.split('.').collect();
+        within(&key).then_some(shown.as_str())
     })
 }
 

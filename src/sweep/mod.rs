@@ -37,7 +37,8 @@
 //! A parameter with `key = "team.size"` (whole `values`) sets the team size N: the base
 //! world's first vehicle replicated at [`crate::control::default_cable_angles`]`(N)` (cable
 //! length unchanged), before every other override. A key `vehicles.*.rest` sets `rest` on every
-//! vehicle (of the team, or of the base world).
+//! vehicle (of the team, or of the base world). Both are the world loader's overrides
+//! ([`crate::world::apply_override`]), so `flotilla run --set` takes them too.
 //!
 //! # Suites (`flotilla suite SUITE.toml`)
 //!
@@ -97,8 +98,8 @@
 //! # Modules
 //!
 //! This module loads and checks the worlds (`prepare`) and runs the sweep or suite; [`spec`]
-//! parses both files and enumerates the runs; `scenario` expands the team size and `vehicles.*`
-//! keys and checks that a suite's reference fits the tank; `results` holds the results.csv I/O
+//! parses both files and enumerates the runs; `scenario` names the parameters a world problem
+//! blames; `results` holds the results.csv I/O
 //! and the resume check, `manifest` the typed `sweep.json` / `suite.json`, `summary` summary.md
 //! and the heatmaps, `scorecard` a suite's scorecard, `merge` the merge.
 

@@ -128,12 +128,8 @@ fn prepare_family(
             )));
         }
     }
-    let expand = |o: &[String]| {
-        scenario::expand(o, &world_text)
-            .map_err(|e| SweepError::Bad(format!("{}: {label}{e}", fam.at)))
-    };
     if !fam.params.iter().any(spec::Param::is_team) {
-        Model::load(&world_path, &expand(&fam.set)?, reg).map_err(|e| {
+        Model::load(&world_path, &fam.set, reg).map_err(|e| {
             SweepError::Bad(format!(
                 "{}: {label}the base world with `set` is invalid:{}",
                 fam.at,
@@ -181,19 +177,17 @@ fn prepare_family(
                     "{at}: {label}{what} (cell {cell}, draw {draw}) {why}"
                 ))
             };
-            let w = Model::load(&world_path, &expand(&plan.overrides(cell, draw))?, reg).map_err(
-                |e| {
-                    let fields = e
-                        .problems
-                        .iter()
-                        .map(|p| (p.field.clone(), p.rule.clone()))
-                        .collect();
-                    bad(
-                        fields,
-                        format!("makes an invalid world:{}", world_problems(&e)),
-                    )
-                },
-            )?;
+            let w = Model::load(&world_path, &plan.overrides(cell, draw), reg).map_err(|e| {
+                let fields = e
+                    .problems
+                    .iter()
+                    .map(|p| (p.field.clone(), p.rule.clone()))
+                    .collect();
+                bad(
+                    fields,
+                    format!("makes an invalid world:{}", world_problems(&e)),
+                )
+            })?;
             let mut row = vec![String::new(); columns.len()];
             for (p, x) in fam.params.iter().zip(&v) {
                 let c = columns.iter().position(|c| *c == p.name).expect("a column");

@@ -9,8 +9,9 @@ use std::sync::Arc;
 
 use miette::Diagnostic;
 use thiserror::Error;
-use toml_edit::{DocumentMut, Item, Value};
+use toml_edit::DocumentMut;
 
+use super::overrides::{apply_override, reach};
 use super::World;
 pub use crate::input::strict::Problem;
 use crate::input::strict::{read, Located};
@@ -133,102 +134,6 @@ pub fn load_str_with(text: &str, file: &str, overrides: &[String]) -> Result<Wor
     load_text(&text, file, overrides)
 }
 
-/// A `--set` override that cannot be applied (not `key=value`, a key that does not reach
-/// into the document, a value that starts like a number but is not one).
-#[derive(Debug, Clone, PartialEq, Eq, Error)]
-#[error("{0}")]
-pub struct OverrideError(pub String);
-
-impl From<String> for OverrideError {
-    fn from(m: String) -> Self {
-        OverrideError(m)
-    }
-}
-
-/// Applies one `dotted.path=value` override (array indices as numbers: `vehicles.0.mass`).
-/// The value is read as a TOML value, or as a string when it is not one.
-pub fn apply_override(doc: &mut DocumentMut, spec: &str) -> Result<(), OverrideError> {
-    let (key, raw) = spec
-        .split_once('=')
-        .ok_or_else(|| format!("--set expects key=value, got `{spec}`"))?;
-    let key = key.trim();
-    if key.chars().chain(raw.chars()).any(char::is_control) {
-        // a newline would let `a=1\nb=2` set `a` and silently drop the rest
-        return Err(format!(
-            "--set `{}`: keys and values must be one line without control characters",
-            spec.escape_debug()
-        )
-        .into());
-    }
-    let raw = raw.trim();
-    let value: Value = match format!("v = {raw}").parse::<DocumentMut>() {
-        Ok(d) => match d.get("v").and_then(|i| i.as_value()) {
-            Some(v) => v.clone(),
-            None => Value::from(raw),
-        },
-        // a bare word is a string (`--set controller.kind=geometric`), but what starts like a
-        // number is one: `1e400` is an overflow, not the string "1e400"
-        Err(e) if raw.starts_with(|c: char| c.is_ascii_digit() || "+-.".contains(c)) => {
-            return Err(format!("`{raw}` is not a TOML number: {}", e.message().trim()).into());
-        }
-        Err(_) => Value::from(raw),
-    };
-    let segs: Vec<&str> = key.split('.').collect();
-    if segs.iter().any(|s| s.is_empty()) {
-        return Err(format!("--set key `{key}` has an empty segment").into());
-    }
-    let mut item: &mut Item = doc.as_item_mut();
-    for (n, seg) in segs.iter().enumerate() {
-        let last = n + 1 == segs.len();
-        // a value in place of one `[[vehicles]]` element is dropped when the document is
-        // written back: `vehicles.0=5` silently deleted the vehicle
-        if last && item.is_array_of_tables() && seg.parse::<usize>().is_ok() {
-            let walked = segs[..n].join(".");
-            return Err(format!(
-                "--set key `{key}` names a whole `[[{walked}]]` element; set its fields one by \
-                 one (`{key}.<field>=<value>`)"
-            )
-            .into());
-        }
-        let exists = match seg.parse::<usize>() {
-            Ok(i) => item.get(i).is_some(),
-            Err(_) => item.get(*seg).is_some(),
-        };
-        if !exists {
-            let walked = segs[..n].join(".");
-            let Some(t) = item.as_table_like_mut() else {
-                return Err(format!("--set key `{key}`: `{walked}` has no element `{seg}`").into());
-            };
-            if seg.parse::<usize>().is_ok() {
-                return Err(format!("--set key `{key}`: `{walked}` is not an array").into());
-            }
-            // new keys are allowed (optional fields); the world's own rules judge them
-            t.insert(
-                seg,
-                if last {
-                    Item::Value(value.clone())
-                } else {
-                    Item::Table(toml_edit::Table::new())
-                },
-            );
-        }
-        item = match seg.parse::<usize>() {
-            Ok(i) => item.get_mut(i),
-            Err(_) => item.get_mut(*seg),
-        }
-        .ok_or_else(|| format!("--set key `{key}`: cannot reach `{seg}`"))?;
-        if last {
-            let decor = item.as_value().map(|v| v.decor().clone());
-            let mut v = value.clone();
-            if let Some(d) = decor {
-                *v.decor_mut() = d;
-            }
-            *item = Item::Value(v);
-        }
-    }
-    Ok(())
-}
-
 /// Parses world text (syntax, types, finite numbers); `file` names it in messages. The world
 /// keeps the text for [`super::Model::compile`]'s messages.
 pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
@@ -237,7 +142,8 @@ pub fn load_str(text: &str, file: &str) -> Result<World, WorldError> {
 
 /// [`load_str`] of a file's text after the `--set` `overrides`.
 fn load_text(text: &str, file: &str, overrides: &[String]) -> Result<World, WorldError> {
-    let mut read = read::<World>(text, file, overrides);
+    let reached: Vec<(String, String)> = overrides.iter().map(|o| (reach(o), o.clone())).collect();
+    let mut read = read::<World>(text, file, &reached);
     let only_unknown = read.only_unknown_keys();
     let fail = |problems: Vec<Problem>| WorldError {
         file: file.to_string(),

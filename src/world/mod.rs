@@ -19,6 +19,7 @@ mod hull;
 mod load;
 mod model;
 mod obstacles;
+mod overrides;
 mod validate;
 mod waves;
 mod wind;
@@ -39,14 +40,13 @@ pub use events::{
     ThrusterSide,
 };
 pub use hull::{hull_aabb, hull_distance, hull_radius, hulls_overlap};
-pub use load::{
-    apply_override, load_str, load_str_with, load_world, OverrideError, Problem, Source, WorldError,
-};
+pub use load::{load_str, load_str_with, load_world, Problem, Source, WorldError};
 pub use model::{
     BodyInfo, ControllerCatalog, Hitch, HullOutline, LineInfo, MassProps, Model, NoControllers,
     PlantInfo, VehicleInfo,
 };
 pub use obstacles::{clearance, Obstacle, ObstacleShape, MAX_OBSTACLES, MAX_POLYGON_POINTS};
+pub use overrides::{apply_override, OverrideError, MAX_TEAM, TEAM_KEY};
 pub use validate::{
     reference_leaves_tank, stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS,
     MAX_SAMPLES_IN_FLIGHT,

@@ -35,5 +35,6 @@ mod cli_fuzz;
 mod loader_fuzz;
 mod resource_limits;
 mod second_campaign;
+mod set_keys;
 mod silently_accepted;
 mod worlds;

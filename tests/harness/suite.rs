@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use crate::common::flotilla;
 use flotilla::control::default_cable_angles;
 use flotilla::control::registry::Registry;
-use flotilla::sweep::scenario::{blames, expand};
+use flotilla::sweep::scenario::blames;
 use flotilla::sweep::spec::TEAM_KEY;
 use flotilla::sweep::Plan;
 use flotilla::world::{load_world, VehicleStart};
@@ -362,19 +362,10 @@ fn the_standard_suite_plans_24_chain_scenarios_with_every_line_set() {
     );
     assert_eq!(chain.iter().map(|f| f.cells).sum::<u64>(), 24);
     // the heavy family's line is every vehicle's, not only the replicated first one's
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/worlds/paper_tank_chain.toml"
-    ))
-    .unwrap();
-    let o = expand(
-        &[
-            "team.size=4".into(),
-            "vehicles.*.cable.model.mass_per_length=0.05".into(),
-        ],
-        &text,
-    )
-    .unwrap();
+    let o = [
+        "team.size=4".to_string(),
+        "vehicles.*.cable.model.mass_per_length=0.05".to_string(),
+    ];
     let w = load_world(
         Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
@@ -396,17 +387,11 @@ fn the_standard_suite_plans_24_chain_scenarios_with_every_line_set() {
 
 #[test]
 fn a_team_of_four_on_the_default_fan_all_hitched_at_the_centre() {
-    let text = std::fs::read_to_string(PAPER).unwrap();
-    let o = expand(
-        &[
-            "team.size=4".into(),
-            "vehicles.*.cable.vehicle_attach=[0.0, 0.0]".into(),
-            "vehicles.0.start.slack=0.1".into(),
-        ],
-        &text,
-    )
-    .unwrap();
-    assert_eq!(o.len(), 1 + 4 + 1, "{o:?}");
+    let o = [
+        "team.size=4".to_string(),
+        "vehicles.*.cable.vehicle_attach=[0.0, 0.0]".to_string(),
+        "vehicles.0.start.slack=0.1".to_string(),
+    ];
     let w = load_world(std::path::Path::new(PAPER), &o).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(w.vehicles.len(), 4);
     for (i, (v, a)) in w.vehicles.iter().zip(default_cable_angles(4)).enumerate() {
@@ -427,9 +412,9 @@ fn a_team_of_four_on_the_default_fan_all_hitched_at_the_centre() {
 
 #[test]
 fn a_star_key_follows_the_base_world_without_a_team() {
-    let text = std::fs::read_to_string(PAPER).unwrap();
-    let o = expand(&["vehicles.*.mass=0.05".into()], &text).unwrap();
-    assert_eq!(o, ["vehicles.0.mass=0.05", "vehicles.1.mass=0.05"]);
+    let w = load_world(Path::new(PAPER), &["vehicles.*.mass=0.05".into()]).unwrap();
+    assert_eq!(w.vehicles.len(), 2);
+    assert!(w.vehicles.iter().all(|v| v.mass == 0.05));
     assert!(blames("vehicles[3].cable.length", "vehicles.*.cable"));
     assert!(!blames("vehicles[3].start", "vehicles.*.cable"));
     assert!(blames("vehicles[1].start", TEAM_KEY));

@@ -117,9 +117,7 @@ fn through_the_perpendicular_with(
     seconds: f64,
 ) -> (DVector<f64>, f64, f64) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_tank.toml");
-    let text = std::fs::read_to_string(path).expect("paper_tank");
-    let mut set = flotilla::sweep::scenario::expand(&[format!("team.size={team}")], &text)
-        .expect("team size");
+    let mut set = vec![format!("team.size={team}")];
     set.push(format!("simulation.dt={dt}"));
     for i in 0..team {
         set.push(format!("vehicles.{i}.cable.vehicle_attach=[{hitch}, 0.0]"));

@@ -314,10 +314,11 @@ pub enum Source {
 }
 
 /// The key of a parameter that sets the team size N: the base world's first vehicle replicated
-/// at the controllers' default cable angles, before every other override.
-pub const TEAM_KEY: &str = "team.size";
-/// The largest team a `team.size` parameter may ask for.
-pub const MAX_TEAM: i64 = 128;
+/// at the controllers' default cable angles, before every other override (the world loader's
+/// override, [`crate::world::TEAM_KEY`]).
+pub use crate::world::TEAM_KEY;
+/// The largest team a `team.size` parameter may ask for (the loader's bound).
+pub const MAX_TEAM: i64 = crate::world::MAX_TEAM as i64;
 
 /// Worlds (grid cells × draws) of a sweep: every one is compiled before the first run and kept.
 pub const MAX_WORLDS: u64 = 100_000;
