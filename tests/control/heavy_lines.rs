@@ -4,7 +4,9 @@
 //! planned tension (`chord_mode_fraction`), since a loop at the light line's 2 rad/s chased the
 //! heavy line's lag and lost the tow; and `geometric_recovery` does not read a line that its
 //! tension sensor reads taut as slack because its chord is short of its length (a bowed line
-//! pulls end to end).
+//! pulls end to end). The first two are pinned at the line loops' gains they were found
+//! with (`line_tension_gain` = 0.5, `bow_max` = 0.3): at today's defaults (1 and 0.6, chosen on
+//! drawn chains, docs/results.md) the two-boat tow holds with the loop uncapped as well.
 
 use crate::support;
 
@@ -37,13 +39,28 @@ fn run(w: &World, controller: &str, fraction: Option<f64>) -> (Metrics, RunLog) 
     support::run_logged(&w, false, controller)
 }
 
+/// `w` with the line loops' gains before they were raised (`line_tension_gain` 0.5,
+/// `bow_max` 0.3), under which the chord cap was found.
+fn earlier_gains(w: &World) -> World {
+    let w = support::with_param(w, "geometric", "line_tension_gain", 0.5.into());
+    support::with_param(&w, "geometric", "bow_max", 0.3.into())
+}
+
 #[test]
 fn a_heavy_line_is_not_lost_to_a_chord_loop_faster_than_the_line() {
-    // measured (two boats at the centres, the tan curve): 3.6 mm settled at the default (half
-    // the line's first mode, about 1.1 rad/s at its ~3 mN), no slack; the loop at
-    // chord_omega_n's 2 rad/s whatever the line (fraction 0, the law before) 61.7 mm, the load
-    // 17 cm off the path at the worst
+    // measured (two boats at the centres, the tan curve), at the earlier gains: 3.6 mm settled
+    // at the default cap (half the line's first mode, about 1.1 rad/s at its ~3 mN), no slack;
+    // the loop at chord_omega_n's 2 rad/s whatever the line (fraction 0, the law before)
+    // 61.7 mm, the load 17 cm off the path at the worst. At today's defaults 1.7 mm (1.8 mm
+    // uncapped).
     let w = heavy_team(2, 0.05, 0.005);
+    let (now, _) = run(&w, "geometric", None);
+    assert!(
+        now.tracking_rms_settled_m < 0.0025,
+        "{}",
+        now.tracking_rms_settled_m
+    );
+    let w = earlier_gains(&w);
     let (capped, _) = run(&w, "geometric", None);
     let (fast, _) = run(&w, "geometric", Some(0.0));
     assert!(
@@ -61,9 +78,11 @@ fn a_heavy_line_is_not_lost_to_a_chord_loop_faster_than_the_line() {
 
 #[test]
 fn a_heavier_line_on_three_boats_settles_too() {
-    // off the line the fraction was chosen on (50 g/m, 5 mm): 100 g/m, 4 mm, three boats;
-    // measured 4.7 mm settled, and 0.331 m with the loop at 2 rad/s (fraction 0)
-    let w = heavy_team(3, 0.1, 0.004);
+    // off the line the fraction was chosen on (50 g/m, 5 mm): 100 g/m, 4 mm, three boats, at
+    // the earlier gains; measured 4.7 mm settled, and 0.331 m with the loop at 2 rad/s
+    // (fraction 0). At today's defaults this tow is worse: 11.4 mm with 5.3 % settled slack
+    // (7.9 mm uncapped), one of the raised gains' losses (docs/results.md).
+    let w = earlier_gains(&heavy_team(3, 0.1, 0.004));
     let (capped, _) = run(&w, "geometric", None);
     let (fast, _) = run(&w, "geometric", Some(0.0));
     assert!(
@@ -80,10 +99,10 @@ fn a_heavier_line_on_three_boats_settles_too() {
 
 #[test]
 fn recovery_does_not_read_a_bowed_taut_heavy_line_as_slack() {
-    // three boats at the centres on the 50 g/m line: measured 5.1 mm settled, no vehicle ever
-    // recovering, while a line read taut had its chord 20.3 % short of its length — past
-    // slack_enter (10 %), which the chord alone read as slack (9.1 cm settled then, with the
-    // loop capped as now; 10.7 cm before both)
+    // three boats at the centres on the 50 g/m line: measured 11.3 mm settled (5.1 mm at the
+    // earlier line gains), no vehicle ever recovering, while a line read taut had its chord
+    // more than 15 % short of its length — past slack_enter (10 %), which the chord alone read
+    // as slack (9.1 cm settled then, with the loop capped as now; 10.7 cm before both)
     let w = heavy_team(3, 0.05, 0.005);
     let (m, log) = run(&w, "geometric_recovery", None);
     let length = w.vehicles[0].cable.length;
@@ -102,7 +121,7 @@ fn recovery_does_not_read_a_bowed_taut_heavy_line_as_slack() {
     assert!(shortest > 0.15, "{shortest}");
     assert_eq!(recovering, 0);
     assert!(
-        m.tracking_rms_settled_m < 0.007,
+        m.tracking_rms_settled_m < 0.013,
         "{}",
         m.tracking_rms_settled_m
     );

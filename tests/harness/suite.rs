@@ -272,6 +272,48 @@ fn the_heavy_lines_suite_plans_28_chains_off_the_standard_suites() {
 }
 
 #[test]
+fn the_drawn_chains_suite_gives_every_vehicle_one_drawn_line() {
+    let (_, _, plan) = bundled("chain_drawn");
+    // three paths × N = 2..4 × two hitches, two draws each, five controllers
+    assert_eq!(plan.cells, 18, "{} scenarios", plan.cells);
+    assert_eq!(plan.draws, 2);
+    assert_eq!(plan.families.len(), 3);
+    assert_eq!(plan.controllers.len(), 5);
+    let mut weights = Vec::new();
+    for cell in 0..plan.cells {
+        let (fam, _) = plan.family_of(cell);
+        for draw in 0..plan.draws {
+            let w = load_world(&plan.world_path(fam), &plan.overrides(cell, draw))
+                .unwrap_or_else(|e| panic!("{e}"));
+            let first = &w.vehicles[0];
+            let flotilla::world::CableModel::Chain {
+                mass_per_length,
+                diameter,
+                ..
+            } = first.cable.model
+            else {
+                panic!("{:?}", first.cable.model)
+            };
+            assert!(
+                (0.002..=0.08).contains(&mass_per_length),
+                "{mass_per_length}"
+            );
+            assert!((0.0015..=0.005).contains(&diameter), "{diameter}");
+            assert!((0.25..=0.45).contains(&first.cable.length));
+            // the draw is every vehicle's, not only the replicated first one's
+            assert!(w.vehicles.len() >= 2);
+            assert!(w.vehicles.iter().all(|v| v.cable == first.cable));
+            weights.push(mass_per_length);
+        }
+    }
+    // log-uniform over 40×: the draws span most of it
+    let (lo, hi) = weights
+        .iter()
+        .fold((1.0f64, 0.0f64), |(a, b), m| (a.min(*m), b.max(*m)));
+    assert!(lo < 0.005 && hi > 0.04, "{lo} {hi}");
+}
+
+#[test]
 fn the_slow_suite_plans_30_tows_whose_load_drags_less_than_the_tanks() {
     let (_, path, plan) = bundled("slow");
     // five paths × N = 2..4 × two hitches, geometric and mpc

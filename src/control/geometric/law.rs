@@ -286,9 +286,14 @@ impl Geometric {
                     + veh.surge_drag(t.v_i)
                     + self.tensions[i] * ratio
             };
+            let gain = if self.lines[i].is_dry() {
+                p.tension_gain
+            } else {
+                p.line_tension_gain
+            };
             let fb = match self.measured.get(i) {
-                Some(tm) if p.tension_gain > 0.0 && tm.is_finite() => {
-                    p.tension_gain * (self.tensions[i] - tm) / ratio.abs().max(B_SINGULAR)
+                Some(tm) if gain > 0.0 && tm.is_finite() => {
+                    gain * (self.tensions[i] - tm) / ratio.abs().max(B_SINGULAR)
                 }
                 _ => 0.0,
             };

@@ -107,6 +107,11 @@ pub struct Params {
     /// Gain k_T of the loop on the measured tension: the surge force gains
     /// k_T (T_i^plan − T_i^meas) l_i/|b_i| (dimensionless; 0: pure feedforward, the published law).
     pub tension_gain: f64,
+    /// The same loop's gain on a cable that lies in the water (a chain; `line_drag` only):
+    /// its pull on the vehicle is its own drag's as well as the planned tension's, which the
+    /// feedforward has only from the straight-line model (`crate::control::line`), so the
+    /// loop carries more of it (0: pure feedforward).
+    pub line_tension_gain: f64,
     /// On an infeasible demand, compute the vehicles' forces for the load accelerations the
     /// allocated tensions give (default true), not for the unreachable demand (the published law).
     pub tension_aware: bool,
@@ -216,6 +221,7 @@ impl Default for Params {
             hitch: Hitch::Model,
             drag: DragModel::Full,
             tension_gain: 0.5,
+            line_tension_gain: 1.0,
             tension_aware: true,
             turn_max: 0.1,
             current: CurrentModel::Estimate,
@@ -238,7 +244,7 @@ impl Default for Params {
             line_drag: true,
             chord_omega_n: 2.0,
             chord_mode_fraction: 0.5,
-            bow_max: 0.3,
+            bow_max: 0.6,
             governor: true,
             govern_time: 1.0,
             catch_time: 4.0,
@@ -280,6 +286,7 @@ impl Params {
             hitch: Hitch::Paper,
             drag: DragModel::Linear,
             tension_gain: 0.0,
+            line_tension_gain: 0.0,
             tension_aware: false,
             current: CurrentModel::None,
             turn_max: 0.0,
@@ -305,6 +312,7 @@ pub fn paper_params(t: &toml::Table) -> Result<Params, crate::control::ParamErro
         ("hitch", Value::String("paper".into())),
         ("drag", Value::String("linear".into())),
         ("tension_gain", Value::Float(0.0)),
+        ("line_tension_gain", Value::Float(0.0)),
         ("tension_aware", Value::Boolean(false)),
         ("current", Value::String("none".into())),
         ("turn_max", Value::Float(0.0)),
@@ -406,6 +414,7 @@ impl Geometric {
         check_non_negative(&[
             ("turn_max", p.turn_max),
             ("tension_gain", p.tension_gain),
+            ("line_tension_gain", p.line_tension_gain),
             ("k_phi", p.k_phi),
             ("clearance", p.clearance),
             ("lag_bandwidth", p.lag_bandwidth),

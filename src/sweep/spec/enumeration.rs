@@ -110,7 +110,7 @@ impl Plan {
 
     /// The overrides of (cell, draw): a `team.size=N` first when the family sets the team,
     /// then the family's `set`, then every other parameter's keys. Keys may hold `vehicles.*.`
-    /// (every vehicle); the sweep expands them and the team size against the base world.
+    /// (every vehicle), which the world loader expands, the team size first.
     pub fn overrides(&self, cell: u64, draw: u64) -> Vec<String> {
         let (fam, _) = self.family_of(cell);
         let values = self.values(cell, draw);
