@@ -261,14 +261,19 @@ pub(crate) fn read<T: DeserializeOwned>(
 /// The last `--set` override whose key reaches the field, a table holding it, or a key inside
 /// it (`vehicles.0.mass` or `vehicles.*.mass` for `vehicles[0].mass`); the override as written.
 fn override_of<'a>(overrides: &'a [(String, String)], field: &str) -> Option<&'a str> {
+    overrides
+        .iter()
+        .rev()
+        .find_map(|(reach, shown)| reaches(field, reach).then_some(shown.as_str()))
+}
+
+/// Whether a field (`vehicles[3].cable`) and a dotted key (`vehicles.*.cable.length`) lie one
+/// within the other, segment by segment, a `*` in the key matching any one segment.
+pub(crate) fn reaches(field: &str, key: &str) -> bool {
     let f = field.replace('[', ".").replace(']', "");
-    let f: Vec<&str> = f.split('.').collect();
-    // one path within the other, segment by segment (`*` in the key matches any segment)
-    let within = |key: &[&str]| f.iter().zip(key).all(|(a, k)| *k == "*" || a == k);
-    overrides.iter().rev().find_map(|(reach, shown)| {
-        let key: Vec<&str> = reach.split('.').collect();
-        within(&key).then_some(shown.as_str())
-    })
+    f.split('.')
+        .zip(key.split('.'))
+        .all(|(a, k)| k == "*" || a == k)
 }
 
 /// Removes the item at a dotted path (`vehicles[0].cable.lenght`) from the document; false

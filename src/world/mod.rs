@@ -46,6 +46,8 @@ pub use model::{
     PlantInfo, VehicleInfo,
 };
 pub use obstacles::{clearance, Obstacle, ObstacleShape, MAX_OBSTACLES, MAX_POLYGON_POINTS};
+#[cfg(feature = "harness")]
+pub(crate) use overrides::reach as override_reach;
 pub use overrides::{apply_override, OverrideError, MAX_TEAM, TEAM_KEY};
 pub use validate::{
     reference_leaves_tank, stiffest_time_constant, validate, DEFAULT_MAX_STEPS, MAX_ACTIVE_GUSTS,

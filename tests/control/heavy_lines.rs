@@ -46,6 +46,13 @@ fn earlier_gains(w: &World) -> World {
     support::with_param(&w, "geometric", "bow_max", 0.3.into())
 }
 
+/// `geometric` on `w` with the chord loop capped (the default) and uncapped (fraction 0).
+fn capped_and_fast(w: &World) -> (Metrics, Metrics) {
+    let (capped, _) = run(w, "geometric", None);
+    let (fast, _) = run(w, "geometric", Some(0.0));
+    (capped, fast)
+}
+
 #[test]
 fn a_heavy_line_is_not_lost_to_a_chord_loop_faster_than_the_line() {
     // measured (two boats at the centres, the tan curve), at the earlier gains: 3.6 mm settled
@@ -60,9 +67,7 @@ fn a_heavy_line_is_not_lost_to_a_chord_loop_faster_than_the_line() {
         "{}",
         now.tracking_rms_settled_m
     );
-    let w = earlier_gains(&w);
-    let (capped, _) = run(&w, "geometric", None);
-    let (fast, _) = run(&w, "geometric", Some(0.0));
+    let (capped, fast) = capped_and_fast(&earlier_gains(&w));
     assert!(
         capped.tracking_rms_settled_m < 0.005,
         "{}",
@@ -82,9 +87,7 @@ fn a_heavier_line_on_three_boats_settles_too() {
     // the earlier gains; measured 4.7 mm settled, and 0.331 m with the loop at 2 rad/s
     // (fraction 0). At today's defaults this tow is worse: 11.4 mm with 5.3 % settled slack
     // (7.9 mm uncapped), one of the raised gains' losses (docs/results.md).
-    let w = earlier_gains(&heavy_team(3, 0.1, 0.004));
-    let (capped, _) = run(&w, "geometric", None);
-    let (fast, _) = run(&w, "geometric", Some(0.0));
+    let (capped, fast) = capped_and_fast(&earlier_gains(&heavy_team(3, 0.1, 0.004)));
     assert!(
         capped.tracking_rms_settled_m < 0.006,
         "{}",
