@@ -42,12 +42,13 @@ fn geometric_settles_on_the_paper_tanks_chain_lines() {
 #[test]
 fn geometric_settles_on_chain_lines_round_a_circle() {
     // another path and speed than the tan curve (r = 0.8 m at 6 cm/s, stern hitch): measured
-    // 1.0 mm settled with the lines' drag (0.5 mm with the loops' gains before
-    // `line_tension_gain` = 1 and `bow_max` = 0.6); 0.512 m as dry ropes
+    // 0.8 mm settled with the lines' drag (1.0 mm before the stern-hitched heading loop was
+    // held below the line's mode, 0.5 mm with the loops' gains before `line_tension_gain` = 1
+    // and `bow_max` = 0.6); 0.512 m as dry ropes
     let w = chain_world(&["reference={kind=\"circle\",center=[0.0,0.0],radius=0.8,speed=0.06}"]);
     let (on, off) = (run(&w, true), run(&w, false));
     assert!(
-        on.tracking_rms_settled_m < 1.2e-3,
+        on.tracking_rms_settled_m < 1.0e-3,
         "{}",
         on.tracking_rms_settled_m
     );

@@ -30,4 +30,5 @@ mod run_paper_tank;
 mod scale_free_defaults;
 mod slack_recovery;
 mod slack_start;
+mod stern_lines;
 mod thrust_lag;

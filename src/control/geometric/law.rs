@@ -262,10 +262,23 @@ impl Geometric {
                 (th_d, thd_d)
             };
             let wi = vehicles[i].yaw_rate;
+            // a hitch off the centre couples the vehicle's yaw to its line's transverse swing:
+            // the heading loop is held below the line's mode, but not below a fraction of its
+            // own rate, which the formation needs
+            let omega_h = if p.heading_mode_fraction > 0.0
+                && self.hitch_x[i] != 0.0
+                && !self.lines[i].is_dry()
+            {
+                let w = self.omega_n[i];
+                w.min(p.heading_mode_fraction * self.line_mode(i, p.t_min))
+                    .max(p.heading_mode_floor * w)
+            } else {
+                self.omega_n[i]
+            };
             let torque = heading_torque(
                 veh.inertia,
                 veh.drag_w + veh.drag_ww * wi.abs(),
-                self.omega_n[i],
+                omega_h,
                 p.heading_zeta,
                 &vehicles[i],
                 (th_d, thd_d, thdd_d),
@@ -313,9 +326,8 @@ impl Geometric {
                 // the tension it is planned to carry: a heavy line straightens slower than a
                 // light one, and a loop faster than the line chases its lag
                 let wc = if p.chord_mode_fraction > 0.0 {
-                    let mode = std::f64::consts::PI / self.cable_len[i]
-                        * (self.tensions[i].max(p.t_min) / self.lines[i].mass).sqrt();
-                    p.chord_omega_n.min(p.chord_mode_fraction * mode)
+                    p.chord_omega_n
+                        .min(p.chord_mode_fraction * self.line_mode(i, p.t_min))
                 } else {
                     p.chord_omega_n
                 };
@@ -354,6 +366,13 @@ impl Geometric {
             cable_slow,
             slack_swing: slack_swung,
         })
+    }
+
+    /// First transverse mode (rad/s) of vehicle i's line in the water at its planned tension
+    /// (not below `t_min`): (π/L)·sqrt(T/μ′), μ′ its mass per metre with the water it carries.
+    fn line_mode(&self, i: usize, t_min: f64) -> f64 {
+        std::f64::consts::PI / self.cable_len[i]
+            * (self.tensions[i].max(t_min) / self.lines[i].mass).sqrt()
     }
 
     /// Planned tensions of the last evaluation (N).

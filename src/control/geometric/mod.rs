@@ -27,7 +27,8 @@
 //! `current = "estimate"` runs the law in the frame of the estimated water
 //! (`super::current`), `line_drag` feeds forward the drag and mass of a cable that lies in the
 //! water (a chain: `super::line`) and holds each such line at the chord its planned tension
-//! gives it (`chord_omega_n`, `bow_max`), and `governor` retimes the reference where the
+//! gives it (`chord_omega_n`, `bow_max`), steering a vehicle hitched off its centre no faster
+//! than such a line can swing (`heading_mode_fraction`), and `governor` retimes the reference where the
 //! demand is out of what the cables and thrusters give (`governor`).
 //!
 //! Guards report instead of producing huge numbers: `flag_b_small` (|b_i|/l_i < 0.3: a vehicle

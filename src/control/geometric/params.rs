@@ -184,6 +184,18 @@ pub struct Params {
     /// through the vehicle's surge faster than the line itself can straighten chases the
     /// line's lag: the 50 g/m, 5 mm line (a 2.2 rad/s mode at 3 mN) was lost at 2 rad/s.
     pub chord_mode_fraction: f64,
+    /// A vehicle whose cable is hitched off its centre (|h_i| > 0) and lies in the water runs
+    /// its heading loop at most at this fraction of the line's first transverse mode at its
+    /// planned tension (`line_drag` only; 0: no cap). Its yaw swings the hitch across the line
+    /// and the line's end pulls the hitch back: a heading loop near the line's mode rings with
+    /// it (a 5.3 g/m, 2.8 mm, 0.34 m line at 3.5 mN has its mode at 5.1 rad/s; at the default
+    /// 4 rad/s the two boats at the sterns held 1.7 mm for 7 s, then lost the load, 0.58 m).
+    pub heading_mode_fraction: f64,
+    /// That cap lowers the heading loop to no less than this fraction of its own natural
+    /// frequency (dimensionless, in [0, 1]): on a line whose mode is slow against the tow's own
+    /// time scale (a 2 kg/m, 10 m line on harbour_tow: 0.79 rad/s) a heading loop at half
+    /// the mode cannot steer the formation (69.6 mm settled → 44 m lost).
+    pub heading_mode_floor: f64,
     /// Largest bow (rad: the angle |R|/T at which a line in the water leaves its chord at its
     /// ends) the chord loop's target allows for (`line_drag` only). Not a floor on the planned
     /// tension: per-cable floors of |R|/φ (φ = 0.5–3 rad) lost paper_tank_chain (1 mm → 0.15–1.2 m).
@@ -244,6 +256,8 @@ impl Default for Params {
             line_drag: true,
             chord_omega_n: 2.0,
             chord_mode_fraction: 0.5,
+            heading_mode_fraction: 0.5,
+            heading_mode_floor: 0.5,
             bow_max: 0.6,
             governor: true,
             govern_time: 1.0,
@@ -421,7 +435,15 @@ impl Geometric {
             ("slot_margin", p.slot_margin),
             ("chord_omega_n", p.chord_omega_n),
             ("chord_mode_fraction", p.chord_mode_fraction),
+            ("heading_mode_fraction", p.heading_mode_fraction),
         ])?;
+        if !p.heading_mode_floor.is_finite() || !(0.0..=1.0).contains(&p.heading_mode_floor) {
+            return Err(format!(
+                "heading_mode_floor must be in [0, 1] (got {})",
+                p.heading_mode_floor
+            )
+            .into());
+        }
         if !p.slack_swing.is_finite() || !(0.0..1.0).contains(&p.slack_swing) {
             return Err(format!("slack_swing must be in [0, 1) (got {})", p.slack_swing).into());
         }
