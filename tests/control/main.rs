@@ -25,6 +25,7 @@ mod late_diagnostics;
 mod latency;
 mod load_drift;
 mod mpc;
+mod mpc_regroup;
 mod reference_governor;
 mod run_paper_tank;
 mod scale_free_defaults;

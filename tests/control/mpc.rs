@@ -215,6 +215,7 @@ fn bad_mpc_parameters_are_clear_errors() {
         ("max_iter = 0", "max_iter"),
         ("q_position = -1.0", "q_position"),
         ("formation_turn = 2.0", "formation_turn"),
+        ("regroup = -0.1", "regroup"),
         ("horizon_steps = 3", "unknown field"),
     ] {
         let mut w = w.clone();

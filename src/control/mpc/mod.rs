@@ -63,6 +63,7 @@ use std::time::Instant;
 use nalgebra::{DMatrix, DVector, Vector2};
 
 use super::current::CurrentObserver;
+use super::formation_pd::FormationPd;
 use super::tow_model;
 use super::{
     BodyMeasurement, Command, ControlError, Controller, Diagnostics, HeldMeasurements, Observation,
@@ -81,6 +82,11 @@ pub use params::{Params, MAX_HORIZON};
 /// 5–10× the run time at 40; docs/results.md, "The MPC's step and a load that coasts"). A stated
 /// horizon may be up to [`MAX_HORIZON`].
 const DEFAULT_HORIZON_MAX: usize = 24;
+
+/// The team hands back from its slots to the plan once the load is within this fraction of the
+/// distance at which it handed over (`regroup`): the hysteresis keeps it from switching on every
+/// tick at the edge.
+const REGROUP_EXIT: f64 = 0.25;
 
 /// How a tick's plan was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -178,6 +184,8 @@ struct Work {
     observer: Option<CurrentObserver>,
     names: Vec<String>,
     t_plan: Vec<f64>,
+    /// The cables' mean length (m): the scale of `regroup`.
+    cable_mean: f64,
 }
 
 /// The `mpc` controller: a linear time-varying MPC on the reduced towing model, one QP per tick
@@ -187,10 +195,16 @@ pub struct Mpc {
     given: Params,
     p: Params,
     work: Option<Box<Work>>,
+    /// The slots the team falls back on while the load is lost (`regroup`), and whether it
+    /// does now.
+    slots: FormationPd,
+    regrouping: bool,
+    /// When the load last went farther than `regroup` from its reference (NaN: it is not).
+    far_since: f64,
 }
 
 impl Controller for Mpc {
-    fn reset(&mut self, plant: &PlantInfo, _seed: u64) -> Result<(), ControlError> {
+    fn reset(&mut self, plant: &PlantInfo, seed: u64) -> Result<(), ControlError> {
         use crate::control::scale::{check_box, Carried, Scales};
         let scales = Scales::of(plant);
         self.p = self.given.carried(scales).map_err(ControlError)?;
@@ -249,6 +263,9 @@ impl Controller for Mpc {
         }
         let model = tow_model(plant, 1.0, true);
         self.work = Some(Box::new(Work::build(&self.p, plant, model)?));
+        self.slots.reset(plant, seed)?;
+        self.regrouping = false;
+        self.far_since = f64::NAN;
         Ok(())
     }
 
@@ -285,80 +302,100 @@ impl Controller for Mpc {
                     None => Vector2::zeros(),
                 };
                 w.measure(&load, c);
-                // the reference at each step, in the frame of the water
-                for k in 0..=hz {
-                    let tk = obs.t + k as f64 * p.step;
-                    let r = w.spec.sample(tk);
-                    w.refs[k] = ReferenceSample::from_derivatives(
-                        tk,
-                        r.position - c * (tk - obs.t),
-                        r.velocity - c,
-                        r.acceleration,
-                        r.jerk,
-                    );
+                // a load this far from its reference is towed back on slots, not planned for
+                if p.regroup > 0.0 {
+                    let off = (obs.reference.position - load.position).norm();
+                    let lost = p.regroup * w.cable_mean;
+                    if off <= lost {
+                        self.far_since = f64::NAN;
+                    } else if self.far_since.is_nan() {
+                        self.far_since = obs.t;
+                    }
+                    self.regrouping = if self.regrouping {
+                        off > REGROUP_EXIT * lost
+                    } else {
+                        obs.t - self.far_since >= p.regroup_time
+                    };
                 }
-                let passes = if w.planned { 1 } else { p.first_passes };
-                w.shift_plan(obs.t, p.step, hz);
-                // the thrusters' present output (their lag state): what was applied last period
-                for c in 0..m {
-                    let a = obs.last_applied.get(c / 2).copied().unwrap_or_default();
-                    w.applied[c] = if c % 2 == 0 { a.force } else { a.torque };
-                }
-                let applied_now = std::mem::take(&mut w.applied);
-                let (o, it) = w.solve_passes(p, &applied_now, passes);
-                outcome = o;
-                iters += it;
-                replanned = outcome.failed() && w.planned;
-                if replanned {
-                    // the plan carried from the last tick led the prediction astray (a heavy
-                    // load that coasts, turning the boats across their lines): plan this tick
-                    // from nothing, as the first, rather than idle it
+                if self.regrouping {
+                    // inside the thrust box, as every plan is: the actuators never clamp
+                    for (i, m) in w.meas.iter().enumerate() {
+                        let c = self.slots.vehicle_command(i, m, &obs.reference);
+                        cmd.vehicles[i] = w.veh[i].in_box(c.force, c.torque);
+                    }
+                    // the hand-back plans from nothing, as the first tick does
+                    w.planned = false;
                     w.ubar.fill(0.0);
-                    let (o, it) = w.solve_passes(p, &applied_now, p.first_passes);
+                    w.t_plan.fill(0.0);
+                } else {
+                    // the reference at each step, in the frame of the water
+                    for k in 0..=hz {
+                        let tk = obs.t + k as f64 * p.step;
+                        let r = w.spec.sample(tk);
+                        w.refs[k] = ReferenceSample::from_derivatives(
+                            tk,
+                            r.position - c * (tk - obs.t),
+                            r.velocity - c,
+                            r.acceleration,
+                            r.jerk,
+                        );
+                    }
+                    let passes = if w.planned { 1 } else { p.first_passes };
+                    w.shift_plan(obs.t, p.step, hz);
+                    // the thrusters' present output (their lag state): what was applied last period
+                    for c in 0..m {
+                        let a = obs.last_applied.get(c / 2).copied().unwrap_or_default();
+                        w.applied[c] = if c % 2 == 0 { a.force } else { a.torque };
+                    }
+                    let applied_now = std::mem::take(&mut w.applied);
+                    let (o, it) = w.solve_passes(p, &applied_now, passes);
                     outcome = o;
                     iters += it;
-                }
-                w.applied = applied_now;
-                let failed = outcome.failed();
-                if failed {
-                    // even a plan from nothing led the prediction into a singular or unsolvable
-                    // place: drop it and idle this tick; the next starts again from nothing
-                    w.ubar.fill(0.0);
-                    w.planned = false;
-                } else {
-                    w.planned = true;
-                }
-                // the new plan, its first step clamped into the thrust box (a no-op for a
-                // solved QP up to its tolerance)
-                w.plan.copy_from_slice(&w.ubar);
-                w.plan_t = obs.t;
-                for i in 0..nv {
-                    let vc = w.veh[i];
-                    let (f, tq) = (w.plan[2 * i], w.plan[2 * i + 1]);
-                    let l = (0.5 * f - tq / vc.sep).clamp(vc.lo, vc.hi);
-                    let r = (0.5 * f + tq / vc.sep).clamp(vc.lo, vc.hi);
-                    let (f, tq) = (l + r, 0.5 * (r - l) * vc.sep);
-                    cmd.vehicles[i] = super::Wrench {
-                        force: f,
-                        torque: tq,
-                    };
-                    w.last_cmd[2 * i] = w.plan[2 * i];
-                    w.last_cmd[2 * i + 1] = w.plan[2 * i + 1];
-                    // the planned tension at this step: T̄_0 + its row · z
-                    let row = 4 * nv * hz + 4 * i;
-                    let mut t = w.tbar[i];
-                    if !failed {
-                        for c in 0..m {
-                            t += p.t_max * w.amat[(row, c)] * w.z[c];
-                        }
+                    replanned = outcome.failed() && w.planned;
+                    if replanned {
+                        // the plan carried from the last tick led the prediction astray (a heavy
+                        // load that coasts, turning the boats across their lines): plan this tick
+                        // from nothing, as the first, rather than idle it
+                        w.ubar.fill(0.0);
+                        let (o, it) = w.solve_passes(p, &applied_now, p.first_passes);
+                        outcome = o;
+                        iters += it;
                     }
-                    w.t_plan[i] = t;
+                    w.applied = applied_now;
+                    let failed = outcome.failed();
+                    if failed {
+                        // even a plan from nothing led the prediction into a singular or unsolvable
+                        // place: drop it and idle this tick; the next starts again from nothing
+                        w.ubar.fill(0.0);
+                        w.planned = false;
+                    } else {
+                        w.planned = true;
+                    }
+                    // the new plan, its first step clamped into the thrust box (a no-op for a
+                    // solved QP up to its tolerance)
+                    w.plan.copy_from_slice(&w.ubar);
+                    w.plan_t = obs.t;
+                    for i in 0..nv {
+                        cmd.vehicles[i] = w.veh[i].in_box(w.plan[2 * i], w.plan[2 * i + 1]);
+                        w.last_cmd[2 * i] = w.plan[2 * i];
+                        w.last_cmd[2 * i + 1] = w.plan[2 * i + 1];
+                        // the planned tension at this step: T̄_0 + its row · z
+                        let row = 4 * nv * hz + 4 * i;
+                        let mut t = w.tbar[i];
+                        if !failed {
+                            for c in 0..m {
+                                t += p.t_max * w.amat[(row, c)] * w.z[c];
+                            }
+                        }
+                        w.t_plan[i] = t;
+                    }
                 }
             }
         }
         for i in 0..nv {
             diag.set(&w.names[i], w.t_plan[i]);
         }
+        diag.set("flag_regrouping", self.regrouping as u8 as f64);
         let code = match outcome {
             QpOutcome::Hard => 0.0,
             QpOutcome::Soft => 1.0,

@@ -5,6 +5,7 @@
 use serde::Deserialize;
 
 use super::Mpc;
+use crate::control::formation_pd::{FormationPd, Params as SlotParams};
 use crate::control::geometric::CurrentModel;
 use crate::control::scale::{carried, Stated};
 use crate::control::{check_non_negative, check_positive};
@@ -90,6 +91,17 @@ pub struct Params {
     pub max_iter: u32,
     /// Linearise-and-solve passes on the first tick (later ticks: one).
     pub first_passes: usize,
+    /// Hand the team over to `formation_pd`'s slots (fixed to the reference, the load towed as
+    /// a trailer) while the load is farther than this from its reference, as a fraction of the
+    /// mean cable length; back to the plan once it is within a quarter of that (0: never). A
+    /// local plan cannot bring back a load that points away from where its reference went:
+    /// the marina's hairpin start, where every pull in the plan's linearisation moved the
+    /// pontoon away (57.8 m settled; docs/results.md, "The MPC hands a lost load to slots").
+    pub regroup: f64,
+    /// How long (s) the load must have stayed that far before the team hands over: a transient
+    /// the plan brings back by itself is left to it (a 1 kg load that coasts passed 9 cm for
+    /// 1.2 s and settled at 14.6 mm; handed over at once, 23.8 mm). Carried by the tow's time T.
+    pub regroup_time: f64,
     /// Report each tick's solve wall time as `d_solve_time` (makes logs differ run to run).
     pub timing: bool,
     /// Which values the user stated: the others are the tank's defaults, carried to the world
@@ -128,6 +140,8 @@ impl Default for Params {
             qp: QpMethod::ActiveSet,
             max_iter: 50,
             first_passes: 1,
+            regroup: 0.3,
+            regroup_time: 2.0,
             timing: false,
             stated: Stated::All,
         }
@@ -144,6 +158,7 @@ carried!(Params {
     t_max: Force,
     clearance: Hull,
     current_time: Time,
+    regroup_time: Time,
 });
 
 /// The factor on the default yaw-rate weight for a team of `n` (1 for the tank's pair):
@@ -197,6 +212,8 @@ impl Mpc {
             ("r_rate", p.r_rate),
             ("r_effort", p.r_effort),
             ("r_step", p.r_step),
+            ("regroup", p.regroup),
+            ("regroup_time", p.regroup_time),
         ])?;
         if p.r_rate + p.r_effort <= 0.0 {
             return Err("r_rate + r_effort must be > 0 (the QP needs a cost on the inputs)".into());
@@ -232,10 +249,19 @@ impl Mpc {
                 return Err("cable_angles must be finite".into());
             }
         }
+        // the slots it hands over to: formation_pd at its defaults, carried to the world
+        let slots = FormationPd::new(SlotParams {
+            cable_angles: p.cable_angles.clone(),
+            stated: Stated::Keys(Vec::new()),
+            ..SlotParams::default()
+        })?;
         Ok(Mpc {
             given: p.clone(),
             p,
             work: None,
+            slots,
+            regrouping: false,
+            far_since: f64::NAN,
         })
     }
 }

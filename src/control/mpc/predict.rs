@@ -25,6 +25,18 @@ pub(super) struct VehicleConst {
     pub(super) sep: f64,
 }
 
+impl VehicleConst {
+    /// The wrench (f, τ) with each thruster's set point clamped into the box.
+    pub(super) fn in_box(&self, f: f64, tq: f64) -> crate::control::Wrench {
+        let l = (0.5 * f - tq / self.sep).clamp(self.lo, self.hi);
+        let r = (0.5 * f + tq / self.sep).clamp(self.lo, self.hi);
+        crate::control::Wrench {
+            force: l + r,
+            torque: 0.5 * (r - l) * self.sep,
+        }
+    }
+}
+
 /// The reduced model in minimal coordinates, with scratch space (no allocation after reset).
 pub(super) struct Predictor {
     pub(super) model: TowModel,
