@@ -37,7 +37,11 @@
 //! start), `flag_replanned` (the plan carried from the last tick led the prediction astray, so
 //! the tick was planned again from nothing), `flag_qp_failed` (even then neither QP solved, or
 //! the prediction broke down: the plan is dropped and the tick idles; the next starts from
-//! nothing). Diagnostics `qp_status` (0 hard, 1 soft, 2 neither QP solved, 3 the prediction was
+//! nothing), `flag_regrouping` (the load has stayed farther from its reference than `regroup`
+//! of a cable length for `regroup_time`: the team follows `formation_pd`'s slots, fixed to the
+//! reference and clamped into the thrust box, until the load is back within a quarter of that,
+//! and then plans from nothing; the last command the plan's rate cost compares with stays the
+//! plan's own). Diagnostics `qp_status` (0 hard, 1 soft, 2 neither QP solved, 3 the prediction was
 //! singular), `qp_iterations`, `substeps` (RK4 steps per prediction step: as many as the
 //! fastest mode of the model at the tick's state needs), the planned tension `T<i>_plan`, and
 //! with `timing = true` the wall time of the tick's update `solve_time` (s; off by default,
