@@ -26,14 +26,13 @@ fn marina(regroup: f64) -> Metrics {
 
 #[test]
 fn mpc_no_longer_loses_the_marina_pontoon_round_the_hairpin_start() {
-    // measured to 160 s: 0.360 m settled and no settled slack with the default hand-over (0.3
-    // of the cable length for 2 s carried by the tow's time; 0.341 m over the full 240 s,
-    // within the field's 0.5 m), 51.1 m without it (57.8 m over 240 s: the pontoon never caught
-    // up after the start)
+    // measured to 160 s: 19.8 mm settled and no settled slack with the default hand-over (0.3
+    // of the cable length for 2 s carried by the tow's time; 20.7 mm over the full 240 s),
+    // 51.1 m without it (57.8 m over 240 s: the pontoon never caught up after the start)
     let on = marina(0.3);
     let off = marina(0.0);
     assert!(
-        on.tracking_rms_settled_m < 0.4,
+        on.tracking_rms_settled_m < 0.025,
         "{}",
         on.tracking_rms_settled_m
     );

@@ -188,8 +188,6 @@ struct Work {
     observer: Option<CurrentObserver>,
     names: Vec<String>,
     t_plan: Vec<f64>,
-    /// The cables' mean length (m): the scale of `regroup`.
-    cable_mean: f64,
 }
 
 /// The `mpc` controller: a linear time-varying MPC on the reduced towing model, one QP per tick
@@ -203,6 +201,8 @@ pub struct Mpc {
     /// does now.
     slots: FormationPd,
     regrouping: bool,
+    /// The cables' mean length (m, `Scales::length`): the scale of `regroup`.
+    cable_mean: f64,
     /// When the load last went farther than `regroup` from its reference (NaN: it is not).
     far_since: f64,
 }
@@ -270,6 +270,7 @@ impl Controller for Mpc {
         self.slots.reset(plant, seed)?;
         self.regrouping = false;
         self.far_since = f64::NAN;
+        self.cable_mean = scales.length;
         Ok(())
     }
 
@@ -309,7 +310,7 @@ impl Controller for Mpc {
                 // a load this far from its reference is towed back on slots, not planned for
                 if p.regroup > 0.0 {
                     let off = (obs.reference.position - load.position).norm();
-                    let lost = p.regroup * w.cable_mean;
+                    let lost = p.regroup * self.cable_mean;
                     if off <= lost {
                         self.far_since = f64::NAN;
                     } else if self.far_since.is_nan() {

@@ -262,6 +262,7 @@ impl Mpc {
             slots,
             regrouping: false,
             far_since: f64::NAN,
+            cable_mean: 0.0,
         })
     }
 }

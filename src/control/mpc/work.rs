@@ -238,8 +238,6 @@ impl Work {
             observer: p.current.observer(plant, p.current_time),
             names,
             t_plan: vec![0.0; nv],
-            cable_mean: plant.vehicles.iter().map(|v| v.cable_length).sum::<f64>()
-                / nv.max(1) as f64,
         })
     }
 
